@@ -1,0 +1,48 @@
+/* tmfreq: the one module that talks to LAPACK (through LAPACKE).
+ *
+ * Dense matrices are column-major with leading dimension lda >= n.
+ * Arguments are checked before LAPACK is called (LAPACKE's own complaints
+ * go to stdout and would corrupt the CSV).  Info codes are mapped to
+ * statuses: negative -> TF_ERR_INTERNAL (our bug), positive -> TF_ERR_NUMERIC.
+ * Kernel: no stdio, never exits.
+ */
+#ifndef TMFREQ_EIG_H
+#define TMFREQ_EIG_H
+
+#include <stddef.h>
+
+#include "tmfreq/status.h"
+
+/* Symmetric indefinite LDL^T (dsytrf, lower) of A (overwritten).  Returns
+ * the inertia: *nneg negative eigenvalues, and the determinant as
+ * *sign (+1, -1, or 0 when a pivot block is exactly singular) and
+ * *logabs = log|det A|.  ipiv: n ints; work: lwork doubles (lwork >= n*64
+ * is plenty; tf_eig_ldlt_lwork(n) says what is best). */
+tf_status tf_eig_ldlt_inertia(size_t n, double *A, size_t lda, int *ipiv,
+                              double *work, size_t lwork,
+                              size_t *nneg, int *sign, double *logabs);
+size_t tf_eig_ldlt_lwork(size_t n);
+
+/* LU with partial pivoting (dgetrf) of a general A (overwritten); the
+ * determinant as sign and log-magnitude (sign 0 when singular). */
+tf_status tf_eig_lu_logdet(size_t n, double *A, size_t lda, int *ipiv,
+                           int *sign, double *logabs);
+
+/* Generalized symmetric-definite eigenproblem K v = lambda M v (dsygvx),
+ * eigenvalues with indices il..iu (1-based, ascending), or all in
+ * (vl, vu] when il == 0.  K and M are overwritten.  Eigenvectors (if Z is
+ * not NULL) are M-normalised, ldz >= n, sign fixed so that the largest
+ * component is positive.  *m = number found. */
+tf_status tf_eig_sygvx(size_t n, double *K, double *M, size_t ld,
+                       size_t il, size_t iu, double vl, double vu,
+                       double *w, double *Z, size_t ldz, size_t *m);
+
+
+/* Solve A x = b with the LDL^T factors that tf_eig_ldlt_inertia left in A
+ * and ipiv (dsytrs, same uplo); b (n doubles) is overwritten by x.  Only
+ * call it when that factorisation reported sign != 0 (non-singular).
+ * (Added for fem.c: shift-invert refinement.) */
+tf_status tf_eig_ldlt_solve(size_t n, const double *A, size_t lda, const int *ipiv,
+                            double *b);
+
+#endif

@@ -1,0 +1,88 @@
+/* tmfreq: position analysis of the linkage at a crank angle.
+ *
+ * Unknowns: positions of the non-ground active joints (m).  Constraints:
+ * link lengths (from the reference configuration), fixed angles between
+ * welded ends at a joint (ends welded at a ground joint keep their absolute
+ * angles), slider lines (through the reference position along the guide),
+ * and, with a drive, the crank angle (direction from the drive joint to the
+ * crank's other joint, degrees CCW from +x).  Solved by Newton / Gauss-Newton
+ * (least squares: redundant constraints such as a welded triangle are fine),
+ * continued in small steps from the reference configuration so that the
+ * assembly branch is kept.  Kernel: no stdio, never exits.
+ */
+#ifndef TMFREQ_KINEMATICS_H
+#define TMFREQ_KINEMATICS_H
+
+#include <stddef.h>
+
+#include "tmfreq/model.h"
+
+/* One configuration.  Arrays owned by the struct (tf_config_alloc/free). */
+typedef struct {
+    size_t njoint, nlink;
+    double *x, *y;      /* joint positions, m (ground joints: reference)     */
+    double *phi;        /* link direction, rad: from end A to end B, CCW +x  */
+    double *len;        /* link length, m (constant: the reference length)   */
+    double crank_deg;   /* crank angle of this configuration (unwrapped), deg; 0 without drive */
+} tf_config;
+
+tf_config *tf_config_alloc(const tf_model *m);
+void tf_config_free(tf_config *c);
+void tf_config_copy(tf_config *dst, const tf_config *src);
+
+/* The reference configuration (positions as in the case). */
+void tf_config_reference(const tf_model *m, tf_config *c);
+
+typedef struct tf_kin tf_kin;
+
+/* Workspace for one model; keeps the last solved configuration. */
+tf_kin *tf_kin_alloc(const tf_model *m);
+void tf_kin_free(tf_kin *k);
+
+/* Mobility of the model without the drive (number of independent rigid
+ * motions of the linkage with ground joints and sliders held), from the rank
+ * of the constraint Jacobian at the reference configuration. */
+size_t tf_kin_mobility(const tf_kin *k);
+
+/* 1 when the crank angle determines the configuration (a drive, mobility 1
+ * and the crank angle constraint independent of the others). */
+int tf_kin_angle_determines(const tf_kin *k);
+
+/* Crank angle of the reference configuration, deg (0 without a drive). */
+double tf_kin_reference_angle(const tf_kin *k);
+
+/* Configuration at `angle_deg` reached from the reference configuration the
+ * shorter way, or the other way if it cannot pass (contract).  Makes it the
+ * current configuration of k.  TF_ERR_CASE with a message naming the
+ * reachable range when the angle cannot be reached; TF_ERR_USAGE when the
+ * model's configuration is not determined by the crank angle and the angle
+ * differs from the reference one. */
+tf_status tf_kin_at(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d);
+
+/* Continue from the current configuration of k to `angle_deg` (unwrapped:
+ * 0 -> 360 turns once CCW), in small steps, and make it current.  Used by
+ * sweeps: tf_kin_at(FROM) then tf_kin_step for each next angle. */
+tf_status tf_kin_step(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d);
+
+/* Reachable crank range from the reference configuration: *full = 1 when the
+ * crank turns fully; otherwise [*lo_deg, *hi_deg] (lo <= ref <= hi, unwrapped)
+ * are the limits (dead-centre positions) found to within 1e-6 deg. */
+tf_status tf_kin_range(tf_kin *k, int *full, double *lo_deg, double *hi_deg, tf_diag *d);
+
+/* Largest constraint residual of c, relative to the link length (lengths)
+ * or absolute in rad (angles) or relative to the largest link length
+ * (sliders). */
+double tf_kin_residual(const tf_model *m, const tf_config *c);
+
+/* Number of zero-frequency modes of the elastic model in configuration c:
+ * the dimension of the space of rigid motions (joint translations and end
+ * rotations, with every member rigid: no elongation, end rotations equal to
+ * the member's rotation) allowed by ground, sliders, the drive (rigid: crank
+ * end clamped; with stiffness: the spring holds it) and by support springs
+ * (a spring with k > 0 holds its direction).  From an SVD of the scaled
+ * constraint matrix with relative singular value threshold `rtol`
+ * (1e-9 is a good value). */
+tf_status tf_kin_zero_modes(const tf_model *m, const tf_config *c, double rtol,
+                            size_t *nzero, tf_diag *d);
+
+#endif

@@ -1,0 +1,176 @@
+/* tmfreq: the model of a planar elastic linkage or frame.
+ *
+ * Filled by case.c (raw records) and completed by tf_model_finalize (derived
+ * topology).  Units: SI throughout (m, kg, Pa, kg/m^3, N/m, N*m/rad);
+ * angles in the model are stored in DEGREES where the name says _deg, in
+ * radians otherwise.  Global axes: x to the right, y up, rotations and
+ * angles counter-clockwise positive.
+ *
+ * Ownership: a tf_model is created by tf_model_alloc (or tf_case_read) and
+ * released by tf_model_free; every string and array inside belongs to it.
+ * Numerical modules take `const tf_model *` and never modify it.
+ */
+#ifndef TMFREQ_MODEL_H
+#define TMFREQ_MODEL_H
+
+#include <stddef.h>
+
+#include "tmfreq/status.h"
+
+#define TF_NONE ((size_t)-1) /* "no index" for size_t index fields */
+
+typedef struct {
+    char *name;
+    double E;   /* Young's modulus, Pa                                   */
+    double rho; /* density, kg/m^3                                       */
+    double G;   /* shear modulus, Pa; 0 when absent (Euler-Bernoulli)    */
+    int has_G;  /* 1: links of this material are Timoshenko beams        */
+    long line;
+} tf_material;
+
+typedef struct {
+    char *name;
+    double A;  /* area, m^2                                              */
+    double I;  /* second moment about the out-of-plane axis, m^4         */
+    double k;  /* shear coefficient (default 5/6), dimensionless         */
+    int has_k;
+    long line;
+} tf_section;
+
+typedef enum { TF_END_PIN = 0, TF_END_FIXED = 1 } tf_end_kind;
+
+typedef struct {
+    char *name;
+    double x, y;       /* reference position, m                             */
+    double mass;       /* lumped mass, kg (both translations)               */
+    double inertia;    /* rotary inertia, kg*m^2 (on the welded group)      */
+    int ground;        /* 1: does not translate                             */
+    int slider;        /* 1: moves along a guide through (x, y)             */
+    double guide_deg;  /* guide direction, degrees CCW from +x              */
+    int has_spring;
+    double kx, ky;     /* support springs to ground, N/m                    */
+    double kt;         /* torsional support spring, N*m/rad (welded group)  */
+    long line;         /* line of the joint record                          */
+    long ground_line, slider_line, spring_line; /* lines of those records, 0 if none */
+} tf_joint;
+
+typedef struct {
+    char *name;
+    size_t joint[2];        /* joint index of end A (0) and end B (1)        */
+    size_t mat, sec;        /* material and section index                    */
+    tf_end_kind end[2];     /* as written in the case (default pin)          */
+    long line;
+} tf_link;
+
+typedef struct {
+    int present;
+    size_t link;       /* the crank                                          */
+    size_t joint;      /* ground joint it turns about (one of its ends)      */
+    size_t end;        /* which end of the crank (0 or 1) is at `joint`      */
+    int has_stiffness;
+    double stiffness;  /* torsional drive stiffness, N*m/rad                 */
+    long line;
+} tf_drive;
+
+/* ---- derived topology (tf_model_finalize) --------------------------------
+ *
+ * Rotation unknowns ("rot" entries).  Every link end maps to one of:
+ *   - a welded group: all `fixed` ends at one non-ground joint share it;
+ *   - its own rotation: a `pin` end, or the crank's end at the drive joint
+ *     when the drive has a stiffness (torsional spring to ground);
+ *   - TF_NONE: clamped (a `fixed` end at a ground joint, or the crank's end
+ *     at the drive joint under a rigid drive).
+ * Pinned ends at ground joints keep their own (free) rotation.
+ * A TF_ROT_DRIVE entry carries the drive joint's rotary inertia (a flywheel
+ * on the crank shaft) and kt = the drive stiffness; the ground joint's own
+ * spring has no effect.  Order: by joint index; at a joint the welded group
+ * first, then the other ends in jend order.
+ */
+typedef enum {
+    TF_ROT_WELDED = 0, /* welded group of fixed ends at a joint             */
+    TF_ROT_PIN,        /* one pinned end                                    */
+    TF_ROT_DRIVE       /* crank end held by the drive's torsional spring    */
+} tf_rot_kind;
+
+typedef struct {
+    tf_rot_kind kind;
+    size_t joint;      /* joint where this rotation lives                    */
+    double inertia;    /* kg*m^2 acting on it (welded group: the joint's)   */
+    double kt;         /* N*m/rad to ground (welded: spring kt; drive: stiffness) */
+    size_t nends;      /* link ends sharing this rotation                    */
+} tf_rot;
+
+typedef struct {
+    size_t link;       /* link index                                         */
+    size_t end;        /* 0 = end A, 1 = end B                               */
+} tf_endref;
+
+typedef struct {
+    char *title;              /* NULL when absent                              */
+
+    tf_material *mat;  size_t nmat;
+    tf_section  *sec;  size_t nsec;
+    tf_joint    *joint; size_t njoint;
+    tf_link     *link; size_t nlink;
+    tf_drive drive;
+
+    int has_angle;  double angle_deg;   long angle_line;
+    int has_sweep;  double sweep_from, sweep_to, sweep_step; long sweep_line;
+    int has_modes;  size_t modes;       long modes_line;
+
+    /* derived by tf_model_finalize */
+    size_t *jend_start;  /* njoint+1 offsets into jend                       */
+    tf_endref *jend;     /* link ends at each joint, grouped by joint        */
+    size_t *end_rot;     /* 2*nlink: rotation index of link l end e at [2l+e], or TF_NONE */
+    tf_rot *rot;  size_t nrot;
+    int *active;         /* njoint: 1 if the joint is on at least one link   */
+
+    /* warnings collected while reading/finalising: "LINE\tmessage" pairs */
+    char **warn; long *warn_line; size_t nwarn;
+
+    /* set by tf_model_finalize: a later call rebuilds the derived data but
+     * does not repeat its warnings */
+    int finalized;
+} tf_model;
+
+tf_model *tf_model_alloc(void);
+void tf_model_free(tf_model *m); /* NULL is harmless */
+
+/* Record a warning (copied).  Returns TF_ERR_NOMEM on allocation failure. */
+tf_status tf_model_warn(tf_model *m, long line, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* Derive topology and check whole-model rules (non-zero link lengths,
+ * something elastic, drive joint is ground and an end of the crank, ...).
+ * Idempotent.  Errors carry the line of the offending record. */
+tf_status tf_model_finalize(tf_model *m, tf_diag *d);
+
+/* Reference length of link l, m. */
+double tf_model_link_length(const tf_model *m, size_t l);
+
+/* Topology summary for `check` and for sizing. */
+typedef struct {
+    size_t njoint_active;  /* joints on at least one link                   */
+    size_t nground;        /* active ground joints                          */
+    size_t nbody;          /* rigid bodies: links welded together count once */
+    size_t nloop;          /* independent circuits (ground joints merged)   */
+    size_t nbranch;        /* open chains ending at a free tip              */
+    size_t nchain;         /* chains between junctions (DESIGN.md)          */
+    size_t njunction;      /* ground joints, joints with >= 3 ends, tips    */
+    size_t ntrans;         /* translational unknowns (2 per free joint, 1 per slider) */
+    size_t nrot;           /* rotation unknowns (m->nrot)                   */
+    long gruebler;         /* 3(n_body_moving) - 2 j_pin-type - ... (planar Gruebler), with the drive not counted */
+} tf_topology;
+
+tf_status tf_model_topology(const tf_model *m, tf_topology *t, tf_diag *d);
+
+/* Find by name; TF_NONE when absent. */
+size_t tf_model_find_joint(const tf_model *m, const char *name);
+size_t tf_model_find_link(const tf_model *m, const char *name);
+size_t tf_model_find_material(const tf_model *m, const char *name);
+size_t tf_model_find_section(const tf_model *m, const char *name);
+
+#endif

@@ -1,0 +1,43 @@
+/* tmfreq: natural frequencies of one configuration, by either method.
+ *
+ * Ties kinematics (zero-mode count), the transfer matrix engine (tmm.h) with
+ * the certified root search (roots.h), and the finite element cross-check
+ * (fem.h) behind one call, so the command line and the benchmarks share it.
+ * Frequencies in Hz, ascending, repeated roots repeated.  Kernel: no stdio.
+ */
+#ifndef TMFREQ_SOLVER_H
+#define TMFREQ_SOLVER_H
+
+#include <stddef.h>
+
+#include "tmfreq/kinematics.h"
+#include "tmfreq/model.h"
+#include "tmfreq/roots.h"
+
+typedef enum { TF_METHOD_TMM = 0, TF_METHOD_FEM } tf_method;
+
+typedef struct {
+    tf_method method;
+    size_t nmodes;     /* lowest non-zero frequencies wanted (when fmax_hz <= 0) */
+    double fmax_hz;    /* > 0: every frequency below it, Hz                  */
+    double tol;        /* relative tolerance of the TMM root search          */
+    size_t nel;        /* FEM elements per link                              */
+} tf_solver_opts;
+
+typedef struct tf_solver tf_solver;
+
+tf_solver *tf_solver_alloc(const tf_model *m, const tf_solver_opts *o);
+void tf_solver_free(tf_solver *s);
+
+/* Frequencies of configuration c.  guess_hz (may be NULL): predicted roots,
+ * e.g. the previous sweep angle's, used only to start the brackets (the
+ * count still certifies every root).  freq_hz has room for cap values;
+ * *nzero = zero-frequency modes (not listed).  TF_ERR_USAGE with *n = the
+ * number needed when cap is too small (fmax). */
+tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz, size_t nguess,
+                        double *freq_hz, size_t cap, size_t *n, size_t *nzero, tf_diag *d);
+
+/* Statistics of the last TMM run (evaluations etc.). */
+const tf_roots_stats *tf_solver_stats(const tf_solver *s);
+
+#endif

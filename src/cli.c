@@ -1,0 +1,740 @@
+/* tmfreq: command line.  Thin: parses options, reads the case, calls the
+ * library, prints CSV on stdout and messages on stderr, picks the exit code. */
+#define _GNU_SOURCE 1 /* getopt_long */
+#include "tmfreq/cli.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "tmfreq/case.h"
+#include "tmfreq/kinematics.h"
+#include "tmfreq/model.h"
+#include "tmfreq/solver.h"
+#include "tmfreq/tmm.h"
+
+#define EXIT_USAGE 1
+#define EXIT_CASE 2
+#define EXIT_NUMERIC 3
+#define EXIT_INTERNAL 4
+
+#define DEFAULT_MODES 6
+#define DEFAULT_ELEMENTS 8
+#define DEFAULT_TOL 1e-10
+#define MAX_FREQ 100000 /* --fmax: at most this many frequencies per angle */
+
+static const char *prog = "tmfreq";
+
+typedef struct {
+    const char *cmd;
+    const char *path;      /* case path as given                          */
+    const char *shown;     /* name in messages ("<stdin>" for -)          */
+    int has_angle; double angle;
+    int has_from, has_to, has_step; double from, to, step;
+    int has_modes; size_t modes;
+    int has_fmax; double fmax;
+    tf_method method;
+    size_t elements;
+    double tol;
+    int has_mode; size_t mode;
+    int has_rpm; double rpm_lo, rpm_hi;
+    size_t harmonics;
+} opts;
+
+static int exit_of(tf_status st)
+{
+    switch (st) {
+    case TF_OK: return 0;
+    case TF_ERR_USAGE: return EXIT_USAGE;
+    case TF_ERR_CASE: return EXIT_CASE;
+    case TF_ERR_NUMERIC: return EXIT_NUMERIC;
+    default: return EXIT_INTERNAL;
+    }
+}
+
+static void usage_line(FILE *fp)
+{
+    fprintf(fp, "usage: %s COMMAND CASE [options]   (%s --help for more)\n", prog, prog);
+}
+
+static const char *help_text =
+    "tmfreq " TF_VERSION " - in-plane natural frequencies of elastic planar linkages\n"
+    "and frames by the transfer matrix method, with a finite element cross-check.\n"
+    "\n"
+    "usage: tmfreq COMMAND CASE [options]     (CASE '-' reads standard input)\n"
+    "\n"
+    "commands:\n"
+    "  freq CASE [--angle DEG]                 mode,freq_hz\n"
+    "  sweep CASE [--from A --to B --step S]   angle_deg,f1_hz,...,fN_hz\n"
+    "  compare CASE [--angle DEG | --from/--to/--step]\n"
+    "                                          angle_deg,mode,tmm_hz,fem_hz,rel_diff\n"
+    "  shape CASE --mode K [--angle DEG]       link,s,x,y,dx,dy\n"
+    "  critical CASE --rpm FROM:TO [--harmonics K]\n"
+    "                                          mode,harmonic,rpm_low,rpm_high\n"
+    "  check CASE                              summary of the model\n"
+    "  help COMMAND                            help on one command\n"
+    "\n"
+    "options of the solving commands:\n"
+    "  --modes N        number of lowest non-zero frequencies (case's modes, else 6)\n"
+    "  --fmax HZ        instead of --modes: every frequency below HZ\n"
+    "  --method M       tmm (transfer matrix method, default) or fem\n"
+    "  --elements N     finite elements per link for fem (default 8)\n"
+    "  --tol REL        relative tolerance of the root search (default 1e-10)\n"
+    "  --version        print the version\n"
+    "\n"
+    "exit status: 0 ok, 1 usage error, 2 bad case (FILE:LINE: message),\n"
+    "3 numerical failure, 4 internal error.\n";
+
+static int cmd_help(const char *cmd)
+{
+    static const struct { const char *name, *text; } h[] = {
+        { "freq", "tmfreq freq CASE [--angle DEG] [--modes N | --fmax HZ] [--method tmm|fem]\n"
+                  "  [--elements N] [--tol REL]\n"
+                  "Natural frequencies at one crank angle (the case's `angle`, else the\n"
+                  "reference configuration).  Output: mode,freq_hz.  Zero-frequency modes are\n"
+                  "counted on stderr and not listed.\n" },
+        { "sweep", "tmfreq sweep CASE [--from A --to B --step S] [solver options]\n"
+                   "Frequencies over a range of crank angles (default: the case's `sweep`).\n"
+                   "The crank first turns from the reference angle to FROM, then steps to TO\n"
+                   "(TO included).  Output: angle_deg,f1_hz,...,fN_hz, one row per angle,\n"
+                   "streamed.  With --fmax the rows are collected first and padded with empty\n"
+                   "fields to the largest count.\n" },
+        { "compare", "tmfreq compare CASE [--angle DEG | --from A --to B --step S] [--elements N]\n"
+                     "Transfer matrix against finite element frequencies.  Output:\n"
+                     "angle_deg,mode,tmm_hz,fem_hz,rel_diff with rel_diff = (fem-tmm)/tmm.\n" },
+        { "shape", "tmfreq shape CASE --mode K [--angle DEG]\n"
+                   "Mode shape K: link,s,x,y,dx,dy along every link.\n" },
+        { "critical", "tmfreq critical CASE --rpm FROM:TO [--harmonics K]\n"
+                      "Crank speeds where harmonic k of the running speed meets mode i somewhere\n"
+                      "in the cycle.  Output: mode,harmonic,rpm_low,rpm_high.\n" },
+        { "check", "tmfreq check CASE\n"
+                   "Reads and validates the case; prints joints, links, loops, branches,\n"
+                   "chains, unknowns and the reachable crank range (human readable).\n" },
+    };
+    for (size_t i = 0; i < sizeof h / sizeof h[0]; i++)
+        if (strcmp(cmd, h[i].name) == 0) {
+            fputs(h[i].text, stdout);
+            return 0;
+        }
+    fprintf(stderr, "%s: no help for '%s'\n", prog, cmd);
+    usage_line(stderr);
+    return EXIT_USAGE;
+}
+
+static int usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+static int usage_error(const char *fmt, ...)
+{
+    va_list ap;
+    fprintf(stderr, "%s: ", prog);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+    usage_line(stderr);
+    return EXIT_USAGE;
+}
+
+static int parse_double(const char *s, double *v)
+{
+    char *end;
+    if (!s || !*s) return 0;
+    for (const char *p = s; *p; p++)
+        if (*p == 'x' || *p == 'X' || *p == 'n' || *p == 'N' || *p == 'i' || *p == 'I')
+            return 0; /* no hex, inf, nan */
+    errno = 0;
+    double x = strtod(s, &end);
+    if (*end != '\0' || errno == ERANGE || !isfinite(x)) return 0;
+    *v = x;
+    return 1;
+}
+
+static int parse_size(const char *s, size_t *v)
+{
+    char *end;
+    if (!s || !*s || *s == '-' || *s == '+') return 0;
+    errno = 0;
+    unsigned long long x = strtoull(s, &end, 10);
+    if (*end != '\0' || errno == ERANGE || x == 0 || x > 1000000) return 0;
+    *v = (size_t)x;
+    return 1;
+}
+
+static void print_warnings(const tf_model *m, const char *shown)
+{
+    for (size_t i = 0; i < m->nwarn; i++)
+        fprintf(stderr, "%s:%ld: warning: %s\n", shown, m->warn_line[i] > 0 ? m->warn_line[i] : 1,
+                m->warn[i]);
+}
+
+/* Case-level error: FILE:LINE: message. */
+static int case_error(const opts *o, const tf_diag *d, long fallback_line)
+{
+    long line = d->line > 0 ? d->line : (fallback_line > 0 ? fallback_line : 1);
+    fprintf(stderr, "%s:%ld: %s\n", o->shown, line, d->msg);
+    return EXIT_CASE;
+}
+
+static int report(const opts *o, tf_status st, const tf_diag *d, long line, const char *what)
+{
+    if (st == TF_ERR_CASE) return case_error(o, d, line);
+    if (st == TF_ERR_USAGE) {
+        fprintf(stderr, "%s: %s: %s\n", prog, o->shown, d->msg);
+        return EXIT_USAGE;
+    }
+    fprintf(stderr, "%s: %s: %s%s%s\n", prog, o->shown, what ? what : "", what ? ": " : "", d->msg);
+    return exit_of(st);
+}
+
+/* ---- check ---------------------------------------------------------------- */
+static int cmd_check(const opts *o, const tf_model *m)
+{
+    tf_diag d = { 0, "" };
+    tf_topology t;
+    tf_status st = tf_model_topology(m, &t, &d);
+    if (st != TF_OK) return report(o, st, &d, 0, "topology");
+    printf("case:      %s\n", o->shown);
+    if (m->title) printf("title:     %s\n", m->title);
+    printf("joints:    %zu (%zu on links, %zu ground)\n", m->njoint, t.njoint_active, t.nground);
+    printf("links:     %zu\n", m->nlink);
+    printf("bodies:    %zu\n", t.nbody);
+    printf("loops:     %zu\n", t.nloop);
+    printf("branches:  %zu\n", t.nbranch);
+    printf("chains:    %zu between %zu junctions\n", t.nchain, t.njunction);
+    tf_kin *k = tf_kin_alloc(m);
+    if (!k) {
+        fprintf(stderr, "%s: out of memory\n", prog);
+        return EXIT_INTERNAL;
+    }
+    printf("mobility:  %zu (without the drive; Kutzbach count %ld)\n", tf_kin_mobility(k),
+           t.gruebler);
+    if (m->drive.present) {
+        printf("drive:     crank '%s' about '%s', %s\n", m->link[m->drive.link].name,
+               m->joint[m->drive.joint].name, m->drive.has_stiffness ? "torsional spring" : "rigid");
+    } else {
+        printf("drive:     none (a structure: one configuration)\n");
+    }
+    tf_tmm *w = tf_tmm_alloc(m);
+    if (w) {
+        printf("unknowns:  %zu joint unknowns (%zu translations, %zu rotations) of the transfer\n"
+               "           matrix system; each link adds 3 per extra segment at high frequency\n",
+               tf_tmm_joint_dofs(w), t.ntrans, t.nrot);
+        tf_tmm_free(w);
+    }
+    if (m->drive.present && tf_kin_angle_determines(k)) {
+        int full = 0;
+        double lo = 0, hi = 0;
+        st = tf_kin_range(k, &full, &lo, &hi, &d);
+        if (st != TF_OK) {
+            tf_kin_free(k);
+            return report(o, st, &d, m->drive.line, "kinematics");
+        }
+        printf("reference: crank angle %.10g deg\n", tf_kin_reference_angle(k));
+        if (full)
+            printf("range:     the crank turns fully (0 to 360 deg)\n");
+        else
+            printf("range:     the crank moves between %.10g and %.10g deg\n", lo, hi);
+    } else if (m->drive.present) {
+        printf("range:     the crank angle does not determine the configuration: reference only\n");
+    }
+    tf_kin_free(k);
+    return 0;
+}
+
+/* ---- solving -------------------------------------------------------------- */
+typedef struct {
+    const opts *o;
+    const tf_model *m;
+    tf_kin *kin;
+    tf_config *cfg;
+    tf_solver *sol, *fem;   /* fem: for compare */
+    double *f, *prev, *f2;
+    size_t cap, nprev;
+    size_t last_nzero;
+    int zero_reported;
+} run_ctx;
+
+static void run_free(run_ctx *r)
+{
+    tf_kin_free(r->kin);
+    tf_config_free(r->cfg);
+    tf_solver_free(r->sol);
+    tf_solver_free(r->fem);
+    free(r->f);
+    free(r->prev);
+    free(r->f2);
+}
+
+static int run_init(run_ctx *r, const opts *o, const tf_model *m, int want_fem)
+{
+    memset(r, 0, sizeof *r);
+    r->o = o;
+    r->m = m;
+    size_t modes = o->has_modes ? o->modes : (m->has_modes ? m->modes : DEFAULT_MODES);
+    tf_solver_opts so = { o->method, modes, o->has_fmax ? o->fmax : 0.0, o->tol, o->elements };
+    r->cap = o->has_fmax ? MAX_FREQ : modes;
+    r->kin = tf_kin_alloc(m);
+    r->cfg = tf_config_alloc(m);
+    r->sol = tf_solver_alloc(m, &so);
+    if (want_fem) {
+        so.method = TF_METHOD_FEM;
+        r->fem = tf_solver_alloc(m, &so);
+    }
+    r->f = malloc(r->cap * sizeof *r->f);
+    r->prev = malloc(r->cap * sizeof *r->prev);
+    r->f2 = malloc(r->cap * sizeof *r->f2);
+    if (!r->kin || !r->cfg || !r->sol || (want_fem && !r->fem) || !r->f || !r->prev || !r->f2) {
+        fprintf(stderr, "%s: out of memory\n", prog);
+        return EXIT_INTERNAL;
+    }
+    return 0;
+}
+
+static void note_zero(run_ctx *r, size_t nzero)
+{
+    if (nzero > 0 && (!r->zero_reported || nzero != r->last_nzero))
+        fprintf(stderr, "%s: note: %zu zero-frequency mode%s (mechanism or free motion) not listed\n",
+                r->o->shown, nzero, nzero == 1 ? "" : "s");
+    r->zero_reported = 1;
+    r->last_nzero = nzero;
+}
+
+/* Solve at the current configuration; returns 0 or an exit code. */
+static int solve_here(run_ctx *r, tf_solver *s, double *out, size_t *n, int use_guess)
+{
+    tf_diag d = { 0, "" };
+    size_t nz = 0;
+    tf_status st = tf_solver_run(s, r->cfg, use_guess && r->nprev ? r->prev : NULL, r->nprev, out,
+                                 r->cap, n, &nz, &d);
+    if (st != TF_OK) {
+        const char *meth = s == r->fem ? "fem" : (r->o->method == TF_METHOD_FEM ? "fem" : "tmm");
+        if (st == TF_ERR_USAGE && *n > r->cap) {
+            fprintf(stderr, "%s: %s: more than %d frequencies below --fmax\n", prog, r->o->shown,
+                    MAX_FREQ);
+            return EXIT_USAGE;
+        }
+        if (st == TF_ERR_USAGE || st == TF_ERR_NUMERIC) st = TF_ERR_NUMERIC;
+        fprintf(stderr, "%s: %s: crank angle %.10g deg: method %s: %s\n", prog, r->o->shown,
+                r->cfg->crank_deg, meth, d.msg);
+        return exit_of(st);
+    }
+    note_zero(r, nz);
+    return 0;
+}
+
+static double chosen_angle(const opts *o, const tf_model *m, const tf_kin *k, long *line)
+{
+    *line = m->drive.line;
+    if (o->has_angle) return o->angle;
+    if (m->has_angle) {
+        *line = m->angle_line;
+        return m->angle_deg;
+    }
+    return tf_kin_reference_angle(k);
+}
+
+/* Put the linkage at the angle asked by --angle / the case; 0 or exit code. */
+static int place(run_ctx *r)
+{
+    const opts *o = r->o;
+    const tf_model *m = r->m;
+    tf_diag d = { 0, "" };
+    if (!m->drive.present) {
+        if (o->has_angle)
+            fprintf(stderr, "%s: warning: the case has no drive (a structure): --angle ignored\n",
+                    o->shown);
+        tf_config_reference(m, r->cfg);
+        return 0;
+    }
+    long line;
+    double a = chosen_angle(o, m, r->kin, &line);
+    tf_status st = tf_kin_at(r->kin, a, r->cfg, &d);
+    if (st != TF_OK) return report(o, st, &d, line, "kinematics");
+    return 0;
+}
+
+static void print_num(double v)
+{
+    printf("%.15g", v);
+}
+
+static int cmd_freq(const opts *o, const tf_model *m)
+{
+    run_ctx r;
+    int rc = run_init(&r, o, m, 0);
+    if (!rc) rc = place(&r);
+    size_t n = 0;
+    if (!rc) rc = solve_here(&r, r.sol, r.f, &n, 0);
+    if (!rc) {
+        printf("mode,freq_hz\n");
+        for (size_t i = 0; i < n; i++) {
+            printf("%zu,", i + 1);
+            print_num(r.f[i]);
+            putchar('\n');
+        }
+        if (n == 0 && o->has_fmax)
+            fprintf(stderr, "%s: note: no frequency below %.10g Hz\n", o->shown, o->fmax);
+    }
+    run_free(&r);
+    return rc;
+}
+
+/* The angles of a sweep: FROM, FROM+STEP, ..., TO included. */
+typedef struct { double from, to, step; size_t n; } sweep_range;
+
+static int sweep_angles(const opts *o, const tf_model *m, sweep_range *sr, long *line)
+{
+    *line = m->sweep_line;
+    int any = o->has_from || o->has_to || o->has_step;
+    if (any && !(o->has_from && o->has_to && o->has_step) && !m->has_sweep) {
+        fprintf(stderr, "%s: --from, --to and --step go together (or give the case a sweep record)\n",
+                prog);
+        usage_line(stderr);
+        return EXIT_USAGE;
+    }
+    if (!any && !m->has_sweep) {
+        fprintf(stderr, "%s: %s: no sweep range: give --from A --to B --step S or a sweep record\n",
+                prog, o->shown);
+        return EXIT_USAGE;
+    }
+    sr->from = o->has_from ? o->from : m->sweep_from;
+    sr->to = o->has_to ? o->to : m->sweep_to;
+    sr->step = o->has_step ? o->step : m->sweep_step;
+    if (any) *line = m->drive.line;
+    if (sr->step == 0 || (sr->to - sr->from) * sr->step < 0) {
+        fprintf(stderr, "%s: the sweep step must be non-zero and go from FROM towards TO\n", prog);
+        return EXIT_USAGE;
+    }
+    double span = (sr->to - sr->from) / sr->step;
+    if (span > 1e7) {
+        fprintf(stderr, "%s: a sweep of more than 1e7 angles\n", prog);
+        return EXIT_USAGE;
+    }
+    size_t k = (size_t)floor(span + 1e-9);
+    sr->n = k + 1;
+    if (fabs(sr->from + (double)k * sr->step - sr->to) > 1e-9 * (fabs(sr->step) + fabs(sr->to)))
+        sr->n++;
+    return 0;
+}
+
+static double sweep_at(const sweep_range *sr, size_t i)
+{
+    double a = sr->from + (double)i * sr->step;
+    if (i + 1 == sr->n) a = sr->to;
+    return a;
+}
+
+static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
+{
+    sweep_range sr;
+    long line = 0;
+    int single = compare && (o->has_angle || !(o->has_from || o->has_to || o->has_step || m->has_sweep));
+    if (!m->drive.present && !compare) {
+        fprintf(stderr, "%s: %s: the case has no drive (a structure): nothing to sweep; use freq\n",
+                prog, o->shown);
+        return EXIT_USAGE;
+    }
+    if (!m->drive.present) single = 1;
+    if (!single) {
+        int rc = sweep_angles(o, m, &sr, &line);
+        if (rc) return rc;
+    }
+    run_ctx r;
+    int rc = run_init(&r, o, m, compare);
+    if (rc) {
+        run_free(&r);
+        return rc;
+    }
+    if (!single) {
+        tf_kin *k = r.kin;
+        if (!tf_kin_angle_determines(k) && !(sr.n == 1 && sr.from == tf_kin_reference_angle(k))) {
+            tf_diag d;
+            tf_kin_at(k, sr.from, r.cfg, &d);
+            rc = report(o, TF_ERR_USAGE, &d, line, NULL);
+            run_free(&r);
+            return rc;
+        }
+    }
+    int tty = isatty(STDERR_FILENO);
+    int collect = o->has_fmax && !compare;
+    double *rows = NULL;
+    size_t *rown = NULL, maxn = 0;
+    if (compare)
+        printf("angle_deg,mode,tmm_hz,fem_hz,rel_diff\n");
+    else if (!collect) {
+        printf("angle_deg");
+        for (size_t i = 0; i < r.cap; i++) printf(",f%zu_hz", i + 1);
+        putchar('\n');
+    } else {
+        rows = NULL;
+    }
+    size_t nang = single ? 1 : sr.n;
+    for (size_t i = 0; i < nang && !rc; i++) {
+        tf_diag d = { 0, "" };
+        tf_status st;
+        double a;
+        if (single) {
+            rc = place(&r);
+            if (rc) break;
+            a = m->drive.present ? r.cfg->crank_deg : 0.0;
+        } else {
+            a = sweep_at(&sr, i);
+            st = i == 0 ? tf_kin_at(r.kin, a, r.cfg, &d) : tf_kin_step(r.kin, a, r.cfg, &d);
+            if (st != TF_OK) {
+                rc = report(o, st, &d, line, "kinematics");
+                break;
+            }
+        }
+        size_t n = 0, n2 = 0;
+        rc = solve_here(&r, r.sol, r.f, &n, 1);
+        if (rc) break;
+        if (compare) {
+            rc = solve_here(&r, r.fem, r.f2, &n2, 0);
+            if (rc) break;
+            size_t nn = n < n2 ? n : n2;
+            for (size_t j = 0; j < nn; j++) {
+                print_num(a);
+                printf(",%zu,", j + 1);
+                print_num(r.f[j]);
+                putchar(',');
+                print_num(r.f2[j]);
+                putchar(',');
+                print_num((r.f2[j] - r.f[j]) / r.f[j]);
+                putchar('\n');
+            }
+            if (n != n2)
+                fprintf(stderr, "%s: crank angle %.10g deg: tmm found %zu and fem %zu frequencies\n",
+                        o->shown, a, n, n2);
+        } else if (!collect) {
+            print_num(a);
+            for (size_t j = 0; j < n; j++) {
+                putchar(',');
+                print_num(r.f[j]);
+            }
+            putchar('\n');
+        } else {
+            double *nr = realloc(rows, (i + 1) * (MAX_FREQ + 1) * sizeof *nr);
+            size_t *nn = realloc(rown, (i + 1) * sizeof *nn);
+            if (!nr || !nn) {
+                free(nr ? nr : rows);
+                free(nn ? nn : rown);
+                rows = NULL;
+                rown = NULL;
+                fprintf(stderr, "%s: out of memory\n", prog);
+                rc = EXIT_INTERNAL;
+                break;
+            }
+            rows = nr;
+            rown = nn;
+            rows[i * (MAX_FREQ + 1)] = a;
+            for (size_t j = 0; j < n; j++) rows[i * (MAX_FREQ + 1) + 1 + j] = r.f[j];
+            rown[i] = n;
+            if (n > maxn) maxn = n;
+        }
+        /* the next angle starts from these roots */
+        memcpy(r.prev, r.f, n * sizeof *r.f);
+        r.nprev = n;
+        if (tty && nang > 1)
+            fprintf(stderr, "\r%s: angle %.6g deg (%zu/%zu)", prog, a, i + 1, nang);
+        fflush(stdout);
+    }
+    if (tty && nang > 1) fputc('\n', stderr);
+    if (collect && !rc) {
+        printf("angle_deg");
+        for (size_t j = 0; j < maxn; j++) printf(",f%zu_hz", j + 1);
+        putchar('\n');
+        for (size_t i = 0; i < nang; i++) {
+            print_num(rows[i * (MAX_FREQ + 1)]);
+            for (size_t j = 0; j < maxn; j++) {
+                putchar(',');
+                if (j < rown[i]) print_num(rows[i * (MAX_FREQ + 1) + 1 + j]);
+            }
+            putchar('\n');
+        }
+    }
+    free(rows);
+    free(rown);
+    run_free(&r);
+    return rc;
+}
+
+/* ---- options -------------------------------------------------------------- */
+enum { OPT_ANGLE = 256, OPT_FROM, OPT_TO, OPT_STEP, OPT_MODES, OPT_FMAX, OPT_METHOD,
+       OPT_ELEMENTS, OPT_TOL, OPT_MODE, OPT_RPM, OPT_HARMONICS, OPT_HELP, OPT_VERSION };
+
+static const struct option longopts[] = {
+    { "angle", required_argument, NULL, OPT_ANGLE },
+    { "from", required_argument, NULL, OPT_FROM },
+    { "to", required_argument, NULL, OPT_TO },
+    { "step", required_argument, NULL, OPT_STEP },
+    { "modes", required_argument, NULL, OPT_MODES },
+    { "fmax", required_argument, NULL, OPT_FMAX },
+    { "method", required_argument, NULL, OPT_METHOD },
+    { "elements", required_argument, NULL, OPT_ELEMENTS },
+    { "tol", required_argument, NULL, OPT_TOL },
+    { "mode", required_argument, NULL, OPT_MODE },
+    { "rpm", required_argument, NULL, OPT_RPM },
+    { "harmonics", required_argument, NULL, OPT_HARMONICS },
+    { "help", no_argument, NULL, OPT_HELP },
+    { "version", no_argument, NULL, OPT_VERSION },
+    { NULL, 0, NULL, 0 },
+};
+
+static int parse_opts(int argc, char **argv, opts *o, int *done)
+{
+    *done = 0;
+    opterr = 0;
+    optind = 1;
+    int c;
+    /* "-" as an argument is the case, not an option: getopt leaves it alone. */
+    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
+        const char *a = optarg;
+        switch (c) {
+        case OPT_ANGLE:
+            if (!parse_double(a, &o->angle)) return usage_error("--angle needs a number, not '%s'", a);
+            o->has_angle = 1;
+            break;
+        case OPT_FROM:
+            if (!parse_double(a, &o->from)) return usage_error("--from needs a number, not '%s'", a);
+            o->has_from = 1;
+            break;
+        case OPT_TO:
+            if (!parse_double(a, &o->to)) return usage_error("--to needs a number, not '%s'", a);
+            o->has_to = 1;
+            break;
+        case OPT_STEP:
+            if (!parse_double(a, &o->step) || o->step == 0)
+                return usage_error("--step needs a non-zero number, not '%s'", a);
+            o->has_step = 1;
+            break;
+        case OPT_MODES:
+            if (!parse_size(a, &o->modes))
+                return usage_error("--modes needs a positive integer (at most 1000000), not '%s'", a);
+            o->has_modes = 1;
+            break;
+        case OPT_FMAX:
+            if (!parse_double(a, &o->fmax) || o->fmax <= 0)
+                return usage_error("--fmax needs a positive number of Hz, not '%s'", a);
+            o->has_fmax = 1;
+            break;
+        case OPT_METHOD:
+            if (strcmp(a, "tmm") == 0) o->method = TF_METHOD_TMM;
+            else if (strcmp(a, "fem") == 0) o->method = TF_METHOD_FEM;
+            else return usage_error("--method is tmm or fem, not '%s'", a);
+            break;
+        case OPT_ELEMENTS:
+            if (!parse_size(a, &o->elements) || o->elements > 100000)
+                return usage_error("--elements needs a positive integer, not '%s'", a);
+            break;
+        case OPT_TOL:
+            if (!parse_double(a, &o->tol) || !(o->tol > 0) || o->tol >= 1)
+                return usage_error("--tol needs a number in (0, 1), not '%s'", a);
+            if (o->tol < 1e-15) o->tol = 1e-15;
+            break;
+        case OPT_MODE:
+            if (!parse_size(a, &o->mode)) return usage_error("--mode needs a positive integer, not '%s'", a);
+            o->has_mode = 1;
+            break;
+        case OPT_RPM: {
+            const char *colon = strchr(a, ':');
+            char buf[128];
+            if (!colon || (size_t)(colon - a) >= sizeof buf)
+                return usage_error("--rpm needs FROM:TO, not '%s'", a);
+            memcpy(buf, a, (size_t)(colon - a));
+            buf[colon - a] = '\0';
+            if (!parse_double(buf, &o->rpm_lo) || !parse_double(colon + 1, &o->rpm_hi) ||
+                o->rpm_lo < 0 || o->rpm_hi <= o->rpm_lo)
+                return usage_error("--rpm needs FROM:TO with 0 <= FROM < TO, not '%s'", a);
+            o->has_rpm = 1;
+            break;
+        }
+        case OPT_HARMONICS:
+            if (!parse_size(a, &o->harmonics) || o->harmonics > 1000)
+                return usage_error("--harmonics needs a positive integer, not '%s'", a);
+            break;
+        case 'h':
+        case OPT_HELP:
+            fputs(help_text, stdout);
+            *done = 1;
+            return 0;
+        case OPT_VERSION:
+            printf("tmfreq %s\n", TF_VERSION);
+            *done = 1;
+            return 0;
+        case ':':
+            return usage_error("option '%s' needs an argument", argv[optind - 1]);
+        default:
+            return usage_error("unknown option '%s'", argv[optind - 1]);
+        }
+    }
+    return 0;
+}
+
+int tf_cli_main(int argc, char **argv)
+{
+    opts o;
+    memset(&o, 0, sizeof o);
+    o.method = TF_METHOD_TMM;
+    o.elements = DEFAULT_ELEMENTS;
+    o.tol = DEFAULT_TOL;
+    o.harmonics = 1;
+    int done = 0;
+    int rc = parse_opts(argc, argv, &o, &done);
+    if (rc || done) return rc;
+    int npos = argc - optind;
+    char **pos = argv + optind;
+    if (npos < 1) {
+        fprintf(stderr, "%s: no command\n", prog);
+        usage_line(stderr);
+        return EXIT_USAGE;
+    }
+    o.cmd = pos[0];
+    if (strcmp(o.cmd, "help") == 0) {
+        if (npos < 2) {
+            fputs(help_text, stdout);
+            return 0;
+        }
+        return cmd_help(pos[1]);
+    }
+    static const char *cmds[] = { "freq", "sweep", "compare", "shape", "critical", "check" };
+    int known = 0;
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
+        if (strcmp(o.cmd, cmds[i]) == 0) known = 1;
+    if (!known) return usage_error("unknown command '%s'", o.cmd);
+    if (npos < 2) return usage_error("%s needs a CASE file ('-' for standard input)", o.cmd);
+    if (npos > 2) return usage_error("unexpected argument '%s'", pos[2]);
+    o.path = pos[1];
+    o.shown = strcmp(o.path, "-") == 0 ? "<stdin>" : o.path;
+    if (strcmp(o.cmd, "shape") == 0 && !o.has_mode)
+        return usage_error("%s needs --mode K", "shape");
+    if (strcmp(o.cmd, "critical") == 0 && !o.has_rpm)
+        return usage_error("%s needs --rpm FROM:TO", "critical");
+
+    tf_model *m = NULL;
+    tf_diag d = { 0, "" };
+    tf_status st = tf_case_read_path(o.path, &m, &d);
+    if (st != TF_OK) {
+        if (st == TF_ERR_CASE) return case_error(&o, &d, 1);
+        fprintf(stderr, "%s: %s\n", prog, d.msg);
+        return exit_of(st);
+    }
+    print_warnings(m, o.shown);
+    if (strcmp(o.cmd, "check") == 0) rc = cmd_check(&o, m);
+    else if (strcmp(o.cmd, "freq") == 0) rc = cmd_freq(&o, m);
+    else if (strcmp(o.cmd, "sweep") == 0) rc = cmd_sweep_like(&o, m, 0);
+    else if (strcmp(o.cmd, "compare") == 0) rc = cmd_sweep_like(&o, m, 1);
+    else {
+        fprintf(stderr, "%s: '%s' is not implemented yet\n", prog, o.cmd);
+        rc = EXIT_USAGE;
+    }
+    tf_model_free(m);
+    if (fflush(stdout) != 0 && !rc) {
+        fprintf(stderr, "%s: write error: %s\n", prog, strerror(errno));
+        rc = EXIT_INTERNAL;
+    }
+    return rc;
+}

@@ -1,0 +1,165 @@
+/* tmfreq: LAPACK wrappers (the one file that includes lapacke.h). */
+#include "tmfreq/eig.h"
+
+#include <float.h>
+#include <limits.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include <lapacke.h>
+
+static int fits_int(size_t n) { return n <= (size_t)INT_MAX; }
+
+size_t tf_eig_ldlt_lwork(size_t n)
+{
+    return n < 1 ? 1 : 64 * n;
+}
+
+/* Inertia and log-determinant of the block-diagonal factor D of
+ * A = L D L^T (dsytrf, lower): 1x1 blocks where ipiv[k] > 0, 2x2 blocks
+ * (rows k, k+1) where ipiv[k] = ipiv[k+1] < 0 (LAPACK convention). */
+tf_status tf_eig_ldlt_inertia(size_t n, double *A, size_t lda, int *ipiv,
+                              double *work, size_t lwork,
+                              size_t *nneg, int *sign, double *logabs)
+{
+    if (!A || !ipiv || !work || !nneg || !sign || !logabs || lda < n || n == 0 ||
+        !fits_int(n) || !fits_int(lda) || !fits_int(lwork) || lwork < 1)
+        return TF_ERR_INTERNAL;
+    lapack_int info = LAPACKE_dsytrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, A,
+                                          (lapack_int)lda, ipiv, work, (lapack_int)lwork);
+    if (info < 0)
+        return TF_ERR_INTERNAL;
+    /* info > 0: D(info,info) exactly zero - still a valid factorisation. */
+    size_t neg = 0;
+    int sg = 1;
+    double lg = 0.0;
+    for (size_t k = 0; k < n;) {
+        double a = A[k + k * lda];
+        if (ipiv[k] > 0) {
+            if (a < 0) { neg++; sg = -sg; }
+            if (a == 0) sg = 0;
+            lg += log(fabs(a));
+            k += 1;
+        } else {
+            if (k + 1 >= n)
+                return TF_ERR_INTERNAL;
+            double b = A[k + 1 + k * lda];
+            double c = A[k + 1 + (k + 1) * lda];
+            /* det of [a b; b c], computed without cancellation trouble:
+             * LAPACK picks 2x2 pivots with |b| large, so det < 0 almost
+             * always (one negative, one positive eigenvalue). */
+            double det = a * c - b * b;
+            if (det < 0) {
+                neg += 1;
+                sg = -sg;
+            } else if (det > 0) {
+                if (a + c < 0) neg += 2;
+            } else {
+                sg = 0;
+                if (a + c < 0) neg += 1;
+            }
+            lg += log(fabs(det));
+            k += 2;
+        }
+    }
+    *nneg = neg;
+    *sign = sg;
+    *logabs = lg;
+    return TF_OK;
+}
+
+tf_status tf_eig_lu_logdet(size_t n, double *A, size_t lda, int *ipiv,
+                           int *sign, double *logabs)
+{
+    if (!A || !ipiv || !sign || !logabs || lda < n || n == 0 || !fits_int(n) || !fits_int(lda))
+        return TF_ERR_INTERNAL;
+    lapack_int info = LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, A,
+                                          (lapack_int)lda, ipiv);
+    if (info < 0)
+        return TF_ERR_INTERNAL;
+    int sg = 1;
+    double lg = 0.0;
+    for (size_t k = 0; k < n; k++) {
+        double a = A[k + k * lda];
+        if (ipiv[k] != (int)(k + 1)) sg = -sg;
+        if (a < 0) sg = -sg;
+        if (a == 0) sg = 0;
+        lg += log(fabs(a));
+    }
+    *sign = sg;
+    *logabs = lg;
+    return TF_OK;
+}
+
+tf_status tf_eig_sygvx(size_t n, double *K, double *M, size_t ld,
+                       size_t il, size_t iu, double vl, double vu,
+                       double *w, double *Z, size_t ldz, size_t *m)
+{
+    if (!K || !M || !w || !m || n == 0 || ld < n || !fits_int(n) || !fits_int(ld) ||
+        (Z && (ldz < n || !fits_int(ldz))))
+        return TF_ERR_INTERNAL;
+    char range;
+    if (il == 0) {
+        if (!(vl < vu))
+            return TF_ERR_INTERNAL;
+        range = 'V';
+    } else {
+        if (iu < il || iu > n)
+            return TF_ERR_INTERNAL;
+        range = 'I';
+    }
+    lapack_int mfound = 0;
+    lapack_int *ifail = NULL;
+    double dummy_z = 0.0;
+    lapack_int info;
+    {
+        /* ifail: n ints; LAPACKE_dsygvx allocates its own work arrays. */
+        lapack_int ifail_stack[64];
+        lapack_int *ifail_heap = NULL;
+        if (n <= 64) {
+            ifail = ifail_stack;
+        } else {
+            ifail_heap = malloc(n * sizeof *ifail_heap);
+            if (!ifail_heap) return TF_ERR_NOMEM;
+            ifail = ifail_heap;
+        }
+        info = LAPACKE_dsygvx(LAPACK_COL_MAJOR, 1, Z ? 'V' : 'N', range, 'U',
+                              (lapack_int)n, K, (lapack_int)ld, M, (lapack_int)ld,
+                              vl, vu, (lapack_int)(il ? il : 1), (lapack_int)(il ? iu : 1),
+                              2.0 * DBL_MIN, &mfound, w, Z ? Z : &dummy_z,
+                              Z ? (lapack_int)ldz : 1, ifail);
+        free(ifail_heap);
+    }
+    if (info < 0)
+        return TF_ERR_INTERNAL;
+    if (info > 0)
+        return TF_ERR_NUMERIC; /* 1..n: no convergence; > n: M not positive definite */
+    *m = (size_t)mfound;
+    if (Z) {
+        for (size_t j = 0; j < *m; j++) {
+            double *z = Z + j * ldz, big = 0.0;
+            for (size_t i = 0; i < n; i++)
+                if (fabs(z[i]) > fabs(big)) big = z[i];
+            if (big < 0)
+                for (size_t i = 0; i < n; i++) z[i] = -z[i];
+        }
+    }
+    return TF_OK;
+}
+
+/* Added for fem.c (shift-invert refinement): solve with the factors of
+ * tf_eig_ldlt_inertia (dsytrf, lower). */
+tf_status tf_eig_ldlt_solve(size_t n, const double *A, size_t lda, const int *ipiv,
+                            double *b)
+{
+    if (!A || !ipiv || !b || n == 0 || lda < n || !fits_int(n) || !fits_int(lda))
+        return TF_ERR_INTERNAL;
+    lapack_int info = LAPACKE_dsytrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, 1, A,
+                                          (lapack_int)lda, ipiv, b, (lapack_int)n);
+    if (info < 0)
+        return TF_ERR_INTERNAL;
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(b[i]))
+            return TF_ERR_NUMERIC;
+    return TF_OK;
+}

@@ -1,0 +1,237 @@
+/* tmfreq: certified root search (see roots.h). */
+#include "tmfreq/roots.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+
+#define TF_ROOTS_MAX_DEPTH 400     /* bisection levels; a double has ~2100 */
+#define TF_ROOTS_BRENT_ITERS 200
+#define TF_ROOTS_GROW 2.0          /* factor of the upper-bound search */
+#define TF_ROOTS_MAX_GROW 400
+
+typedef struct {
+    double om;
+    long n;        /* count of non-zero roots below om */
+    int sign;
+    double logabs;
+} point;
+
+typedef struct {
+    const tf_freqfun *f;
+    const tf_roots_opts *o;
+    double *out;
+    size_t cap, nout, want;  /* want: stop after this many (SIZE_MAX for fmax) */
+    tf_roots_stats st;
+    size_t max_evals;
+    tf_status err;
+    tf_diag *d;
+} search;
+
+static int eval_point(search *s, double om, point *p)
+{
+    size_t c = 0;
+    int sg = 0;
+    double lg = 0;
+    if (s->st.nevals >= s->max_evals) {
+        s->err = tf_diag_set(s->d, TF_ERR_NUMERIC, 0,
+                             "root search: more than %zu evaluations", s->max_evals);
+        return 0;
+    }
+    s->st.nevals++;
+    tf_status st = s->f->eval(s->f->ctx, om, &c, &sg, &lg);
+    if (st != TF_OK) {
+        s->err = tf_diag_set(s->d, st, 0, "frequency function failed at omega = %.6g rad/s", om);
+        return 0;
+    }
+    if (c < s->o->nzero) {
+        s->err = tf_diag_set(s->d, TF_ERR_NUMERIC, 0,
+                             "root count %zu below the %zu zero-frequency modes at omega = %.6g rad/s",
+                             c, s->o->nzero, om);
+        return 0;
+    }
+    p->om = om;
+    p->n = (long)(c - s->o->nzero);
+    p->sign = sg;
+    p->logabs = lg;
+    return 1;
+}
+
+static void emit(search *s, double om, long mult)
+{
+    for (long i = 0; i < mult && s->nout < s->want; i++) {
+        if (s->nout >= s->cap) {
+            s->nout++;
+            continue;
+        }
+        s->out[s->nout++] = om;
+    }
+}
+
+typedef struct {
+    search *s;
+    double lref;
+    int failed;
+} brent_ctx;
+
+static double brent_fn(double om, void *vp)
+{
+    brent_ctx *b = vp;
+    point p;
+    if (b->failed || !eval_point(b->s, om, &p)) {
+        b->failed = 1;
+        return 0.0; /* stops the solver at once */
+    }
+    if (p.sign == 0) return 0.0;
+    double e = p.logabs - b->lref;
+    if (e > 700) e = 700;
+    return p.sign * exp(e);
+}
+
+/* One root in (a.om, b.om), Delta changes sign: Brent. Returns 1 when done. */
+static int refine_brent(search *s, const point *a, const point *b, double *root)
+{
+    brent_ctx bc = { s, a->logabs > b->logabs ? a->logabs : b->logabs, 0 };
+    gsl_function F = { brent_fn, &bc };
+    gsl_root_fsolver *so = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    if (!so) {
+        s->err = tf_diag_set(s->d, TF_ERR_NOMEM, 0, "out of memory");
+        return 0;
+    }
+    int ok = 0;
+    if (gsl_root_fsolver_set(so, &F, a->om, b->om) == GSL_SUCCESS) {
+        for (int it = 0; it < TF_ROOTS_BRENT_ITERS && !bc.failed; it++) {
+            int rs = gsl_root_fsolver_iterate(so);
+            double lo = gsl_root_fsolver_x_lower(so), hi = gsl_root_fsolver_x_upper(so);
+            double r = gsl_root_fsolver_root(so);
+            if (rs != GSL_SUCCESS) break;
+            if (brent_fn(r, &bc) == 0.0 && !bc.failed) { *root = r; ok = 1; break; }
+            if (gsl_root_test_interval(lo, hi, 0.0, s->o->tol) == GSL_SUCCESS) {
+                *root = 0.5 * (lo + hi);
+                ok = 1;
+                break;
+            }
+        }
+    }
+    gsl_root_fsolver_free(so);
+    if (bc.failed) return -1;
+    return ok;
+}
+
+static int solve(search *s, const point *a, const point *b, int depth)
+{
+    if (s->nout >= s->want) return 1;
+    long k = b->n - a->n;
+    if (k <= 0) return 1;
+    double width = b->om - a->om;
+    if (width <= s->o->tol * b->om || depth > TF_ROOTS_MAX_DEPTH) {
+        emit(s, 0.5 * (a->om + b->om), k);
+        s->st.nbisect_only++;
+        return 1;
+    }
+    if (k == 1 && a->om > 0 && a->sign * b->sign < 0) {
+        double r;
+        int rc = refine_brent(s, a, b, &r);
+        if (rc < 0) return 0;
+        if (rc == 1) {
+            emit(s, r, 1);
+            s->st.nbrent++;
+            return 1;
+        }
+    }
+    point m;
+    if (!eval_point(s, 0.5 * (a->om + b->om), &m)) return 0;
+    if (m.n < a->n || m.n > b->n) {
+        s->err = tf_diag_set(s->d, TF_ERR_NUMERIC, 0,
+                             "root count not monotone near omega = %.6g rad/s (%ld, %ld, %ld)",
+                             m.om, a->n, m.n, b->n);
+        return 0;
+    }
+    return solve(s, a, &m, depth + 1) && solve(s, &m, b, depth + 1);
+}
+
+tf_status tf_roots_find(const tf_freqfun *f, const tf_roots_opts *o, double *omega_out,
+                        size_t cap, size_t *nfound, tf_roots_stats *stats, tf_diag *d)
+{
+    if (!f || !f->eval || !f->plan || !o || !nfound || !(o->tol > 0) ||
+        (o->omega_max <= 0 && o->nmodes == 0) || (cap > 0 && !omega_out))
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_roots_find: bad arguments");
+    search s = { 0 };
+    s.f = f;
+    s.o = o;
+    s.out = omega_out;
+    s.cap = cap;
+    s.d = d;
+    s.max_evals = o->max_evals ? o->max_evals : 100000;
+    s.want = o->omega_max > 0 ? (size_t)-1 : o->nmodes;
+    *nfound = 0;
+
+    /* the upper bound */
+    double top;
+    point ptop;
+    if (o->omega_max > 0) {
+        top = o->omega_max;
+        f->plan(f->ctx, top);
+        if (!eval_point(&s, top, &ptop)) return s.err;
+    } else {
+        top = o->omega_start > 0 ? o->omega_start : 1.0;
+        if (o->guess && o->nguess >= o->nmodes && o->nmodes > 0) {
+            double g = o->guess[o->nmodes - 1] * (1 + 4 * (o->guess_rel > 0 ? o->guess_rel : 1e-3));
+            if (g > 0) top = g;
+        }
+        int grown = 0;
+        for (;;) {
+            f->plan(f->ctx, top);
+            if (!eval_point(&s, top, &ptop)) return s.err;
+            if ((size_t)ptop.n >= o->nmodes) break;
+            if (++grown > TF_ROOTS_MAX_GROW || !isfinite(top * TF_ROOTS_GROW))
+                return tf_diag_set(d, TF_ERR_NUMERIC, 0,
+                                   "root search: found only %ld of %zu frequencies below %.6g rad/s",
+                                   ptop.n, o->nmodes, top);
+            top *= TF_ROOTS_GROW;
+        }
+    }
+    s.st.omega_top = top;
+
+    /* the starting points: 0, the brackets around guesses, top */
+    point p0 = { 0.0, 0, 0, 0.0 };
+    point prev = p0;
+    int ok = 1;
+    if (o->guess && o->nguess > 0 && o->guess_rel > 0) {
+        for (size_t i = 0; i < o->nguess && ok && s.nout < s.want; i++) {
+            double lo = o->guess[i] * (1 - o->guess_rel), hi = o->guess[i] * (1 + o->guess_rel);
+            if (i + 1 < o->nguess) {
+                /* keep the brackets of neighbours apart */
+                double mid = sqrt(o->guess[i] * o->guess[i + 1]);
+                if (hi > mid) hi = mid;
+            }
+            if (lo < prev.om) lo = prev.om;
+            if (hi >= top) break;
+            point pl, ph;
+            if (lo > prev.om) {
+                if (!eval_point(&s, lo, &pl)) return s.err;
+                ok = solve(&s, &prev, &pl, 0);
+                prev = pl;
+            }
+            if (!ok) break;
+            if (!eval_point(&s, hi, &ph)) return s.err;
+            ok = solve(&s, &prev, &ph, 0);
+            prev = ph;
+        }
+    }
+    if (ok && s.nout < s.want) ok = solve(&s, &prev, &ptop, 0);
+    if (!ok) return s.err;
+    if (s.nout > cap) {
+        *nfound = s.nout;
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "%zu frequencies found, room for %zu", s.nout, cap);
+    }
+    if (o->omega_max <= 0 && s.nout < o->nmodes)
+        return tf_diag_set(d, TF_ERR_NUMERIC, 0, "root search found %zu of %zu frequencies",
+                           s.nout, o->nmodes);
+    *nfound = s.nout;
+    if (stats) *stats = s.st;
+    return TF_OK;
+}

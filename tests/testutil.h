@@ -1,0 +1,25 @@
+/* Shared helpers for the cmocka unit tests. */
+#ifndef TMFREQ_TESTUTIL_H
+#define TMFREQ_TESTUTIL_H
+
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+/* |actual - expected| <= atol + rtol*|expected|, else fail with both values. */
+#define assert_close(actual, expected, rtol, atol) \
+    tf_assert_close_((actual), (expected), (rtol), (atol), #actual, __FILE__, __LINE__)
+
+static inline void tf_assert_close_(double a, double e, double rtol, double atol,
+                                    const char *what, const char *file, int line)
+{
+    if (!(fabs(a - e) <= atol + rtol * fabs(e))) {
+        fail_msg("%s:%d: %s = %.17g, expected %.17g (rel diff %.3g, rtol %.3g, atol %.3g)",
+                 file, line, what, a, e, e != 0 ? fabs(a - e) / fabs(e) : fabs(a - e), rtol, atol);
+    }
+}
+
+#endif
