@@ -31,7 +31,14 @@ typedef struct {
     tf_diag *d;
 } search;
 
-static int eval_point(search *s, double om, point *p)
+/* Evaluate at om.  replan: first fix the discretisation for om itself (the
+ * most accurate for a count, which any valid plan gives exactly); Brent's
+ * evaluations instead keep the plan of their bracket, so that the sign of
+ * Delta is consistent within it. */
+static int eval_point_plan(search *s, double om, point *p, int replan);
+static int eval_point(search *s, double om, point *p) { return eval_point_plan(s, om, p, 1); }
+
+static int eval_point_plan(search *s, double om, point *p, int replan)
 {
     size_t c = 0;
     int sg = 0;
@@ -42,6 +49,7 @@ static int eval_point(search *s, double om, point *p)
         return 0;
     }
     s->st.nevals++;
+    if (replan) s->f->plan(s->f->ctx, om);
     tf_status st = s->f->eval(s->f->ctx, om, &c, &sg, &lg);
     if (st != TF_OK) {
         s->err = tf_diag_set(s->d, st, 0, "frequency function failed at omega = %.6g rad/s", om);
@@ -75,26 +83,40 @@ typedef struct {
     search *s;
     double lref;
     int failed;
+    point ends[2]; /* the bracket's ends, already evaluated under its plan */
 } brent_ctx;
+
+static double brent_value(const brent_ctx *b, const point *p)
+{
+    if (p->sign == 0) return 0.0;
+    double e = p->logabs - b->lref;
+    if (e > 700) e = 700;
+    return p->sign * exp(e);
+}
 
 static double brent_fn(double om, void *vp)
 {
     brent_ctx *b = vp;
     point p;
-    if (b->failed || !eval_point(b->s, om, &p)) {
+    for (int i = 0; i < 2; i++)
+        if (om == b->ends[i].om) return brent_value(b, &b->ends[i]);
+    if (b->failed || !eval_point_plan(b->s, om, &p, 0)) {
         b->failed = 1;
         return 0.0; /* stops the solver at once */
     }
-    if (p.sign == 0) return 0.0;
-    double e = p.logabs - b->lref;
-    if (e > 700) e = 700;
-    return p.sign * exp(e);
+    return brent_value(b, &p);
 }
 
-/* One root in (a.om, b.om), Delta changes sign: Brent. Returns 1 when done. */
+/* One root in (a.om, b.om): fix the plan for the bracket, and if Delta
+ * changes sign over it, Brent.  Returns 1 when done, 0 when Brent cannot be
+ * used (no sign change), -1 on failure. */
 static int refine_brent(search *s, const point *a, const point *b, double *root)
 {
-    brent_ctx bc = { s, a->logabs > b->logabs ? a->logabs : b->logabs, 0 };
+    point pa, pb;
+    s->f->plan(s->f->ctx, b->om);
+    if (!eval_point_plan(s, a->om, &pa, 0) || !eval_point_plan(s, b->om, &pb, 0)) return -1;
+    if (pa.sign * pb.sign >= 0) return 0;
+    brent_ctx bc = { s, pa.logabs > pb.logabs ? pa.logabs : pb.logabs, 0, { pa, pb } };
     gsl_function F = { brent_fn, &bc };
     gsl_root_fsolver *so = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (!so) {
@@ -108,9 +130,8 @@ static int refine_brent(search *s, const point *a, const point *b, double *root)
             double lo = gsl_root_fsolver_x_lower(so), hi = gsl_root_fsolver_x_upper(so);
             double r = gsl_root_fsolver_root(so);
             if (rs != GSL_SUCCESS) break;
-            if (brent_fn(r, &bc) == 0.0 && !bc.failed) { *root = r; ok = 1; break; }
             if (gsl_root_test_interval(lo, hi, 0.0, s->o->tol) == GSL_SUCCESS) {
-                *root = 0.5 * (lo + hi);
+                *root = r;
                 ok = 1;
                 break;
             }
@@ -128,11 +149,20 @@ static int solve(search *s, const point *a, const point *b, int depth)
     if (k <= 0) return 1;
     double width = b->om - a->om;
     if (width <= s->o->tol * b->om || depth > TF_ROOTS_MAX_DEPTH) {
-        emit(s, 0.5 * (a->om + b->om), k);
+        /* k roots within the tolerance: a root of multiplicity k.  When k is
+         * odd Delta still changes sign: let Brent place it more finely. */
+        double r = 0.5 * (a->om + b->om);
+        if ((k % 2) == 1 && a->om > 0) {
+            double rb;
+            int rc = refine_brent(s, a, b, &rb);
+            if (rc < 0) return 0;
+            if (rc == 1) r = rb;
+        }
+        emit(s, r, k);
         s->st.nbisect_only++;
         return 1;
     }
-    if (k == 1 && a->om > 0 && a->sign * b->sign < 0) {
+    if (k == 1 && a->om > 0) {
         double r;
         int rc = refine_brent(s, a, b, &r);
         if (rc < 0) return 0;

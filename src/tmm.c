@@ -12,7 +12,7 @@
  * this (DESIGN.md: "beta*h below about 2"); clamped-clamped frequencies of a
  * segment start at beta*h = 4.730 (bending) and k*h = pi (axial). */
 #define TF_TMM_SEG_LAMBDA 2.0
-#define TF_TMM_MAX_DOUBLINGS 40
+#define TF_TMM_MAX_SEGMENTS 100000
 
 typedef struct {
     tf_beam b;          /* scaled properties                                  */
@@ -20,7 +20,8 @@ typedef struct {
     double c, s;        /* direction cosines of the link in this configuration */
     long idx[6];        /* dof of (A: t0, t1, rot; B: t0, t1, rot), -1 = none  */
     double C[2][6];     /* end translation maps: global (ux, uy) of end e = C[e] applied to its dofs t0,t1 (2x2 row-major in C[e][0..3]) */
-    unsigned k;         /* 2^k segments under the plan                        */
+    size_t nseg;        /* segments under the plan                            */
+    size_t base;        /* first interior-node unknown (3 per interior node)  */
 } tmm_link;
 
 struct tf_tmm {
@@ -33,6 +34,8 @@ struct tf_tmm {
     double *rinertia, *rkt;           /* per rotation entry (scaled)           */
     double L0, F0, M0, t0;            /* scales: m, N, kg, s                    */
     double plan_max;                  /* scaled omega                           */
+    size_t ntot, cap;                 /* unknowns under the plan, room for      */
+    int nomem;                        /* the plan could not get its workspace   */
     double *K; int *ipiv; double *work; size_t lwork;
 };
 
@@ -155,13 +158,8 @@ tf_tmm *tf_tmm_alloc(const tf_model *m)
         }
     }
 
-    size_t n = w->ndof ? w->ndof : 1;
-    w->K = malloc(n * n * sizeof *w->K);
-    w->ipiv = malloc(n * sizeof *w->ipiv);
-    w->lwork = tf_eig_ldlt_lwork(n);
-    w->work = malloc(w->lwork * sizeof *w->work);
-    if (!w->K || !w->ipiv || !w->work) goto fail;
     tf_tmm_plan(w, 0.0);
+    if (w->nomem) goto fail;
     return w;
 fail:
     tf_tmm_free(w);
@@ -180,13 +178,7 @@ double tf_tmm_time_scale(const tf_tmm *w) { return w->t0; }
 size_t tf_tmm_joint_dofs(const tf_tmm *w) { return w->ndof; }
 double tf_tmm_plan_max(const tf_tmm *w) { return w->plan_max / w->t0; }
 
-size_t tf_tmm_total_dofs(const tf_tmm *w)
-{
-    size_t n = w->ndof;
-    for (size_t l = 0; l < w->nlink; l++)
-        n += 3 * (((size_t)1 << w->lk[l].k) - 1);
-    return n;
-}
+size_t tf_tmm_total_dofs(const tf_tmm *w) { return w->ntot; }
 
 /* Largest wave number of a (scaled) beam at scaled omega. */
 static double wave_number(const tf_beam *b, double om)
@@ -209,168 +201,160 @@ void tf_tmm_plan(tf_tmm *w, double omega_max)
 {
     double om = omega_max * w->t0;
     w->plan_max = om;
+    size_t n = w->ndof;
     for (size_t l = 0; l < w->nlink; l++) {
         tmm_link *k = &w->lk[l];
         double lam = wave_number(&k->b, om) * k->L;
-        unsigned d = 0;
-        while (lam > TF_TMM_SEG_LAMBDA && d < TF_TMM_MAX_DOUBLINGS) {
-            lam *= 0.5;
-            d++;
+        double ns = ceil(lam / TF_TMM_SEG_LAMBDA);
+        if (!(ns >= 1)) ns = 1;
+        if (ns > TF_TMM_MAX_SEGMENTS) ns = TF_TMM_MAX_SEGMENTS;
+        k->nseg = (size_t)ns;
+        k->base = n;
+        n += 3 * (k->nseg - 1);
+    }
+    w->ntot = n;
+    w->nomem = 0;
+    if (n > w->cap || !w->K) {
+        size_t c = n > 2 * w->cap ? n : 2 * w->cap;
+        if (c < 8) c = 8;
+        double *K = realloc(w->K, c * c * sizeof *K);
+        if (K) w->K = K;
+        int *ip = realloc(w->ipiv, c * sizeof *ip);
+        if (ip) w->ipiv = ip;
+        size_t lw = tf_eig_ldlt_lwork(c);
+        double *wk = realloc(w->work, lw * sizeof *wk);
+        if (wk) w->work = wk;
+        if (!K || !ip || !wk) {
+            w->nomem = 1;
+            return;
         }
-        k->k = d;
+        w->cap = c;
+        w->lwork = lw;
     }
 }
 
-/* ---- small dense helpers (2x2, row-major [a b; c d]) ---------------------- */
-typedef struct { double a, b, c, d; } m2;
-
-static m2 m2mul(m2 x, m2 y)
+/* Segment impedance in local axes over (uA, wA, psiA, uB, wB, psiB), forces
+ * applied ON the segment, from its field matrix F split into displacement
+ * and force blocks (d = (u, w, psi), f = (N, T, M)):
+ *   P_A = -f_A = Fdf^-1 Fdd d_A - Fdf^-1 d_B,   P_B = f_B = -Fdf^-T d_A + Fff Fdf^-1 d_B
+ * (reciprocity makes Fdf^-1 Fdd and Fff Fdf^-1 symmetric and the coupling
+ * block's transpose equal to Fdf^-T; we symmetrise).  Axial and bending
+ * blocks are inverted apart (they decouple).  Returns 0 when Fdf is
+ * singular (the segment's clamped-clamped frequency: outside any plan). */
+static int segment_impedance(const tmm_link *k, double om, double S[6][6])
 {
-    m2 r = { x.a * y.a + x.b * y.c, x.a * y.b + x.b * y.d,
-             x.c * y.a + x.d * y.c, x.c * y.b + x.d * y.d };
-    return r;
-}
-static m2 m2t(m2 x) { m2 r = { x.a, x.c, x.b, x.d }; return r; }
-static double m2det(m2 x) { return x.a * x.d - x.b * x.c; }
-static m2 m2inv(m2 x, double det)
-{
-    m2 r = { x.d / det, -x.b / det, -x.c / det, x.a / det };
-    return r;
-}
-static m2 m2sym(m2 x) { double o = 0.5 * (x.b + x.c); m2 r = { x.a, o, o, x.d }; return r; }
-static m2 m2sub(m2 x, m2 y) { m2 r = { x.a - y.a, x.b - y.b, x.c - y.c, x.d - y.d }; return r; }
-static m2 m2add(m2 x, m2 y) { m2 r = { x.a + y.a, x.b + y.b, x.c + y.c, x.d + y.d }; return r; }
-static m2 m2neg(m2 x) { m2 r = { -x.a, -x.b, -x.c, -x.d }; return r; }
-
-/* Inertia of a symmetric 2x2 with determinant det. */
-static size_t m2neg_count(m2 x, double det)
-{
-    if (det < 0) return 1;
-    if (det > 0) return (x.a + x.d) < 0 ? 2 : 0;
-    return (x.a + x.d) < 0 ? 1 : 0;
-}
-
-/* Link impedance at scaled omega: axial (xa, ya, za) and bending (X, Y, Z)
- * blocks of K = [[X, Y], [Y^T, Z]] over dofs (A | B); accumulates the count
- * and determinant of the eliminated sections.  Returns 0 if a block was
- * exactly singular. */
-static int link_impedance(const tmm_link *k, double om, double *xa, double *ya, double *za,
-                          m2 *X, m2 *Y, m2 *Z, size_t *count, int *sign, double *logabs)
-{
-    double h = k->L / (double)((size_t)1 << k->k);
+    double h = k->L / (double)k->nseg;
     double F[36];
     tf_beam_field(&k->b, om, h, F);
 #define FE(i, j) F[(i) + 6 * (j)]
-    /* axial: d = u (0), f = N (3) */
     double fdf = FE(0, 3);
-    if (fdf == 0) return 0;
-    double ax = FE(0, 0) / fdf, ay = -1.0 / fdf, az = FE(3, 3) / fdf;
-    /* bending: d = (w, psi) (1, 2), f = (T, M) (4, 5) */
-    m2 Tdd = { FE(1, 1), FE(1, 2), FE(2, 1), FE(2, 2) };
-    m2 Tdf = { FE(1, 4), FE(1, 5), FE(2, 4), FE(2, 5) };
-    m2 Tff = { FE(4, 4), FE(4, 5), FE(5, 4), FE(5, 5) };
+    /* bending: d = (w, psi) rows/cols 1, 2; f = (T, M) rows/cols 4, 5 */
+    double a = FE(1, 4), b = FE(1, 5), c = FE(2, 4), d = FE(2, 5);
+    double det = a * d - b * c;
+    if (fdf == 0 || det == 0) return 0;
+    double i00 = d / det, i01 = -b / det, i10 = -c / det, i11 = a / det; /* Fdf^-1 */
+    double d00 = FE(1, 1), d01 = FE(1, 2), d10 = FE(2, 1), d11 = FE(2, 2); /* Fdd */
+    double f00 = FE(4, 4), f01 = FE(4, 5), f10 = FE(5, 4), f11 = FE(5, 5); /* Fff */
+    memset(S, 0, 36 * sizeof(double));
+    S[0][0] = FE(0, 0) / fdf;
+    S[0][3] = S[3][0] = -1.0 / fdf;
+    S[3][3] = FE(3, 3) / fdf;
 #undef FE
-    double dt = m2det(Tdf);
-    if (dt == 0) return 0;
-    m2 Ti = m2inv(Tdf, dt);
-    m2 bx = m2sym(m2mul(Ti, Tdd)), by = m2neg(Ti), bz = m2sym(m2mul(Tff, Ti));
-
-    size_t cnt = 0;
-    int sg = 1;
-    double lg = 0;
-    for (unsigned i = 0; i < k->k; i++) {
-        /* join two equal halves: eliminate the middle section */
-        double p = az + ax;
-        if (p == 0) return 0;
-        double nax = ax - ay * ay / p, nay = -ay * ay / p, naz = az - ay * ay / p;
-        size_t c2 = 2 * cnt + (p < 0);
-        double lg2 = 2 * lg + log(fabs(p));
-        int sg2 = (p < 0) ? -1 : 1;
-
-        m2 P = m2add(bz, bx);
-        double dp = m2det(P);
-        if (dp == 0) return 0;
-        m2 Pi = m2inv(P, dp);
-        m2 YPi = m2mul(by, Pi);
-        m2 nX = m2sym(m2sub(bx, m2mul(YPi, m2t(by))));
-        m2 nY = m2neg(m2mul(YPi, by));
-        m2 nZ = m2sym(m2sub(bz, m2mul(m2mul(m2t(by), Pi), by)));
-        c2 += m2neg_count(P, dp);
-        lg2 += log(fabs(dp));
-        if (dp < 0) sg2 = -sg2;
-
-        ax = nax; ay = nay; az = naz;
-        bx = nX; by = nY; bz = nZ;
-        cnt = c2; lg = lg2; sg = sg2;
-    }
-    *xa = ax; *ya = ay; *za = az;
-    *X = bx; *Y = by; *Z = bz;
-    *count += cnt;
-    *sign *= sg;
-    *logabs += lg;
+    double x00 = i00 * d00 + i01 * d10, x01 = i00 * d01 + i01 * d11;
+    double x10 = i10 * d00 + i11 * d10, x11 = i10 * d01 + i11 * d11;
+    double z00 = f00 * i00 + f01 * i10, z01 = f00 * i01 + f01 * i11;
+    double z10 = f10 * i00 + f11 * i10, z11 = f10 * i01 + f11 * i11;
+    S[1][1] = x00; S[1][2] = S[2][1] = 0.5 * (x01 + x10); S[2][2] = x11;
+    S[4][4] = z00; S[4][5] = S[5][4] = 0.5 * (z01 + z10); S[5][5] = z11;
+    /* coupling A-B: -Fdf^-1 (rows A, cols B); B-A: its transpose */
+    S[1][4] = -i00; S[1][5] = -i01; S[2][4] = -i10; S[2][5] = -i11;
+    S[4][1] = -i00; S[5][1] = -i01; S[4][2] = -i10; S[5][2] = -i11;
     return 1;
+}
+
+/* Local displacement map of one segment end: local d = B q over unknowns idx. */
+typedef struct { long idx[3]; double B[3][3]; } endmap;
+
+static void end_map_joint(const tmm_link *k, int e, endmap *em)
+{
+    const double *C = k->C[e];
+    memset(em, 0, sizeof *em);
+    for (int i = 0; i < 3; i++) em->idx[i] = k->idx[3 * e + i];
+    /* u = c ux + s uy ; w = -s ux + c uy ; (ux, uy) = [C0 C1; C2 C3] (t0, t1) */
+    em->B[0][0] = k->c * C[0] + k->s * C[2];
+    em->B[0][1] = k->c * C[1] + k->s * C[3];
+    em->B[1][0] = -k->s * C[0] + k->c * C[2];
+    em->B[1][1] = -k->s * C[1] + k->c * C[3];
+    em->B[2][2] = 1.0;
+}
+
+static void end_map_interior(size_t first, endmap *em)
+{
+    memset(em, 0, sizeof *em);
+    for (int i = 0; i < 3; i++) {
+        em->idx[i] = (long)(first + (size_t)i);
+        em->B[i][i] = 1.0;
+    }
+}
+
+/* K[idx, idx] += Bt S B for a segment between ends L and R. */
+static void add_segment(double *K, size_t n, double S[6][6], const endmap *L, const endmap *R)
+{
+    double B[6][6] = { { 0 } };
+    long idx[6];
+    for (int i = 0; i < 3; i++) {
+        idx[i] = L->idx[i];
+        idx[3 + i] = R->idx[i];
+        for (int j = 0; j < 3; j++) {
+            B[i][j] = L->B[i][j];
+            B[3 + i][3 + j] = R->B[i][j];
+        }
+    }
+    double SB[6][6];
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) {
+            double acc = 0;
+            for (int p = 0; p < 6; p++) acc += S[i][p] * B[p][j];
+            SB[i][j] = acc;
+        }
+    for (int i = 0; i < 6; i++) {
+        if (idx[i] < 0) continue;
+        for (int j = 0; j < 6; j++) {
+            if (idx[j] < 0) continue;
+            double acc = 0;
+            for (int p = 0; p < 6; p++) acc += B[p][i] * SB[p][j];
+            K[(size_t)idx[i] + (size_t)idx[j] * n] += acc;
+        }
+    }
 }
 
 tf_status tf_tmm_eval(tf_tmm *w, double omega, size_t *count, int *sign, double *logabs)
 {
     double om = omega * w->t0;
+    if (w->nomem) return TF_ERR_NOMEM;
     if (!(om >= 0) || om > w->plan_max * (1 + 1e-12))
         return TF_ERR_INTERNAL;
-    size_t n = w->ndof, cnt = 0;
-    int sg = 1;
-    double lg = 0;
+    size_t n = w->ntot;
     double om2 = om * om;
     double *K = w->K;
-    if (n) memset(K, 0, n * n * sizeof *K);
+    memset(K, 0, n * n * sizeof *K);
 
     for (size_t l = 0; l < w->nlink; l++) {
         const tmm_link *k = &w->lk[l];
-        double xa, ya, za;
-        m2 X, Y, Z;
-        if (!link_impedance(k, om, &xa, &ya, &za, &X, &Y, &Z, &cnt, &sg, &lg)) {
-            sg = 0;
-            continue;
-        }
-        /* local 6x6 over (uA, wA, psiA, uB, wB, psiB) */
-        double Kl[6][6] = { { 0 } };
-        Kl[0][0] = xa; Kl[0][3] = ya; Kl[3][0] = ya; Kl[3][3] = za;
-        static const int bi[4] = { 1, 2, 4, 5 };
-        double Bm[4][4] = { { X.a, X.b, Y.a, Y.b }, { X.c, X.d, Y.c, Y.d },
-                            { Y.a, Y.c, Z.a, Z.b }, { Y.b, Y.d, Z.c, Z.d } };
-        for (int i = 0; i < 4; i++)
-            for (int j = 0; j < 4; j++) Kl[bi[i]][bi[j]] = Bm[i][j];
-        /* B: local d = B q, q = (A: t0, t1, rot; B: t0, t1, rot) */
-        double B[6][6] = { { 0 } };
-        for (int e = 0; e < 2; e++) {
-            const double *C = k->C[e];
-            int o = 3 * e;
-            /* u = c ux + s uy ; w = -s ux + c uy ; (ux, uy) = [C0 C1; C2 C3] (t0, t1) */
-            B[o + 0][o + 0] = k->c * C[0] + k->s * C[2];
-            B[o + 0][o + 1] = k->c * C[1] + k->s * C[3];
-            B[o + 1][o + 0] = -k->s * C[0] + k->c * C[2];
-            B[o + 1][o + 1] = -k->s * C[1] + k->c * C[3];
-            B[o + 2][o + 2] = 1.0;
-        }
-        double KB[6][6];
-        for (int i = 0; i < 6; i++)
-            for (int j = 0; j < 6; j++) {
-                double sacc = 0;
-                for (int p = 0; p < 6; p++) sacc += Kl[i][p] * B[p][j];
-                KB[i][j] = sacc;
-            }
-        for (int i = 0; i < 6; i++) {
-            long gi = k->idx[i];
-            if (gi < 0) continue;
-            for (int j = 0; j < 6; j++) {
-                long gj = k->idx[j];
-                if (gj < 0) continue;
-                double sacc = 0;
-                for (int p = 0; p < 6; p++) sacc += B[p][i] * KB[p][j];
-                K[(size_t)gi + (size_t)gj * n] += sacc;
-            }
+        double S[6][6];
+        if (!segment_impedance(k, om, S)) return TF_ERR_INTERNAL;
+        endmap left, right;
+        end_map_joint(k, 0, &left);
+        for (size_t sgm = 0; sgm < k->nseg; sgm++) {
+            if (sgm + 1 == k->nseg)
+                end_map_joint(k, 1, &right);
+            else
+                end_map_interior(k->base + 3 * sgm, &right);
+            add_segment(K, n, S, &left, &right);
+            left = right;
         }
     }
-    /* point matrices */
+    /* point matrices: lumped masses, springs, rotary inertias */
     const tf_model *m = w->m;
     for (size_t j = 0; j < m->njoint; j++) {
         long t = w->jdof[j];
@@ -384,15 +368,12 @@ tf_status tf_tmm_eval(tf_tmm *w, double omega, size_t *count, int *sign, double 
         size_t a = w->ntrans + r;
         K[a + a * n] += w->rkt[r] - om2 * w->rinertia[r];
     }
+    size_t cnt = 0;
+    int sg = 1;
+    double lg = 0;
     if (n) {
-        size_t nn;
-        int s2;
-        double l2;
-        tf_status st = tf_eig_ldlt_inertia(n, K, n, w->ipiv, w->work, w->lwork, &nn, &s2, &l2);
+        tf_status st = tf_eig_ldlt_inertia(n, K, n, w->ipiv, w->work, w->lwork, &cnt, &sg, &lg);
         if (st != TF_OK) return st;
-        cnt += nn;
-        sg *= s2;
-        lg += l2;
     }
     if (count) *count = cnt;
     if (sign) *sign = sg;

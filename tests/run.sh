@@ -17,6 +17,7 @@ for t in "$build"/tests/test_*; do
     pass=$((pass + p)); fail=$((fail + f))
 done
 for s in tests/cli/*.sh; do
+    case "$s" in */lib.sh) continue ;; esac
     [ -f "$s" ] || continue
     out=$(TMFREQ="$build/tmfreq" sh "$s" 2>&1); rc=$?
     p=$(printf '%s\n' "$out" | sed -n 's/^cli: \([0-9]*\) passed, \([0-9]*\) failed$/\1/p' | tail -n 1)
