@@ -1,4 +1,4 @@
-/* tmfreq: transfer matrix engine in Riccati / impedance form (see tmm.h). */
+/* tmfreq: transfer matrix engine, multiple shooting in impedance form (see tmm.h). */
 #include "tmfreq/tmm.h"
 
 #include <math.h>

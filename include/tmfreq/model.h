@@ -165,6 +165,15 @@ typedef struct {
     long gruebler;         /* 3(n_body_moving) - 2 j_pin-type - ... (planar Gruebler), with the drive not counted */
 } tf_topology;
 
+/* Needs a finalized model (else TF_ERR_INTERNAL).  Definitions (model.c):
+ * nbody counts moving bodies: links joined by welded groups at non-ground
+ * joints; a link with a fixed end at a ground joint belongs to the frame; the
+ * drive counts as a pin.  gruebler = 3 nbody - 2 j1 - j2 (Kutzbach, frame not
+ * moving): at a joint where g bodies meet (the frame one of them at ground)
+ * j1 += g - 1; each slider j2 += 1.  nloop = E - V + C of the link graph with
+ * all ground joints merged into one node (a welded triangle counts as a loop,
+ * a beam from ground to ground too).  A slider tip ends a chain but is not a
+ * free tip (no branch). */
 tf_status tf_model_topology(const tf_model *m, tf_topology *t, tf_diag *d);
 
 /* Find by name; TF_NONE when absent. */

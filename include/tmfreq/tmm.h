@@ -1,4 +1,4 @@
-/* tmfreq: the transfer matrix engine, in its stable (Riccati / impedance) form.
+/* tmfreq: the transfer matrix engine (multiple shooting in impedance form).
  *
  * Sign conventions.  Global axes x right, y up, rotations CCW.  A member's
  * local axes: x from its end A to end B, y = x turned +90 deg.  Member state
@@ -8,28 +8,32 @@
  * and one rotation per model rotation entry (model.h: welded group, pinned end,
  * drive-spring end); clamped ends and ground translations are not unknowns.
  *
- * Formulation.  Every link is cut into 2^k equal segments, short enough at the
- * highest frequency of the search (beta*h <= 2 and k_axial*h <= 2) that a plain
- * transfer product over one segment keeps full precision and the segment has
- * no clamped-clamped natural frequency below that frequency.  A segment's field
- * matrix F is turned into its end-impedance (dynamic stiffness) by splitting F
- * into displacement/force blocks: K = [[Fdf^-1 Fdd, -Fdf^-1],
- * [-Fdf^-T, Fff Fdf^-1]]; two equal halves are joined by eliminating their
- * common section (a Riccati / doubling step, Horner & Pilkey 1978), k times.
- * The link impedances, in global axes, are joined at the joints by the point
- * conditions (compatibility of translations, shared rotation of welded ends,
- * zero moment at a pinned end through its own rotation unknown, force and
- * moment balance with the point matrices of lumped masses -omega^2 m, rotary
- * inertias -omega^2 J, springs k, supports).  Nothing frequency-dependent is
- * inverted without its determinant being kept: the frequency determinant
- *     Delta(omega) = prod(det of every eliminated section block) * det(K_joint)
- * is the determinant of the full segmented system, an entire function of
- * omega over the planned range (no poles), carried as sign and log|.|; its
- * zeros are exactly the natural frequencies.  The same factorisations give the
- * Wittrick-Williams count (1971): the number of natural frequencies below
- * omega is J = sum of negative eigenvalues of the eliminated blocks + the
- * negative eigenvalues of K_joint (LDL^T), J0 = 0 since no segment has a
- * clamped-clamped frequency below the planned maximum.
+ * Formulation (multiple shooting in impedance form).  Every link is cut
+ * into equal segments, short enough at the highest frequency of the search
+ * (beta*h <= 2, k_axial*h <= 2, and the same for the Timoshenko shear and
+ * rotary wave numbers) that a plain transfer product over one segment keeps
+ * full precision (DESIGN.md, "Stability") and the segment has no
+ * clamped-clamped natural frequency below that frequency.  A segment's field
+ * matrix F (beam.h) is turned into its end impedance by splitting F into
+ * displacement/force blocks: K = [[Fdf^-1 Fdd, -Fdf^-1], [-Fdf^-T, Fff Fdf^-1]]
+ * (no pole below the planned frequency).  The state at every segment boundary
+ * inside a link is an unknown (3 per boundary: u, w, psi in link axes); the
+ * segment impedances, rotated to global axes at the link ends, are joined at
+ * the joints by the point conditions: one translation pair per joint shared
+ * by every end (compatibility), one rotation per welded group and per pinned
+ * end (a pin's own rotation carries its zero moment), force and moment
+ * balance with the point matrices of lumped masses -omega^2 m, rotary
+ * inertias -omega^2 J, springs and supports.  The resulting symmetric system
+ * matrix D(omega) is entire in omega over the planned range (no inversion of
+ * a frequency-dependent block is left in it), and det D vanishes exactly at
+ * the natural frequencies.  It is factored as L D L^T with Bunch-Kaufman
+ * pivoting (LAPACK dsytrf): pivoting keeps the factorisation stable where an
+ * elimination in a fixed order (the Riccati recursion along a chain) loses
+ * every digit near a link's clamped-clamped frequency.  The factorisation
+ * gives det D as sign and log|.| and its inertia: by Wittrick and Williams
+ * (1971) the number of natural frequencies below omega is
+ * J = J0 + s{D(omega)}, with J0 = 0 since no segment has a clamped-clamped
+ * frequency below the planned maximum.
  *
  * Internally everything is scaled: lengths by the longest link, forces by a
  * reference EI/L^2, masses by a reference rho*A*L (so omega is scaled too).

@@ -1,0 +1,631 @@
+/* tmfreq: the model of a planar elastic linkage (see model.h).
+ *
+ * Allocation and release, warnings, look-up by name, and tf_model_finalize:
+ * the whole-model checks and the derived topology (link ends per joint,
+ * rotation unknowns).  tf_model_topology summarises the graph for `check`.
+ */
+#include "tmfreq/model.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+tf_model *tf_model_alloc(void)
+{
+    tf_model *m = calloc(1, sizeof *m);
+    if (!m)
+        return NULL;
+    m->drive.link = TF_NONE;
+    m->drive.joint = TF_NONE;
+    m->drive.end = TF_NONE;
+    return m;
+}
+
+static void free_derived(tf_model *m)
+{
+    free(m->jend_start);
+    free(m->jend);
+    free(m->end_rot);
+    free(m->rot);
+    free(m->active);
+    m->jend_start = NULL;
+    m->jend = NULL;
+    m->end_rot = NULL;
+    m->rot = NULL;
+    m->active = NULL;
+    m->nrot = 0;
+}
+
+void tf_model_free(tf_model *m)
+{
+    if (!m)
+        return;
+    free(m->title);
+    for (size_t i = 0; i < m->nmat; i++)
+        free(m->mat[i].name);
+    free(m->mat);
+    for (size_t i = 0; i < m->nsec; i++)
+        free(m->sec[i].name);
+    free(m->sec);
+    for (size_t i = 0; i < m->njoint; i++)
+        free(m->joint[i].name);
+    free(m->joint);
+    for (size_t i = 0; i < m->nlink; i++)
+        free(m->link[i].name);
+    free(m->link);
+    free_derived(m);
+    for (size_t i = 0; i < m->nwarn; i++)
+        free(m->warn[i]);
+    free(m->warn);
+    free(m->warn_line);
+    free(m);
+}
+
+tf_status tf_model_warn(tf_model *m, long line, const char *fmt, ...)
+{
+    va_list ap;
+    int n;
+    char *s, **w;
+    long *wl;
+
+    if (!m || !fmt)
+        return TF_ERR_INTERNAL;
+    va_start(ap, fmt);
+    n = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    if (n < 0)
+        return TF_ERR_INTERNAL;
+    s = malloc((size_t)n + 1);
+    if (!s)
+        return TF_ERR_NOMEM;
+    va_start(ap, fmt);
+    vsnprintf(s, (size_t)n + 1, fmt, ap);
+    va_end(ap);
+
+    /* Warnings are few: growing by one each time is good enough. */
+    w = realloc(m->warn, (m->nwarn + 1) * sizeof *w);
+    if (!w) {
+        free(s);
+        return TF_ERR_NOMEM;
+    }
+    m->warn = w;
+    wl = realloc(m->warn_line, (m->nwarn + 1) * sizeof *wl);
+    if (!wl) {
+        free(s);
+        return TF_ERR_NOMEM;
+    }
+    m->warn_line = wl;
+    m->warn[m->nwarn] = s;
+    m->warn_line[m->nwarn] = line;
+    m->nwarn++;
+    return TF_OK;
+}
+
+/* ---- look-up -------------------------------------------------------------- */
+
+size_t tf_model_find_joint(const tf_model *m, const char *name)
+{
+    if (m && name)
+        for (size_t i = 0; i < m->njoint; i++)
+            if (m->joint[i].name && strcmp(m->joint[i].name, name) == 0)
+                return i;
+    return TF_NONE;
+}
+
+size_t tf_model_find_link(const tf_model *m, const char *name)
+{
+    if (m && name)
+        for (size_t i = 0; i < m->nlink; i++)
+            if (m->link[i].name && strcmp(m->link[i].name, name) == 0)
+                return i;
+    return TF_NONE;
+}
+
+size_t tf_model_find_material(const tf_model *m, const char *name)
+{
+    if (m && name)
+        for (size_t i = 0; i < m->nmat; i++)
+            if (m->mat[i].name && strcmp(m->mat[i].name, name) == 0)
+                return i;
+    return TF_NONE;
+}
+
+size_t tf_model_find_section(const tf_model *m, const char *name)
+{
+    if (m && name)
+        for (size_t i = 0; i < m->nsec; i++)
+            if (m->sec[i].name && strcmp(m->sec[i].name, name) == 0)
+                return i;
+    return TF_NONE;
+}
+
+double tf_model_link_length(const tf_model *m, size_t l)
+{
+    const tf_joint *a, *b;
+    if (!m || l >= m->nlink || m->link[l].joint[0] >= m->njoint || m->link[l].joint[1] >= m->njoint)
+        return NAN;
+    a = &m->joint[m->link[l].joint[0]];
+    b = &m->joint[m->link[l].joint[1]];
+    return hypot(b->x - a->x, b->y - a->y);
+}
+
+/* ---- finalize: checks ----------------------------------------------------- */
+
+static const char *nm(const char *s) { return s ? s : "?"; }
+
+/* 1 if x is a finite number > 0, resp. >= 0 */
+static int positive(double x) { return isfinite(x) && x > 0; }
+static int nonneg(double x) { return isfinite(x) && x >= 0; }
+
+static tf_status check_values(const tf_model *m, tf_diag *d)
+{
+    for (size_t i = 0; i < m->nmat; i++) {
+        const tf_material *a = &m->mat[i];
+        if (!positive(a->E))
+            return tf_diag_set(d, TF_ERR_CASE, a->line, "material '%s': E must be positive, got %g", nm(a->name), a->E);
+        if (!positive(a->rho))
+            return tf_diag_set(d, TF_ERR_CASE, a->line, "material '%s': rho must be positive, got %g", nm(a->name), a->rho);
+        if (a->has_G && !positive(a->G))
+            return tf_diag_set(d, TF_ERR_CASE, a->line, "material '%s': G must be positive, got %g", nm(a->name), a->G);
+    }
+    for (size_t i = 0; i < m->nsec; i++) {
+        const tf_section *s = &m->sec[i];
+        if (!positive(s->A))
+            return tf_diag_set(d, TF_ERR_CASE, s->line, "section '%s': A must be positive, got %g", nm(s->name), s->A);
+        if (!positive(s->I))
+            return tf_diag_set(d, TF_ERR_CASE, s->line, "section '%s': I must be positive, got %g", nm(s->name), s->I);
+        if (s->has_k && !positive(s->k))
+            return tf_diag_set(d, TF_ERR_CASE, s->line, "section '%s': k must be positive, got %g", nm(s->name), s->k);
+    }
+    for (size_t i = 0; i < m->njoint; i++) {
+        const tf_joint *j = &m->joint[i];
+        if (!isfinite(j->x) || !isfinite(j->y))
+            return tf_diag_set(d, TF_ERR_CASE, j->line, "joint '%s': position is not finite", nm(j->name));
+        if (!nonneg(j->mass))
+            return tf_diag_set(d, TF_ERR_CASE, j->line, "joint '%s': mass must not be negative, got %g", nm(j->name), j->mass);
+        if (!nonneg(j->inertia))
+            return tf_diag_set(d, TF_ERR_CASE, j->line, "joint '%s': inertia must not be negative, got %g", nm(j->name),
+                               j->inertia);
+        if (j->has_spring && (!nonneg(j->kx) || !nonneg(j->ky) || !nonneg(j->kt)))
+            return tf_diag_set(d, TF_ERR_CASE, j->spring_line, "spring at joint '%s': stiffness must not be negative",
+                               nm(j->name));
+        if (j->slider && !isfinite(j->guide_deg))
+            return tf_diag_set(d, TF_ERR_CASE, j->slider_line, "slider at joint '%s': guide angle is not finite",
+                               nm(j->name));
+    }
+    return TF_OK;
+}
+
+static tf_status check_model(const tf_model *m, tf_diag *d)
+{
+    tf_status st;
+
+    if (m->nlink == 0)
+        return tf_diag_set(d, TF_ERR_CASE, 0, "nothing elastic: the case has no link");
+    if ((m->nmat && !m->mat) || (m->nsec && !m->sec) || !m->joint || !m->link)
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "model arrays missing");
+    st = check_values(m, d);
+    if (st != TF_OK)
+        return st;
+
+    for (size_t l = 0; l < m->nlink; l++) {
+        const tf_link *k = &m->link[l];
+        double len;
+        if (k->joint[0] >= m->njoint || k->joint[1] >= m->njoint || k->mat >= m->nmat || k->sec >= m->nsec)
+            return tf_diag_set(d, TF_ERR_INTERNAL, k->line, "link '%s': joint, material or section index out of range",
+                               nm(k->name));
+        if ((k->end[0] != TF_END_PIN && k->end[0] != TF_END_FIXED) ||
+            (k->end[1] != TF_END_PIN && k->end[1] != TF_END_FIXED))
+            return tf_diag_set(d, TF_ERR_INTERNAL, k->line, "link '%s': bad end kind", nm(k->name));
+        if (k->joint[0] == k->joint[1])
+            return tf_diag_set(d, TF_ERR_CASE, k->line, "link '%s' goes from joint '%s' to itself", nm(k->name),
+                               nm(m->joint[k->joint[0]].name));
+        len = tf_model_link_length(m, l);
+        if (!isfinite(len))
+            return tf_diag_set(d, TF_ERR_CASE, k->line, "link '%s': length is not finite", nm(k->name));
+        if (!(len > 0))
+            return tf_diag_set(d, TF_ERR_CASE, k->line, "link '%s' has zero length (joints '%s' and '%s' coincide)",
+                               nm(k->name), nm(m->joint[k->joint[0]].name), nm(m->joint[k->joint[1]].name));
+    }
+
+    if (m->drive.present) {
+        const tf_drive *dr = &m->drive;
+        const tf_link *c;
+        if (dr->link >= m->nlink || dr->joint >= m->njoint)
+            return tf_diag_set(d, TF_ERR_INTERNAL, dr->line, "drive: link or joint index out of range");
+        c = &m->link[dr->link];
+        if (c->joint[0] != dr->joint && c->joint[1] != dr->joint)
+            return tf_diag_set(d, TF_ERR_CASE, dr->line, "drive joint '%s' is not an end of the crank '%s'",
+                               nm(m->joint[dr->joint].name), nm(c->name));
+        if (!m->joint[dr->joint].ground)
+            return tf_diag_set(d, TF_ERR_CASE, dr->line,
+                               "drive joint '%s' is not a ground joint (the crank turns about a ground joint)",
+                               nm(m->joint[dr->joint].name));
+        if (dr->has_stiffness && !nonneg(dr->stiffness))
+            return tf_diag_set(d, TF_ERR_CASE, dr->line, "drive: stiffness must not be negative, got %g", dr->stiffness);
+    }
+
+    for (size_t i = 0; i < m->njoint; i++) {
+        const tf_joint *j = &m->joint[i];
+        if (j->slider && j->ground)
+            return tf_diag_set(d, TF_ERR_CASE, j->slider_line ? j->slider_line : j->line,
+                               "slider at ground joint '%s': a ground joint cannot slide", nm(j->name));
+    }
+    return TF_OK;
+}
+
+/* ---- finalize: derived topology ------------------------------------------- */
+
+static int is_drive_end(const tf_model *m, size_t l, size_t e)
+{
+    return m->drive.present && m->drive.link == l && m->drive.end == e;
+}
+
+static tf_status build_ends(tf_model *m)
+{
+    size_t nj = m->njoint, *fill = NULL;
+
+    if (m->nlink > SIZE_MAX / 2 / sizeof(tf_endref) || nj > SIZE_MAX / sizeof(size_t) - 1)
+        return TF_ERR_NOMEM;
+    m->jend_start = calloc(nj + 1, sizeof *m->jend_start);
+    m->jend = malloc(2 * m->nlink * sizeof *m->jend);
+    m->active = calloc(nj ? nj : 1, sizeof *m->active);
+    fill = calloc(nj ? nj : 1, sizeof *fill);
+    if (!m->jend_start || !m->jend || !m->active || !fill) {
+        free(fill);
+        return TF_ERR_NOMEM;
+    }
+    /* counting sort of the link ends by joint; within a joint by link, end */
+    for (size_t l = 0; l < m->nlink; l++)
+        for (size_t e = 0; e < 2; e++)
+            m->jend_start[m->link[l].joint[e] + 1]++;
+    for (size_t j = 0; j < nj; j++)
+        m->jend_start[j + 1] += m->jend_start[j];
+    for (size_t l = 0; l < m->nlink; l++)
+        for (size_t e = 0; e < 2; e++) {
+            size_t j = m->link[l].joint[e];
+            tf_endref *r = &m->jend[m->jend_start[j] + fill[j]++];
+            r->link = l;
+            r->end = e;
+        }
+    for (size_t j = 0; j < nj; j++)
+        m->active[j] = m->jend_start[j + 1] > m->jend_start[j];
+    if (m->drive.present) {
+        const tf_link *c = &m->link[m->drive.link];
+        m->drive.end = c->joint[0] == m->drive.joint ? 0 : 1;
+    }
+    free(fill);
+    return TF_OK;
+}
+
+static size_t add_rot(tf_model *m, tf_rot_kind kind, size_t joint, double inertia, double kt, size_t nends)
+{
+    tf_rot *r = &m->rot[m->nrot];
+    r->kind = kind;
+    r->joint = joint;
+    r->inertia = inertia;
+    r->kt = kt;
+    r->nends = nends;
+    return m->nrot++;
+}
+
+static tf_status build_rot(tf_model *m)
+{
+    size_t n2 = 2 * m->nlink; /* no overflow: checked in build_ends */
+
+    m->end_rot = malloc(n2 * sizeof *m->end_rot);
+    m->rot = malloc(n2 * sizeof *m->rot); /* at most one rotation per end */
+    if (!m->end_rot || !m->rot)
+        return TF_ERR_NOMEM;
+    m->nrot = 0;
+    for (size_t i = 0; i < n2; i++)
+        m->end_rot[i] = TF_NONE;
+
+    for (size_t j = 0; j < m->njoint; j++) {
+        const tf_joint *jt = &m->joint[j];
+        size_t weld = TF_NONE, nfixed = 0;
+
+        if (!jt->ground) {
+            for (size_t k = m->jend_start[j]; k < m->jend_start[j + 1]; k++)
+                if (m->link[m->jend[k].link].end[m->jend[k].end] == TF_END_FIXED)
+                    nfixed++;
+            if (nfixed > 0)
+                weld = add_rot(m, TF_ROT_WELDED, j, jt->inertia, jt->has_spring ? jt->kt : 0.0, nfixed);
+        }
+        for (size_t k = m->jend_start[j]; k < m->jend_start[j + 1]; k++) {
+            size_t l = m->jend[k].link, e = m->jend[k].end, r;
+            if (is_drive_end(m, l, e)) {
+                /* the drive overrides the END written in the case */
+                r = m->drive.has_stiffness ? add_rot(m, TF_ROT_DRIVE, j, jt->inertia, m->drive.stiffness, 1) : TF_NONE;
+            } else if (m->link[l].end[e] == TF_END_PIN) {
+                r = add_rot(m, TF_ROT_PIN, j, 0.0, 0.0, 1);
+            } else {
+                r = jt->ground ? TF_NONE : weld; /* fixed at ground: clamped */
+            }
+            m->end_rot[2 * l + e] = r;
+        }
+    }
+    return TF_OK;
+}
+
+/* Warnings about parts of the case that have no effect.  Only on the first
+ * finalisation, so that finalize stays idempotent. */
+static tf_status collect_warnings(tf_model *m)
+{
+    tf_status st = TF_OK;
+
+    for (size_t j = 0; j < m->njoint && st == TF_OK; j++) {
+        const tf_joint *jt = &m->joint[j];
+        int has_fixed = 0, flywheel;
+
+        if (!m->active[j]) {
+            st = tf_model_warn(m, jt->line, "joint '%s' is on no link: ignored", nm(jt->name));
+            continue;
+        }
+        for (size_t k = m->jend_start[j]; k < m->jend_start[j + 1]; k++)
+            if (m->link[m->jend[k].link].end[m->jend[k].end] == TF_END_FIXED &&
+                !is_drive_end(m, m->jend[k].link, m->jend[k].end))
+                has_fixed = 1;
+        if (jt->ground) {
+            /* an elastic drive's rotation carries the joint's inertia */
+            flywheel = m->drive.present && m->drive.has_stiffness && m->drive.joint == j;
+            if (jt->mass > 0)
+                st = tf_model_warn(m, jt->line, "joint '%s' is a ground joint: its mass has no effect", nm(jt->name));
+            if (st == TF_OK && jt->inertia > 0 && !flywheel)
+                st = tf_model_warn(m, jt->line, "joint '%s' is a ground joint: its rotary inertia has no effect",
+                                   nm(jt->name));
+            if (st == TF_OK && jt->has_spring)
+                st = tf_model_warn(m, jt->spring_line, "spring at ground joint '%s' has no effect", nm(jt->name));
+        } else if (!has_fixed) {
+            if (jt->inertia > 0)
+                st = tf_model_warn(m, jt->line, "joint '%s' has no fixed end: its rotary inertia is ignored",
+                                   nm(jt->name));
+            if (st == TF_OK && jt->has_spring && jt->kt > 0)
+                st = tf_model_warn(m, jt->spring_line, "joint '%s' has no fixed end: the spring's kt is ignored",
+                                   nm(jt->name));
+        }
+    }
+    return st;
+}
+
+tf_status tf_model_finalize(tf_model *m, tf_diag *d)
+{
+    tf_status st;
+
+    if (!m)
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_model_finalize: no model");
+    free_derived(m);
+    st = check_model(m, d);
+    if (st != TF_OK)
+        goto fail;
+    st = build_ends(m);
+    if (st == TF_OK)
+        st = build_rot(m);
+    if (st == TF_OK && !m->finalized)
+        st = collect_warnings(m);
+    if (st != TF_OK) {
+        tf_diag_set(d, st, 0, "out of memory while deriving the topology");
+        goto fail;
+    }
+    m->finalized = 1;
+    return TF_OK;
+fail:
+    free_derived(m);
+    return st;
+}
+
+/* ---- topology summary ------------------------------------------------------ */
+
+static size_t uf_find(size_t *p, size_t a)
+{
+    while (p[a] != a) {
+        p[a] = p[p[a]];
+        a = p[a];
+    }
+    return a;
+}
+
+static void uf_union(size_t *p, size_t a, size_t b)
+{
+    a = uf_find(p, a);
+    b = uf_find(p, b);
+    if (a != b)
+        p[a < b ? b : a] = a < b ? a : b;
+}
+
+static size_t degree(const tf_model *m, size_t j) { return m->jend_start[j + 1] - m->jend_start[j]; }
+
+/* chain ends: ground joints, joints with three or more link ends, and tips */
+static int is_junction(const tf_model *m, size_t j)
+{
+    return m->active[j] && (m->joint[j].ground || degree(m, j) != 2);
+}
+
+/* a free tip: one link end, no ground, no slider guide */
+static int is_free_tip(const tf_model *m, size_t j)
+{
+    return m->active[j] && !m->joint[j].ground && !m->joint[j].slider && degree(m, j) == 1;
+}
+
+/* Walk the chain that leaves through end (l, e); mark its links; return the
+ * joint where it ends (a junction, or the start again for a closed ring). */
+static size_t walk_chain(const tf_model *m, size_t l, size_t e, unsigned char *seen)
+{
+    for (;;) {
+        size_t k, other = 1 - e, nl = TF_NONE, ne = 0;
+        seen[l] = 1;
+        k = m->link[l].joint[other];
+        if (is_junction(m, k))
+            return k;
+        /* pass-through joint: exactly two ends, continue with the other one */
+        for (size_t i = m->jend_start[k]; i < m->jend_start[k + 1]; i++)
+            if (!(m->jend[i].link == l && m->jend[i].end == other)) {
+                nl = m->jend[i].link;
+                ne = m->jend[i].end;
+            }
+        if (nl == TF_NONE || seen[nl])
+            return k; /* closed ring back at its start */
+        l = nl;
+        e = ne;
+    }
+}
+
+/* Topology counts.
+ *
+ * Rigid bodies: union-find over the links, joined by the welded group at
+ * every non-ground joint; a link with a fixed end at a ground joint is
+ * clamped, so it joins the frame.  The drive is not counted: the crank's end
+ * at the drive joint is treated as a pin there.  nbody = moving bodies
+ * (components other than the frame).
+ *
+ * Mobility, planar Kutzbach (Gruebler) criterion M = 3(n - 1) - 2 j1 - j2,
+ * n = nbody + 1 (the frame counted): at every active joint where g distinct
+ * bodies meet (the frame being one of them at a ground joint), j1 += g - 1
+ * pin joints; every slider adds a pin-in-slot, j2 += 1.  Springs do not
+ * constrain.  Kutzbach is wrong for overconstrained linkages (a parallelogram
+ * with a redundant link): treat M as a hint, not as the rank of the
+ * constraints.
+ *
+ * Loops: the cycle rank E - V + C of the graph whose edges are the links and
+ * whose nodes are the active joints, all ground joints merged into one node.
+ */
+tf_status tf_model_topology(const tf_model *m, tf_topology *t, tf_diag *d)
+{
+    size_t *body = NULL, *node = NULL, *nodeuf = NULL, *stamp = NULL;
+    unsigned char *seen = NULL;
+    size_t frame, nl, nj, nnode = 0, ncomp = 0, ground_node = TF_NONE;
+    size_t j1 = 0, j2 = 0;
+    tf_status st = TF_OK;
+
+    if (!m || !t)
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_model_topology: no model");
+    if (!m->jend_start || !m->jend || !m->active || !m->end_rot)
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_model_topology: model not finalized");
+    memset(t, 0, sizeof *t);
+    nl = m->nlink;
+    nj = m->njoint;
+    frame = nl;
+    if (nl >= SIZE_MAX / sizeof(size_t) - 1 || nj >= SIZE_MAX / sizeof(size_t) - 1)
+        return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
+    body = malloc((nl + 1) * sizeof *body);
+    stamp = malloc((nl + 1) * sizeof *stamp);
+    node = malloc((nj + 1) * sizeof *node);
+    nodeuf = malloc((nj + 1) * sizeof *nodeuf);
+    seen = calloc(nl + 1, 1);
+    if (!body || !stamp || !node || !nodeuf || !seen) {
+        st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
+        goto cleanup;
+    }
+
+    /* counts per joint */
+    for (size_t j = 0; j < nj; j++) {
+        if (!m->active[j])
+            continue;
+        t->njoint_active++;
+        if (m->joint[j].ground)
+            t->nground++;
+        else
+            t->ntrans += m->joint[j].slider ? 1 : 2;
+        if (is_junction(m, j))
+            t->njunction++;
+    }
+    t->nrot = m->nrot;
+
+    /* rigid bodies */
+    for (size_t i = 0; i <= nl; i++)
+        body[i] = i;
+    for (size_t j = 0; j < nj; j++) {
+        size_t first = TF_NONE;
+        for (size_t k = m->jend_start[j]; k < m->jend_start[j + 1]; k++) {
+            size_t l = m->jend[k].link, e = m->jend[k].end;
+            if (m->link[l].end[e] != TF_END_FIXED || is_drive_end(m, l, e))
+                continue;
+            if (m->joint[j].ground)
+                uf_union(body, l, frame);
+            else if (first == TF_NONE)
+                first = l;
+            else
+                uf_union(body, first, l);
+        }
+    }
+    for (size_t l = 0; l < nl; l++)
+        if (uf_find(body, l) == l && uf_find(body, frame) != l)
+            t->nbody++;
+
+    /* Kutzbach: distinct bodies at each joint (stamp[root] = joint + 1) */
+    for (size_t i = 0; i <= nl; i++)
+        stamp[i] = 0;
+    for (size_t j = 0; j < nj; j++) {
+        size_t g = 0;
+        if (!m->active[j])
+            continue;
+        if (m->joint[j].ground) {
+            stamp[uf_find(body, frame)] = j + 1;
+            g = 1;
+        }
+        for (size_t k = m->jend_start[j]; k < m->jend_start[j + 1]; k++) {
+            size_t r = uf_find(body, m->jend[k].link);
+            if (stamp[r] != j + 1) {
+                stamp[r] = j + 1;
+                g++;
+            }
+        }
+        j1 += g - 1;
+        if (m->joint[j].slider && !m->joint[j].ground)
+            j2++;
+    }
+    t->gruebler = 3 * (long)t->nbody - 2 * (long)j1 - (long)j2;
+
+    /* loops: nodes are the active joints, the ground joints merged */
+    for (size_t j = 0; j < nj; j++) {
+        node[j] = TF_NONE;
+        if (!m->active[j])
+            continue;
+        if (m->joint[j].ground) {
+            if (ground_node == TF_NONE)
+                ground_node = nnode++;
+            node[j] = ground_node;
+        } else {
+            node[j] = nnode++;
+        }
+    }
+    for (size_t i = 0; i < nnode; i++)
+        nodeuf[i] = i;
+    for (size_t l = 0; l < nl; l++)
+        uf_union(nodeuf, node[m->link[l].joint[0]], node[m->link[l].joint[1]]);
+    for (size_t i = 0; i < nnode; i++)
+        if (uf_find(nodeuf, i) == i)
+            ncomp++;
+    t->nloop = nl + ncomp - nnode;
+
+    /* chains from every junction, then closed rings without a junction */
+    for (size_t j = 0; j < nj; j++) {
+        if (!is_junction(m, j))
+            continue;
+        for (size_t k = m->jend_start[j]; k < m->jend_start[j + 1]; k++) {
+            size_t l = m->jend[k].link, endj;
+            if (seen[l])
+                continue;
+            endj = walk_chain(m, l, m->jend[k].end, seen);
+            t->nchain++;
+            if (is_free_tip(m, j) || is_free_tip(m, endj))
+                t->nbranch++;
+        }
+    }
+    for (size_t l = 0; l < nl; l++)
+        if (!seen[l]) {
+            walk_chain(m, l, 0, seen);
+            t->nchain++;
+        }
+
+cleanup:
+    free(body);
+    free(stamp);
+    free(node);
+    free(nodeuf);
+    free(seen);
+    return st;
+}

@@ -1,0 +1,439 @@
+/* Transfer matrix engine + certified root search: closed forms of single
+ * beams (bending and axial interleaved, 20 modes), invariants (mirror,
+ * rotation, E scaling, geometric similarity), repeated roots of a symmetric
+ * frame, the Wittrick-Williams count, and agreement with the FEM model. */
+#include "testutil.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+
+#include "tmfreq/case.h"
+#include "tmfreq/kinematics.h"
+#include "tmfreq/solver.h"
+#include "tmfreq/tmm.h"
+
+/* Material and section of the single-beam tests (non-round on purpose). */
+#define E_ 2.385e11   /* Pa */
+#define RHO_ 7833.0   /* kg/m^3 */
+#define A_ 3.1e-4     /* m^2 */
+#define I_ 2.2e-9     /* m^4 */
+#define L_ 0.731      /* m */
+
+static tf_model *read_case(const char *text)
+{
+    tf_model *m = NULL;
+    tf_diag d;
+    tf_status st = tf_case_read_string(text, &m, &d);
+    if (st != TF_OK) fail_msg("case: line %ld: %s", d.line, d.msg);
+    return m;
+}
+
+/* Frequencies (Hz) at the reference configuration. */
+static size_t solve(const tf_model *m, tf_method meth, size_t nmodes, double tol, size_t nel,
+                    double *f, size_t *nzero)
+{
+    tf_solver_opts o = { meth, nmodes, 0.0, tol, nel };
+    tf_solver *s = tf_solver_alloc(m, &o);
+    assert_non_null(s);
+    tf_config *c = tf_config_alloc(m);
+    assert_non_null(c);
+    tf_config_reference(m, c);
+    size_t n = 0, nz = 0;
+    tf_diag d;
+    tf_status st = tf_solver_run(s, c, NULL, 0, f, nmodes, &n, &nz, &d);
+    if (st != TF_OK) fail_msg("solver: %s", d.msg);
+    if (nzero) *nzero = nz;
+    tf_config_free(c);
+    tf_solver_free(s);
+    return n;
+}
+
+/* ---- closed forms, solved here with GSL (an independent evaluation) ------ */
+typedef double (*chareq)(double lam, void *p);
+
+static double root_near(chareq fn, void *p, double lo, double hi)
+{
+    gsl_function F = { fn, p };
+    gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    gsl_root_fsolver_set(s, &F, lo, hi);
+    double r = 0;
+    for (int i = 0; i < 200; i++) {
+        gsl_root_fsolver_iterate(s);
+        r = gsl_root_fsolver_root(s);
+        if (gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s), 0,
+                                   1e-15) == GSL_SUCCESS)
+            break;
+    }
+    gsl_root_fsolver_free(s);
+    return r;
+}
+
+/* clamped-free: 1 + cos cosh = 0, divided by cosh */
+static double eq_cf(double x, void *p) { (void)p; return cos(x) + 1.0 / cosh(x); }
+/* clamped-clamped: 1 - cos cosh = 0 */
+static double eq_cc(double x, void *p) { (void)p; return cos(x) - 1.0 / cosh(x); }
+/* clamped-free with tip mass ratio r = M/(rho A L) (e.g. Blevins, Formulas
+ * for natural frequency and mode shape, table 8-8):
+ * 1 + cos cosh + r x (cos sinh - sin cosh) = 0, divided by cosh */
+static double eq_cf_tip(double x, void *p)
+{
+    double r = *(const double *)p;
+    return 1.0 / cosh(x) + cos(x) + r * x * (cos(x) * tanh(x) - sin(x));
+}
+/* axial fixed-mass: kL tan(kL) = 1/r, written without poles */
+static double eq_ax_tip(double x, void *p)
+{
+    double r = *(const double *)p;
+    return x * sin(x) - cos(x) / r;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* f = (lam/L)^2 sqrt(EI/(rho A)) / (2 pi) */
+static double f_bend(double lam) { return lam * lam / (L_ * L_) * sqrt(E_ * I_ / (RHO_ * A_)) / (2 * TF_PI); }
+/* f = (kL) c / (2 pi L) */
+static double f_axial(double kl) { return kl * sqrt(E_ / RHO_) / (2 * TF_PI * L_); }
+
+static char *beam_case(char *buf, size_t n, double angle_deg, const char *endA, const char *endB,
+                       int ground_b, double tipmass)
+{
+    double a = angle_deg * TF_PI / 180.0;
+    snprintf(buf, n,
+             "material, st, %.17g, %.17g\n"
+             "section, s, %.17g, %.17g\n"
+             "joint, A, 0.1234, -0.05\n"
+             "joint, B, %.17g, %.17g, %.17g\n"
+             "ground, A%s\n"
+             "link, beam, A, B, st, s, %s, %s\n",
+             E_, RHO_, A_, I_, 0.1234 + L_ * cos(a), -0.05 + L_ * sin(a), tipmass,
+             ground_b ? ", B" : "", endA, endB);
+    return buf;
+}
+
+static void check_against(const double *f, const double *ref, size_t n, double rtol)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (!(fabs(f[i] - ref[i]) <= rtol * ref[i]))
+            fail_msg("mode %zu: %.15g Hz, closed form %.15g Hz (rel %.3g)", i + 1, f[i], ref[i],
+                     fabs(f[i] - ref[i]) / ref[i]);
+    }
+}
+
+#define NM 20
+
+static void test_tmm_cantilever_matches_closed_form_first_20_modes(void **state)
+{
+    (void)state;
+    char buf[1024];
+    tf_model *m = read_case(beam_case(buf, sizeof buf, 33.3, "fixed", "pin", 0, 0.0));
+    double ref[64];
+    size_t nr = 0;
+    for (int i = 1; i <= 30; i++) ref[nr++] = f_bend(root_near(eq_cf, NULL, (i - 0.5) * TF_PI - 1.2, (i - 0.5) * TF_PI + 1.2));
+    for (int k = 1; k <= 10; k++) ref[nr++] = f_axial((2 * k - 1) * TF_PI / 2);
+    qsort(ref, nr, sizeof *ref, cmp_double);
+    double f[NM];
+    size_t nz;
+    assert_int_equal(solve(m, TF_METHOD_TMM, NM, 1e-13, 0, f, &nz), NM);
+    assert_int_equal(nz, 0);
+    check_against(f, ref, NM, 1e-10);
+    tf_model_free(m);
+}
+
+static void test_tmm_clamped_clamped_matches_closed_form_first_20_modes(void **state)
+{
+    (void)state;
+    char buf[1024];
+    tf_model *m = read_case(beam_case(buf, sizeof buf, -71.0, "fixed", "fixed", 1, 0.0));
+    double ref[64];
+    size_t nr = 0;
+    for (int i = 1; i <= 30; i++) ref[nr++] = f_bend(root_near(eq_cc, NULL, (i + 0.5) * TF_PI - 1.2, (i + 0.5) * TF_PI + 1.2));
+    for (int k = 1; k <= 10; k++) ref[nr++] = f_axial(k * TF_PI);
+    qsort(ref, nr, sizeof *ref, cmp_double);
+    double f[NM];
+    assert_int_equal(solve(m, TF_METHOD_TMM, NM, 1e-13, 0, f, NULL), NM);
+    check_against(f, ref, NM, 1e-10);
+    tf_model_free(m);
+}
+
+static void test_tmm_pinned_pinned_matches_closed_form_first_20_modes(void **state)
+{
+    (void)state;
+    char buf[1024];
+    tf_model *m = read_case(beam_case(buf, sizeof buf, 90.0, "pin", "pin", 1, 0.0));
+    double ref[64];
+    size_t nr = 0;
+    for (int i = 1; i <= 30; i++) ref[nr++] = f_bend(i * TF_PI);
+    for (int k = 1; k <= 10; k++) ref[nr++] = f_axial(k * TF_PI);
+    qsort(ref, nr, sizeof *ref, cmp_double);
+    double f[NM];
+    assert_int_equal(solve(m, TF_METHOD_TMM, NM, 1e-13, 0, f, NULL), NM);
+    check_against(f, ref, NM, 1e-10);
+    tf_model_free(m);
+}
+
+static void test_tmm_cantilever_with_tip_mass_matches_closed_form(void **state)
+{
+    (void)state;
+    char buf[1024];
+    double beam_mass = RHO_ * A_ * L_, M = 0.37 * beam_mass, r = M / beam_mass;
+    tf_model *m = read_case(beam_case(buf, sizeof buf, 12.5, "fixed", "pin", 0, M));
+    double ref[64];
+    size_t nr = 0;
+    /* roots of the tip-mass equation: one in each ((i-1) pi, i pi), i >= 1 */
+    for (int i = 1; i <= 24; i++) {
+        double lo = (i - 1) * TF_PI + 1e-9, hi = i * TF_PI - 1e-9;
+        if (eq_cf_tip(lo, &r) * eq_cf_tip(hi, &r) < 0) ref[nr++] = f_bend(root_near(eq_cf_tip, &r, lo, hi));
+    }
+    for (int k = 0; k < 8; k++) ref[nr++] = f_axial(root_near(eq_ax_tip, &r, k * TF_PI + 1e-12, k * TF_PI + TF_PI / 2));
+    qsort(ref, nr, sizeof *ref, cmp_double);
+    assert_true(nr >= 16);
+    double f[16];
+    assert_int_equal(solve(m, TF_METHOD_TMM, 16, 1e-13, 0, f, NULL), 16);
+    check_against(f, ref, 16, 1e-10);
+    tf_model_free(m);
+}
+
+/* ---- invariants ------------------------------------------------------------ */
+/* A four-bar with a welded arm and a slider-free set of features: lumped
+ * masses, a rotary inertia, a spring, a drive with stiffness. */
+static char *fourbar_case(char *buf, size_t n, double sx, double s, double escale, double rot_deg)
+{
+    /* positions transformed: mirror x by sx (+1/-1), rotate, scale by s */
+    static const double P[5][2] = { { 0, 0 }, { 0.051, 0.012 }, { 0.262, 0.104 }, { 0.251, -0.003 },
+                                    { 0.33, 0.21 } };
+    double q[5][2], a = rot_deg * TF_PI / 180.0;
+    for (int i = 0; i < 5; i++) {
+        double x = sx * P[i][0], y = P[i][1];
+        q[i][0] = s * (cos(a) * x - sin(a) * y);
+        q[i][1] = s * (sin(a) * x + cos(a) * y);
+    }
+    double s2 = s * s, s3 = s2 * s, s4 = s2 * s2, s5 = s4 * s;
+    snprintf(buf, n,
+             "material, steel, %.17g, 7812\n"
+             "section, rod, %.17g, %.17g\n"
+             "section, arm, %.17g, %.17g\n"
+             "joint, O2, %.17g, %.17g\n"
+             "joint, A, %.17g, %.17g, %.17g\n"
+             "joint, B, %.17g, %.17g, %.17g, %.17g\n"
+             "joint, O4, %.17g, %.17g\n"
+             "joint, C, %.17g, %.17g, %.17g\n"
+             "ground, O2, O4\n"
+             "link, crank, O2, A, steel, rod, fixed, pin\n"
+             "link, coupler, A, B, steel, rod, pin, fixed\n"
+             "link, rocker, B, O4, steel, rod\n"
+             "link, arm, B, C, steel, arm, fixed, pin\n"
+             "drive, crank, O2, %.17g\n"
+             "spring, C, %.17g, %.17g\n",
+             2.06e11 * escale, 1.03e-4 * s2, 8.41e-10 * s4, 0.6e-4 * s2, 3.1e-10 * s4,
+             q[0][0], q[0][1], q[1][0], q[1][1], 0.021 * s3, q[2][0], q[2][1], 0.017 * s3,
+             2.3e-6 * s5, q[3][0], q[3][1], q[4][0], q[4][1], 0.011 * s3,
+             /* torsional spring: N m/rad ~ E s^3 ; translational N/m ~ E s */
+             5.2e4 * escale * s3, 3.1e5 * escale * s, 3.1e5 * escale * s);
+    return buf;
+}
+
+static void fourbar_freqs(double sx, double s, double escale, double rot, double *f, size_t n)
+{
+    char buf[4096];
+    tf_model *m = read_case(fourbar_case(buf, sizeof buf, sx, s, escale, rot));
+    assert_int_equal(solve(m, TF_METHOD_TMM, n, 1e-13, 0, f, NULL), n);
+    tf_model_free(m);
+}
+
+static void test_tmm_invariants_mirror_rotation_scaling_similarity(void **state)
+{
+    (void)state;
+    enum { N = 8 };
+    double f0[N], fm[N], fr[N], fe[N], fs[N];
+    fourbar_freqs(1, 1, 1, 0, f0, N);
+    fourbar_freqs(-1, 1, 1, 0, fm, N);
+    fourbar_freqs(1, 1, 1, 117.0, fr, N);
+    fourbar_freqs(1, 1, 2.25, 0, fe, N);
+    fourbar_freqs(1, 1.7, 1, 0, fs, N);
+    for (size_t i = 0; i < N; i++) {
+        assert_close(fm[i], f0[i], 1e-11, 0);
+        assert_close(fr[i], f0[i], 1e-11, 0);
+        assert_close(fe[i], f0[i] * 1.5, 1e-11, 0);          /* sqrt(2.25) */
+        assert_close(fs[i], f0[i] / 1.7, 1e-11, 0);
+    }
+}
+
+/* ---- repeated roots -------------------------------------------------------- */
+/* Three identical arms welded at a free hub at 120 deg, each pinned to ground
+ * at its tip: the C3v symmetry gives double frequencies (E modes) exactly. */
+static char *star3(char *buf, size_t n)
+{
+    double r = 0.3271, c = cos(2 * TF_PI / 3), sn = sin(2 * TF_PI / 3);
+    snprintf(buf, n,
+             "material, st, 2.11e11, 7850\n"
+             "section, s, 1.7e-4, 1.9e-9\n"
+             "joint, H, 0, 0, 0.13\n"
+             "joint, T1, %.17g, 0\n"
+             "joint, T2, %.17g, %.17g\n"
+             "joint, T3, %.17g, %.17g\n"
+             "ground, T1, T2, T3\n"
+             "link, a1, H, T1, st, s, fixed, pin\n"
+             "link, a2, H, T2, st, s, fixed, pin\n"
+             "link, a3, H, T3, st, s, fixed, pin\n",
+             r, r * c, r * sn, r * c, -r * sn);
+    return buf;
+}
+
+static void test_tmm_symmetric_star_gives_double_roots_with_multiplicity(void **state)
+{
+    (void)state;
+    char buf[2048];
+    tf_model *m = read_case(star3(buf, sizeof buf));
+    enum { N = 12 };
+    double f[N], g[N];
+    assert_int_equal(solve(m, TF_METHOD_TMM, N, 1e-13, 0, f, NULL), N);
+    /* the FEM must see the same spectrum, doubles included */
+    assert_int_equal(solve(m, TF_METHOD_FEM, N, 0, 32, g, NULL), N);
+    size_t ndouble = 0;
+    for (size_t i = 0; i + 1 < N; i++)
+        if (fabs(f[i + 1] - f[i]) <= 1e-11 * f[i]) ndouble++;
+    assert_true(ndouble >= 3);
+    for (size_t i = 0; i < N; i++) assert_close(g[i], f[i], 1e-4, 0);
+    /* the count sees the multiplicity: between a double root and its
+     * neighbours the count jumps by two */
+    tf_tmm *w = tf_tmm_alloc(m);
+    tf_config *c = tf_config_alloc(m);
+    tf_config_reference(m, c);
+    tf_tmm_set_config(w, c);
+    for (size_t i = 0; i + 1 < N; i++) {
+        if (!(fabs(f[i + 1] - f[i]) <= 1e-11 * f[i])) continue;
+        size_t lo = 0, hi = 0;
+        double om = 2 * TF_PI * f[i];
+        tf_tmm_plan(w, om * 1.01);
+        assert_int_equal(tf_tmm_eval(w, om * (1 - 1e-7), &lo, NULL, NULL), TF_OK);
+        assert_int_equal(tf_tmm_eval(w, om * (1 + 1e-7), &hi, NULL, NULL), TF_OK);
+        assert_int_equal(hi - lo, 2);
+        i++;
+    }
+    tf_config_free(c);
+    tf_tmm_free(w);
+    tf_model_free(m);
+}
+
+/* ---- the count --------------------------------------------------------------- */
+static void test_tmm_count_is_monotone_and_matches_the_roots(void **state)
+{
+    (void)state;
+    char buf[4096];
+    tf_model *m = read_case(fourbar_case(buf, sizeof buf, 1, 1, 1, 0));
+    enum { N = 10 };
+    double f[N];
+    assert_int_equal(solve(m, TF_METHOD_TMM, N, 1e-12, 0, f, NULL), N);
+    tf_tmm *w = tf_tmm_alloc(m);
+    tf_config *c = tf_config_alloc(m);
+    tf_config_reference(m, c);
+    tf_tmm_set_config(w, c);
+    double top = 2 * TF_PI * f[N - 1] * 1.05;
+    size_t prev = 0;
+    for (int i = 1; i <= 400; i++) {
+        double om = top * i / 400.0;
+        size_t cnt;
+        tf_tmm_plan(w, om);
+        assert_int_equal(tf_tmm_eval(w, om, &cnt, NULL, NULL), TF_OK);
+        assert_true(cnt >= prev);
+        size_t below = 0;
+        for (size_t j = 0; j < N; j++)
+            if (2 * TF_PI * f[j] < om) below++;
+        if (om < 2 * TF_PI * f[N - 1]) assert_int_equal(cnt, below);
+        prev = cnt;
+    }
+    tf_config_free(c);
+    tf_tmm_free(w);
+    tf_model_free(m);
+}
+
+/* The determinant's sign changes at each simple root under one plan. */
+static void test_tmm_determinant_changes_sign_at_simple_roots(void **state)
+{
+    (void)state;
+    char buf[4096];
+    tf_model *m = read_case(fourbar_case(buf, sizeof buf, 1, 1, 1, 0));
+    enum { N = 6 };
+    double f[N];
+    assert_int_equal(solve(m, TF_METHOD_TMM, N, 1e-13, 0, f, NULL), N);
+    tf_tmm *w = tf_tmm_alloc(m);
+    tf_config *c = tf_config_alloc(m);
+    tf_config_reference(m, c);
+    tf_tmm_set_config(w, c);
+    tf_tmm_plan(w, 2 * TF_PI * f[N - 1] * 1.1);
+    for (size_t i = 0; i < N; i++) {
+        int s1, s2;
+        double om = 2 * TF_PI * f[i];
+        assert_int_equal(tf_tmm_eval(w, om * (1 - 1e-9), NULL, &s1, NULL), TF_OK);
+        assert_int_equal(tf_tmm_eval(w, om * (1 + 1e-9), NULL, &s2, NULL), TF_OK);
+        assert_int_equal(s1 * s2, -1);
+    }
+    tf_config_free(c);
+    tf_tmm_free(w);
+    tf_model_free(m);
+}
+
+/* Zero-frequency modes are counted apart: a free-free beam has three. */
+static void test_tmm_free_free_beam_has_three_zero_modes_and_closed_form(void **state)
+{
+    (void)state;
+    char buf[1024];
+    snprintf(buf, sizeof buf,
+             "material, st, %.17g, %.17g\nsection, s, %.17g, %.17g\n"
+             "joint, A, 0, 0\njoint, B, %.17g, 0\nlink, beam, A, B, st, s, fixed, fixed\n",
+             E_, RHO_, A_, I_, L_);
+    tf_model *m = read_case(buf);
+    double f[4];
+    size_t nz;
+    assert_int_equal(solve(m, TF_METHOD_TMM, 4, 1e-13, 0, f, &nz), 4);
+    assert_int_equal(nz, 3);
+    /* free-free bending has the clamped-clamped lambdas (cos cosh = 1) */
+    for (int i = 0; i < 4; i++) {
+        double ref = f_bend(root_near(eq_cc, NULL, (i + 1.5) * TF_PI - 1.2, (i + 1.5) * TF_PI + 1.2));
+        assert_close(f[i], ref, 1e-10, 0);
+    }
+    tf_model_free(m);
+}
+
+/* ---- against the finite element model ------------------------------------- */
+static void test_tmm_agrees_with_fem_on_a_branched_linkage(void **state)
+{
+    (void)state;
+    char buf[4096];
+    tf_model *m = read_case(fourbar_case(buf, sizeof buf, 1, 1, 1, 0));
+    enum { N = 6 };
+    double f[N], g32[N];
+    assert_int_equal(solve(m, TF_METHOD_TMM, N, 1e-12, 0, f, NULL), N);
+    assert_int_equal(solve(m, TF_METHOD_FEM, N, 0, 32, g32, NULL), N);
+    for (size_t i = 0; i < N; i++) {
+        assert_true(g32[i] >= f[i] * (1 - 1e-12)); /* consistent mass: from above */
+        assert_close(g32[i], f[i], 1e-4, 0);
+    }
+    tf_model_free(m);
+}
+
+int main(void)
+{
+    gsl_set_error_handler_off();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_tmm_cantilever_matches_closed_form_first_20_modes),
+        cmocka_unit_test(test_tmm_clamped_clamped_matches_closed_form_first_20_modes),
+        cmocka_unit_test(test_tmm_pinned_pinned_matches_closed_form_first_20_modes),
+        cmocka_unit_test(test_tmm_cantilever_with_tip_mass_matches_closed_form),
+        cmocka_unit_test(test_tmm_invariants_mirror_rotation_scaling_similarity),
+        cmocka_unit_test(test_tmm_symmetric_star_gives_double_roots_with_multiplicity),
+        cmocka_unit_test(test_tmm_count_is_monotone_and_matches_the_roots),
+        cmocka_unit_test(test_tmm_determinant_changes_sign_at_simple_roots),
+        cmocka_unit_test(test_tmm_free_free_beam_has_three_zero_modes_and_closed_form),
+        cmocka_unit_test(test_tmm_agrees_with_fem_on_a_branched_linkage),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
