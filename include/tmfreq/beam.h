@@ -63,4 +63,40 @@ size_t tf_beam_cc_count(const tf_beam *b, double omega, double L);
 double tf_beam_beta(const tf_beam *b, double omega);
 double tf_beam_kaxial(const tf_beam *b, double omega);
 
+/* Implementation notes (src/beam.c; added by the beam module, the API above
+ * is unchanged).
+ *
+ * Preconditions: EA > 0, EI > 0, mu >= 0, kGA >= 0, rhoI >= 0, L > 0; h may
+ * be negative (F(-h) = F(h)^-1) and omega of either sign (only omega^2 and
+ * |omega| enter).
+ *
+ * tf_beam_field: F = exp(A h) = c0 I + s0 B + c1 B^2 + s1 B^3 on the bending
+ *   block B (Cayley-Hamilton / Lagrange-Sylvester with the two roots of the
+ *   biquadratic), coefficients written as weighted means of positive entire
+ *   functions (no cancellation), series below beta h = 3.  Measured against
+ *   60-digit references: every entry within about 1e-15 of the entries'
+ *   scale, and never worse than the change that one ulp of omega causes
+ *   (~beta h ulps); exact at omega = 0; continuous through omega_c.  Entries
+ *   grow like cosh(beta h) and overflow beyond beta h ~ 710: keep segments
+ *   short (DESIGN.md).  For Timoshenko members the hyperbolic wave number
+ *   a <= beta (a^2 = beta^4 (1 - omega^2/omega_c^2)/b^2, b >= beta), so
+ *   segments sized with tf_beam_beta bound the growth as well; the second
+ *   wave number b > beta is trigonometric and causes no growth.
+ *
+ * tf_beam_dsm: Euler-Bernoulli: closed forms divided by cosh(lambda), power
+ *   series in lambda^4 below lambda = 1.5 (about 1e-15 per entry, any
+ *   lambda).  Timoshenko / Rayleigh / shear beams: from the field-matrix
+ *   blocks over the whole member while the hyperbolic wave number a has
+ *   a L <= 1.2 (and always above omega_c, where nothing grows), otherwise
+ *   from the decaying exponential basis e^{-ax}, e^{-a(L-x)} with the two
+ *   trigonometric solutions, K = Y X^-1 by a pivoted 4x4 solve (no overflow
+ *   for any L).  Symmetric by construction.
+ *
+ * tf_beam_cc_count: axial #{n: n pi < k L}.  Euler-Bernoulli: the
+ *   Wittrick-Williams formula.  Timoshenko: J_cc = J_pp - s{K_psipsi}
+ *   (the W-W theorem applied to the pinned-pinned member), with J_pp in
+ *   closed form from the two wave numbers, including the shear mode
+ *   w = 0, psi = const at omega_c (see the comment in the source).
+ */
+
 #endif
