@@ -84,9 +84,15 @@ demo: deps
 	@$(MAKE) --no-print-directory all
 	@sh scripts/demo.sh $(BIN)
 
+BENCHBIN := $(BUILD)/bench/bench_sweep
+
+$(BUILD)/bench/%: bench/%.c $(LIB)
+	@mkdir -p $(BUILD)/bench
+	$(CC) $(ALLCFLAGS) -o $@ $< $(LIB) $(LDSAN) $(LDFLAGS) $(LIBS)
+
 bench: deps
-	@$(MAKE) --no-print-directory all
-	@sh scripts/bench.sh $(BIN)
+	@$(MAKE) --no-print-directory all $(BENCHBIN)
+	@sh scripts/bench.sh $(BUILD)
 
 lint:
 	@sh scripts/lint.sh

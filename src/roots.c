@@ -16,8 +16,9 @@
 typedef struct {
     double om;
     long n;        /* count of non-zero roots below om */
-    int sign;
+    int sign;      /* of Delta, under the plan `plan`  */
     double logabs;
+    double plan;   /* omega_max of the plan it was evaluated under */
 } point;
 
 typedef struct {
@@ -29,16 +30,14 @@ typedef struct {
     size_t max_evals;
     tf_status err;
     tf_diag *d;
+    double cur_plan;   /* the plan in force (0: none yet) */
 } search;
 
-/* Evaluate at om.  replan: first fix the discretisation for om itself (the
- * most accurate for a count, which any valid plan gives exactly); Brent's
- * evaluations instead keep the plan of their bracket, so that the sign of
+/* Evaluate at om under the plan for plan_om (>= om).  A count is exact
+ * under any valid plan and most accurate under the plan for om itself;
+ * Brent's evaluations keep the plan of their bracket, so that the sign of
  * Delta is consistent within it. */
-static int eval_point_plan(search *s, double om, point *p, int replan);
-static int eval_point(search *s, double om, point *p) { return eval_point_plan(s, om, p, 1); }
-
-static int eval_point_plan(search *s, double om, point *p, int replan)
+static int eval_at(search *s, double om, double plan_om, point *p)
 {
     size_t c = 0;
     int sg = 0;
@@ -49,7 +48,10 @@ static int eval_point_plan(search *s, double om, point *p, int replan)
         return 0;
     }
     s->st.nevals++;
-    if (replan) s->f->plan(s->f->ctx, om);
+    if (plan_om != s->cur_plan) {
+        s->f->plan(s->f->ctx, plan_om);
+        s->cur_plan = plan_om;
+    }
     tf_status st = s->f->eval(s->f->ctx, om, &c, &sg, &lg);
     if (st != TF_OK) {
         s->err = tf_diag_set(s->d, st, 0, "frequency function failed at omega = %.6g rad/s", om);
@@ -65,8 +67,11 @@ static int eval_point_plan(search *s, double om, point *p, int replan)
     p->n = (long)(c - s->o->nzero);
     p->sign = sg;
     p->logabs = lg;
+    p->plan = plan_om;
     return 1;
 }
+
+static int eval_point(search *s, double om, point *p) { return eval_at(s, om, om, p); }
 
 static void emit(search *s, double om, long mult)
 {
@@ -83,7 +88,8 @@ typedef struct {
     search *s;
     double lref;
     int failed;
-    point ends[2]; /* the bracket's ends, already evaluated under its plan */
+    double plan;   /* the bracket's plan */
+    point ends[2]; /* the bracket's ends, already evaluated under it */
 } brent_ctx;
 
 static double brent_value(const brent_ctx *b, const point *p)
@@ -100,7 +106,7 @@ static double brent_fn(double om, void *vp)
     point p;
     for (int i = 0; i < 2; i++)
         if (om == b->ends[i].om) return brent_value(b, &b->ends[i]);
-    if (b->failed || !eval_point_plan(b->s, om, &p, 0)) {
+    if (b->failed || !eval_at(b->s, om, b->plan, &p)) {
         b->failed = 1;
         return 0.0; /* stops the solver at once */
     }
@@ -112,11 +118,14 @@ static double brent_fn(double om, void *vp)
  * used (no sign change), -1 on failure. */
 static int refine_brent(search *s, const point *a, const point *b, double *root)
 {
-    point pa, pb;
-    s->f->plan(s->f->ctx, b->om);
-    if (!eval_point_plan(s, a->om, &pa, 0) || !eval_point_plan(s, b->om, &pb, 0)) return -1;
+    point pa = *a, pb = *b;
+    double plan = a->plan;
+    if (!(a->plan == b->plan && b->plan >= b->om)) {
+        plan = b->om;
+        if (!eval_at(s, a->om, plan, &pa) || !eval_at(s, b->om, plan, &pb)) return -1;
+    }
     if (pa.sign * pb.sign >= 0) return 0;
-    brent_ctx bc = { s, pa.logabs > pb.logabs ? pa.logabs : pb.logabs, 0, { pa, pb } };
+    brent_ctx bc = { s, pa.logabs > pb.logabs ? pa.logabs : pb.logabs, 0, plan, { pa, pb } };
     gsl_function F = { brent_fn, &bc };
     gsl_root_fsolver *so = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (!so) {
@@ -199,37 +208,14 @@ tf_status tf_roots_find(const tf_freqfun *f, const tf_roots_opts *o, double *ome
     s.want = o->omega_max > 0 ? (size_t)-1 : o->nmodes;
     *nfound = 0;
 
-    /* the upper bound */
-    double top;
-    point ptop;
+    point prev = { 0.0, 0, 0, 0.0, 0.0 }, ptop;
+    int ok = 1, have_top = 0;
     if (o->omega_max > 0) {
-        top = o->omega_max;
-        f->plan(f->ctx, top);
-        if (!eval_point(&s, top, &ptop)) return s.err;
-    } else {
-        top = o->omega_start > 0 ? o->omega_start : 1.0;
-        if (o->guess && o->nguess >= o->nmodes && o->nmodes > 0) {
-            double g = o->guess[o->nmodes - 1] * (1 + 4 * (o->guess_rel > 0 ? o->guess_rel : 1e-3));
-            if (g > 0) top = g;
-        }
-        int grown = 0;
-        for (;;) {
-            f->plan(f->ctx, top);
-            if (!eval_point(&s, top, &ptop)) return s.err;
-            if ((size_t)ptop.n >= o->nmodes) break;
-            if (++grown > TF_ROOTS_MAX_GROW || !isfinite(top * TF_ROOTS_GROW))
-                return tf_diag_set(d, TF_ERR_NUMERIC, 0,
-                                   "root search: found only %ld of %zu frequencies below %.6g rad/s",
-                                   ptop.n, o->nmodes, top);
-            top *= TF_ROOTS_GROW;
-        }
+        if (!eval_point(&s, o->omega_max, &ptop)) return s.err;
+        have_top = 1;
     }
-    s.st.omega_top = top;
-
-    /* the starting points: 0, the brackets around guesses, top */
-    point p0 = { 0.0, 0, 0, 0.0 };
-    point prev = p0;
-    int ok = 1;
+    /* brackets around the predicted roots, both ends under the bracket's
+     * plan so that Brent can use them as they are */
     if (o->guess && o->nguess > 0 && o->guess_rel > 0) {
         for (size_t i = 0; i < o->nguess && ok && s.nout < s.want; i++) {
             double lo = o->guess[i] * (1 - o->guess_rel), hi = o->guess[i] * (1 + o->guess_rel);
@@ -239,20 +225,39 @@ tf_status tf_roots_find(const tf_freqfun *f, const tf_roots_opts *o, double *ome
                 if (hi > mid) hi = mid;
             }
             if (lo < prev.om) lo = prev.om;
-            if (hi >= top) break;
+            if (!(hi > lo) || (have_top && hi >= ptop.om)) break;
             point pl, ph;
             if (lo > prev.om) {
-                if (!eval_point(&s, lo, &pl)) return s.err;
+                if (!eval_at(&s, lo, hi, &pl)) return s.err;
                 ok = solve(&s, &prev, &pl, 0);
                 prev = pl;
             }
             if (!ok) break;
-            if (!eval_point(&s, hi, &ph)) return s.err;
+            if (!eval_at(&s, hi, hi, &ph)) return s.err;
             ok = solve(&s, &prev, &ph, 0);
             prev = ph;
         }
     }
-    if (ok && s.nout < s.want) ok = solve(&s, &prev, &ptop, 0);
+    if (ok && s.nout < s.want && !have_top) {
+        /* the upper bound: grow until the count covers the wanted modes,
+         * solving each stretch on the way */
+        double top = prev.om > 0 ? prev.om * TF_ROOTS_GROW
+                                 : (o->omega_start > 0 ? o->omega_start : 1.0);
+        for (int grown = 0; ok && s.nout < s.want; grown++) {
+            if (grown > TF_ROOTS_MAX_GROW || !isfinite(top))
+                return tf_diag_set(d, TF_ERR_NUMERIC, 0,
+                                   "root search: found only %zu of %zu frequencies below %.6g rad/s",
+                                   s.nout, o->nmodes, top);
+            if (!eval_point(&s, top, &ptop)) return s.err;
+            ok = solve(&s, &prev, &ptop, 0);
+            prev = ptop;
+            top *= TF_ROOTS_GROW;
+        }
+        s.st.omega_top = prev.om;
+    } else if (ok && s.nout < s.want) {
+        ok = solve(&s, &prev, &ptop, 0);
+        s.st.omega_top = ptop.om;
+    }
     if (!ok) return s.err;
     if (s.nout > cap) {
         *nfound = s.nout;

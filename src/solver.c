@@ -3,14 +3,18 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "tmfreq/fem.h"
 #include "tmfreq/tmm.h"
 
 /* Singular value threshold of the rigid-motion count (kinematics.h). */
 #define TF_SOLVER_ZERO_RTOL 1e-9
-/* Relative half-width of the brackets around predicted roots. */
+/* Relative half-width of the brackets around predicted roots: without a
+ * history, and the bounds of the one estimated from the history. */
 #define TF_SOLVER_GUESS_REL 2e-3
+#define TF_SOLVER_GUESS_MIN 1e-7
+#define TF_SOLVER_HIST 3 /* past results kept for extrapolation */
 
 struct tf_solver {
     const tf_model *m;
@@ -19,6 +23,9 @@ struct tf_solver {
     tf_roots_stats st;
     double *omega;
     size_t ncap;
+    /* continuation: the last results (Hz), newest first */
+    double *hist[TF_SOLVER_HIST];
+    size_t nhist, hn;  /* results kept, frequencies in each */
 };
 
 static void plan_cb(void *ctx, double om) { tf_tmm_plan(ctx, om); }
@@ -45,6 +52,7 @@ void tf_solver_free(tf_solver *s)
     if (!s) return;
     tf_tmm_free(s->tmm);
     free(s->omega);
+    for (int i = 0; i < TF_SOLVER_HIST; i++) free(s->hist[i]);
     free(s);
 }
 
@@ -79,11 +87,39 @@ tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz
         s->omega = p;
         s->ncap = cap;
     }
+    /* Predicted roots: when the guess is our own last result, extrapolate
+     * along the history (linear, or quadratic with three results) and size
+     * the brackets from how far the last extrapolation would have missed. */
     double gbuf[64];
     size_t ng = 0;
+    double rel = TF_SOLVER_GUESS_REL;
+    int cont = guess_hz && nguess > 0 && s->nhist > 0 && nguess == s->hn &&
+               memcmp(guess_hz, s->hist[0], nguess * sizeof *guess_hz) == 0;
     if (guess_hz && nguess > 0) {
         ng = nguess < 64 ? nguess : 64;
-        for (size_t i = 0; i < ng; i++) gbuf[i] = 2 * TF_PI * guess_hz[i];
+        double miss = 0;
+        for (size_t i = 0; i < ng; i++) {
+            double g = guess_hz[i];
+            if (cont && s->nhist >= 2) {
+                double f1 = s->hist[0][i], f2 = s->hist[1][i];
+                g = 2 * f1 - f2;
+                double e = fabs(f1 - f2) / f1; /* what a constant guess misses by */
+                if (s->nhist >= 3) {
+                    double f3 = s->hist[2][i];
+                    g = 3 * f1 - 3 * f2 + f3;
+                    e = fabs(f1 - 2 * f2 + f3) / f1; /* what linear missed by */
+                }
+                if (e > miss) miss = e;
+            }
+            gbuf[i] = 2 * TF_PI * g;
+        }
+        if (cont && s->nhist >= 2) {
+            rel = 4 * miss;
+            if (rel < TF_SOLVER_GUESS_MIN) rel = TF_SOLVER_GUESS_MIN;
+            if (rel > TF_SOLVER_GUESS_REL) rel = TF_SOLVER_GUESS_REL;
+        }
+        for (size_t i = 1; i < ng; i++)
+            if (gbuf[i] < gbuf[i - 1]) gbuf[i] = gbuf[i - 1]; /* keep them ascending */
     }
     tf_freqfun f = { s->tmm, plan_cb, eval_cb };
     tf_roots_opts ro = { 0 };
@@ -94,9 +130,28 @@ tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz
     ro.omega_start = 1.0 / tf_tmm_time_scale(s->tmm);
     ro.guess = ng ? gbuf : NULL;
     ro.nguess = ng;
-    ro.guess_rel = TF_SOLVER_GUESS_REL;
+    ro.guess_rel = rel;
     st = tf_roots_find(&f, &ro, s->omega, cap, n, &s->st, d);
     if (st != TF_OK) return st;
     for (size_t i = 0; i < *n; i++) freq_hz[i] = s->omega[i] / (2 * TF_PI);
+    /* remember for continuation */
+    if (!cont || *n != s->hn) s->nhist = 0;
+    if (*n > 0 && *n <= 64) {
+        if (!s->hist[0] || s->hn < *n) {
+            for (int i = 0; i < TF_SOLVER_HIST; i++) {
+                double *p = realloc(s->hist[i], 64 * sizeof *p);
+                if (!p) { s->nhist = 0; return TF_OK; }
+                s->hist[i] = p;
+            }
+        }
+        double *last = s->hist[TF_SOLVER_HIST - 1];
+        for (int i = TF_SOLVER_HIST - 1; i > 0; i--) s->hist[i] = s->hist[i - 1];
+        s->hist[0] = last;
+        memcpy(last, freq_hz, *n * sizeof *freq_hz);
+        s->hn = *n;
+        if (s->nhist < TF_SOLVER_HIST) s->nhist++;
+    } else {
+        s->nhist = 0;
+    }
     return TF_OK;
 }

@@ -8,10 +8,17 @@
 #include "tmfreq/beam.h"
 #include "tmfreq/eig.h"
 
-/* Segment sizing: beta*h and k*h at the planned maximum frequency stay below
- * this (DESIGN.md: "beta*h below about 2"); clamped-clamped frequencies of a
- * segment start at beta*h = 4.730 (bending) and k*h = pi (axial). */
-#define TF_TMM_SEG_LAMBDA 2.0
+/* Segment sizing at the planned maximum frequency.  A segment's first
+ * clamped-clamped frequency is at beta*h = 4.730 (bending) and k*h = pi
+ * (axial; also the scale of the Timoshenko shear and rotary waves); we stay
+ * below both with a margin.  A plain transfer product over beta*h loses about
+ * 0.43*beta*h digits (DESIGN.md): beta*h <= 4 costs under two digits, and
+ * measured on a cantilever's first 30 modes (docs/stability.md) the roots
+ * stay within 5e-15 for limits from 1 to 4, while fewer segments make every
+ * evaluation cheaper.  The count adds the segments' own clamped-clamped
+ * counts anyway (tf_beam_cc_count), so it stays exact whatever the sizing. */
+#define TF_TMM_SEG_BENDING 4.0
+#define TF_TMM_SEG_WAVE 2.5
 #define TF_TMM_MAX_SEGMENTS 100000
 
 typedef struct {
@@ -180,21 +187,21 @@ double tf_tmm_plan_max(const tf_tmm *w) { return w->plan_max / w->t0; }
 
 size_t tf_tmm_total_dofs(const tf_tmm *w) { return w->ntot; }
 
-/* Largest wave number of a (scaled) beam at scaled omega. */
-static double wave_number(const tf_beam *b, double om)
+/* Segments a link needs at scaled omega. */
+static double segments_needed(const tf_beam *b, double om, double L)
 {
-    double kmax = tf_beam_beta(b, om);
-    double ka = tf_beam_kaxial(b, om);
-    if (ka > kmax) kmax = ka;
+    double n = tf_beam_beta(b, om) * L / TF_TMM_SEG_BENDING;
+    double kw = tf_beam_kaxial(b, om);
     if (b->kGA > 0) {
         double ks = om * sqrt(b->mu / b->kGA);
-        if (ks > kmax) kmax = ks;
+        if (ks > kw) kw = ks;
     }
     if (b->rhoI > 0) {
         double kr = om * sqrt(b->rhoI / b->EI);
-        if (kr > kmax) kmax = kr;
+        if (kr > kw) kw = kr;
     }
-    return kmax;
+    if (kw * L / TF_TMM_SEG_WAVE > n) n = kw * L / TF_TMM_SEG_WAVE;
+    return ceil(n);
 }
 
 void tf_tmm_plan(tf_tmm *w, double omega_max)
@@ -204,8 +211,7 @@ void tf_tmm_plan(tf_tmm *w, double omega_max)
     size_t n = w->ndof;
     for (size_t l = 0; l < w->nlink; l++) {
         tmm_link *k = &w->lk[l];
-        double lam = wave_number(&k->b, om) * k->L;
-        double ns = ceil(lam / TF_TMM_SEG_LAMBDA);
+        double ns = segments_needed(&k->b, om, k->L);
         if (!(ns >= 1)) ns = 1;
         if (ns > TF_TMM_MAX_SEGMENTS) ns = TF_TMM_MAX_SEGMENTS;
         k->nseg = (size_t)ns;
@@ -297,33 +303,41 @@ static void end_map_interior(size_t first, endmap *em)
     }
 }
 
-/* K[idx, idx] += Bt S B for a segment between ends L and R. */
+/* K[idx, idx] += Bt S B for a segment between ends L and R.  Each end map
+ * has the form B = [[b00 b01 0]; [b10 b11 0]; [0 0 1]] (a rotation of the
+ * translations, possibly onto a slider's guide), so the 6x6 product is done
+ * block by block on 3x3 blocks. */
 static void add_segment(double *K, size_t n, double S[6][6], const endmap *L, const endmap *R)
 {
-    double B[6][6] = { { 0 } };
-    long idx[6];
-    for (int i = 0; i < 3; i++) {
-        idx[i] = L->idx[i];
-        idx[3 + i] = R->idx[i];
-        for (int j = 0; j < 3; j++) {
-            B[i][j] = L->B[i][j];
-            B[3 + i][3 + j] = R->B[i][j];
-        }
-    }
-    double SB[6][6];
-    for (int i = 0; i < 6; i++)
-        for (int j = 0; j < 6; j++) {
-            double acc = 0;
-            for (int p = 0; p < 6; p++) acc += S[i][p] * B[p][j];
-            SB[i][j] = acc;
-        }
-    for (int i = 0; i < 6; i++) {
-        if (idx[i] < 0) continue;
-        for (int j = 0; j < 6; j++) {
-            if (idx[j] < 0) continue;
-            double acc = 0;
-            for (int p = 0; p < 6; p++) acc += B[p][i] * SB[p][j];
-            K[(size_t)idx[i] + (size_t)idx[j] * n] += acc;
+    const endmap *E[2] = { L, R };
+    for (int e = 0; e < 2; e++) {
+        const endmap *Me = E[e];
+        for (int f = 0; f < 2; f++) {
+            const endmap *Mf = E[f];
+            /* T = S_ef Bf (3x3) */
+            double T[3][3];
+            for (int i = 0; i < 3; i++) {
+                const double *row = &S[3 * e + i][3 * f];
+                T[i][0] = row[0] * Mf->B[0][0] + row[1] * Mf->B[1][0];
+                T[i][1] = row[0] * Mf->B[0][1] + row[1] * Mf->B[1][1];
+                T[i][2] = row[2];
+            }
+            /* Be^T T */
+            double Q[3][3];
+            for (int j = 0; j < 3; j++) {
+                Q[0][j] = Me->B[0][0] * T[0][j] + Me->B[1][0] * T[1][j];
+                Q[1][j] = Me->B[0][1] * T[0][j] + Me->B[1][1] * T[1][j];
+                Q[2][j] = T[2][j];
+            }
+            for (int i = 0; i < 3; i++) {
+                long gi = Me->idx[i];
+                if (gi < 0) continue;
+                for (int j = 0; j < 3; j++) {
+                    long gj = Mf->idx[j];
+                    if (gj < 0) continue;
+                    K[(size_t)gi + (size_t)gj * n] += Q[i][j];
+                }
+            }
         }
     }
 }
@@ -339,20 +353,30 @@ tf_status tf_tmm_eval(tf_tmm *w, double omega, size_t *count, int *sign, double 
     double *K = w->K;
     memset(K, 0, n * n * sizeof *K);
 
+    size_t j0 = 0;
     for (size_t l = 0; l < w->nlink; l++) {
         const tmm_link *k = &w->lk[l];
         double S[6][6];
         if (!segment_impedance(k, om, S)) return TF_ERR_INTERNAL;
-        endmap left, right;
-        end_map_joint(k, 0, &left);
-        for (size_t sgm = 0; sgm < k->nseg; sgm++) {
-            if (sgm + 1 == k->nseg)
-                end_map_joint(k, 1, &right);
-            else
-                end_map_interior(k->base + 3 * sgm, &right);
-            add_segment(K, n, S, &left, &right);
-            left = right;
+        /* Wittrick-Williams J0 of the segments (0 under a proper plan) */
+        j0 += k->nseg * tf_beam_cc_count(&k->b, om, k->L / (double)k->nseg);
+        endmap ja, jb, in;
+        end_map_joint(k, 0, &ja);
+        end_map_joint(k, 1, &jb);
+        if (k->nseg == 1) {
+            add_segment(K, n, S, &ja, &jb);
+            continue;
         }
+        end_map_interior(k->base, &in);
+        add_segment(K, n, S, &ja, &in);
+        /* segments between interior sections: local unknowns, no transform */
+        for (size_t sgm = 1; sgm + 1 < k->nseg; sgm++) {
+            double *Kb = K + (k->base + 3 * (sgm - 1)) * (n + 1);
+            for (size_t j = 0; j < 6; j++)
+                for (size_t i = 0; i < 6; i++) Kb[i + j * n] += S[i][j];
+        }
+        end_map_interior(k->base + 3 * (k->nseg - 2), &in);
+        add_segment(K, n, S, &in, &jb);
     }
     /* point matrices: lumped masses, springs, rotary inertias */
     const tf_model *m = w->m;
@@ -375,7 +399,7 @@ tf_status tf_tmm_eval(tf_tmm *w, double omega, size_t *count, int *sign, double 
         tf_status st = tf_eig_ldlt_inertia(n, K, n, w->ipiv, w->work, w->lwork, &cnt, &sg, &lg);
         if (st != TF_OK) return st;
     }
-    if (count) *count = cnt;
+    if (count) *count = cnt + j0;
     if (sign) *sign = sg;
     if (logabs) *logabs = lg;
     return TF_OK;
