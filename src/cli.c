@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "tmfreq/case.h"
+#include "tmfreq/critical.h"
 #include "tmfreq/kinematics.h"
 #include "tmfreq/model.h"
 #include "tmfreq/solver.h"
@@ -27,6 +28,8 @@
 #define DEFAULT_ELEMENTS 8
 #define DEFAULT_TOL 1e-10
 #define MAX_FREQ 100000 /* --fmax: at most this many frequencies per angle */
+#define SHAPE_POINTS 41 /* points per link in `shape` output */
+#define CRITICAL_STEPS 72 /* angles sampled over the cycle by `critical` without a sweep */
 
 static const char *prog = "tmfreq";
 
@@ -181,7 +184,10 @@ static int case_error(const opts *o, const tf_diag *d, long fallback_line)
 
 static int report(const opts *o, tf_status st, const tf_diag *d, long line, const char *what)
 {
-    if (st == TF_ERR_CASE) return case_error(o, d, line);
+    /* contract: another crank angle asked of a model that the crank angle
+     * does not determine is a bad case (exit 2, FILE:LINE) */
+    if (st == TF_ERR_CASE || (st == TF_ERR_USAGE && what && strcmp(what, "kinematics") == 0))
+        return case_error(o, d, line);
     if (st == TF_ERR_USAGE) {
         fprintf(stderr, "%s: %s: %s\n", prog, o->shown, d->msg);
         return EXIT_USAGE;
@@ -275,7 +281,8 @@ static int run_init(run_ctx *r, const opts *o, const tf_model *m, int want_fem)
     r->o = o;
     r->m = m;
     size_t modes = o->has_modes ? o->modes : (m->has_modes ? m->modes : DEFAULT_MODES);
-    tf_solver_opts so = { o->method, modes, o->has_fmax ? o->fmax : 0.0, o->tol, o->elements };
+    tf_method meth = want_fem ? TF_METHOD_TMM : o->method; /* compare: tmm beside fem */
+    tf_solver_opts so = { meth, modes, o->has_fmax ? o->fmax : 0.0, o->tol, o->elements };
     r->cap = o->has_fmax ? MAX_FREQ : modes;
     r->kin = tf_kin_alloc(m);
     r->cfg = tf_config_alloc(m);
@@ -359,7 +366,7 @@ static int place(run_ctx *r)
 
 static void print_num(double v)
 {
-    printf("%.15g", v);
+    printf("%.15g", v + 0.0); /* + 0.0: no "-0" */
 }
 
 static int cmd_freq(const opts *o, const tf_model *m)
@@ -454,7 +461,31 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
         if (!tf_kin_angle_determines(k) && !(sr.n == 1 && sr.from == tf_kin_reference_angle(k))) {
             tf_diag d;
             tf_kin_at(k, sr.from, r.cfg, &d);
-            rc = report(o, TF_ERR_USAGE, &d, line, NULL);
+            rc = report(o, TF_ERR_USAGE, &d, line, "kinematics");
+            run_free(&r);
+            return rc;
+        }
+    }
+    if (!single) {
+        /* A bad case never yields numbers: where the crank cannot turn fully,
+         * walk the whole sweep's kinematics first, so that an unreachable
+         * angle is reported before any row is printed. */
+        tf_diag d = { 0, "" };
+        int full = 1;
+        double lo, hi;
+        tf_status st = tf_kin_range(r.kin, &full, &lo, &hi, &d);
+        if (st == TF_OK && !full) {
+            tf_kin *dry = tf_kin_alloc(m);
+            tf_config *dc = tf_config_alloc(m);
+            if (!dry || !dc) st = tf_diag_set(&d, TF_ERR_NOMEM, 0, "out of memory");
+            for (size_t i = 0; st == TF_OK && i < sr.n; i++)
+                st = i == 0 ? tf_kin_at(dry, sweep_at(&sr, 0), dc, &d)
+                            : tf_kin_step(dry, sweep_at(&sr, i), dc, &d);
+            tf_kin_free(dry);
+            tf_config_free(dc);
+        }
+        if (st != TF_OK) {
+            rc = report(o, st, &d, line, "kinematics");
             run_free(&r);
             return rc;
         }
@@ -558,6 +589,119 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
     }
     free(rows);
     free(rown);
+    run_free(&r);
+    return rc;
+}
+
+/* ---- shape ---------------------------------------------------------------- */
+static int cmd_shape(const opts *o, const tf_model *m)
+{
+    run_ctx r;
+    int rc = run_init(&r, o, m, 0);
+    if (!rc) rc = place(&r);
+    tf_shape_point *pts = NULL;
+    if (!rc) {
+        pts = malloc(m->nlink * SHAPE_POINTS * sizeof *pts);
+        if (!pts) {
+            fprintf(stderr, "%s: out of memory\n", prog);
+            rc = EXIT_INTERNAL;
+        }
+    }
+    if (!rc) {
+        tf_diag d = { 0, "" };
+        double f = 0;
+        tf_status st = tf_solver_shape(r.sol, r.cfg, o->mode, SHAPE_POINTS, pts, &f, &d);
+        if (st != TF_OK) {
+            fprintf(stderr, "%s: %s: crank angle %.10g deg: method %s: %s\n", prog, o->shown,
+                    r.cfg->crank_deg, o->method == TF_METHOD_FEM ? "fem" : "tmm", d.msg);
+            rc = exit_of(st == TF_ERR_USAGE ? TF_ERR_USAGE : TF_ERR_NUMERIC);
+        } else {
+            fprintf(stderr, "%s: mode %zu: %.12g Hz\n", o->shown, o->mode, f);
+            printf("link,s,x,y,dx,dy\n");
+            for (size_t i = 0; i < m->nlink * SHAPE_POINTS; i++) {
+                const tf_shape_point *p = &pts[i];
+                printf("%s,%.15g,%.15g,%.15g,%.15g,%.15g\n", m->link[p->link].name, p->s + 0.0,
+                       p->x + 0.0, p->y + 0.0, p->dx + 0.0, p->dy + 0.0);
+            }
+        }
+    }
+    free(pts);
+    run_free(&r);
+    return rc;
+}
+
+/* ---- critical --------------------------------------------------------------- */
+static int cmd_critical(const opts *o, const tf_model *m)
+{
+    run_ctx r;
+    int rc = run_init(&r, o, m, 0);
+    if (rc) {
+        run_free(&r);
+        return rc;
+    }
+    size_t nm = r.cap;
+    double *fmin = malloc(nm * sizeof *fmin), *fmax = malloc(nm * sizeof *fmax);
+    tf_band *bands = malloc(nm * o->harmonics * sizeof *bands);
+    if (!fmin || !fmax || !bands) {
+        fprintf(stderr, "%s: out of memory\n", prog);
+        rc = EXIT_INTERNAL;
+    }
+    sweep_range sr = { 0, 0, 1, 1 };
+    long line = m->drive.line;
+    int moving = !rc && m->drive.present && tf_kin_angle_determines(r.kin);
+    if (moving) {
+        if (o->has_from || o->has_to || o->has_step || m->has_sweep) {
+            rc = sweep_angles(o, m, &sr, &line);
+        } else {
+            tf_diag d = { 0, "" };
+            int full = 0;
+            double lo = 0, hi = 0;
+            tf_status st = tf_kin_range(r.kin, &full, &lo, &hi, &d);
+            if (st != TF_OK) rc = report(o, st, &d, line, "kinematics");
+            double a0 = tf_kin_reference_angle(r.kin);
+            if (full) { lo = a0; hi = a0 + 360.0; }
+            sr.from = lo;
+            sr.to = hi;
+            sr.step = (hi - lo) / CRITICAL_STEPS;
+            sr.n = CRITICAL_STEPS + 1;
+        }
+    }
+    size_t nseen = 0;
+    for (size_t i = 0; !rc && i < (moving ? sr.n : 1); i++) {
+        tf_diag d = { 0, "" };
+        if (moving) {
+            double a = sweep_at(&sr, i);
+            tf_status st = i == 0 ? tf_kin_at(r.kin, a, r.cfg, &d) : tf_kin_step(r.kin, a, r.cfg, &d);
+            if (st != TF_OK) {
+                rc = report(o, st, &d, line, "kinematics");
+                break;
+            }
+        } else {
+            rc = place(&r);
+            if (rc) break;
+        }
+        size_t n = 0;
+        rc = solve_here(&r, r.sol, r.f, &n, 1);
+        if (rc) break;
+        if (i == 0) nseen = n;
+        if (n < nseen) nseen = n;
+        for (size_t j = 0; j < n && j < nm; j++) {
+            if (i == 0 || r.f[j] < fmin[j]) fmin[j] = r.f[j];
+            if (i == 0 || r.f[j] > fmax[j]) fmax[j] = r.f[j];
+        }
+        memcpy(r.prev, r.f, n * sizeof *r.f);
+        r.nprev = n;
+    }
+    if (!rc) {
+        size_t nb = tf_critical_bands(nseen, fmin, fmax, o->harmonics, o->rpm_lo, o->rpm_hi, bands);
+        printf("mode,harmonic,rpm_low,rpm_high\n");
+        for (size_t i = 0; i < nb; i++)
+            printf("%zu,%zu,%.15g,%.15g\n", bands[i].mode, bands[i].harmonic, bands[i].rpm_low,
+                   bands[i].rpm_high);
+    }
+    free(fmin);
+    free(fmax);
+    free(bands);
     run_free(&r);
     return rc;
 }
@@ -727,12 +871,10 @@ int tf_cli_main(int argc, char **argv)
     else if (strcmp(o.cmd, "freq") == 0) rc = cmd_freq(&o, m);
     else if (strcmp(o.cmd, "sweep") == 0) rc = cmd_sweep_like(&o, m, 0);
     else if (strcmp(o.cmd, "compare") == 0) rc = cmd_sweep_like(&o, m, 1);
-    else {
-        fprintf(stderr, "%s: '%s' is not implemented yet\n", prog, o.cmd);
-        rc = EXIT_USAGE;
-    }
+    else if (strcmp(o.cmd, "shape") == 0) rc = cmd_shape(&o, m);
+    else rc = cmd_critical(&o, m);
     tf_model_free(m);
-    if (fflush(stdout) != 0 && !rc) {
+    if ((fflush(stdout) != 0 || ferror(stdout)) && !rc) {
         fprintf(stderr, "%s: write error: %s\n", prog, strerror(errno));
         rc = EXIT_INTERNAL;
     }

@@ -163,3 +163,36 @@ tf_status tf_eig_ldlt_solve(size_t n, const double *A, size_t lda, const int *ip
             return TF_ERR_NUMERIC;
     return TF_OK;
 }
+
+/* Added for fem.c (shift-invert refinement on a band-ordered matrix). */
+tf_status tf_eig_band_lu(size_t n, size_t kl, size_t ku, double *AB, size_t ldab, int *ipiv,
+                         int *singular)
+{
+    if (!AB || !ipiv || !singular || n == 0 || kl >= n || ku >= n || !fits_int(n) ||
+        !fits_int(ldab) || ldab < 2 * kl + ku + 1)
+        return TF_ERR_INTERNAL;
+    lapack_int info = LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n,
+                                          (lapack_int)kl, (lapack_int)ku, AB, (lapack_int)ldab,
+                                          ipiv);
+    if (info < 0)
+        return TF_ERR_INTERNAL;
+    *singular = info > 0;
+    return TF_OK;
+}
+
+tf_status tf_eig_band_solve(size_t n, size_t kl, size_t ku, const double *AB, size_t ldab,
+                            const int *ipiv, double *b)
+{
+    if (!AB || !ipiv || !b || n == 0 || kl >= n || ku >= n || !fits_int(n) ||
+        !fits_int(ldab) || ldab < 2 * kl + ku + 1)
+        return TF_ERR_INTERNAL;
+    lapack_int info = LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)n, (lapack_int)kl,
+                                          (lapack_int)ku, 1, AB, (lapack_int)ldab, ipiv, b,
+                                          (lapack_int)n);
+    if (info < 0)
+        return TF_ERR_INTERNAL;
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(b[i]))
+            return TF_ERR_NUMERIC;
+    return TF_OK;
+}

@@ -155,3 +155,69 @@ tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz
     }
     return TF_OK;
 }
+
+/* ---- mode shapes ----------------------------------------------------------- */
+static tf_status tmm_disp(void *ctx, size_t link, double s, double *dx, double *dy)
+{
+    return tf_tmm_mode_displacement(ctx, link, s, dx, dy);
+}
+
+typedef struct {
+    const tf_model *m;
+    const tf_config *c;
+    const tf_fem_opts *o;
+    const tf_fem_result *r;
+    size_t mode;
+} fem_shape_ctx;
+
+static tf_status fem_disp(void *ctx, size_t link, double s, double *dx, double *dy)
+{
+    const fem_shape_ctx *f = ctx;
+    return tf_fem_link_displacement(f->m, f->c, f->o, f->r, f->mode, link, s, dx, dy);
+}
+
+tf_status tf_solver_shape(tf_solver *s, const tf_config *c, size_t mode, size_t npts,
+                          tf_shape_point *pts, double *freq_hz, tf_diag *d)
+{
+    if (mode == 0) return tf_diag_set(d, TF_ERR_USAGE, 0, "modes are numbered from 1");
+    size_t nz = 0;
+    tf_status st = tf_kin_zero_modes(s->m, c, TF_SOLVER_ZERO_RTOL, &nz, d);
+    if (st != TF_OK) return st;
+    if (s->o.method == TF_METHOD_FEM) {
+        tf_fem_opts fo = { s->o.nel, mode, 0.0, nz, 1 };
+        tf_fem_result r = { 0 };
+        st = tf_fem_solve(s->m, c, &fo, &r, d);
+        if (st != TF_OK) return st;
+        if (r.nfreq < mode) {
+            tf_fem_result_clear(&r);
+            return tf_diag_set(d, TF_ERR_NUMERIC, 0, "fem found only %zu modes", r.nfreq);
+        }
+        *freq_hz = r.freq_hz[mode - 1];
+        fem_shape_ctx fc = { s->m, c, &fo, &r, mode - 1 };
+        st = tf_shape_sample(s->m, c, npts, fem_disp, &fc, pts);
+        tf_fem_result_clear(&r);
+        if (st != TF_OK) return tf_diag_set(d, st, 0, "fem mode shape %zu failed", mode);
+        return TF_OK;
+    }
+    tf_solver_opts keep = s->o;
+    s->o.nmodes = mode;
+    s->o.fmax_hz = 0;
+    size_t n = 0;
+    double *f = malloc(mode * sizeof *f);
+    if (!f) {
+        s->o = keep;
+        return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
+    }
+    st = tf_solver_run(s, c, NULL, 0, f, mode, &n, &nz, d);
+    s->o = keep;
+    if (st == TF_OK) {
+        double om = 2 * TF_PI * f[mode - 1];
+        *freq_hz = f[mode - 1];
+        tf_tmm_plan(s->tmm, om);
+        st = tf_tmm_mode(s->tmm, om);
+        if (st == TF_OK) st = tf_shape_sample(s->m, c, npts, tmm_disp, s->tmm, pts);
+        if (st != TF_OK) tf_diag_set(d, st, 0, "tmm mode shape %zu failed", mode);
+    }
+    free(f);
+    return st;
+}

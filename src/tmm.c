@@ -44,6 +44,7 @@ struct tf_tmm {
     size_t ntot, cap;                 /* unknowns under the plan, room for      */
     int nomem;                        /* the plan could not get its workspace   */
     double *K; int *ipiv; double *work; size_t lwork;
+    double *mode; size_t modecap; double mode_om; /* tf_tmm_mode */
 };
 
 static tf_beam beam_of(const tf_model *m, size_t l)
@@ -65,7 +66,7 @@ void tf_tmm_free(tf_tmm *w)
     free(w->lk); free(w->jdof); free(w->jslider);
     free(w->jmass); free(w->jkx); free(w->jky); free(w->jkxy);
     free(w->rinertia); free(w->rkt);
-    free(w->K); free(w->ipiv); free(w->work);
+    free(w->K); free(w->ipiv); free(w->work); free(w->mode);
     free(w);
 }
 
@@ -342,12 +343,10 @@ static void add_segment(double *K, size_t n, double S[6][6], const endmap *L, co
     }
 }
 
-tf_status tf_tmm_eval(tf_tmm *w, double omega, size_t *count, int *sign, double *logabs)
+/* Assemble D at scaled omega into w->K; *j0 = the segments' own
+ * clamped-clamped count. */
+static tf_status assemble(tf_tmm *w, double om, size_t *j0out)
 {
-    double om = omega * w->t0;
-    if (w->nomem) return TF_ERR_NOMEM;
-    if (!(om >= 0) || om > w->plan_max * (1 + 1e-12))
-        return TF_ERR_INTERNAL;
     size_t n = w->ntot;
     double om2 = om * om;
     double *K = w->K;
@@ -392,6 +391,20 @@ tf_status tf_tmm_eval(tf_tmm *w, double omega, size_t *count, int *sign, double 
         size_t a = w->ntrans + r;
         K[a + a * n] += w->rkt[r] - om2 * w->rinertia[r];
     }
+    *j0out = j0;
+    return TF_OK;
+}
+
+tf_status tf_tmm_eval(tf_tmm *w, double omega, size_t *count, int *sign, double *logabs)
+{
+    double om = omega * w->t0;
+    if (w->nomem) return TF_ERR_NOMEM;
+    if (!(om >= 0) || om > w->plan_max * (1 + 1e-12))
+        return TF_ERR_INTERNAL;
+    size_t n = w->ntot, j0 = 0;
+    double *K = w->K;
+    tf_status ast = assemble(w, om, &j0);
+    if (ast != TF_OK) return ast;
     size_t cnt = 0;
     int sg = 1;
     double lg = 0;
@@ -402,5 +415,102 @@ tf_status tf_tmm_eval(tf_tmm *w, double omega, size_t *count, int *sign, double 
     if (count) *count = cnt + j0;
     if (sign) *sign = sg;
     if (logabs) *logabs = lg;
+    return TF_OK;
+}
+
+/* ---- mode shapes ----------------------------------------------------------- */
+
+tf_status tf_tmm_mode(tf_tmm *w, double omega)
+{
+    if (w->nomem) return TF_ERR_NOMEM;
+    double om = omega * w->t0;
+    if (!(om > 0) || om > w->plan_max * (1 + 1e-12)) return TF_ERR_INTERNAL;
+    size_t n = w->ntot;
+    if (w->modecap < n) {
+        double *p = realloc(w->mode, n * sizeof *p);
+        if (!p) return TF_ERR_NOMEM;
+        w->mode = p;
+        w->modecap = n;
+    }
+    w->mode_om = om;
+    if (n == 0) return TF_OK;
+    /* D is singular at the root up to rounding; if a pivot came out exactly
+     * zero, step off the root by a few ulps. */
+    for (int attempt = 0; attempt < 4; attempt++) {
+        double omt = om * (1 + 4e-16 * attempt);
+        size_t j0, cnt;
+        int sg;
+        double lg;
+        tf_status st = assemble(w, omt, &j0);
+        if (st != TF_OK) return st;
+        st = tf_eig_ldlt_inertia(n, w->K, n, w->ipiv, w->work, w->lwork, &cnt, &sg, &lg);
+        if (st != TF_OK) return st;
+        if (sg == 0) continue;
+        double *v = w->mode;
+        for (size_t i = 0; i < n; i++) v[i] = 1.0 + 0.25 * sin(1.0 + (double)i);
+        for (int it = 0; it < 3; it++) {
+            st = tf_eig_ldlt_solve(n, w->K, n, w->ipiv, v);
+            if (st != TF_OK) break;
+            double big = 0;
+            for (size_t i = 0; i < n; i++)
+                if (fabs(v[i]) > big) big = fabs(v[i]);
+            if (!(big > 0) || !isfinite(big)) { st = TF_ERR_NUMERIC; break; }
+            for (size_t i = 0; i < n; i++) v[i] /= big;
+        }
+        if (st == TF_OK) return TF_OK;
+    }
+    return TF_ERR_NUMERIC;
+}
+
+/* Local displacement (u, w, psi) of one end of a segment from the mode. */
+static void end_disp(const tf_tmm *w, const endmap *em, double d[3])
+{
+    double q[3];
+    for (int i = 0; i < 3; i++) q[i] = em->idx[i] >= 0 ? w->mode[em->idx[i]] : 0.0;
+    for (int i = 0; i < 3; i++) {
+        double acc = 0;
+        for (int j = 0; j < 3; j++) acc += em->B[i][j] * q[j];
+        d[i] = acc;
+    }
+}
+
+tf_status tf_tmm_mode_displacement(const tf_tmm *w, size_t link, double s_m, double *dx, double *dy)
+{
+    if (link >= w->nlink || !w->mode) return TF_ERR_INTERNAL;
+    const tmm_link *k = &w->lk[link];
+    double s = s_m / w->L0;
+    double h = k->L / (double)k->nseg;
+    if (s < 0) s = 0;
+    if (s > k->L) s = k->L;
+    size_t j = (size_t)floor(s / h);
+    if (j >= k->nseg) j = k->nseg - 1;
+    double x = s - (double)j * h;
+    endmap L, R;
+    if (j == 0) end_map_joint(k, 0, &L);
+    else end_map_interior(k->base + 3 * (j - 1), &L);
+    if (j + 1 == k->nseg) end_map_joint(k, 1, &R);
+    else end_map_interior(k->base + 3 * j, &R);
+    double dl[3], dr[3];
+    end_disp(w, &L, dl);
+    end_disp(w, &R, dr);
+    /* forces applied ON the segment at its left end, then the state there */
+    double S[6][6];
+    if (!segment_impedance(k, w->mode_om, S)) return TF_ERR_NUMERIC;
+    double st0[6];
+    for (int i = 0; i < 3; i++) {
+        double p = 0;
+        for (int c = 0; c < 3; c++) p += S[i][c] * dl[c] + S[i][3 + c] * dr[c];
+        st0[i] = dl[i];
+        st0[3 + i] = -p; /* section resultant = minus the force applied at A */
+    }
+    double F[36];
+    tf_beam_field(&k->b, w->mode_om, x, F);
+    double u = 0, wv = 0;
+    for (int c = 0; c < 6; c++) {
+        u += F[0 + 6 * c] * st0[c];
+        wv += F[1 + 6 * c] * st0[c];
+    }
+    *dx = (k->c * u - k->s * wv) * w->L0;
+    *dy = (k->s * u + k->c * wv) * w->L0;
     return TF_OK;
 }

@@ -45,4 +45,19 @@ tf_status tf_eig_sygvx(size_t n, double *K, double *M, size_t ld,
 tf_status tf_eig_ldlt_solve(size_t n, const double *A, size_t lda, const int *ipiv,
                             double *b);
 
+
+/* Banded LU with partial pivoting (dgbtrf) of a general n x n band matrix
+ * with kl sub- and ku super-diagonals, in LAPACK band storage with the kl
+ * extra rows for fill-in: AB is ldab x n, ldab >= 2*kl + ku + 1, and
+ * A(i, j) is AB[kl + ku + i - j + ldab*j] for max(0, j-ku) <= i <= min(n-1, j+kl).
+ * AB is overwritten by the factors; ipiv: n ints.  *singular = 1 when a
+ * pivot is exactly zero (do not solve then).  (Added for fem.c.) */
+tf_status tf_eig_band_lu(size_t n, size_t kl, size_t ku, double *AB, size_t ldab, int *ipiv,
+                         int *singular);
+
+/* Solve A x = b with the factors of tf_eig_band_lu (dgbtrs); b (n doubles)
+ * is overwritten by x.  TF_ERR_NUMERIC when x is not finite. */
+tf_status tf_eig_band_solve(size_t n, size_t kl, size_t ku, const double *AB, size_t ldab,
+                            const int *ipiv, double *b);
+
 #endif

@@ -56,14 +56,24 @@ void tf_fem_result_clear(tf_fem_result *res);
  *     link length) is positive.
  *   - Refinement against roundoff: a dense solver loses about
  *     eps*lambda_max/lambda of relative accuracy (slender, finely meshed
- *     links).  Where that estimate exceeds TF_FEM_REFINE_REL, each kept
- *     eigenpair gets up to two shift-invert (Rayleigh quotient) steps with an
- *     LDL^T of K - sigma M; a step is kept only when the eigen-residual
- *     (element-strain form) drops, so refinement never makes a value worse.
+ *     links: 1e-3 is possible).  Where that estimate (lambda_max from the
+ *     largest K_ii/M_ii) exceeds TF_FEM_REFINE_REL - in practice almost
+ *     always - the kept eigenpairs are refined, clusters of (nearly) equal
+ *     eigenvalues together: Rayleigh-Ritz with the strain-energy form of K
+ *     (accurate where K v is not), then up to two block shift-invert steps
+ *     with a banded LU of K - sigma M (DOFs in reverse Cuthill-McKee order,
+ *     O(n bw^2), negligible beside dsygvx).  A step is kept only when the
+ *     largest eigen-residual of the cluster drops, so refinement never makes
+ *     a value worse; vectors stay M-orthonormal.
  *   - Errors: TF_ERR_USAGE (nel == 0, neither nmodes nor fmax_hz asked),
  *     TF_ERR_INTERNAL (NULL or inconsistent arguments), TF_ERR_NOMEM,
- *     TF_ERR_NUMERIC (LAPACK failure, or a kept eigenvalue <= 0: nzero is
- *     then too small for the model).
+ *     TF_ERR_NUMERIC (LAPACK failure, or a kept eigenvalue that is zero to
+ *     roundoff after refinement: the model has more zero-frequency modes
+ *     than o->nzero).
+ *   - Convergence: Euler-Bernoulli bending frequencies converge from above
+ *     like h^4; axial modes (linear elements) like h^2; Timoshenko links
+ *     (interdependent interpolation: constant shear strain per element) like
+ *     h^2 where shear matters.
  *   - res: its previous contents are not freed (clear it first); on failure
  *     it is left empty.
  */
@@ -80,5 +90,14 @@ tf_status tf_fem_link_displacement(const tf_model *m, const tf_config *c,
                                    const tf_fem_opts *o, const tf_fem_result *res,
                                    size_t mode, size_t link, double s,
                                    double *dx, double *dy);
+
+
+/* The assembled stiffness and mass matrices (n x n, column-major, full
+ * symmetric storage) in the physical DOFs listed above: K in N/m, N and
+ * N*m/rad, M in kg, kg*m and kg*m^2 by DOF kind.  On success *K and *M are
+ * new arrays the caller frees with free(); *n is the DOF count (it may be
+ * 0, with *K = *M = NULL).  For tests and inspection. */
+tf_status tf_fem_matrices(const tf_model *m, const tf_config *c, size_t nel,
+                          size_t *n, double **K, double **M, tf_diag *d);
 
 #endif

@@ -54,9 +54,11 @@ double tf_kin_reference_angle(const tf_kin *k);
 /* Configuration at `angle_deg` reached from the reference configuration the
  * shorter way, or the other way if it cannot pass (contract).  Makes it the
  * current configuration of k.  TF_ERR_CASE with a message naming the
- * reachable range when the angle cannot be reached; TF_ERR_USAGE when the
- * model's configuration is not determined by the crank angle and the angle
- * differs from the reference one. */
+ * reachable range when the angle cannot be reached; TF_ERR_CASE too (the
+ * contract, CASE-FORMAT.md section 3, lists it among the bad-case errors,
+ * exit 2) when the model's configuration is not determined by the crank
+ * angle and the angle differs from the reference one: "the crank angle does
+ * not determine the configuration (mobility N): ...". */
 tf_status tf_kin_at(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d);
 
 /* Continue from the current configuration of k to `angle_deg` (unwrapped:
@@ -68,11 +70,19 @@ tf_status tf_kin_step(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d);
  * crank turns fully; otherwise [*lo_deg, *hi_deg] (lo <= ref <= hi, unwrapped)
  * are the limits (dead-centre positions) found to within 1e-6 deg. */
 tf_status tf_kin_range(tf_kin *k, int *full, double *lo_deg, double *hi_deg, tf_diag *d);
+/* With *full = 1: *lo_deg = reference angle, *hi_deg = reference + 360.
+ * No drive, or a crank angle that does not determine the configuration:
+ * *full = 0 and *lo_deg = *hi_deg = the reference angle (0 without drive).
+ * The limits are cached in k: later calls, and errors of tf_kin_at and
+ * tf_kin_step that name the range, cost nothing more. */
 
 /* Largest constraint residual of c, relative to the link length (lengths)
  * or absolute in rad (angles) or relative to the largest link length
  * (sliders). */
 double tf_kin_residual(const tf_model *m, const tf_config *c);
+/* It also covers ground joints (distance from the reference, relative to
+ * the largest link length) and, with a drive, the crank direction against
+ * c->crank_deg (rad). */
 
 /* Number of zero-frequency modes of the elastic model in configuration c:
  * the dimension of the space of rigid motions (joint translations and end

@@ -13,6 +13,7 @@
 #include "tmfreq/kinematics.h"
 #include "tmfreq/model.h"
 #include "tmfreq/roots.h"
+#include "tmfreq/shape.h"
 
 typedef enum { TF_METHOD_TMM = 0, TF_METHOD_FEM } tf_method;
 
@@ -36,6 +37,13 @@ void tf_solver_free(tf_solver *s);
  * number needed when cap is too small (fmax). */
 tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz, size_t nguess,
                         double *freq_hz, size_t cap, size_t *n, size_t *nzero, tf_diag *d);
+
+/* Mode shape of mode `mode` (1-based, counting non-zero frequencies) in
+ * configuration c: its frequency in *freq_hz and npts points per link in pts
+ * (room for nlink*npts; see shape.h).  TMM: the null vector of the
+ * frequency determinant at the root; FEM: the eigenvector. */
+tf_status tf_solver_shape(tf_solver *s, const tf_config *c, size_t mode, size_t npts,
+                          tf_shape_point *pts, double *freq_hz, tf_diag *d);
 
 /* Statistics of the last TMM run (evaluations etc.). */
 const tf_roots_stats *tf_solver_stats(const tf_solver *s);

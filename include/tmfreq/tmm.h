@@ -71,6 +71,18 @@ tf_status tf_tmm_eval(tf_tmm *w, double omega, size_t *count, int *sign, double 
 size_t tf_tmm_joint_dofs(const tf_tmm *w);
 size_t tf_tmm_total_dofs(const tf_tmm *w);
 
+/* Mode shape at a natural frequency omega (rad/s; plan first with
+ * tf_tmm_plan(w, omega) or above): the null vector of D(omega) by inverse
+ * iteration (LDL^T solves), kept in w until the next call.  For a repeated
+ * frequency it is one vector of the eigenspace. */
+tf_status tf_tmm_mode(tf_tmm *w, double omega);
+
+/* Modal displacement of that mode, global axes, arbitrary common scale, at
+ * arc length s (m) from end A of `link`: the state at the start of the
+ * segment holding s (its displacements from the mode vector, its section
+ * forces from the segment impedance) carried by the field matrix to s. */
+tf_status tf_tmm_mode_displacement(const tf_tmm *w, size_t link, double s, double *dx, double *dy);
+
 /* Reference scales used internally: time scale t0 (s) so omega_scaled = omega*t0. */
 double tf_tmm_time_scale(const tf_tmm *w);
 

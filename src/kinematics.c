@@ -1,0 +1,1124 @@
+/* tmfreq: position analysis of a planar linkage (see kinematics.h).
+ *
+ * Unknowns: (x, y) of every non-ground joint on a link.  Constraints, all
+ * dimensionless and of order one per unit relative error:
+ *   length   (|d|^2 - L^2) / (2 L^2),        d = p_B - p_A, L reference length
+ *   welded   wrap(theta_k - theta_1 - alpha_k)   at a non-ground joint, for
+ *            every fixed end k after the first (theta: direction of the end,
+ *            from the joint along its link; alpha_k from the reference)
+ *   clamped  wrap(theta - theta_ref)         every fixed end at a ground joint,
+ *            except the crank's end at the drive joint
+ *   slider   (p - p_ref) . n_guide / L_max
+ *   drive    wrap(theta_crank - angle)       direction from the drive joint to
+ *            the crank's other joint
+ * The angle residuals are written as atan2(cross(u, d), dot(u, d)) with u the
+ * reference direction turned to the wanted angle: exact in radians, no
+ * spurious root at +-pi, no branch cut near the solution.
+ *
+ * Newton / Gauss-Newton with the minimum-norm least-squares step from an SVD
+ * (GSL, Golub-Reinsch) of the Jacobian, columns scaled by the longest link, so
+ * redundant constraints (a welded triangle) are harmless.  Continuation in
+ * crank-angle steps from the reference configuration, with an Euler predictor
+ * along the tangent dx/dangle (the same SVD) and the corrector above.  A step
+ * is accepted only if the corrector converged, no link turned by more than
+ * KIN_MAX_TURN, the corrector stayed near the prediction and the tangent did
+ * not reverse: this keeps the assembly branch, also through the passable
+ * dead centres of a crank-rocker.  Otherwise the step is halved down to
+ * KIN_H_MIN_DEG; a failure there, with a nearly singular crank-driven Jacobian,
+ * is a dead-centre limit (fold), located to within 2*KIN_H_MIN_DEG because the
+ * halving bisects towards it.  The limit reported is the last angle reached,
+ * so it is always inside the reachable range.
+ *
+ * Mobility: unknowns minus the rank (KIN_RANK_RTOL) of the Jacobian without
+ * the drive row at the reference configuration.  The crank angle determines
+ * the configuration when there is a drive, the mobility is 1 and the drive
+ * row raises the rank to the number of unknowns.  tf_kin_at always starts at
+ * the reference (the result does not depend on earlier calls); tf_kin_step
+ * starts at the current configuration.  Requests beyond a known limit (plus
+ * KIN_LIMIT_MARGIN_DEG) fail at once.
+ *
+ * Kernel rules: no stdio, never exits; the workspace is sized once in
+ * tf_kin_alloc (tf_kin_zero_modes, which takes no workspace, allocates per call).
+ */
+#include "tmfreq/kinematics.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_linalg.h>
+#include <gsl/gsl_matrix.h>
+#include <gsl/gsl_vector.h>
+
+/* ---- tolerances and knobs (dimensionless unless a unit is given) -------- */
+
+/* Newton has converged when the largest residual is below KIN_RES_TOL, or
+ * below KIN_RES_ROUND * DBL_EPSILON * (largest coordinate / shortest link)
+ * when that is larger (round-off floor of the residuals). */
+#define KIN_RES_TOL 1e-14
+#define KIN_RES_ROUND 16.0
+/* ... or when it stagnates below KIN_STAG_FACTOR times that tolerance. */
+#define KIN_STAG_FACTOR 100.0
+/* Singular values below KIN_SVD_RTOL * largest are dropped in a Newton step. */
+#define KIN_SVD_RTOL 1e-12
+/* Rank of the constraint Jacobian (mobility): relative singular value threshold. */
+#define KIN_RANK_RTOL 1e-9
+/* Newton iterations per continuation step, and for a start configuration. */
+#define KIN_MAXIT 12
+/* A Newton step longer than this times the shortest link is divergence. */
+#define KIN_NEWTON_MAXSTEP 0.5
+/* Continuation step in crank angle: first and largest, smallest, deg. */
+#define KIN_H_MAX_DEG 2.0
+#define KIN_H_MIN_DEG 1e-7
+/* Largest turn of any link in one accepted step, rad. */
+#define KIN_MAX_TURN 0.2
+/* Largest corrector distance, as a fraction of the step's joint displacement. */
+#define KIN_PRED_FRAC 0.5
+/* Smallest cosine between successive tangents dx/dangle. */
+#define KIN_TAN_COS 0.5
+/* A failed step at a configuration whose crank-driven Jacobian has
+ * smin/smax below this is a dead-centre limit; above it, a numerical failure. */
+#define KIN_LIMIT_COND 1e-2
+/* Two crank angles closer than this are the same angle, deg. */
+#define KIN_ANGLE_EQ_DEG 1e-9
+/* A request further than this beyond a known limit fails without a search, deg. */
+#define KIN_LIMIT_MARGIN_DEG 1e-6
+
+#define KIN_PI 3.14159265358979323846
+#define KIN_DEG (KIN_PI / 180.0)
+
+typedef enum { KC_LEN, KC_REL, KC_ABS, KC_SLIDER } kin_con_kind;
+
+typedef struct {
+    kin_con_kind kind;
+    size_t l1, e1;   /* KC_LEN: the link; KC_REL: first end; KC_ABS: the end */
+    size_t l2, e2;   /* KC_REL: the other end                                  */
+    size_t j;        /* KC_SLIDER: the joint                                   */
+    double c, s;     /* KC_REL/KC_ABS: cos, sin of the reference angle;
+                        KC_SLIDER: guide normal (c, s)                         */
+    double L;        /* KC_LEN: reference length, m                            */
+} kin_con;
+
+typedef enum { KIN_REACHED = 0, KIN_LIMIT, KIN_FAILED } kin_outcome;
+
+struct tf_kin {
+    const tf_model *m;
+    size_t nj, nl;
+    size_t nvar;             /* unknowns: 2 per moving joint                  */
+    size_t *var;             /* nj: index of x (y = x + 1) or TF_NONE         */
+    kin_con *con;            /* constraints without the drive                 */
+    size_t ncon;
+    int has_drive;
+    size_t crank, crank_end; /* drive: link and its end at the drive joint    */
+    size_t nrow;             /* max(ncon + 1, nvar)                           */
+    double Lmin, Lmax;       /* shortest / longest link, m                    */
+    double tol;              /* Newton convergence threshold                  */
+    double *Pref;            /* 2 nj reference positions                      */
+    double *P, *tan;         /* current configuration and its tangent         */
+    double cur_deg, ref_deg, cur_cond;
+    double cur_unw;          /* current angle on the continuation from the
+                                reference (cur_deg may differ by 360 k), deg */
+    size_t mobility;
+    int determines;
+    int hi_known, lo_known, full;
+    double hi, lo;           /* reachable limits (unwrapped), deg             */
+    /* workspace */
+    double *Pw, *tanw, *Ptry, *Ppred, *tantry, *r, *dx;
+    gsl_matrix *J, *V;
+    gsl_vector *S, *work;
+};
+
+/* ---- small helpers ------------------------------------------------------ */
+
+static double wrap180(double deg)
+{
+    double y = fmod(deg, 360.0);
+    if (y > 180.0) y -= 360.0;
+    if (y <= -180.0) y += 360.0;
+    return y;
+}
+
+/* cos and sin of an angle in degrees, reduced first for accuracy. */
+static void cs_deg(double deg, double *c, double *s)
+{
+    double a = fmod(deg, 360.0);
+    if (a < 0) a += 360.0;
+    *c = cos(a * KIN_DEG);
+    *s = sin(a * KIN_DEG);
+}
+
+static size_t other_end(size_t e) { return e ? 0 : 1; }
+
+/* Direction of link l seen from its end e: from that end's joint to the other. */
+static void end_dir(const tf_model *m, const double *P, size_t l, size_t e, double *dx, double *dy)
+{
+    size_t jh = m->link[l].joint[e], jo = m->link[l].joint[other_end(e)];
+    *dx = P[2 * jo] - P[2 * jh];
+    *dy = P[2 * jo + 1] - P[2 * jh + 1];
+}
+
+/* Angle from u to d, rad, in (-pi, pi]. */
+static double angle_from(double ux, double uy, double dx, double dy)
+{
+    return atan2(ux * dy - uy * dx, ux * dx + uy * dy);
+}
+
+static void ref_positions(const tf_model *m, double *P)
+{
+    size_t j;
+    for (j = 0; j < m->njoint; ++j) {
+        P[2 * j] = m->joint[j].x;
+        P[2 * j + 1] = m->joint[j].y;
+    }
+}
+
+static int drive_valid(const tf_model *m)
+{
+    const tf_drive *dr = &m->drive;
+    if (!dr->present) return 0;
+    if (dr->link >= m->nlink || dr->joint >= m->njoint) return 0;
+    return m->link[dr->link].joint[0] == dr->joint || m->link[dr->link].joint[1] == dr->joint;
+}
+
+static size_t drive_end(const tf_model *m)
+{
+    return m->link[m->drive.link].joint[0] == m->drive.joint ? 0 : 1;
+}
+
+static int is_crank_drive_end(const tf_model *m, int has_drive, size_t l, size_t e)
+{
+    return has_drive && l == m->drive.link && m->link[l].joint[e] == m->drive.joint;
+}
+
+/* ---- configurations ----------------------------------------------------- */
+
+tf_config *tf_config_alloc(const tf_model *m)
+{
+    tf_config *c;
+    size_t nj, nl;
+    if (!m) return NULL;
+    nj = m->njoint ? m->njoint : 1;
+    nl = m->nlink ? m->nlink : 1;
+    c = calloc(1, sizeof *c);
+    if (!c) return NULL;
+    c->njoint = m->njoint;
+    c->nlink = m->nlink;
+    c->x = calloc(nj, sizeof *c->x);
+    c->y = calloc(nj, sizeof *c->y);
+    c->phi = calloc(nl, sizeof *c->phi);
+    c->len = calloc(nl, sizeof *c->len);
+    if (!c->x || !c->y || !c->phi || !c->len) {
+        tf_config_free(c);
+        return NULL;
+    }
+    return c;
+}
+
+void tf_config_free(tf_config *c)
+{
+    if (!c) return;
+    free(c->x);
+    free(c->y);
+    free(c->phi);
+    free(c->len);
+    free(c);
+}
+
+void tf_config_copy(tf_config *dst, const tf_config *src)
+{
+    size_t nj, nl;
+    if (!dst || !src || dst == src) return;
+    nj = dst->njoint < src->njoint ? dst->njoint : src->njoint;
+    nl = dst->nlink < src->nlink ? dst->nlink : src->nlink;
+    if (nj) {
+        memcpy(dst->x, src->x, nj * sizeof *dst->x);
+        memcpy(dst->y, src->y, nj * sizeof *dst->y);
+    }
+    if (nl) {
+        memcpy(dst->phi, src->phi, nl * sizeof *dst->phi);
+        memcpy(dst->len, src->len, nl * sizeof *dst->len);
+    }
+    dst->crank_deg = src->crank_deg;
+}
+
+static double ref_length(const tf_model *m, size_t l)
+{
+    const tf_joint *a = &m->joint[m->link[l].joint[0]], *b = &m->joint[m->link[l].joint[1]];
+    return hypot(b->x - a->x, b->y - a->y);
+}
+
+/* Fill c from positions P (2 per joint) and the crank angle label. */
+static void config_fill(const tf_model *m, const double *P, double crank_deg, tf_config *c)
+{
+    size_t j, l;
+    for (j = 0; j < m->njoint && j < c->njoint; ++j) {
+        c->x[j] = P[2 * j];
+        c->y[j] = P[2 * j + 1];
+    }
+    for (l = 0; l < m->nlink && l < c->nlink; ++l) {
+        size_t a = m->link[l].joint[0], b = m->link[l].joint[1];
+        c->phi[l] = atan2(P[2 * b + 1] - P[2 * a + 1], P[2 * b] - P[2 * a]);
+        c->len[l] = ref_length(m, l);
+    }
+    c->crank_deg = crank_deg;
+}
+
+static double reference_crank_deg(const tf_model *m)
+{
+    size_t e, jh, jo;
+    if (!drive_valid(m)) return 0.0;
+    e = drive_end(m);
+    jh = m->link[m->drive.link].joint[e];
+    jo = m->link[m->drive.link].joint[other_end(e)];
+    return atan2(m->joint[jo].y - m->joint[jh].y, m->joint[jo].x - m->joint[jh].x) / KIN_DEG;
+}
+
+void tf_config_reference(const tf_model *m, tf_config *c)
+{
+    size_t j, l;
+    if (!m || !c) return;
+    for (j = 0; j < m->njoint && j < c->njoint; ++j) {
+        c->x[j] = m->joint[j].x;
+        c->y[j] = m->joint[j].y;
+    }
+    for (l = 0; l < m->nlink && l < c->nlink; ++l) {
+        const tf_joint *a = &m->joint[m->link[l].joint[0]], *b = &m->joint[m->link[l].joint[1]];
+        c->phi[l] = atan2(b->y - a->y, b->x - a->x);
+        c->len[l] = ref_length(m, l);
+    }
+    c->crank_deg = reference_crank_deg(m);
+}
+
+/* ---- residuals and Jacobian --------------------------------------------- */
+
+static void add_grad(const tf_kin *k, gsl_matrix *J, size_t row, size_t j, double gx, double gy)
+{
+    size_t v = k->var[j];
+    if (!J || v == TF_NONE) return;
+    gsl_matrix_set(J, row, v, gsl_matrix_get(J, row, v) + gx * k->Lmax);
+    gsl_matrix_set(J, row, v + 1, gsl_matrix_get(J, row, v + 1) + gy * k->Lmax);
+}
+
+/* Gradient of the direction angle of end (l, e), times sign, added to row. */
+static void add_angle_grad(const tf_kin *k, gsl_matrix *J, size_t row, size_t l, size_t e,
+                           double dx, double dy, double sign)
+{
+    const tf_model *m = k->m;
+    double q = dx * dx + dy * dy;
+    double gx = -dy / q * sign, gy = dx / q * sign;
+    add_grad(k, J, row, m->link[l].joint[other_end(e)], gx, gy);
+    add_grad(k, J, row, m->link[l].joint[e], -gx, -gy);
+}
+
+/* Residuals r[0..nrow) and (if J) the scaled Jacobian at P.  Rows: the
+ * constraints, then the drive (row ncon) when with_drive, then zeros. */
+static void kin_eval(const tf_kin *k, const double *P, int with_drive, double dc, double ds,
+                     double *r, gsl_matrix *J)
+{
+    const tf_model *m = k->m;
+    size_t i;
+    if (J) gsl_matrix_set_zero(J);
+    for (i = 0; i < k->nrow; ++i) r[i] = 0.0;
+    for (i = 0; i < k->ncon; ++i) {
+        const kin_con *c = &k->con[i];
+        double dx, dy, ux, uy, d2x, d2y;
+        switch (c->kind) {
+        case KC_LEN: {
+            size_t a = m->link[c->l1].joint[0], b = m->link[c->l1].joint[1];
+            double L2 = c->L * c->L;
+            dx = P[2 * b] - P[2 * a];
+            dy = P[2 * b + 1] - P[2 * a + 1];
+            r[i] = (dx * dx + dy * dy - L2) / (2.0 * L2);
+            add_grad(k, J, i, b, dx / L2, dy / L2);
+            add_grad(k, J, i, a, -dx / L2, -dy / L2);
+            break;
+        }
+        case KC_REL:
+            end_dir(m, P, c->l1, c->e1, &dx, &dy);
+            end_dir(m, P, c->l2, c->e2, &d2x, &d2y);
+            ux = dx * c->c - dy * c->s;
+            uy = dx * c->s + dy * c->c;
+            r[i] = angle_from(ux, uy, d2x, d2y);
+            add_angle_grad(k, J, i, c->l2, c->e2, d2x, d2y, 1.0);
+            add_angle_grad(k, J, i, c->l1, c->e1, dx, dy, -1.0);
+            break;
+        case KC_ABS:
+            end_dir(m, P, c->l1, c->e1, &dx, &dy);
+            r[i] = angle_from(c->c, c->s, dx, dy);
+            add_angle_grad(k, J, i, c->l1, c->e1, dx, dy, 1.0);
+            break;
+        case KC_SLIDER: {
+            size_t j = c->j;
+            r[i] = ((P[2 * j] - k->Pref[2 * j]) * c->c + (P[2 * j + 1] - k->Pref[2 * j + 1]) * c->s)
+                   / k->Lmax;
+            add_grad(k, J, i, j, c->c / k->Lmax, c->s / k->Lmax);
+            break;
+        }
+        }
+    }
+    if (with_drive && k->has_drive) {
+        double dx, dy;
+        end_dir(m, P, k->crank, k->crank_end, &dx, &dy);
+        r[k->ncon] = angle_from(dc, ds, dx, dy);
+        add_angle_grad(k, J, k->ncon, k->crank, k->crank_end, dx, dy, 1.0);
+    }
+}
+
+static double max_abs(const double *v, size_t n)
+{
+    double a = 0.0;
+    size_t i;
+    for (i = 0; i < n; ++i) {
+        double t = fabs(v[i]);
+        if (!(t <= a)) a = t; /* NaN propagates */
+    }
+    return a;
+}
+
+/* SVD of k->J (overwritten by U).  0 on success. */
+static int kin_svd(tf_kin *k)
+{
+    return gsl_linalg_SV_decomp(k->J, k->V, k->S, k->work) == 0 ? 0 : -1;
+}
+
+/* x = V S^+ U^T rhs (rhs has nrow entries, x nvar), after kin_svd. */
+static void kin_svd_apply(tf_kin *k, const double *rhs, double *x)
+{
+    size_t i, q, n = k->nvar;
+    double smax = gsl_vector_get(k->S, 0);
+    for (i = 0; i < n; ++i) x[i] = 0.0;
+    for (q = 0; q < n; ++q) {
+        double s = gsl_vector_get(k->S, q), w = 0.0;
+        if (!(s > KIN_SVD_RTOL * smax) || s == 0.0) continue;
+        for (i = 0; i < k->nrow; ++i) w += gsl_matrix_get(k->J, i, q) * rhs[i];
+        w /= s;
+        for (i = 0; i < n; ++i) x[i] += gsl_matrix_get(k->V, i, q) * w;
+    }
+}
+
+static size_t kin_rank(const tf_kin *k, double rtol)
+{
+    size_t q, rank = 0;
+    double smax = gsl_vector_get(k->S, 0);
+    for (q = 0; q < k->nvar; ++q)
+        if (gsl_vector_get(k->S, q) > rtol * smax && gsl_vector_get(k->S, q) > 0.0) ++rank;
+    return rank;
+}
+
+/* Newton / Gauss-Newton from P (in/out) at drive direction (dc, ds).
+ * On success (1) and with a drive, fills tan (m/rad per unknown) and *cond
+ * (smin/smax of the crank-driven Jacobian at the solution). */
+static int kin_newton(tf_kin *k, double *P, double dc, double ds, int maxit, double *tan, double *cond)
+{
+    double rn, rn_prev = HUGE_VAL;
+    int it, conv = 0;
+    size_t j;
+    if (k->nvar == 0) return 1;
+    for (it = 0;; ++it) {
+        kin_eval(k, P, 1, dc, ds, k->r, k->J);
+        rn = max_abs(k->r, k->nrow);
+        if (!isfinite(rn)) return 0;
+        if (rn <= k->tol) {
+            conv = 1;
+            break;
+        }
+        if (it >= 2 && rn <= KIN_STAG_FACTOR * k->tol && rn > 0.5 * rn_prev) {
+            conv = 1;
+            break;
+        }
+        if (it >= maxit) break;
+        if (kin_svd(k)) return 0;
+        kin_svd_apply(k, k->r, k->dx);
+        if (max_abs(k->dx, k->nvar) * k->Lmax > KIN_NEWTON_MAXSTEP * k->Lmin) return 0;
+        for (j = 0; j < k->nj; ++j) {
+            size_t v = k->var[j];
+            if (v == TF_NONE) continue;
+            P[2 * j] -= k->Lmax * k->dx[v];
+            P[2 * j + 1] -= k->Lmax * k->dx[v + 1];
+        }
+        rn_prev = rn;
+    }
+    if (!conv) return 0;
+    if (tan || cond) {
+        /* k->J holds the Jacobian at the solution */
+        if (kin_svd(k)) return 0;
+        if (cond) {
+            double smax = gsl_vector_get(k->S, 0), smin = gsl_vector_get(k->S, k->nvar - 1);
+            *cond = smax > 0 ? smin / smax : 0.0;
+        }
+        if (tan) {
+            size_t i;
+            for (i = 0; i < k->nrow; ++i) k->r[i] = 0.0;
+            if (k->has_drive) k->r[k->ncon] = 1.0;
+            kin_svd_apply(k, k->r, tan);
+            for (i = 0; i < k->nvar; ++i) tan[i] *= k->Lmax;
+        }
+    }
+    return 1;
+}
+
+/* Continue from P (the configuration at from_deg, tangent tan, both in/out)
+ * towards to_deg.  *reached_deg is where it stopped. */
+static kin_outcome kin_continue(tf_kin *k, double *P, double *tan, double *cond, double from_deg,
+                                double to_deg, double *reached_deg)
+{
+    const tf_model *m = k->m;
+    double theta = from_deg, h;
+    size_t j, l, n2 = 2 * k->nj;
+    *reached_deg = from_deg;
+    if (k->nvar == 0 || to_deg == from_deg) return KIN_REACHED;
+    h = to_deg > from_deg ? KIN_H_MAX_DEG : -KIN_H_MAX_DEG;
+    while (theta != to_deg) {
+        double th, dt, c, s, move = 0.0, corr = 0.0, turn = 0.0, tt = 0.0, t0 = 0.0, t1 = 0.0;
+        double cond_try = 0.0;
+        int ok;
+        if (fabs(h) < KIN_H_MIN_DEG) {
+            *reached_deg = theta;
+            return *cond < KIN_LIMIT_COND ? KIN_LIMIT : KIN_FAILED;
+        }
+        th = theta + h;
+        if ((h > 0 && th >= to_deg) || (h < 0 && th <= to_deg)) th = to_deg;
+        dt = (th - theta) * KIN_DEG;
+        memcpy(k->Ppred, P, n2 * sizeof *P);
+        for (j = 0; j < k->nj; ++j) {
+            size_t v = k->var[j];
+            if (v == TF_NONE) continue;
+            k->Ppred[2 * j] += tan[v] * dt;
+            k->Ppred[2 * j + 1] += tan[v + 1] * dt;
+        }
+        memcpy(k->Ptry, k->Ppred, n2 * sizeof *P);
+        cs_deg(th, &c, &s);
+        ok = kin_newton(k, k->Ptry, c, s, KIN_MAXIT, k->tantry, &cond_try);
+        if (ok) {
+            for (j = 0; j < k->nj; ++j) {
+                double mv = hypot(k->Ptry[2 * j] - P[2 * j], k->Ptry[2 * j + 1] - P[2 * j + 1]);
+                double cr = hypot(k->Ptry[2 * j] - k->Ppred[2 * j], k->Ptry[2 * j + 1] - k->Ppred[2 * j + 1]);
+                if (mv > move) move = mv;
+                if (cr > corr) corr = cr;
+            }
+            for (l = 0; l < k->nl; ++l) {
+                size_t a = m->link[l].joint[0], b = m->link[l].joint[1];
+                double ox = P[2 * b] - P[2 * a], oy = P[2 * b + 1] - P[2 * a + 1];
+                double nx = k->Ptry[2 * b] - k->Ptry[2 * a], ny = k->Ptry[2 * b + 1] - k->Ptry[2 * a + 1];
+                double tu = fabs(angle_from(ox, oy, nx, ny));
+                if (tu > turn) turn = tu;
+            }
+            for (j = 0; j < k->nvar; ++j) {
+                tt += tan[j] * k->tantry[j];
+                t0 += tan[j] * tan[j];
+                t1 += k->tantry[j] * k->tantry[j];
+            }
+            ok = turn <= KIN_MAX_TURN && corr <= KIN_PRED_FRAC * move + 1e-12 * k->Lmax
+                 && tt > KIN_TAN_COS * sqrt(t0 * t1);
+        }
+        if (!ok) {
+            h *= 0.5;
+            continue;
+        }
+        memcpy(P, k->Ptry, n2 * sizeof *P);
+        memcpy(tan, k->tantry, k->nvar * sizeof *tan);
+        *cond = cond_try;
+        theta = th;
+        *reached_deg = theta;
+        h *= 2.0;
+        if (fabs(h) > KIN_H_MAX_DEG) h = h > 0 ? KIN_H_MAX_DEG : -KIN_H_MAX_DEG;
+    }
+    return KIN_REACHED;
+}
+
+/* Start a continuation at the reference: P = Pref, tangent and cond there. */
+static int kin_start_ref(tf_kin *k, double *P, double *tan, double *cond)
+{
+    double c, s;
+    memcpy(P, k->Pref, 2 * k->nj * sizeof *P);
+    *cond = 1.0;
+    if (k->nvar == 0) return 1;
+    cs_deg(k->ref_deg, &c, &s);
+    return kin_newton(k, P, c, s, KIN_MAXIT, tan, cond);
+}
+
+/* ---- workspace ---------------------------------------------------------- */
+
+static tf_status kin_build(tf_kin *k)
+{
+    const tf_model *m = k->m;
+    size_t j, l, e, nv = 0, nc = 0, cap;
+    double xmax = 0.0;
+
+    for (j = 0; j < k->nj; ++j) k->var[j] = TF_NONE;
+    for (l = 0; l < k->nl; ++l)
+        for (e = 0; e < 2; ++e) {
+            size_t jj = m->link[l].joint[e];
+            if (!m->joint[jj].ground && k->var[jj] == TF_NONE) {
+                k->var[jj] = nv;
+                nv += 2;
+            }
+        }
+    k->nvar = nv;
+
+    k->Lmin = HUGE_VAL;
+    k->Lmax = 0.0;
+    for (l = 0; l < k->nl; ++l) {
+        double L = ref_length(m, l);
+        if (L > k->Lmax) k->Lmax = L;
+        if (L < k->Lmin) k->Lmin = L;
+    }
+    if (!(k->Lmax > 0.0)) k->Lmax = k->Lmin = 1.0;
+    if (!(k->Lmin > 0.0)) k->Lmin = k->Lmax;
+    for (j = 0; j < k->nj; ++j) {
+        if (fabs(m->joint[j].x) > xmax) xmax = fabs(m->joint[j].x);
+        if (fabs(m->joint[j].y) > xmax) xmax = fabs(m->joint[j].y);
+    }
+    if (xmax < k->Lmax) xmax = k->Lmax;
+    k->tol = KIN_RES_ROUND * DBL_EPSILON * xmax / k->Lmin;
+    if (k->tol < KIN_RES_TOL) k->tol = KIN_RES_TOL;
+
+    /* upper bound: a length per link, an angle per end, a slider per joint */
+    cap = 3 * k->nl + k->nj + 1;
+    k->con = calloc(cap, sizeof *k->con);
+    if (!k->con) return TF_ERR_NOMEM;
+
+    for (l = 0; l < k->nl; ++l) {
+        const tf_link *lk = &m->link[l];
+        if (m->joint[lk->joint[0]].ground && m->joint[lk->joint[1]].ground) continue;
+        k->con[nc].kind = KC_LEN;
+        k->con[nc].l1 = l;
+        k->con[nc].L = ref_length(m, l);
+        ++nc;
+    }
+    for (j = 0; j < k->nj; ++j) {
+        const tf_joint *jt = &m->joint[j];
+        size_t first_l = TF_NONE, first_e = 0;
+        double fx = 0.0, fy = 0.0;
+        for (l = 0; l < k->nl; ++l)
+            for (e = 0; e < 2; ++e) {
+                const tf_link *lk = &m->link[l];
+                double dx, dy, q;
+                if (lk->joint[e] != j || lk->end[e] != TF_END_FIXED) continue;
+                end_dir(m, k->Pref, l, e, &dx, &dy);
+                q = hypot(dx, dy);
+                if (jt->ground) {
+                    if (is_crank_drive_end(m, k->has_drive, l, e)) continue;
+                    if (m->joint[lk->joint[other_end(e)]].ground) continue;
+                    k->con[nc].kind = KC_ABS;
+                    k->con[nc].l1 = l;
+                    k->con[nc].e1 = e;
+                    k->con[nc].c = dx / q;
+                    k->con[nc].s = dy / q;
+                    ++nc;
+                } else if (first_l == TF_NONE) {
+                    first_l = l;
+                    first_e = e;
+                    fx = dx;
+                    fy = dy;
+                } else {
+                    double q1 = hypot(fx, fy);
+                    k->con[nc].kind = KC_REL;
+                    k->con[nc].l1 = first_l;
+                    k->con[nc].e1 = first_e;
+                    k->con[nc].l2 = l;
+                    k->con[nc].e2 = e;
+                    k->con[nc].c = (fx * dx + fy * dy) / (q1 * q);
+                    k->con[nc].s = (fx * dy - fy * dx) / (q1 * q);
+                    ++nc;
+                }
+            }
+        if (jt->slider && !jt->ground && k->var[j] != TF_NONE) {
+            double c, s;
+            cs_deg(jt->guide_deg, &c, &s);
+            k->con[nc].kind = KC_SLIDER;
+            k->con[nc].j = j;
+            k->con[nc].c = -s;
+            k->con[nc].s = c;
+            ++nc;
+        }
+    }
+    k->ncon = nc;
+    k->nrow = nc + 1 > nv ? nc + 1 : nv;
+    return TF_OK;
+}
+
+tf_kin *tf_kin_alloc(const tf_model *m)
+{
+    tf_kin *k;
+    size_t n2;
+    if (!m) return NULL;
+    if (m->drive.present && !drive_valid(m)) return NULL;
+    k = calloc(1, sizeof *k);
+    if (!k) return NULL;
+    k->m = m;
+    k->nj = m->njoint;
+    k->nl = m->nlink;
+    k->has_drive = m->drive.present;
+    if (k->has_drive) {
+        k->crank = m->drive.link;
+        k->crank_end = drive_end(m);
+    }
+    n2 = 2 * (k->nj ? k->nj : 1);
+    k->var = calloc(k->nj ? k->nj : 1, sizeof *k->var);
+    k->Pref = calloc(n2, sizeof *k->Pref);
+    k->P = calloc(n2, sizeof *k->P);
+    k->Pw = calloc(n2, sizeof *k->Pw);
+    k->Ptry = calloc(n2, sizeof *k->Ptry);
+    k->Ppred = calloc(n2, sizeof *k->Ppred);
+    if (!k->var || !k->Pref || !k->P || !k->Pw || !k->Ptry || !k->Ppred) goto fail;
+    ref_positions(m, k->Pref);
+    if (kin_build(k) != TF_OK) goto fail;
+    {
+        size_t nv = k->nvar ? k->nvar : 1;
+        k->tan = calloc(nv, sizeof *k->tan);
+        k->tanw = calloc(nv, sizeof *k->tanw);
+        k->tantry = calloc(nv, sizeof *k->tantry);
+        k->dx = calloc(nv, sizeof *k->dx);
+        k->r = calloc(k->nrow ? k->nrow : 1, sizeof *k->r);
+        if (!k->tan || !k->tanw || !k->tantry || !k->dx || !k->r) goto fail;
+    }
+    k->ref_deg = reference_crank_deg(m);
+    k->cur_deg = k->cur_unw = k->ref_deg;
+    memcpy(k->P, k->Pref, n2 * sizeof *k->P);
+    k->cur_cond = 1.0;
+
+    if (k->nvar > 0) {
+        size_t rank0, rank1;
+        double c, s;
+        k->J = gsl_matrix_alloc(k->nrow, k->nvar);
+        k->V = gsl_matrix_alloc(k->nvar, k->nvar);
+        k->S = gsl_vector_alloc(k->nvar);
+        k->work = gsl_vector_alloc(k->nvar);
+        if (!k->J || !k->V || !k->S || !k->work) goto fail;
+        cs_deg(k->ref_deg, &c, &s);
+        kin_eval(k, k->Pref, 0, c, s, k->r, k->J);
+        if (kin_svd(k)) goto fail;
+        rank0 = kin_rank(k, KIN_RANK_RTOL);
+        k->mobility = k->nvar - rank0;
+        if (k->has_drive) {
+            kin_eval(k, k->Pref, 1, c, s, k->r, k->J);
+            if (kin_svd(k)) goto fail;
+            rank1 = kin_rank(k, KIN_RANK_RTOL);
+            k->determines = k->mobility == 1 && rank1 == k->nvar;
+        }
+        if (k->determines) {
+            memcpy(k->P, k->Pref, n2 * sizeof *k->P);
+            if (!kin_start_ref(k, k->P, k->tan, &k->cur_cond)) {
+                /* the reference does not satisfy its own constraints: cannot happen */
+                memcpy(k->P, k->Pref, n2 * sizeof *k->P);
+                k->determines = 0;
+            }
+        }
+    }
+    return k;
+fail:
+    tf_kin_free(k);
+    return NULL;
+}
+
+void tf_kin_free(tf_kin *k)
+{
+    if (!k) return;
+    free(k->var);
+    free(k->con);
+    free(k->Pref);
+    free(k->P);
+    free(k->tan);
+    free(k->Pw);
+    free(k->tanw);
+    free(k->Ptry);
+    free(k->Ppred);
+    free(k->tantry);
+    free(k->r);
+    free(k->dx);
+    if (k->J) gsl_matrix_free(k->J);
+    if (k->V) gsl_matrix_free(k->V);
+    if (k->S) gsl_vector_free(k->S);
+    if (k->work) gsl_vector_free(k->work);
+    free(k);
+}
+
+size_t tf_kin_mobility(const tf_kin *k) { return k ? k->mobility : 0; }
+
+int tf_kin_angle_determines(const tf_kin *k) { return k ? k->determines : 0; }
+
+double tf_kin_reference_angle(const tf_kin *k) { return k ? k->ref_deg : 0.0; }
+
+/* ---- moving the crank --------------------------------------------------- */
+
+static void record_limit(tf_kin *k, double from_deg, double to_deg, double reached)
+{
+    if (to_deg > from_deg) {
+        k->hi_known = 1;
+        k->hi = reached;
+    } else {
+        k->lo_known = 1;
+        k->lo = reached;
+    }
+}
+
+static tf_status kin_numeric(tf_diag *d, double angle_deg, double at_deg)
+{
+    return tf_diag_set(d, TF_ERR_NUMERIC, 0,
+                       "position analysis does not converge on the way to crank angle %.10g deg "
+                       "(Newton least squares with continuation, stuck at %.10g deg)",
+                       angle_deg, at_deg);
+}
+
+/* Work out both limits (continuation from the reference, each way). */
+static tf_status kin_find_range(tf_kin *k, tf_diag *d)
+{
+    double reached, cond;
+    kin_outcome o;
+    if (k->full || (k->hi_known && k->lo_known)) return TF_OK;
+    if (!k->hi_known) {
+        if (!kin_start_ref(k, k->Pw, k->tanw, &cond)) return kin_numeric(d, k->ref_deg, k->ref_deg);
+        o = kin_continue(k, k->Pw, k->tanw, &cond, k->ref_deg, k->ref_deg + 360.0, &reached);
+        if (o == KIN_REACHED) {
+            k->full = 1;
+            return TF_OK;
+        }
+        if (o == KIN_FAILED) return kin_numeric(d, k->ref_deg + 360.0, reached);
+        record_limit(k, k->ref_deg, k->ref_deg + 360.0, reached);
+    }
+    if (!k->lo_known) {
+        if (!kin_start_ref(k, k->Pw, k->tanw, &cond)) return kin_numeric(d, k->ref_deg, k->ref_deg);
+        o = kin_continue(k, k->Pw, k->tanw, &cond, k->ref_deg, k->ref_deg - 360.0, &reached);
+        if (o == KIN_REACHED) {
+            k->full = 1; /* inconsistent with a limit the other way; trust the turn */
+            return TF_OK;
+        }
+        if (o == KIN_FAILED) return kin_numeric(d, k->ref_deg - 360.0, reached);
+        record_limit(k, k->ref_deg, k->ref_deg - 360.0, reached);
+    }
+    return TF_OK;
+}
+
+static tf_status kin_unreachable(tf_kin *k, double angle_deg, tf_diag *d)
+{
+    tf_status st = kin_find_range(k, d);
+    if (st != TF_OK) return st;
+    if (k->full) return kin_numeric(d, angle_deg, angle_deg);
+    return tf_diag_set(d, TF_ERR_CASE, 0,
+                       "cannot assemble at crank angle %.10g deg: the crank moves only between "
+                       "%.4f and %.4f deg",
+                       angle_deg, k->lo, k->hi);
+}
+
+/* Not determined by the crank angle: only the reference angle is possible. */
+static tf_status kin_undetermined(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d)
+{
+    if (fabs(wrap180(angle_deg - k->ref_deg)) <= KIN_ANGLE_EQ_DEG) {
+        memcpy(k->P, k->Pref, 2 * k->nj * sizeof *k->P);
+        k->cur_deg = angle_deg;
+        if (out) config_fill(k->m, k->P, angle_deg, out);
+        return TF_OK;
+    }
+    if (k->mobility == 0)
+        return tf_diag_set(d, TF_ERR_CASE, 0,
+                           "cannot assemble at crank angle %.10g deg: the crank cannot turn from "
+                           "its reference angle %.10g deg (mobility 0)",
+                           angle_deg, k->ref_deg);
+    /* a bad case for that angle (CASE-FORMAT.md section 3: exit 2) */
+    return tf_diag_set(d, TF_ERR_CASE, 0,
+                       "the crank angle does not determine the configuration (mobility %zu): "
+                       "only its reference angle %.10g deg can be analysed",
+                       k->mobility, k->ref_deg);
+}
+
+tf_status tf_kin_at(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d)
+{
+    double delta, target, reached, cond;
+    kin_outcome o;
+    int pass;
+    if (!k || !isfinite(angle_deg))
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_at: bad argument");
+    if (!k->has_drive) {
+        memcpy(k->P, k->Pref, 2 * k->nj * sizeof *k->P);
+        k->cur_deg = 0.0;
+        if (out) config_fill(k->m, k->P, 0.0, out);
+        return TF_OK;
+    }
+    if (!k->determines) return kin_undetermined(k, angle_deg, out, d);
+    delta = wrap180(angle_deg - k->ref_deg);
+    for (pass = 0; pass < 2; ++pass) {
+        if (pass == 1) delta = delta > 0 ? delta - 360.0 : delta + 360.0;
+        target = k->ref_deg + delta;
+        /* a limit already known on this side: do not search again */
+        if ((delta > 0 && k->hi_known && target > k->hi + KIN_LIMIT_MARGIN_DEG)
+            || (delta < 0 && k->lo_known && target < k->lo - KIN_LIMIT_MARGIN_DEG))
+            continue;
+        if (!kin_start_ref(k, k->Pw, k->tanw, &cond)) return kin_numeric(d, angle_deg, k->ref_deg);
+        o = kin_continue(k, k->Pw, k->tanw, &cond, k->ref_deg, target, &reached);
+        if (o == KIN_REACHED) {
+            memcpy(k->P, k->Pw, 2 * k->nj * sizeof *k->P);
+            memcpy(k->tan, k->tanw, k->nvar * sizeof *k->tan);
+            k->cur_cond = cond;
+            k->cur_deg = angle_deg;
+            k->cur_unw = target;
+            if (out) config_fill(k->m, k->P, angle_deg, out);
+            return TF_OK;
+        }
+        if (o == KIN_FAILED) return kin_numeric(d, angle_deg, reached);
+        record_limit(k, k->ref_deg, target, reached);
+        if (delta == 0.0) break;
+    }
+    return kin_unreachable(k, angle_deg, d);
+}
+
+tf_status tf_kin_step(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d)
+{
+    double reached, cond, target;
+    kin_outcome o;
+    if (!k || !isfinite(angle_deg))
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_step: bad argument");
+    if (!k->has_drive) return tf_kin_at(k, angle_deg, out, d);
+    if (!k->determines) {
+        if (fabs(wrap180(angle_deg - k->cur_deg)) <= KIN_ANGLE_EQ_DEG) {
+            k->cur_deg = angle_deg;
+            if (out) config_fill(k->m, k->P, angle_deg, out);
+            return TF_OK;
+        }
+        return kin_undetermined(k, angle_deg, out, d);
+    }
+    target = k->cur_unw + (angle_deg - k->cur_deg);
+    if (!k->full && ((k->hi_known && target > k->hi + KIN_LIMIT_MARGIN_DEG)
+                     || (k->lo_known && target < k->lo - KIN_LIMIT_MARGIN_DEG)))
+        return kin_unreachable(k, angle_deg, d);
+    memcpy(k->Pw, k->P, 2 * k->nj * sizeof *k->P);
+    memcpy(k->tanw, k->tan, k->nvar * sizeof *k->tan);
+    cond = k->cur_cond;
+    o = kin_continue(k, k->Pw, k->tanw, &cond, k->cur_deg, angle_deg, &reached);
+    if (o == KIN_REACHED) {
+        memcpy(k->P, k->Pw, 2 * k->nj * sizeof *k->P);
+        memcpy(k->tan, k->tanw, k->nvar * sizeof *k->tan);
+        k->cur_cond = cond;
+        k->cur_deg = angle_deg;
+        k->cur_unw = target;
+        if (out) config_fill(k->m, k->P, angle_deg, out);
+        return TF_OK;
+    }
+    if (o == KIN_FAILED) return kin_numeric(d, angle_deg, reached);
+    return kin_unreachable(k, angle_deg, d);
+}
+
+tf_status tf_kin_range(tf_kin *k, int *full, double *lo_deg, double *hi_deg, tf_diag *d)
+{
+    tf_status st;
+    int f = 0;
+    double lo, hi;
+    if (!k) return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_range: bad argument");
+    lo = hi = k->ref_deg;
+    if (k->has_drive && k->determines) {
+        st = kin_find_range(k, d);
+        if (st != TF_OK) return st;
+        if (k->full) {
+            f = 1;
+            hi = k->ref_deg + 360.0;
+        } else {
+            lo = k->lo;
+            hi = k->hi;
+        }
+    }
+    if (full) *full = f;
+    if (lo_deg) *lo_deg = lo;
+    if (hi_deg) *hi_deg = hi;
+    return TF_OK;
+}
+
+/* ---- residual of a configuration ----------------------------------------- */
+
+double tf_kin_residual(const tf_model *m, const tf_config *c)
+{
+    size_t j, l, e, l2, e2;
+    double res = 0.0, Lmax = 0.0;
+    int has_drive;
+    if (!m || !c) return HUGE_VAL;
+    has_drive = drive_valid(m);
+    for (l = 0; l < m->nlink; ++l) {
+        double L = ref_length(m, l);
+        if (L > Lmax) Lmax = L;
+    }
+    if (!(Lmax > 0)) Lmax = 1.0;
+#define KIN_UPD(v) do { double t_ = fabs(v); if (!(t_ <= res)) res = t_; } while (0)
+    for (l = 0; l < m->nlink; ++l) {
+        size_t a = m->link[l].joint[0], b = m->link[l].joint[1];
+        double L = ref_length(m, l);
+        KIN_UPD((hypot(c->x[b] - c->x[a], c->y[b] - c->y[a]) - L) / L);
+    }
+    for (j = 0; j < m->njoint; ++j) {
+        const tf_joint *jt = &m->joint[j];
+        int first = 1;
+        double fx = 0, fy = 0, rfx = 0, rfy = 0;
+        if (jt->ground) KIN_UPD(hypot(c->x[j] - jt->x, c->y[j] - jt->y) / Lmax);
+        if (jt->slider && !jt->ground) {
+            double cg, sg;
+            cs_deg(jt->guide_deg, &cg, &sg);
+            KIN_UPD(((c->y[j] - jt->y) * cg - (c->x[j] - jt->x) * sg) / Lmax);
+        }
+        for (l2 = 0; l2 < m->nlink; ++l2)
+            for (e2 = 0; e2 < 2; ++e2) {
+                const tf_link *lk = &m->link[l2];
+                size_t jo = lk->joint[other_end(e2)];
+                double dx, dy, rx, ry;
+                if (lk->joint[e2] != j || lk->end[e2] != TF_END_FIXED) continue;
+                dx = c->x[jo] - c->x[j];
+                dy = c->y[jo] - c->y[j];
+                rx = m->joint[jo].x - jt->x;
+                ry = m->joint[jo].y - jt->y;
+                if (jt->ground) {
+                    if (is_crank_drive_end(m, has_drive, l2, e2)) continue;
+                    KIN_UPD(angle_from(rx, ry, dx, dy));
+                } else if (first) {
+                    first = 0;
+                    fx = dx;
+                    fy = dy;
+                    rfx = rx;
+                    rfy = ry;
+                } else {
+                    /* (angle of d from f) - (reference angle of r from rf) */
+                    double ang = angle_from(fx, fy, dx, dy) - angle_from(rfx, rfy, rx, ry);
+                    KIN_UPD(wrap180(ang / KIN_DEG) * KIN_DEG);
+                }
+            }
+    }
+    if (has_drive) {
+        e = drive_end(m);
+        l = m->drive.link;
+        {
+            size_t jh = m->link[l].joint[e], jo = m->link[l].joint[other_end(e)];
+            double cc, ss;
+            cs_deg(c->crank_deg, &cc, &ss);
+            KIN_UPD(angle_from(cc, ss, c->x[jo] - c->x[jh], c->y[jo] - c->y[jh]));
+        }
+    }
+#undef KIN_UPD
+    return res;
+}
+
+/* ---- zero-frequency modes ---------------------------------------------- */
+
+tf_status tf_kin_zero_modes(const tf_model *m, const tf_config *c, double rtol, size_t *nzero,
+                            tf_diag *d)
+{
+    size_t *col = NULL, nt = 0, n, nrow = 0, row, j, l, e, r, rank = 0;
+    gsl_matrix *A = NULL, *V = NULL;
+    gsl_vector *S = NULL, *work = NULL;
+    double Lmax = 0.0;
+    tf_status st = TF_OK;
+
+    if (!m || !c || !nzero || !(rtol > 0.0) || c->njoint != m->njoint || c->nlink != m->nlink)
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_zero_modes: bad argument");
+    if (m->nlink > 0 && !m->end_rot)
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_zero_modes: model not finalised");
+    *nzero = 0;
+
+    col = malloc((m->njoint ? m->njoint : 1) * sizeof *col);
+    if (!col) return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
+    for (j = 0; j < m->njoint; ++j) col[j] = TF_NONE;
+    for (l = 0; l < m->nlink; ++l) {
+        double L = c->len[l] > 0 ? c->len[l] : ref_length(m, l);
+        if (L > Lmax) Lmax = L;
+        for (e = 0; e < 2; ++e) {
+            size_t jj = m->link[l].joint[e];
+            if (!m->joint[jj].ground && col[jj] == TF_NONE) {
+                col[jj] = nt;
+                nt += 2;
+            }
+        }
+    }
+    if (!(Lmax > 0)) Lmax = 1.0;
+    n = nt + m->nrot;
+    if (n == 0) goto done;
+
+    /* rows: 3 per link, slider, spring kx, ky, and one per held rotation */
+    nrow = 3 * m->nlink;
+    for (j = 0; j < m->njoint; ++j) {
+        const tf_joint *jt = &m->joint[j];
+        if (col[j] == TF_NONE) continue;
+        if (jt->slider) ++nrow;
+        if (jt->has_spring && jt->kx > 0) ++nrow;
+        if (jt->has_spring && jt->ky > 0) ++nrow;
+    }
+    for (r = 0; r < m->nrot; ++r)
+        if (m->rot[r].kt > 0) ++nrow;
+    if (nrow < n) nrow = n;
+
+    A = gsl_matrix_calloc(nrow, n);
+    V = gsl_matrix_alloc(n, n);
+    S = gsl_vector_alloc(n);
+    work = gsl_vector_alloc(n);
+    if (!A || !V || !S || !work) {
+        st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
+        goto done;
+    }
+#define ZM_ADD(rw, jj, gx, gy) \
+    do { \
+        if (col[jj] != TF_NONE) { \
+            gsl_matrix_set(A, (rw), col[jj], gsl_matrix_get(A, (rw), col[jj]) + (gx)); \
+            gsl_matrix_set(A, (rw), col[jj] + 1, gsl_matrix_get(A, (rw), col[jj] + 1) + (gy)); \
+        } \
+    } while (0)
+    row = 0;
+    for (l = 0; l < m->nlink; ++l) {
+        size_t a = m->link[l].joint[0], b = m->link[l].joint[1];
+        double L = c->len[l] > 0 ? c->len[l] : ref_length(m, l);
+        double ex = cos(c->phi[l]), ey = sin(c->phi[l]), s = Lmax / L;
+        /* translations u = Lmax * t: (uB - uA).e / L = 0 */
+        ZM_ADD(row, b, s * ex, s * ey);
+        ZM_ADD(row, a, -s * ex, -s * ey);
+        ++row;
+        /* (uB - uA).n / L - theta_end = 0 for each end */
+        for (e = 0; e < 2; ++e) {
+            size_t rr = m->end_rot[2 * l + e];
+            ZM_ADD(row, b, -s * ey, s * ex);
+            ZM_ADD(row, a, s * ey, -s * ex);
+            if (rr != TF_NONE && rr < m->nrot) gsl_matrix_set(A, row, nt + rr, -1.0);
+            ++row;
+        }
+    }
+    for (j = 0; j < m->njoint; ++j) {
+        const tf_joint *jt = &m->joint[j];
+        if (col[j] == TF_NONE) continue;
+        if (jt->slider) {
+            double cg, sg;
+            cs_deg(jt->guide_deg, &cg, &sg);
+            ZM_ADD(row, j, -sg, cg);
+            ++row;
+        }
+        if (jt->has_spring && jt->kx > 0) {
+            ZM_ADD(row, j, 1.0, 0.0);
+            ++row;
+        }
+        if (jt->has_spring && jt->ky > 0) {
+            ZM_ADD(row, j, 0.0, 1.0);
+            ++row;
+        }
+    }
+#undef ZM_ADD
+    for (r = 0; r < m->nrot; ++r)
+        if (m->rot[r].kt > 0) gsl_matrix_set(A, row++, nt + r, 1.0);
+
+    /* unit rows, then the rank */
+    for (row = 0; row < nrow; ++row) {
+        gsl_vector_view v = gsl_matrix_row(A, row);
+        double nr = gsl_blas_dnrm2(&v.vector);
+        if (nr > 0) gsl_vector_scale(&v.vector, 1.0 / nr);
+    }
+    if (gsl_linalg_SV_decomp(A, V, S, work)) {
+        st = tf_diag_set(d, TF_ERR_NUMERIC, 0, "SVD of the rigid-motion constraints failed");
+        goto done;
+    }
+    {
+        double smax = gsl_vector_get(S, 0);
+        size_t q;
+        for (q = 0; q < n; ++q)
+            if (gsl_vector_get(S, q) > rtol * smax && gsl_vector_get(S, q) > 0) ++rank;
+    }
+    *nzero = n - rank;
+done:
+    if (A) gsl_matrix_free(A);
+    if (V) gsl_matrix_free(V);
+    if (S) gsl_vector_free(S);
+    if (work) gsl_vector_free(work);
+    free(col);
+    return st;
+}

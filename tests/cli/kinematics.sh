@@ -1,0 +1,130 @@
+#!/bin/sh
+# Command-line tests of the position analysis and of the bundled cases:
+# sweeps keep the assembly branch (a full turn gives back the first row),
+# unreachable crank angles are case errors naming the reachable range,
+# structures ignore --angle, models of mobility 2 only have their reference
+# configuration, and the bundled beams give their closed-form frequencies
+# (the values written in their headers).  Run from the top of the tree:
+#   TMFREQ=build/tmfreq sh tests/cli/kinematics.sh
+here=$(dirname "$0")
+. "$here/lib.sh"
+cases="$here/../../cases"
+
+if [ ! -x "$TMFREQ" ]; then
+    bad "setup" "no executable $TMFREQ"
+    summary
+    exit
+fi
+
+# close A B RTOL: |A - B| <= RTOL |B|
+close() { awk -v a="$1" -v b="$2" -v r="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; if (b < 0) b = -b; exit !(d <= r * b) }'; }
+
+# every bundled case: check and freq succeed, nothing on stdout but CSV
+for f in "$cases"/*.csv; do
+    n=$(basename "$f" .csv)
+    run "$TMFREQ" check "$f"
+    if [ "$rc" -eq 0 ]; then ok "check $n"; else bad "check $n" "exit $rc: $(head -c 300 "$err")"; fi
+    run "$TMFREQ" freq "$f"
+    if [ "$rc" -ne 0 ]; then
+        bad "freq $n" "exit $rc: $(head -c 300 "$err")"
+    elif [ "$(head -n 1 "$out")" != "mode,freq_hz" ] || [ "$(wc -l <"$out")" -lt 2 ]; then
+        bad "freq $n" "unexpected output: $(head -c 200 "$out")"
+    else
+        ok "freq $n"
+    fi
+done
+
+# closed forms written in the headers of the bundled beams (mode, Hz)
+check_freqs() { # NAME MODE=HZ ...
+    n=$1; shift
+    run "$TMFREQ" freq "$cases/$n.csv" --modes 6
+    if [ "$rc" -ne 0 ]; then bad "closed form $n" "exit $rc: $(head -c 300 "$err")"; return; fi
+    for mf in "$@"; do
+        mode=${mf%%=*}; hz=${mf#*=}
+        got=$(awk -F, -v k="$mode" 'NR > 1 && $1 == k { print $2 }' "$out")
+        if [ -n "$got" ] && close "$got" "$hz" 1e-8; then
+            ok "closed form $n mode $mode"
+        else
+            bad "closed form $n mode $mode" "got '$got', expected $hz"
+        fi
+    done
+}
+check_freqs beam_pinned_pinned 1=34.8875760278 2=139.550304111 3=313.988184250 6=1255.952737
+check_freqs beam_clamped_clamped 1=79.0862191978 2=218.004208600 6=1474.00008678
+check_freqs beam_cantilever 1=24.7225998229 2=154.933888409 5=1405.29741953 6=2099.27100805
+check_freqs beam_cantilever_tipmass 1=15.7335688367 2=121.743425702 5=1271.04873069 6=1848.05866408
+check_freqs star_cantilevers 1=38.9930870294 3=38.9930870294 4=244.365505158 6=244.365505158
+
+# a full turn gives back the first row (same configuration, same branch)
+for n in fourbar fourbar_arm slider_crank watt_sixbar stephenson_sixbar; do
+    run "$TMFREQ" sweep "$cases/$n.csv" --modes 3
+    rows=$(($(wc -l <"$out") - 1))
+    first=$(sed -n 2p "$out" | cut -d, -f2-)
+    last=$(tail -n 1 "$out" | cut -d, -f2-)
+    a0=$(sed -n 2p "$out" | cut -d, -f1)
+    a1=$(tail -n 1 "$out" | cut -d, -f1)
+    if [ "$rc" -ne 0 ]; then
+        bad "sweep $n" "exit $rc: $(head -c 300 "$err")"
+    elif [ "$rows" -ne 73 ] || [ "$a0" != 0 ] || [ "$a1" != 360 ]; then
+        bad "sweep $n" "$rows rows from $a0 to $a1, expected 73 from 0 to 360"
+    else
+        okk=1
+        i=1
+        for v in $(echo "$first" | tr , ' '); do
+            w=$(echo "$last" | cut -d, -f$i)
+            close "$w" "$v" 1e-9 || okk=0
+            i=$((i + 1))
+        done
+        if [ "$okk" -eq 1 ]; then ok "sweep $n returns after a turn"; else bad "sweep $n" "0 deg: $first, 360 deg: $last"; fi
+    fi
+done
+
+# the non-Grashof four-bar: its sweep record is reachable, 170 deg is not
+run "$TMFREQ" sweep "$cases/nongrashof_fourbar.csv" --modes 2
+if [ "$rc" -eq 0 ] && [ "$(wc -l <"$out")" -eq 52 ]; then ok "sweep nongrashof"; else bad "sweep nongrashof" "exit $rc, $(wc -l <"$out") lines: $(head -c 300 "$err")"; fi
+run "$TMFREQ" freq "$cases/nongrashof_fourbar.csv" --angle 170
+if [ "$rc" -ne 2 ]; then
+    bad "nongrashof 170" "exit $rc, expected 2"
+elif [ -s "$out" ]; then
+    bad "nongrashof 170" "stdout not empty"
+elif ! grep -q 'cannot assemble at crank angle 170 deg: the crank moves only between -127.5257 and 127.5257 deg' "$err"; then
+    bad "nongrashof 170" "stderr: $(head -c 300 "$err")"
+else
+    ok "nongrashof 170 is a case error naming the range"
+fi
+run "$TMFREQ" freq "$cases/nongrashof_fourbar.csv" --angle -127.5
+if [ "$rc" -eq 0 ]; then ok "nongrashof -127.5 reachable"; else bad "nongrashof -127.5" "exit $rc: $(head -c 300 "$err")"; fi
+run "$TMFREQ" check "$cases/nongrashof_fourbar.csv"
+if grep -q 'between -127.52565' "$out"; then ok "check names the range"; else bad "check nongrashof" "$(cat "$out")"; fi
+
+# a structure: --angle is ignored with a warning, sweep is a usage error
+run "$TMFREQ" freq "$cases/portal_frame.csv"
+cp "$out" "$tmpd/ref"
+run "$TMFREQ" freq "$cases/portal_frame.csv" --angle 33
+if [ "$rc" -eq 0 ] && [ -s "$err" ] && cmp -s "$out" "$tmpd/ref"; then ok "structure ignores --angle"; else bad "structure --angle" "exit $rc: $(head -c 300 "$err")"; fi
+run "$TMFREQ" sweep "$cases/portal_frame.csv"
+if [ "$rc" -eq 1 ] && [ ! -s "$out" ]; then ok "structure sweep is a usage error"; else bad "structure sweep" "exit $rc"; fi
+
+# a five-bar (mobility 2): its reference configuration only
+cat >"$tmpd/fivebar.csv" <<'EOF'
+title, Five-bar (mobility 2)
+material, steel, 2.06e11, 7800
+section, rod, 1e-4, 8.33e-10
+joint, O1, 0, 0
+joint, A, 0.043, 0.061
+joint, B, 0.151, 0.173
+joint, C, 0.262, 0.088
+joint, O5, 0.297, 0
+ground, O1, O5
+link, crank, O1, A, steel, rod, fixed, pin
+link, l2, A, B, steel, rod
+link, l3, B, C, steel, rod
+link, l4, C, O5, steel, rod
+drive, crank, O1
+EOF
+run "$TMFREQ" freq "$tmpd/fivebar.csv" --modes 2
+if [ "$rc" -eq 0 ] && [ "$(wc -l <"$out")" -eq 3 ]; then ok "five-bar reference"; else bad "five-bar reference" "exit $rc: $(head -c 300 "$err")"; fi
+run "$TMFREQ" freq "$tmpd/fivebar.csv" --angle 80
+if [ "$rc" -eq 2 ] && grep -q 'fivebar.csv:[0-9]*: the crank angle does not determine the configuration (mobility 2)' "$err" && [ ! -s "$out" ]; then ok "five-bar other angle is a case error"; else bad "five-bar --angle" "exit $rc: $(head -c 300 "$err")"; fi
+
+summary

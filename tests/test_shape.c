@@ -1,0 +1,140 @@
+/* Mode shapes: a pinned-pinned beam's shapes are its sine modes; transfer
+ * matrix and finite element shapes of the bundled linkages agree (MAC). */
+#include "testutil.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+
+#include <gsl/gsl_errno.h>
+
+#include "tmfreq/case.h"
+#include "tmfreq/critical.h"
+#include "tmfreq/kinematics.h"
+#include "tmfreq/shape.h"
+#include "tmfreq/solver.h"
+
+#define NPTS 41
+
+static tf_model *read_path(const char *path)
+{
+    tf_model *m = NULL;
+    tf_diag d;
+    if (tf_case_read_path(path, &m, &d) != TF_OK) fail_msg("%s:%ld: %s", path, d.line, d.msg);
+    return m;
+}
+
+static void shape_of(const tf_model *m, const tf_config *c, tf_method meth, size_t nel, size_t mode,
+                     tf_shape_point *pts, double *f)
+{
+    tf_solver_opts o = { meth, mode, 0.0, 1e-12, nel };
+    tf_solver *s = tf_solver_alloc(m, &o);
+    assert_non_null(s);
+    tf_diag d;
+    tf_status st = tf_solver_shape(s, c, mode, NPTS, pts, f, &d);
+    if (st != TF_OK) fail_msg("shape %zu: %s", mode, d.msg);
+    tf_solver_free(s);
+}
+
+static void test_shape_pinned_pinned_beam_modes_are_sines(void **state)
+{
+    (void)state;
+    tf_model *m = read_path("cases/beam_pinned_pinned.csv");
+    tf_config *c = tf_config_alloc(m);
+    tf_config_reference(m, c);
+    tf_shape_point pts[NPTS];
+    for (size_t k = 1; k <= 5; k++) {
+        double f;
+        shape_of(m, c, TF_METHOD_TMM, 0, k, pts, &f);
+        double L = c->len[0];
+        /* transverse displacement, normalised to a peak of 1 (sign free) */
+        double sg = 0, best = 0;
+        for (size_t i = 0; i < NPTS; i++) {
+            double ref = sin((double)k * TF_PI * pts[i].s / L);
+            double wt = -sin(c->phi[0]) * pts[i].dx + cos(c->phi[0]) * pts[i].dy;
+            if (fabs(ref) > best) {
+                best = fabs(ref);
+                sg = (wt * ref > 0) ? 1 : -1;
+            }
+        }
+        for (size_t i = 0; i < NPTS; i++) {
+            double ref = sin((double)k * TF_PI * pts[i].s / L);
+            double wt = -sin(c->phi[0]) * pts[i].dx + cos(c->phi[0]) * pts[i].dy;
+            assert_close(sg * wt, ref, 0, 1e-9);
+            /* no axial component in a bending mode */
+            double ax = cos(c->phi[0]) * pts[i].dx + sin(c->phi[0]) * pts[i].dy;
+            assert_close(ax, 0, 0, 1e-9);
+        }
+    }
+    tf_config_free(c);
+    tf_model_free(m);
+}
+
+static void check_mac(const char *path, double angle)
+{
+    tf_model *m = read_path(path);
+    tf_config *c = tf_config_alloc(m);
+    tf_kin *k = tf_kin_alloc(m);
+    tf_diag d;
+    if (m->drive.present) {
+        if (tf_kin_at(k, angle, c, &d) != TF_OK) fail_msg("%s: %s", path, d.msg);
+    } else {
+        tf_config_reference(m, c);
+    }
+    size_t n = m->nlink * NPTS;
+    tf_shape_point *a = malloc(n * sizeof *a), *b = malloc(n * sizeof *b);
+    for (size_t mode = 1; mode <= 6; mode++) {
+        double fa, fb;
+        shape_of(m, c, TF_METHOD_TMM, 0, mode, a, &fa);
+        shape_of(m, c, TF_METHOD_FEM, 32, mode, b, &fb);
+        assert_close(fb, fa, 1e-4, 0);
+        double mac = tf_shape_mac(a, b, n);
+        if (!(mac > 0.999)) fail_msg("%s mode %zu: MAC %.6f", path, mode, mac);
+    }
+    free(a);
+    free(b);
+    tf_kin_free(k);
+    tf_config_free(c);
+    tf_model_free(m);
+}
+
+static void test_shape_tmm_and_fem_agree_fourbar(void **state) { (void)state; check_mac("cases/fourbar.csv", 37.0); }
+static void test_shape_tmm_and_fem_agree_slider_crank(void **state) { (void)state; check_mac("cases/slider_crank.csv", 123.0); }
+static void test_shape_tmm_and_fem_agree_branched(void **state) { (void)state; check_mac("cases/fourbar_arm.csv", 250.0); }
+static void test_shape_tmm_and_fem_agree_watt_sixbar(void **state) { (void)state; check_mac("cases/watt_sixbar.csv", 200.0); }
+static void test_shape_tmm_and_fem_agree_portal_frame(void **state) { (void)state; check_mac("cases/portal_frame.csv", 0.0); }
+
+static void test_critical_bands_are_the_frequency_ranges_over_harmonics(void **state)
+{
+    (void)state;
+    const double fmin[2] = { 100.0, 250.0 }, fmax[2] = { 120.0, 400.0 };
+    tf_band b[6];
+    size_t n = tf_critical_bands(2, fmin, fmax, 3, 5000.0, 20000.0, b);
+    /* mode 1: k=1 [6000, 7200]; k=2 [3000, 3600] out; k=3 out.
+     * mode 2: k=1 [15000, 24000] -> [15000, 20000]; k=2 [7500, 12000]; k=3 [5000, 8000]. */
+    assert_int_equal(n, 4);
+    assert_int_equal(b[0].mode, 1);
+    assert_int_equal(b[0].harmonic, 1);
+    assert_close(b[0].rpm_low, 6000.0, 1e-15, 0);
+    assert_close(b[0].rpm_high, 7200.0, 1e-15, 0);
+    assert_close(b[1].rpm_high, 20000.0, 1e-15, 0);
+    assert_int_equal(b[2].harmonic, 2);
+    assert_close(b[2].rpm_low, 7500.0, 1e-15, 0);
+    assert_int_equal(b[3].harmonic, 3);
+    assert_close(b[3].rpm_low, 5000.0, 1e-15, 0);
+    assert_close(b[3].rpm_high, 8000.0, 1e-15, 0);
+}
+
+int main(void)
+{
+    gsl_set_error_handler_off();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_shape_pinned_pinned_beam_modes_are_sines),
+        cmocka_unit_test(test_shape_tmm_and_fem_agree_fourbar),
+        cmocka_unit_test(test_shape_tmm_and_fem_agree_slider_crank),
+        cmocka_unit_test(test_shape_tmm_and_fem_agree_branched),
+        cmocka_unit_test(test_shape_tmm_and_fem_agree_watt_sixbar),
+        cmocka_unit_test(test_shape_tmm_and_fem_agree_portal_frame),
+        cmocka_unit_test(test_critical_bands_are_the_frequency_ranges_over_harmonics),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
