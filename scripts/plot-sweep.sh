@@ -14,6 +14,7 @@ set xlabel "crank angle (deg)"
 set ylabel "natural frequency (Hz)"
 set grid
 set logscale y
+set autoscale xfix
 set format y "%g"
 plot for [i=2:$ncol] "$csv" using 1:i skip 1 with lines lw 2 title sprintf("%d", i-1)
 GP
