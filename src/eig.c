@@ -32,13 +32,18 @@ tf_status tf_eig_ldlt_inertia(size_t n, double *A, size_t lda, int *ipiv,
     /* info > 0: D(info,info) exactly zero - still a valid factorisation. */
     size_t neg = 0;
     int sg = 1;
-    double lg = 0.0;
+    /* log|det| = log of the product of the pivots, accumulated as a
+     * mantissa in [0.5, 1) and a binary exponent (no overflow, one log) */
+    double mant = 1.0;
+    long ex = 0;
     for (size_t k = 0; k < n;) {
         double a = A[k + k * lda];
         if (ipiv[k] > 0) {
             if (a < 0) { neg++; sg = -sg; }
             if (a == 0) sg = 0;
-            lg += log(fabs(a));
+            int e2;
+            mant = frexp(mant * fabs(a), &e2);
+            ex += e2;
             k += 1;
         } else {
             if (k + 1 >= n)
@@ -58,13 +63,15 @@ tf_status tf_eig_ldlt_inertia(size_t n, double *A, size_t lda, int *ipiv,
                 sg = 0;
                 if (a + c < 0) neg += 1;
             }
-            lg += log(fabs(det));
+            int e2;
+            mant = frexp(mant * fabs(det), &e2);
+            ex += e2;
             k += 2;
         }
     }
     *nneg = neg;
     *sign = sg;
-    *logabs = lg;
+    *logabs = sg == 0 ? -HUGE_VAL : log(mant) + (double)ex * 0.69314718055994530942;
     return TF_OK;
 }
 

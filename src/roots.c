@@ -10,6 +10,7 @@
 
 #define TF_ROOTS_MAX_DEPTH 400     /* bisection levels; a double has ~2100 */
 #define TF_ROOTS_BRENT_ITERS 200
+#define TF_ROOTS_DELTA 1e-2         /* Brent's step test, relative to tol */
 #define TF_ROOTS_GROW 2.0          /* factor of the upper-bound search */
 #define TF_ROOTS_MAX_GROW 400
 
@@ -134,16 +135,22 @@ static int refine_brent(search *s, const point *a, const point *b, double *root)
     }
     int ok = 0;
     if (gsl_root_fsolver_set(so, &F, a->om, b->om) == GSL_SUCCESS) {
+        double rprev = 0.5 * (a->om + b->om);
         for (int it = 0; it < TF_ROOTS_BRENT_ITERS && !bc.failed; it++) {
             int rs = gsl_root_fsolver_iterate(so);
             double lo = gsl_root_fsolver_x_lower(so), hi = gsl_root_fsolver_x_upper(so);
             double r = gsl_root_fsolver_root(so);
             if (rs != GSL_SUCCESS) break;
-            if (gsl_root_test_interval(lo, hi, 0.0, s->o->tol) == GSL_SUCCESS) {
+            /* done when the bracket is within tol, or when an interpolation
+             * step (superlinear) moved the estimate by under a hundredth of
+             * it: the error is then far below the step (GSL's delta test) */
+            if (gsl_root_test_interval(lo, hi, 0.0, s->o->tol) == GSL_SUCCESS ||
+                (it > 0 && gsl_root_test_delta(r, rprev, 0.0, TF_ROOTS_DELTA * s->o->tol) == GSL_SUCCESS)) {
                 *root = r;
                 ok = 1;
                 break;
             }
+            rprev = r;
         }
     }
     gsl_root_fsolver_free(so);

@@ -310,26 +310,25 @@ static void end_map_interior(size_t first, endmap *em)
  * block by block on 3x3 blocks. */
 static void add_segment(double *K, size_t n, double S[6][6], const endmap *L, const endmap *R)
 {
+    /* S couples u only with u (axial) and (w, psi) only with (w, psi)
+     * (bending): each 3x3 block is [[a 0 0]; [0 p q]; [0 r t]]. */
     const endmap *E[2] = { L, R };
     for (int e = 0; e < 2; e++) {
         const endmap *Me = E[e];
         for (int f = 0; f < 2; f++) {
             const endmap *Mf = E[f];
-            /* T = S_ef Bf (3x3) */
-            double T[3][3];
-            for (int i = 0; i < 3; i++) {
-                const double *row = &S[3 * e + i][3 * f];
-                T[i][0] = row[0] * Mf->B[0][0] + row[1] * Mf->B[1][0];
-                T[i][1] = row[0] * Mf->B[0][1] + row[1] * Mf->B[1][1];
-                T[i][2] = row[2];
-            }
-            /* Be^T T */
-            double Q[3][3];
-            for (int j = 0; j < 3; j++) {
-                Q[0][j] = Me->B[0][0] * T[0][j] + Me->B[1][0] * T[1][j];
-                Q[1][j] = Me->B[0][1] * T[0][j] + Me->B[1][1] * T[1][j];
-                Q[2][j] = T[2][j];
-            }
+            const double *s0 = &S[3 * e][3 * f], *s1 = &S[3 * e + 1][3 * f], *s2 = &S[3 * e + 2][3 * f];
+            /* T = S_ef Bf */
+            double T00 = s0[0] * Mf->B[0][0], T01 = s0[0] * Mf->B[0][1];
+            double T10 = s1[1] * Mf->B[1][0], T11 = s1[1] * Mf->B[1][1], T12 = s1[2];
+            double T20 = s2[1] * Mf->B[1][0], T21 = s2[1] * Mf->B[1][1], T22 = s2[2];
+            /* Q = Be^T T */
+            double Q[3][3] = {
+                { Me->B[0][0] * T00 + Me->B[1][0] * T10, Me->B[0][0] * T01 + Me->B[1][0] * T11,
+                  Me->B[1][0] * T12 },
+                { Me->B[0][1] * T00 + Me->B[1][1] * T10, Me->B[0][1] * T01 + Me->B[1][1] * T11,
+                  Me->B[1][1] * T12 },
+                { T20, T21, T22 } };
             for (int i = 0; i < 3; i++) {
                 long gi = Me->idx[i];
                 if (gi < 0) continue;
@@ -357,8 +356,17 @@ static tf_status assemble(tf_tmm *w, double om, size_t *j0out)
         const tmm_link *k = &w->lk[l];
         double S[6][6];
         if (!segment_impedance(k, om, S)) return TF_ERR_INTERNAL;
-        /* Wittrick-Williams J0 of the segments (0 under a proper plan) */
-        j0 += k->nseg * tf_beam_cc_count(&k->b, om, k->L / (double)k->nseg);
+        /* Wittrick-Williams J0 of the segments: 0 under a proper plan, and
+         * provably so for Euler-Bernoulli segments within the sizing limits
+         * (first clamped-clamped roots beta*h = 4.730, k*h = pi); counted
+         * otherwise (Timoshenko members, or a plan exceeded). */
+        {
+            double h = k->L / (double)k->nseg;
+            int eb = k->b.kGA == 0 && k->b.rhoI == 0;
+            if (!eb || tf_beam_beta(&k->b, om) * h > TF_TMM_SEG_BENDING ||
+                tf_beam_kaxial(&k->b, om) * h > TF_TMM_SEG_WAVE)
+                j0 += k->nseg * tf_beam_cc_count(&k->b, om, h);
+        }
         endmap ja, jb, in;
         end_map_joint(k, 0, &ja);
         end_map_joint(k, 1, &jb);
