@@ -23,11 +23,13 @@ WARN     := -Wall -Wextra -pedantic -Wshadow -Wstrict-prototypes -Wmissing-proto
 ifeq ($(WERROR),1)
 WARN     += -Werror
 endif
-BASEFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L -O2 -g -Iinclude $(WARN)
+OPENMP   ?= -fopenmp
+BASEFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L -O2 -g -Iinclude $(WARN) $(OPENMP)
 ifneq ($(SANITIZER),)
 BASEFLAGS += -fsanitize=$(SANITIZER) -fno-omit-frame-pointer -fno-sanitize-recover=all
 LDSAN     := -fsanitize=$(SANITIZER)
 endif
+LDSAN    += $(OPENMP)
 ALLCFLAGS = $(BASEFLAGS) $(shell pkg-config --cflags $(PKGS) 2>/dev/null) $(CFLAGS)
 LIBS      = $(shell pkg-config --libs $(PKGS) 2>/dev/null) -llapack -lblas -lcsv -lm
 TESTLIBS  = $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)

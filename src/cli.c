@@ -12,6 +12,10 @@
 #include <string.h>
 #include <unistd.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "tmfreq/case.h"
 #include "tmfreq/critical.h"
 #include "tmfreq/kinematics.h"
@@ -27,7 +31,7 @@
 #define DEFAULT_MODES 6
 #define DEFAULT_ELEMENTS 8
 #define DEFAULT_TOL 1e-10
-#define MAX_FREQ 100000 /* --fmax: at most this many frequencies per angle */
+#define MAX_FREQ 10000 /* --fmax: at most this many frequencies per angle */
 #define SHAPE_POINTS 41 /* points per link in `shape` output */
 #define CRITICAL_STEPS 72 /* angles sampled over the cycle by `critical` without a sweep */
 
@@ -47,6 +51,7 @@ typedef struct {
     int has_mode; size_t mode;
     int has_rpm; double rpm_lo, rpm_hi;
     size_t harmonics;
+    size_t threads;        /* 0: all (OpenMP default)                     */
 } opts;
 
 static int exit_of(tf_status st)
@@ -88,6 +93,8 @@ static const char *help_text =
     "  --method M       tmm (transfer matrix method, default) or fem\n"
     "  --elements N     finite elements per link for fem (default 8)\n"
     "  --tol REL        relative tolerance of the root search (default 1e-10)\n"
+    "  --threads N      sweep/compare: threads (default: all cores); the output\n"
+    "                   does not depend on it\n"
     "  --version        print the version\n"
     "\n"
     "exit status: 0 ok, 1 usage error, 2 bad case (FILE:LINE: message),\n"
@@ -435,6 +442,112 @@ static double sweep_at(const sweep_range *sr, size_t i)
     return a;
 }
 
+/* ---- parallel sweeps -------------------------------------------------------- */
+#define SWEEP_CHUNK 16  /* angles that continue their roots from one another */
+#define SWEEP_BLOCK 256 /* angles in memory at once (a multiple of SWEEP_CHUNK) */
+
+typedef struct {
+    tf_status st;
+    tf_diag d;
+    int fem;            /* the failure was the fem solver's */
+    size_t n, n2, nzero, need;
+} angle_result;
+
+typedef struct {
+    const run_ctx *r;
+    size_t nth;
+    int compare;
+    size_t nblk;            /* angles per block: SWEEP_BLOCK, fewer for long rows */
+    tf_solver **sol, **fem; /* per thread */
+    tf_config *cfg[SWEEP_BLOCK];
+    double angle[SWEEP_BLOCK];
+    angle_result res[SWEEP_BLOCK];
+    double *f, *f2;         /* SWEEP_BLOCK x cap (f2: compare only) */
+} sweep_work;
+
+static void sweep_work_free(sweep_work *w)
+{
+    for (size_t t = 0; w->sol && t < w->nth; t++) tf_solver_free(w->sol[t]);
+    for (size_t t = 0; w->fem && t < w->nth; t++) tf_solver_free(w->fem[t]);
+    free(w->sol);
+    free(w->fem);
+    for (size_t i = 0; i < SWEEP_BLOCK; i++) tf_config_free(w->cfg[i]);
+    free(w->f);
+    free(w->f2);
+}
+
+static int sweep_work_init(sweep_work *w, const run_ctx *r, size_t nth, int compare)
+{
+    memset(w, 0, sizeof *w);
+    w->r = r;
+    w->nth = nth;
+    w->compare = compare;
+    const opts *o = r->o;
+    size_t modes = r->cap;
+    if (o->has_fmax) modes = o->has_modes ? o->modes : (r->m->has_modes ? r->m->modes : DEFAULT_MODES);
+    tf_solver_opts so = { compare ? TF_METHOD_TMM : o->method, modes, o->has_fmax ? o->fmax : 0.0,
+                          o->tol, o->elements };
+    w->sol = calloc(nth, sizeof *w->sol);
+    w->fem = compare ? calloc(nth, sizeof *w->fem) : NULL;
+    if (!w->sol || (compare && !w->fem)) return 1;
+    for (size_t t = 0; t < nth; t++) {
+        w->sol[t] = tf_solver_alloc(r->m, &so);
+        if (!w->sol[t]) return 1;
+        if (compare) {
+            tf_solver_opts sf = so;
+            sf.method = TF_METHOD_FEM;
+            w->fem[t] = tf_solver_alloc(r->m, &sf);
+            if (!w->fem[t]) return 1;
+        }
+    }
+    for (size_t i = 0; i < SWEEP_BLOCK; i++)
+        if (!(w->cfg[i] = tf_config_alloc(r->m))) return 1;
+    /* rows of up to MAX_FREQ values (--fmax): fewer angles per block, so
+     * that a block's rows stay within about 8 MB */
+    size_t per = r->cap;
+    w->nblk = SWEEP_BLOCK;
+    while (w->nblk > SWEEP_CHUNK * nth && w->nblk * per * sizeof(double) > ((size_t)8 << 20))
+        w->nblk -= SWEEP_CHUNK;
+    w->f = malloc(w->nblk * per * sizeof *w->f);
+    if (!w->f) return 1;
+    if (compare && !(w->f2 = malloc(w->nblk * per * sizeof *w->f2))) return 1;
+    return 0;
+}
+
+/* Frequencies of angle i of the block on thread t; cont: continue the roots
+ * from angle i-1 (same chunk). */
+static void sweep_solve_one(sweep_work *w, int t, size_t i, int cont)
+{
+    const run_ctx *r = w->r;
+    angle_result *ar = &w->res[i];
+    size_t cap = r->cap;
+    double *f = w->f + i * cap;
+    const double *prev = cont ? w->f + (i - 1) * cap : NULL;
+    size_t nprev = cont ? w->res[i - 1].n : 0;
+    memset(ar, 0, sizeof *ar);
+    ar->st = tf_solver_run(w->sol[t], w->cfg[i], prev, nprev, f, cap, &ar->n, &ar->nzero, &ar->d);
+    if (ar->st == TF_ERR_USAGE) ar->need = ar->n;
+    if (ar->st != TF_OK || !w->compare) return;
+    size_t nz2;
+    ar->st = tf_solver_run(w->fem[t], w->cfg[i], NULL, 0, w->f2 + i * cap, cap, &ar->n2, &nz2, &ar->d);
+    ar->fem = ar->st != TF_OK;
+}
+
+/* Report the failure of one angle like solve_here; returns the exit code. */
+static int sweep_fail(const run_ctx *r, const angle_result *ar)
+{
+    tf_status st = ar->st;
+    const char *meth = ar->fem ? "fem" : (r->o->method == TF_METHOD_FEM && !r->fem ? "fem" : "tmm");
+    if (st == TF_ERR_USAGE && ar->need > r->cap) {
+        fprintf(stderr, "%s: %s: more than %d frequencies below --fmax\n", prog, r->o->shown, MAX_FREQ);
+        return EXIT_USAGE;
+    }
+    if (st == TF_ERR_USAGE || st == TF_ERR_NUMERIC) st = TF_ERR_NUMERIC;
+    fprintf(stderr, "%s: %s: crank angle %.10g deg: method %s: %s\n", prog, r->o->shown,
+            r->cfg->crank_deg, meth, ar->d.msg);
+    return exit_of(st);
+}
+
 static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
 {
     sweep_range sr;
@@ -492,6 +605,22 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
     }
     int tty = isatty(STDERR_FILENO);
     int collect = o->has_fmax && !compare;
+    size_t nang = single ? 1 : sr.n;
+    int nth = o->threads > 0 ? (int)o->threads : 1;
+#ifdef _OPENMP
+    if (o->threads == 0) nth = omp_get_max_threads();
+#else
+    nth = 1;
+#endif
+    if (nth < 1) nth = 1;
+    if ((size_t)nth > SWEEP_BLOCK / SWEEP_CHUNK) nth = SWEEP_BLOCK / SWEEP_CHUNK;
+    sweep_work wk;
+    if (sweep_work_init(&wk, &r, (size_t)nth, compare)) {
+        fprintf(stderr, "%s: out of memory\n", prog);
+        sweep_work_free(&wk);
+        run_free(&r);
+        return EXIT_INTERNAL;
+    }
     double *rows = NULL;
     size_t *rown = NULL, maxn = 0;
     if (compare)
@@ -500,78 +629,104 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
         printf("angle_deg");
         for (size_t i = 0; i < r.cap; i++) printf(",f%zu_hz", i + 1);
         putchar('\n');
-    } else {
-        rows = NULL;
     }
-    size_t nang = single ? 1 : sr.n;
-    for (size_t i = 0; i < nang && !rc; i++) {
-        tf_diag d = { 0, "" };
-        tf_status st;
-        double a;
-        if (single) {
-            rc = place(&r);
-            if (rc) break;
-            a = m->drive.present ? r.cfg->crank_deg : 0.0;
-        } else {
-            a = sweep_at(&sr, i);
-            st = i == 0 ? tf_kin_at(r.kin, a, r.cfg, &d) : tf_kin_step(r.kin, a, r.cfg, &d);
-            if (st != TF_OK) {
-                rc = report(o, st, &d, line, "kinematics");
-                break;
+    /* Blocks of SWEEP_BLOCK angles: the configurations in order (the
+     * kinematics continue from angle to angle), then the frequencies in
+     * parallel by chunks of SWEEP_CHUNK angles, each chunk continuing its
+     * roots from its own first angle (solved from scratch).  The chunks do
+     * not depend on the number of threads, so the output is the same for
+     * any --threads. */
+    for (size_t b0 = 0; b0 < nang && !rc; b0 += wk.nblk) {
+        size_t nb = nang - b0 < wk.nblk ? nang - b0 : wk.nblk;
+        for (size_t i = 0; i < nb && !rc; i++) {
+            tf_diag d = { 0, "" };
+            if (single) {
+                rc = place(&r);
+                if (!rc) tf_config_copy(wk.cfg[i], r.cfg);
+                wk.angle[i] = m->drive.present ? r.cfg->crank_deg : 0.0;
+                continue;
             }
+            double a = sweep_at(&sr, b0 + i);
+            tf_status st = b0 + i == 0 ? tf_kin_at(r.kin, a, wk.cfg[i], &d)
+                                       : tf_kin_step(r.kin, a, wk.cfg[i], &d);
+            if (st != TF_OK) rc = report(o, st, &d, line, "kinematics");
+            wk.angle[i] = a;
         }
-        size_t n = 0, n2 = 0;
-        rc = solve_here(&r, r.sol, r.f, &n, 1);
         if (rc) break;
-        if (compare) {
-            rc = solve_here(&r, r.fem, r.f2, &n2, 0);
-            if (rc) break;
-            size_t nn = n < n2 ? n : n2;
-            for (size_t j = 0; j < nn; j++) {
-                print_num(a);
-                printf(",%zu,", j + 1);
-                print_num(r.f[j]);
-                putchar(',');
-                print_num(r.f2[j]);
-                putchar(',');
-                print_num((r.f2[j] - r.f[j]) / r.f[j]);
-                putchar('\n');
+        size_t nchunk = (nb + SWEEP_CHUNK - 1) / SWEEP_CHUNK;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nth)
+#endif
+        for (long c = 0; c < (long)nchunk; c++) {
+            int t = 0;
+#ifdef _OPENMP
+            t = omp_get_thread_num();
+#endif
+            size_t i0 = (size_t)c * SWEEP_CHUNK, i1 = i0 + SWEEP_CHUNK < nb ? i0 + SWEEP_CHUNK : nb;
+            for (size_t i = i0; i < i1; i++) {
+                sweep_solve_one(&wk, t, i, i > i0);
+                if (wk.res[i].st != TF_OK) {
+                    for (size_t j = i + 1; j < i1; j++) wk.res[j].st = TF_ERR_INTERNAL; /* not run */
+                    break;
+                }
             }
-            if (n != n2)
-                fprintf(stderr, "%s: crank angle %.10g deg: tmm found %zu and fem %zu frequencies\n",
-                        o->shown, a, n, n2);
-        } else if (!collect) {
-            print_num(a);
-            for (size_t j = 0; j < n; j++) {
-                putchar(',');
-                print_num(r.f[j]);
-            }
-            putchar('\n');
-        } else {
-            double *nr = realloc(rows, (i + 1) * (MAX_FREQ + 1) * sizeof *nr);
-            size_t *nn = realloc(rown, (i + 1) * sizeof *nn);
-            if (!nr || !nn) {
-                free(nr ? nr : rows);
-                free(nn ? nn : rown);
-                rows = NULL;
-                rown = NULL;
-                fprintf(stderr, "%s: out of memory\n", prog);
-                rc = EXIT_INTERNAL;
+        }
+        for (size_t i = 0; i < nb && !rc; i++) {
+            const angle_result *ar = &wk.res[i];
+            double a = wk.angle[i];
+            if (ar->st != TF_OK) {
+                r.cfg->crank_deg = wk.cfg[i]->crank_deg;
+                rc = sweep_fail(&r, ar);
                 break;
             }
-            rows = nr;
-            rown = nn;
-            rows[i * (MAX_FREQ + 1)] = a;
-            for (size_t j = 0; j < n; j++) rows[i * (MAX_FREQ + 1) + 1 + j] = r.f[j];
-            rown[i] = n;
-            if (n > maxn) maxn = n;
+            note_zero(&r, ar->nzero);
+            const double *f = wk.f + i * r.cap, *f2 = wk.f2 ? wk.f2 + i * r.cap : NULL;
+            if (compare) {
+                size_t nn = ar->n < ar->n2 ? ar->n : ar->n2;
+                for (size_t j = 0; j < nn; j++) {
+                    print_num(a);
+                    printf(",%zu,", j + 1);
+                    print_num(f[j]);
+                    putchar(',');
+                    print_num(f2[j]);
+                    putchar(',');
+                    print_num((f2[j] - f[j]) / f[j]);
+                    putchar('\n');
+                }
+                if (ar->n != ar->n2)
+                    fprintf(stderr, "%s: crank angle %.10g deg: tmm found %zu and fem %zu frequencies\n",
+                            o->shown, a, ar->n, ar->n2);
+            } else if (!collect) {
+                print_num(a);
+                for (size_t j = 0; j < ar->n; j++) {
+                    putchar(',');
+                    print_num(f[j]);
+                }
+                putchar('\n');
+            } else {
+                size_t gi = b0 + i;
+                double *nr = realloc(rows, (gi + 1) * (MAX_FREQ + 1) * sizeof *nr);
+                size_t *nn = realloc(rown, (gi + 1) * sizeof *nn);
+                if (!nr || !nn) {
+                    free(nr ? nr : rows);
+                    free(nn ? nn : rown);
+                    rows = NULL;
+                    rown = NULL;
+                    fprintf(stderr, "%s: out of memory\n", prog);
+                    rc = EXIT_INTERNAL;
+                    break;
+                }
+                rows = nr;
+                rown = nn;
+                rows[gi * (MAX_FREQ + 1)] = a;
+                for (size_t j = 0; j < ar->n; j++) rows[gi * (MAX_FREQ + 1) + 1 + j] = f[j];
+                rown[gi] = ar->n;
+                if (ar->n > maxn) maxn = ar->n;
+            }
         }
-        /* the next angle starts from these roots */
-        memcpy(r.prev, r.f, n * sizeof *r.f);
-        r.nprev = n;
-        if (tty && nang > 1)
-            fprintf(stderr, "\r%s: angle %.6g deg (%zu/%zu)", prog, a, i + 1, nang);
         fflush(stdout);
+        if (tty && nang > 1)
+            fprintf(stderr, "\r%s: angle %.6g deg (%zu/%zu)", prog, wk.angle[nb - 1], b0 + nb, nang);
     }
     if (tty && nang > 1) fputc('\n', stderr);
     if (collect && !rc) {
@@ -589,6 +744,7 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
     }
     free(rows);
     free(rown);
+    sweep_work_free(&wk);
     run_free(&r);
     return rc;
 }
@@ -708,7 +864,7 @@ static int cmd_critical(const opts *o, const tf_model *m)
 
 /* ---- options -------------------------------------------------------------- */
 enum { OPT_ANGLE = 256, OPT_FROM, OPT_TO, OPT_STEP, OPT_MODES, OPT_FMAX, OPT_METHOD,
-       OPT_ELEMENTS, OPT_TOL, OPT_MODE, OPT_RPM, OPT_HARMONICS, OPT_HELP, OPT_VERSION };
+       OPT_ELEMENTS, OPT_TOL, OPT_MODE, OPT_RPM, OPT_HARMONICS, OPT_THREADS, OPT_HELP, OPT_VERSION };
 
 static const struct option longopts[] = {
     { "angle", required_argument, NULL, OPT_ANGLE },
@@ -723,6 +879,7 @@ static const struct option longopts[] = {
     { "mode", required_argument, NULL, OPT_MODE },
     { "rpm", required_argument, NULL, OPT_RPM },
     { "harmonics", required_argument, NULL, OPT_HARMONICS },
+    { "threads", required_argument, NULL, OPT_THREADS },
     { "help", no_argument, NULL, OPT_HELP },
     { "version", no_argument, NULL, OPT_VERSION },
     { NULL, 0, NULL, 0 },
@@ -799,6 +956,10 @@ static int parse_opts(int argc, char **argv, opts *o, int *done)
         case OPT_HARMONICS:
             if (!parse_size(a, &o->harmonics) || o->harmonics > 1000)
                 return usage_error("--harmonics needs a positive integer, not '%s'", a);
+            break;
+        case OPT_THREADS:
+            if (!parse_size(a, &o->threads) || o->threads > 1024)
+                return usage_error("--threads needs a positive integer, not '%s'", a);
             break;
         case 'h':
         case OPT_HELP:

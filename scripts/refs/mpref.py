@@ -111,6 +111,9 @@ class Case:
 # ---------------------------------------------------------------------------
 
 def positions(case, angle_deg=None):
+    """Joint positions: the reference configuration, or the four-bar at
+    crank angle angle_deg (degrees, mpf), or at its limit (coupler and
+    rocker collinear) when angle_deg == 'limit'."""
     pos = {n: (v[0], v[1]) for n, v in case.joint.items()}
     if angle_deg is None:
         return pos
@@ -136,12 +139,22 @@ def positions(case, angle_deg=None):
         return mp.sign((O4p[0] - Ap[0]) * (Bp[1] - Ap[1]) - (O4p[1] - Ap[1]) * (Bp[0] - Ap[0]))
     O4p = pos[O4]
     br = side(pos[A], pos[B])
-    t = angle_deg * mp.pi / 180
+    if isinstance(angle_deg, str) and angle_deg == 'limit':
+        # |O4 - A| = b + c: law of cosines in O2-A-O4, on the side of A
+        dd = d(pos[O2], O4p)
+        phi0 = mp.atan2(O4p[1] - pos[O2][1], O4p[0] - pos[O2][0])
+        tt = mp.acos((a * a + dd * dd - (b + c) ** 2) / (2 * a * dd))
+        ta = mp.atan2(pos[A][1] - pos[O2][1], pos[A][0] - pos[O2][0]) - phi0
+        t = phi0 + (tt if mp.sin(ta) >= 0 else -tt)
+    else:
+        t = angle_deg * mp.pi / 180
     Ap = (pos[O2][0] + a * mp.cos(t), pos[O2][1] + a * mp.sin(t))
     e = d(Ap, O4p)
     # B on circle(A, b) and circle(O4, c)
     x = (b * b - c * c + e * e) / (2 * e)
     h2 = b * b - x * x
+    if isinstance(angle_deg, str):
+        h2 = mpf(0)
     if h2 < 0:
         raise SystemExit('four-bar cannot be assembled at %s deg' % angle_deg)
     h = mp.sqrt(h2)
@@ -595,12 +608,12 @@ def main():
     ap.add_argument('case')
     ap.add_argument('--modes', type=int)
     ap.add_argument('--fmax', type=str)
-    ap.add_argument('--angle', type=str)
+    ap.add_argument('--angle', type=str, help="DEG, or 'limit' (four-bar at its limit position)")
     ap.add_argument('--dps', type=int)
     ap.add_argument('--count-at', type=str, action='append', default=[],
                     help='print the number of non-zero frequencies below HZ')
     a = ap.parse_args()
-    ang = mpf(a.angle) if a.angle else None
+    ang = None if not a.angle else ('limit' if a.angle == 'limit' else mpf(a.angle))
     hz, nz, bad, dps, ne = reference(a.case, a.modes, mpf(a.fmax) if a.fmax else None, ang, a.dps)
     print('mode,freq_hz')
     for i, f in enumerate(hz):
