@@ -201,6 +201,74 @@ static void test_tmm_cantilever_with_tip_mass_matches_closed_form(void **state)
     tf_model_free(m);
 }
 
+/* A pinned-pinned Timoshenko beam (the case gives G): both spectra of the
+ * simply supported beam (Timoshenko 1921; e.g. Han, Benaroya & Wei, J. Sound
+ * Vib. 225 (1999) 935): for a = n pi / L, Omega = omega^2 solves
+ *   mu rhoI Omega^2 - Omega (mu EI a^2 + mu kGA + rhoI kGA a^2) + kGA EI a^4 = 0,
+ * interleaved with the axial modes n pi c / L (both ends are ground). */
+static void test_tmm_pinned_pinned_timoshenko_matches_two_spectrum_closed_form(void **state)
+{
+    (void)state;
+    const double E = 2.07e11, G = 7.93e10, rho = 7861.0, A = 2.9e-3, I = 2.3e-6, kap = 0.853;
+    const double L = 0.913;
+    char buf[1024];
+    snprintf(buf, sizeof buf,
+             "material, st, %.17g, %.17g, %.17g\nsection, s, %.17g, %.17g, %.17g\n"
+             "joint, A, 0, 0\njoint, B, %.17g, 0\nground, A, B\nlink, beam, A, B, st, s, pin, pin\n",
+             E, rho, G, A, I, kap, L);
+    tf_model *m = read_case(buf);
+    double mu = rho * A, rI = rho * I, EI = E * I, kGA = kap * G * A;
+    double ref[200];
+    size_t nr = 0;
+    for (int n = 1; n <= 40; n++) {
+        double a = n * TF_PI / L;
+        double qa = mu * rI, qb = -(mu * EI * a * a + mu * kGA + rI * kGA * a * a), qc = kGA * EI * a * a * a * a;
+        double disc = sqrt(qb * qb - 4 * qa * qc);
+        /* the smaller root without cancellation: c / (q * a) form */
+        double big = (-qb + disc) / (2 * qa), small = qc / (qa * big);
+        ref[nr++] = sqrt(small) / (2 * TF_PI);
+        ref[nr++] = sqrt(big) / (2 * TF_PI);
+        ref[nr++] = n * sqrt(E / rho) / (2 * L);
+    }
+    /* n = 0 of the second spectrum: the pure shear mode at omega_c =
+     * sqrt(kGA / rhoI), w = 0, psi uniform (free to turn at pinned ends) */
+    ref[nr++] = sqrt(kGA / rI) / (2 * TF_PI);
+    qsort(ref, nr, sizeof *ref, cmp_double);
+    enum { N = 24 };
+    double f[N];
+    assert_int_equal(solve(m, TF_METHOD_TMM, N, 1e-13, 0, f, NULL), N);
+    check_against(f, ref, N, 1e-9);
+    tf_model_free(m);
+}
+
+/* Slender limit: a Timoshenko beam tends to Euler-Bernoulli; the first-order
+ * correction of mode n is -(n pi r / L)^2 (1 + E / (k G)) / 2 (r^2 = I / A). */
+static void test_tmm_slender_timoshenko_tends_to_euler_bernoulli(void **state)
+{
+    (void)state;
+    const double E = 2.07e11, G = 7.93e10, rho = 7861.0, A = 1.3e-4, I = 1.4e-9, kap = 0.85;
+    const double L = 2.713;
+    char buf[1024];
+    double ft[3], fe[3];
+    for (int timo = 0; timo < 2; timo++) {
+        snprintf(buf, sizeof buf,
+                 "material, st, %.17g, %.17g%s\nsection, s, %.17g, %.17g, %.17g\n"
+                 "joint, A, 0, 0\njoint, B, %.17g, 0\nground, A, B\nlink, beam, A, B, st, s, pin, pin\n",
+                 E, rho, timo ? ", 7.93e10" : "", A, I, kap, L);
+        tf_model *m = read_case(buf);
+        assert_int_equal(solve(m, TF_METHOD_TMM, 3, 1e-13, 0, timo ? ft : fe, NULL), 3);
+        tf_model_free(m);
+    }
+    for (int n = 1; n <= 3; n++) {
+        double x = n * TF_PI * sqrt(I / A) / L;
+        double pred = -0.5 * x * x * (1 + E / (kap * G));
+        double rel = ft[n - 1] / fe[n - 1] - 1;
+        assert_true(rel < 0);
+        assert_close(rel, pred, 0.01, 0); /* first order: next term is O(x^4) */
+        (void)G;
+    }
+}
+
 /* ---- invariants ------------------------------------------------------------ */
 /* A four-bar with a welded arm and a slider-free set of features: lumped
  * masses, a rotary inertia, a spring, a drive with stiffness. */
@@ -428,6 +496,8 @@ int main(void)
         cmocka_unit_test(test_tmm_clamped_clamped_matches_closed_form_first_20_modes),
         cmocka_unit_test(test_tmm_pinned_pinned_matches_closed_form_first_20_modes),
         cmocka_unit_test(test_tmm_cantilever_with_tip_mass_matches_closed_form),
+        cmocka_unit_test(test_tmm_pinned_pinned_timoshenko_matches_two_spectrum_closed_form),
+        cmocka_unit_test(test_tmm_slender_timoshenko_tends_to_euler_bernoulli),
         cmocka_unit_test(test_tmm_invariants_mirror_rotation_scaling_similarity),
         cmocka_unit_test(test_tmm_symmetric_star_gives_double_roots_with_multiplicity),
         cmocka_unit_test(test_tmm_count_is_monotone_and_matches_the_roots),

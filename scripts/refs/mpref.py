@@ -321,7 +321,15 @@ class Model:
         Fdf = mp.matrix([[F[i, j] for j in Fo] for i in D])
         Ffd = mp.matrix([[F[i, j] for j in D] for i in Fo])
         Fff = mp.matrix([[F[i, j] for j in Fo] for i in Fo])
-        Fi = mp.inverse(Fdf)
+        # Fdf = diag(axial, 2x2 bending): invert the blocks by hand (mpmath's
+        # inverse refuses badly scaled matrices)
+        fa = Fdf[0, 0]
+        a, b, c, d = Fdf[1, 1], Fdf[1, 2], Fdf[2, 1], Fdf[2, 2]
+        det2 = a * d - b * c
+        if fa == 0 or det2 == 0:
+            raise ZeroDivisionError
+        Fi = mp.matrix([[1 / fa, 0, 0], [0, d / det2, -b / det2], [0, -c / det2, a / det2]])
+        detF = fa * det2
         K11 = Fi * Fdd
         K12 = -Fi
         K22 = Fff * Fi
@@ -336,7 +344,7 @@ class Model:
         for i in range(6):
             for j in range(i + 1, 6):
                 K[i, j] = K[j, i] = (K[i, j] + K[j, i]) / 2
-        return K, mp.det(Fdf)
+        return K, detF
 
     def j0(self, m, om):
         """Clamped-clamped frequencies of the member strictly below om."""
@@ -463,12 +471,15 @@ class Solver:
         om = +om
         if om in self.cache:
             return self.cache[om]
+        r = None
         for _ in range(4):
             try:
                 r = self.m.eval(om)
                 break
             except ZeroDivisionError:  # exactly at a member pole: nudge
                 om = om * (1 + mpf(10) ** (-mp.mp.dps // 2))
+        if r is None:
+            raise RuntimeError('%s: cannot evaluate at omega = %s' % (self.m.case.path, om))
         self.nevals += 1
         self.cache[om] = r
         return r
