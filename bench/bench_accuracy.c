@@ -29,7 +29,11 @@
  *   richardson (--richardson FILE) with the last three element counts N,
  *              2N, 4N of the list: at the angles all three share, per mode,
  *              the observed order p = log2((f_N - f_2N)/(f_2N - f_4N)) and
- *              f_R = f_4N + (f_4N - f_2N)/(2^p - 1), against the reference.
+ *              f_R = f_4N + (f_4N - f_2N)/(2^p - 1), and the two-step
+ *              extrapolation with the known orders 2 then 4 (axial terms of
+ *              the linear elements, then bending), against the reference:
+ *   case,angle_deg,mode,n1,n2,n3,f_n1,f_n2,f_n3,order,f_rich,f_rich24,
+ *   f_ref,rel_fem_n3,rel_rich,rel_rich24  (appended, no header)
  *
  * Times: CPU time of this single-threaded process (CLOCK_PROCESS_CPUTIME_ID).
  * CSV on stdout, one row per setting:
@@ -325,9 +329,14 @@ int main(int argc, char **argv)
                 double r = b.ref[idx[i] * nmodes + j];
                 double p = log2(fabs((f1 - f2) / (f2 - f4)));
                 double fr = isfinite(p) && p > 0.5 ? f4 + (f4 - f2) / (pow(2.0, p) - 1.0) : f4;
-                fprintf(fp, "%s,%.10g,%zu,%g,%g,%g,%.15g,%.15g,%.15g,%.4f,%.15g,%.15g,%.3e,%.3e\n",
+                /* known orders h^2 (axial, linear elements) then h^4 (bending) */
+                double r1a = (4.0 * f2 - f1) / 3.0, r1b = (4.0 * f4 - f2) / 3.0;
+                double r24 = (16.0 * r1b - r1a) / 15.0;
+                fprintf(fp, "%s,%.10g,%zu,%g,%g,%g,%.15g,%.15g,%.15g,%.4f,%.15g,%.15g,%.15g,"
+                        "%.3e,%.3e,%.3e\n",
                         path, b.cfg[idx[i]]->crank_deg, j + 1, els[e0], els[e0 + 1], els[e0 + 2],
-                        f1, f2, f4, p, fr, r, fabs(f4 - r) / r, fabs(fr - r) / r);
+                        f1, f2, f4, p, fr, r24, r, fabs(f4 - r) / r, fabs(fr - r) / r,
+                        fabs(r24 - r) / r);
             }
         fclose(fp);
     }

@@ -45,6 +45,14 @@ struct tf_tmm {
     int nomem;                        /* the plan could not get its workspace   */
     double *K; int *ipiv; double *work; size_t lwork;
     double *mode; size_t modecap; double mode_om; /* tf_tmm_mode */
+    /* condensation (tf_tmm_eval): per link its condensed impedance, whether
+     * it was condensed and which end rotations were eliminated; the unknown
+     * of each rotation entry and the first interior unknown of each link */
+    double (*klink)[6][6];
+    int *lcond, (*lpsi)[2];
+    long *rotslot;
+    size_t *lbase;
+    int *rotpin;        /* rotation entry is a pinned end (one end, no inertia, no spring) */
 };
 
 static tf_beam beam_of(const tf_model *m, size_t l)
@@ -67,6 +75,7 @@ void tf_tmm_free(tf_tmm *w)
     free(w->jmass); free(w->jkx); free(w->jky); free(w->jkxy);
     free(w->rinertia); free(w->rkt);
     free(w->K); free(w->ipiv); free(w->work); free(w->mode);
+    free(w->klink); free(w->lcond); free(w->lpsi); free(w->rotslot); free(w->lbase); free(w->rotpin);
     free(w);
 }
 
@@ -166,6 +175,16 @@ tf_tmm *tf_tmm_alloc(const tf_model *m)
         }
     }
 
+    w->klink = malloc(m->nlink * sizeof *w->klink);
+    w->lcond = malloc(m->nlink * sizeof *w->lcond);
+    w->lpsi = malloc(m->nlink * sizeof *w->lpsi);
+    w->lbase = malloc(m->nlink * sizeof *w->lbase);
+    w->rotslot = malloc(nr * sizeof *w->rotslot);
+    w->rotpin = calloc(nr, sizeof *w->rotpin);
+    if (!w->klink || !w->lcond || !w->lpsi || !w->lbase || !w->rotslot || !w->rotpin) goto fail;
+    for (size_t r = 0; r < m->nrot; r++)
+        w->rotpin[r] = m->rot[r].kind == TF_ROT_PIN && m->rot[r].nends == 1 &&
+                       m->rot[r].inertia == 0 && m->rot[r].kt == 0;
     tf_tmm_plan(w, 0.0);
     if (w->nomem) goto fail;
     return w;
@@ -403,22 +422,286 @@ static tf_status assemble(tf_tmm *w, double om, size_t *j0out)
     return TF_OK;
 }
 
+/* ---- condensation of link-internal unknowns -------------------------------- *
+ *
+ * The interior sections of a link and the rotation of a pinned end belong to
+ * that link alone.  Eliminating them before the joint system is factored
+ * (static condensation, in the link's own axes, where axial and bending
+ * decouple) shrinks the system LAPACK factors from ~20 unknowns to the joint
+ * translations and welded rotations.  Eliminating in a fixed order is only
+ * safe while the pivots are not small (a link's partial clamped-clamped
+ * frequencies make them vanish, and with them the digits: docs/method.md), so
+ * every pivot passes a growth test: the update it makes may not exceed
+ * TF_TMM_GROWTH times the entries it updates.  A link whose pivots fail keeps
+ * its unknowns in the joint system, where Bunch-Kaufman pivoting handles
+ * them.  Either way the determinant (product of the eliminated pivots' and
+ * the joint system's) and the inertia are those of the same full matrix, so
+ * the sign of Delta stays consistent within a plan and the count exact. */
+#define TF_TMM_GROWTH 64.0
+
+typedef struct { double a, b, c, d; } m2; /* [a b; c d] */
+
+static m2 m2mul(m2 x, m2 y)
+{
+    m2 r = { x.a * y.a + x.b * y.c, x.a * y.b + x.b * y.d, x.c * y.a + x.d * y.c, x.c * y.b + x.d * y.d };
+    return r;
+}
+static m2 m2t(m2 x) { m2 r = { x.a, x.c, x.b, x.d }; return r; }
+static double m2norm(m2 x)
+{
+    double n = fabs(x.a);
+    if (fabs(x.b) > n) n = fabs(x.b);
+    if (fabs(x.c) > n) n = fabs(x.c);
+    if (fabs(x.d) > n) n = fabs(x.d);
+    return n;
+}
+
+typedef struct { size_t neg; int sign; double mant; long ex; } pivacc;
+
+static void pivacc_add(pivacc *p, double det, size_t neg)
+{
+    int e2;
+    p->neg += neg;
+    if (det < 0) p->sign = -p->sign;
+    p->mant = frexp(p->mant * fabs(det), &e2);
+    p->ex += e2;
+}
+
+/* Inertia of a symmetric 2x2 with determinant det (det != 0). */
+static size_t m2neg(m2 x, double det)
+{
+    if (det < 0) return 1;
+    return (x.a + x.d) < 0 ? 2 : 0;
+}
+
+/* Condense the interior sections of link k (nseg equal segments of local
+ * impedance S) into its 6x6 end impedance C (local, ends A|B).  Returns 0
+ * when a pivot fails the growth test (nothing is accumulated then). */
+static int condense_interior(const tmm_link *k, double S[6][6], double C[6][6], pivacc *acc)
+{
+    /* axial chain: scalars over (A, node k) */
+    double sa = S[0][0], sab = S[0][3], sb = S[3][3];
+    double c00 = sa, c0k = sab, ckk = sb;
+    double scale_a = fabs(sa) > fabs(sb) ? fabs(sa) : fabs(sb);
+    if (fabs(sab) > scale_a) scale_a = fabs(sab);
+    /* bending chain: 2x2 blocks over (A, node k) */
+    m2 X = { S[1][1], S[1][2], S[2][1], S[2][2] };
+    m2 Y = { S[1][4], S[1][5], S[2][4], S[2][5] };
+    m2 Z = { S[4][4], S[4][5], S[5][4], S[5][5] };
+    double scale_b = m2norm(X);
+    if (m2norm(Y) > scale_b) scale_b = m2norm(Y);
+    if (m2norm(Z) > scale_b) scale_b = m2norm(Z);
+    m2 BX = X, BY = Y, BZ = Z; /* current (A, node k) blocks */
+    pivacc loc = { 0, 1, 1.0, 0 };
+    for (size_t i = 1; i < k->nseg; i++) {
+        /* axial: eliminate node i between (A, i) and the next segment (i, i+1) */
+        double p = ckk + sa;
+        if (!(p != 0)) return 0;
+        double big = fabs(c0k) > fabs(sab) ? fabs(c0k) : fabs(sab);
+        if (big * big / fabs(p) > TF_TMM_GROWTH * scale_a) return 0;
+        double n00 = c00 - c0k * c0k / p, n0k = -c0k * sab / p, nkk = sb - sab * sab / p;
+        pivacc_add(&loc, p, p < 0);
+        c00 = n00; c0k = n0k; ckk = nkk;
+        /* bending */
+        m2 P = { BZ.a + X.a, BZ.b + X.b, BZ.c + X.c, BZ.d + X.d };
+        double dp = P.a * P.d - P.b * P.c;
+        if (!(dp != 0)) return 0;
+        m2 Pi = { P.d / dp, -P.b / dp, -P.c / dp, P.a / dp };
+        double by = m2norm(BY) > m2norm(Y) ? m2norm(BY) : m2norm(Y);
+        if (by * by * m2norm(Pi) > TF_TMM_GROWTH * scale_b) return 0;
+        m2 BYPi = m2mul(BY, Pi), YtPi = m2mul(m2t(Y), Pi);
+        m2 t1 = m2mul(BYPi, m2t(BY)), t2 = m2mul(BYPi, Y), t3 = m2mul(YtPi, Y);
+        m2 nX = { BX.a - t1.a, BX.b - 0.5 * (t1.b + t1.c), BX.c - 0.5 * (t1.b + t1.c), BX.d - t1.d };
+        m2 nY = { -t2.a, -t2.b, -t2.c, -t2.d };
+        m2 nZ = { Z.a - t3.a, Z.b - 0.5 * (t3.b + t3.c), Z.c - 0.5 * (t3.b + t3.c), Z.d - t3.d };
+        pivacc_add(&loc, dp, m2neg(P, dp));
+        BX = nX; BY = nY; BZ = nZ;
+    }
+    memset(C, 0, 36 * sizeof(double));
+    C[0][0] = c00; C[0][3] = C[3][0] = c0k; C[3][3] = ckk;
+    C[1][1] = BX.a; C[1][2] = BX.b; C[2][1] = BX.c; C[2][2] = BX.d;
+    C[1][4] = BY.a; C[1][5] = BY.b; C[2][4] = BY.c; C[2][5] = BY.d;
+    C[4][1] = BY.a; C[5][1] = BY.b; C[4][2] = BY.c; C[5][2] = BY.d;
+    C[4][4] = BZ.a; C[4][5] = BZ.b; C[5][4] = BZ.c; C[5][5] = BZ.d;
+    acc->neg += loc.neg;
+    acc->sign *= loc.sign;
+    pivacc_add(acc, loc.mant, 0);
+    acc->ex += loc.ex;
+    return 1;
+}
+
+/* Eliminate the pinned end rotations (psi at local index 2 and/or 5) of the
+ * end impedance C when they pass the growth test; psi_ok[e] = 1 for those
+ * eliminated.  Bending rows/cols of C are 1, 2, 4, 5. */
+static void condense_pins(double C[6][6], const int pin[2], int psi_ok[2], pivacc *acc)
+{
+    static const int bi[4] = { 1, 2, 4, 5 };
+    psi_ok[0] = psi_ok[1] = 0;
+    double scale = 0;
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            if (fabs(C[bi[i]][bi[j]]) > scale) scale = fabs(C[bi[i]][bi[j]]);
+    if (pin[0] && pin[1]) {
+        m2 P = { C[2][2], C[2][5], C[5][2], C[5][5] };
+        double dp = P.a * P.d - P.b * P.c;
+        if (dp != 0) {
+            m2 Pi = { P.d / dp, -P.b / dp, -P.c / dp, P.a / dp };
+            /* couplings of (w_A, w_B) with (psi_A, psi_B) */
+            m2 Q = { C[1][2], C[1][5], C[4][2], C[4][5] };
+            if (m2norm(Q) * m2norm(Q) * m2norm(Pi) <= TF_TMM_GROWTH * scale) {
+                m2 U = m2mul(m2mul(Q, Pi), m2t(Q));
+                double o = 0.5 * (U.b + U.c);
+                C[1][1] -= U.a; C[4][4] -= U.d;
+                C[1][4] -= o; C[4][1] -= o;
+                for (int i = 0; i < 6; i++) C[2][i] = C[i][2] = C[5][i] = C[i][5] = 0;
+                pivacc_add(acc, dp, m2neg(P, dp));
+                psi_ok[0] = psi_ok[1] = 1;
+                return;
+            }
+        }
+    }
+    for (int e = 0; e < 2; e++) {
+        if (!pin[e]) continue;
+        int r = e ? 5 : 2, o = e ? 2 : 5;
+        if (psi_ok[1 - e] == 0 && pin[1 - e] && e == 1) { /* the pair failed: try one */ }
+        double p = C[r][r];
+        if (!(p != 0)) continue;
+        double big = 0;
+        for (int i = 0; i < 4; i++)
+            if (bi[i] != r && fabs(C[r][bi[i]]) > big) big = fabs(C[r][bi[i]]);
+        if (big * big / fabs(p) > TF_TMM_GROWTH * scale) continue;
+        /* C -= c c^T / p over the bending rows, then clear row/col r */
+        double cv[6];
+        for (int i = 0; i < 6; i++) cv[i] = C[i][r];
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++)
+                if (bi[i] != r && bi[j] != r) C[bi[i]][bi[j]] -= cv[bi[i]] * cv[bi[j]] / p;
+        for (int i = 0; i < 6; i++) C[r][i] = C[i][r] = 0;
+        pivacc_add(acc, p, p < 0);
+        psi_ok[e] = 1;
+        (void)o;
+    }
+}
+
+/* Assemble the joint system with link-internal unknowns condensed where that
+ * is safe; *nout = its size; acc = the eliminated pivots. */
+static tf_status assemble_condensed(tf_tmm *w, double om, size_t *j0out, size_t *nout, pivacc *acc)
+{
+    const tf_model *m = w->m;
+    size_t j0 = 0;
+    /* pass 1: link impedances and what can be eliminated */
+    for (size_t l = 0; l < w->nlink; l++) {
+        const tmm_link *k = &w->lk[l];
+        double S[6][6];
+        if (!segment_impedance(k, om, S)) return TF_ERR_INTERNAL;
+        double h = k->L / (double)k->nseg;
+        int eb = k->b.kGA == 0 && k->b.rhoI == 0;
+        if (!eb || tf_beam_beta(&k->b, om) * h > TF_TMM_SEG_BENDING ||
+            tf_beam_kaxial(&k->b, om) * h > TF_TMM_SEG_WAVE)
+            j0 += k->nseg * tf_beam_cc_count(&k->b, om, h);
+        w->lcond[l] = 0;
+        w->lpsi[l][0] = w->lpsi[l][1] = 0;
+        if (k->nseg == 1) {
+            memcpy(w->klink[l], S, sizeof S);
+            w->lcond[l] = 1;
+        } else {
+            w->lcond[l] = condense_interior(k, S, w->klink[l], acc);
+        }
+        if (w->lcond[l]) {
+            int pin[2];
+            for (int e = 0; e < 2; e++) {
+                long g = k->idx[3 * e + 2];
+                pin[e] = g >= 0 && w->rotpin[(size_t)g - w->ntrans];
+            }
+            condense_pins(w->klink[l], pin, w->lpsi[l], acc);
+        }
+    }
+    /* unknowns: translations, rotations still present, interior sections of
+     * links that were not condensed */
+    size_t n = w->ntrans;
+    for (size_t r = 0; r < m->nrot; r++) w->rotslot[r] = -2; /* -2: not seen yet */
+    for (size_t l = 0; l < w->nlink; l++)
+        for (int e = 0; e < 2; e++) {
+            long g = w->lk[l].idx[3 * e + 2];
+            if (g < 0) continue;
+            size_t r = (size_t)g - w->ntrans;
+            if (w->lcond[l] && w->lpsi[l][e]) w->rotslot[r] = -1;
+        }
+    for (size_t r = 0; r < m->nrot; r++)
+        if (w->rotslot[r] != -1) w->rotslot[r] = (long)n++;
+    for (size_t l = 0; l < w->nlink; l++) {
+        w->lbase[l] = n;
+        if (!w->lcond[l]) n += 3 * (w->lk[l].nseg - 1);
+    }
+    *nout = n;
+    double *K = w->K;
+    memset(K, 0, n * n * sizeof *K);
+    /* pass 2: scatter */
+    for (size_t l = 0; l < w->nlink; l++) {
+        const tmm_link *k = &w->lk[l];
+        endmap ja, jb, in;
+        end_map_joint(k, 0, &ja);
+        end_map_joint(k, 1, &jb);
+        for (int e = 0; e < 2; e++) {
+            endmap *em = e ? &jb : &ja;
+            long g = k->idx[3 * e + 2];
+            em->idx[2] = g < 0 ? -1 : w->rotslot[(size_t)g - w->ntrans];
+        }
+        if (w->lcond[l]) {
+            add_segment(K, n, w->klink[l], &ja, &jb);
+            continue;
+        }
+        double S[6][6];
+        if (!segment_impedance(k, om, S)) return TF_ERR_INTERNAL;
+        end_map_interior(w->lbase[l], &in);
+        add_segment(K, n, S, &ja, &in);
+        for (size_t sgm = 1; sgm + 1 < k->nseg; sgm++) {
+            double *Kb = K + (w->lbase[l] + 3 * (sgm - 1)) * (n + 1);
+            for (size_t j = 0; j < 6; j++)
+                for (size_t i = 0; i < 6; i++) Kb[i + j * n] += S[i][j];
+        }
+        end_map_interior(w->lbase[l] + 3 * (k->nseg - 2), &in);
+        add_segment(K, n, S, &in, &jb);
+    }
+    double om2 = om * om;
+    for (size_t j = 0; j < m->njoint; j++) {
+        long t = w->jdof[j];
+        if (t < 0) continue;
+        size_t a = (size_t)t;
+        K[a + a * n] += w->jkx[j] - om2 * w->jmass[j];
+        if (!w->jslider[j]) K[(a + 1) + (a + 1) * n] += w->jky[j] - om2 * w->jmass[j];
+    }
+    for (size_t r = 0; r < m->nrot; r++) {
+        if (w->rotslot[r] < 0) continue;
+        size_t a = (size_t)w->rotslot[r];
+        K[a + a * n] += w->rkt[r] - om2 * w->rinertia[r];
+    }
+    *j0out = j0;
+    return TF_OK;
+}
+
 tf_status tf_tmm_eval(tf_tmm *w, double omega, size_t *count, int *sign, double *logabs)
 {
     double om = omega * w->t0;
     if (w->nomem) return TF_ERR_NOMEM;
     if (!(om >= 0) || om > w->plan_max * (1 + 1e-12))
         return TF_ERR_INTERNAL;
-    size_t n = w->ntot, j0 = 0;
-    double *K = w->K;
-    tf_status ast = assemble(w, om, &j0);
+    size_t n = 0, j0 = 0;
+    pivacc acc = { 0, 1, 1.0, 0 };
+    tf_status ast = assemble_condensed(w, om, &j0, &n, &acc);
     if (ast != TF_OK) return ast;
-    size_t cnt = 0;
-    int sg = 1;
-    double lg = 0;
+    size_t cnt = acc.neg;
+    int sg = acc.sign;
+    double lg = log(acc.mant) + (double)acc.ex * 0.69314718055994530942;
     if (n) {
-        tf_status st = tf_eig_ldlt_inertia(n, K, n, w->ipiv, w->work, w->lwork, &cnt, &sg, &lg);
+        size_t c2;
+        int s2;
+        double l2;
+        tf_status st = tf_eig_ldlt_inertia(n, w->K, n, w->ipiv, w->work, w->lwork, &c2, &s2, &l2);
         if (st != TF_OK) return st;
+        cnt += c2;
+        sg *= s2;
+        lg += l2;
     }
     if (count) *count = cnt + j0;
     if (sign) *sign = sg;

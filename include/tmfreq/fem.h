@@ -67,9 +67,11 @@ void tf_fem_result_clear(tf_fem_result *res);
  *     a value worse; vectors stay M-orthonormal.
  *   - Errors: TF_ERR_USAGE (nel == 0, neither nmodes nor fmax_hz asked),
  *     TF_ERR_INTERNAL (NULL or inconsistent arguments), TF_ERR_NOMEM,
- *     TF_ERR_NUMERIC (LAPACK failure, or a kept eigenvalue that is zero to
- *     roundoff after refinement: the model has more zero-frequency modes
- *     than o->nzero).
+ *     TF_ERR_NUMERIC (LAPACK failure; or o->nzero disagrees with the
+ *     model: a kept eigenvalue is zero to roundoff after refinement, or the
+ *     highest skipped one is not.  Refined, a zero mode comes out below
+ *     1e-27 lambda_max, an elastic one above 1e-14 lambda_max; the
+ *     threshold is 1e-22).
  *   - Convergence: Euler-Bernoulli bending frequencies converge from above
  *     like h^4; axial modes (linear elements) like h^2; Timoshenko links
  *     (interdependent interpolation: constant shear strain per element) like

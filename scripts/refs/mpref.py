@@ -596,15 +596,21 @@ def reference(path, nmodes=None, fmax=None, angle=None, dps=None, check=True):
     if nmodes is None and fmax is None:
         nmodes = case.modes or 6
     if dps is None:
-        # size the precision from a first pass at moderate precision
-        mp.mp.dps = 40
-        s0 = Solver(Model(case, angle), rtol=mpf('1e-12'))
-        try:
-            r0 = s0.solve(nmodes, None if fmax is None else 2 * mp.pi * fmax)
-            om_top = r0[-1] if r0 else 1 / model.t0
-        except Exception:
-            om_top = (2 * mp.pi * fmax) if fmax else 1 / model.t0
-        dps = choose_dps(model, om_top)
+        # size the precision from the top root of a coarser pass, until the
+        # pass was made with enough digits for its own top root
+        dps = 60
+        for _ in range(6):
+            mp.mp.dps = dps
+            try:
+                s0 = Solver(Model(case, angle), rtol=mpf('1e-12'))
+                r0 = s0.solve(nmodes, None if fmax is None else 2 * mp.pi * mpf(fmax))
+            except RuntimeError:
+                dps += 40
+                continue
+            need = choose_dps(s0.m, r0[-1] if r0 else 1 / s0.m.t0)
+            if need <= dps:
+                break
+            dps = need
     mp.mp.dps = dps
     model = Model(case, angle)
     s = Solver(model)
