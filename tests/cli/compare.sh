@@ -1,0 +1,23 @@
+# `compare` over the full sweep of every bundled linkage: the finite element
+# model (8 consistent-mass elements per link) agrees with the transfer matrix
+# method at every angle and mode.  Bound: consistent-mass frequencies lie
+# above the exact ones (rel_diff >= 0, to rounding), and at 8 elements the
+# discretisation error of these cases' first modes is below 2e-3 (measured
+# 1.3e-3 at worst, mode 5 of the four-bar and slider-crank; a pinned-pinned
+# beam's 3rd mode at 8 elements is 1.3e-3: the elements, not the engine).
+. tests/cli/lib.sh
+for c in fourbar slider_crank fourbar_arm watt_sixbar stephenson_sixbar nongrashof_fourbar; do
+    run "$TMFREQ" compare cases/$c.csv --elements 8
+    nang=$(awk -F, '$1 == "sweep" { printf "%d", ($3 - $2) / $4 + 1 }' cases/$c.csv)
+    nm=$(awk -F, '$1 == "modes" { printf "%d", $2 }' cases/$c.csv)
+    rows=$(($(wc -l < "$out") - 1))
+    verdict=$(awk -F, 'NR > 1 { if ($5 < -1e-12 || $5 > 2e-3) bad++; if ($5 > w) w = $5 }
+                       END { printf "%d %.3g", bad, w }' "$out")
+    nbad=${verdict% *}; worst=${verdict#* }
+    if [ "$rc" -eq 0 ] && [ "$rows" -eq $((nang * nm)) ] && [ "$nbad" -eq 0 ]; then
+        ok "compare $c: $nang angles x $nm modes agree (worst rel_diff $worst)"
+    else
+        bad "compare $c" "rc $rc, rows $rows (want $((nang * nm))), $nbad out of bounds (worst $worst)"
+    fi
+done
+summary
