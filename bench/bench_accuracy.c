@@ -15,7 +15,8 @@
  *              `tmfreq sweep` does), repeated R times; CPU time of each
  *              repeat, median.  Error of mode j: max over every angle of
  *              |f - ref| / ref.  Also the cold (no continuation guess)
- *              time per configuration, median over the FEM angles.
+ *              time per configuration, median over the FEM angles x the FEM
+ *              repeats.  The repeats go round the tolerances.
  *   fem        for each N elements per link: single configurations (FEM has
  *              no continuation) at K evenly spaced angles of the same sweep
  *              (default 12, every 30 deg), each solve timed on its own;
@@ -255,23 +256,37 @@ int main(int argc, char **argv)
     double *times = xmalloc((rep > fem_k * fem_rep ? rep : fem_k * fem_rep) * sizeof *times);
     double *f = xmalloc(nmodes * sizeof *f);
 
-    /* ---- transfer matrix method over the tolerances ---- */
+    /* ---- transfer matrix method over the tolerances ----
+     * The timed repeats go round the tolerances (repeat 1 of every
+     * tolerance, then repeat 2, ...), so that a slow spell of the machine
+     * spreads over all of them instead of falsifying one. */
+    tf_solver **ts = xmalloc(ntol * sizeof *ts);
+    double *terr = xmalloc(ntol * (nmodes + 1) * sizeof *terr);
+    double *tsw = xmalloc(ntol * rep * sizeof *tsw);
+    double *tcold = xmalloc(ntol * fem_k * fem_rep * sizeof *tcold);
+    size_t *tev = xmalloc(ntol * sizeof *tev);
     for (size_t t = 0; t < ntol; t++) {
         tf_solver_opts o = { TF_METHOD_TMM, nmodes, 0.0, tols[t], 8 };
-        tf_solver *s = tf_solver_alloc(m, &o);
-        size_t evals = 0;
-        if (!s || tmm_sweep(&b, s, freq, &evals) < 0) return 3; /* warm-up, and the errors */
-        errors(&b, freq, NULL, nang, err);
-        for (size_t r = 0; r < rep; r++)
-            if ((times[r] = tmm_sweep(&b, s, NULL, NULL)) < 0) return 3;
-        double sweep = median(times, rep);
-        for (size_t i = 0; i < fem_k; i++)
-            if ((times[i] = solve_one(&b, s, idx[i], f)) < 0) return 3;
-        double cold = median(times, fem_k);
-        print_row(&b, "tmm", tols[t], 0, nang, nang, rep, sweep / (double)nang, cold, sweep,
-                  "measured", err, (double)evals / (double)nang);
-        tf_solver_free(s);
+        ts[t] = tf_solver_alloc(m, &o);
+        if (!ts[t] || tmm_sweep(&b, ts[t], freq, &tev[t]) < 0) return 3; /* warm-up, and the errors */
+        errors(&b, freq, NULL, nang, terr + t * (nmodes + 1));
     }
+    for (size_t r = 0; r < rep; r++)
+        for (size_t t = 0; t < ntol; t++)
+            if ((tsw[t * rep + r] = tmm_sweep(&b, ts[t], NULL, NULL)) < 0) return 3;
+    for (size_t r = 0; r < fem_rep; r++)
+        for (size_t t = 0; t < ntol; t++)
+            for (size_t i = 0; i < fem_k; i++)
+                if ((tcold[(t * fem_rep + r) * fem_k + i] = solve_one(&b, ts[t], idx[i], f)) < 0)
+                    return 3;
+    for (size_t t = 0; t < ntol; t++) {
+        double sweep = median(tsw + t * rep, rep);
+        double cold = median(tcold + t * fem_rep * fem_k, fem_rep * fem_k);
+        print_row(&b, "tmm", tols[t], 0, nang, nang, rep, sweep / (double)nang, cold, sweep,
+                  "measured", terr + t * (nmodes + 1), (double)tev[t] / (double)nang);
+        tf_solver_free(ts[t]);
+    }
+    free(ts); free(terr); free(tsw); free(tcold); free(tev);
 
     /* ---- finite elements over the elements per link ---- */
     double *ffem = xmalloc(nel * fem_k * nmodes * sizeof *ffem); /* per setting, per FEM angle */

@@ -15,8 +15,10 @@
 # `<!-- end: NAME -->` in docs/performance.md (the prose around them is kept).
 #
 # Environment: BENCH_CASES (default: fourbar slider_crank fourbar_arm
-# watt_sixbar), BENCH_REPEAT (TMM sweep repeats, default 5), BENCH_FEM_BUDGET
-# (CPU seconds per FEM setting, default 20), BENCH_OUT (default bench-out).
+# watt_sixbar), BENCH_REPEAT (TMM sweep repeats, default 7), BENCH_FEM_BUDGET
+# (CPU seconds per FEM setting, default 20), BENCH_OUT (default bench-out),
+# BENCH_REUSE=1 (measure nothing: rebuild the plot and the tables of the
+# page from the files of the last run in BENCH_OUT).
 # Run it on a quiet machine: times are CPU time, but other processes still
 # share the caches.
 set -eu
@@ -24,8 +26,9 @@ build=${1:-build}
 out=${BENCH_OUT:-bench-out}
 doc=docs/performance.md
 cases=${BENCH_CASES:-fourbar slider_crank fourbar_arm watt_sixbar}
-rep=${BENCH_REPEAT:-5}
+rep=${BENCH_REPEAT:-7}
 budget=${BENCH_FEM_BUDGET:-20}
+reuse=${BENCH_REUSE:-0}
 acc=$build/bench/bench_accuracy
 bsw=$build/bench/bench_sweep
 bin=$build/tmfreq
@@ -38,6 +41,8 @@ done
 mkdir -p "$out"
 t_start=$(date +%s)
 say() { echo "bench-report: $*" >&2; }
+
+if [ "$reuse" != 1 ]; then
 
 # ---- the machine --------------------------------------------------------------
 lsc() { lscpu 2>/dev/null | awk -F: -v k="$1" '$1 == k { sub(/^[ \t]+/, "", $2); print $2; exit }'; }
@@ -53,7 +58,7 @@ pkgv() { dpkg-query -W -f '${Version}' "$1" 2>/dev/null || echo "?"; }
     echo "| compiler | $(${CC:-cc} --version 2>/dev/null | head -n 1), -O2 (the Makefile's flags) |"
     echo "| libraries | reference BLAS/LAPACK (Debian libblas3 $(pkgv libblas3:amd64), liblapack3 $(pkgv liblapack3:amd64)), GSL $(pkgv libgsl27:amd64) |"
     echo "| source | commit $(git rev-parse --short HEAD 2>/dev/null || echo '?') $(git diff --quiet HEAD 2>/dev/null || echo '(with uncommitted changes)') |"
-    echo "| run | $(date -u '+%Y-%m-%d %H:%M UTC'), load average before the run: $(cut -d' ' -f1-3 /proc/loadavg) |"
+    echo "| run | $(date -u '+%Y-%m-%d %H:%M UTC'), load average (1, 5, 15 min) at the start: $(cut -d' ' -f1-3 /proc/loadavg) |"
 } > "$out/machine.md"
 
 # ---- error against time: every case, both methods -----------------------------
@@ -129,6 +134,12 @@ else
     echo "valgrind not installed: no profile" > "$out/profile.txt"
 fi
 
+echo "| | load average at the end: $(cut -d' ' -f1-3 /proc/loadavg) (on $(nproc) cores; above that, other jobs shared the machine) |" >> "$out/machine.md"
+secs=$(($(date +%s) - t_start))
+printf 'secs=%s\ncases="%s"\nrep=%s\nbudget=%s\nfem8=%s\n' "$secs" "$cases" "$rep" "$budget" "$fem8" \
+    > "$out/run.txt"
+fi  # measurements
+
 # ---- plot ----------------------------------------------------------------------
 if command -v gnuplot >/dev/null 2>&1; then
     sh scripts/plot-perf.sh "$out/perf.csv" "$out/error-vs-time.png"
@@ -140,13 +151,15 @@ fi
 gen=$out/gen
 mkdir -p "$gen"
 cp "$out/machine.md" "$gen/machine.md"
-secs=$(($(date +%s) - t_start))
+case $out in /*) run=$out/run.txt ;; *) run=./$out/run.txt ;; esac
+. "$run"   # what the measuring run used: secs, cases, rep, budget, fem8
 {
     echo '```sh'
-    echo "make bench        # runs: sh scripts/bench-report.sh $build"
+    echo "make bench                       # builds, then runs the line below"
+    echo "sh scripts/bench-report.sh BUILD   # BUILD: the build directory (build)"
     echo '```'
     echo
-    echo "This run: $(echo "$cases" | wc -w) cases, TMM sweeps repeated $rep times, FEM budget"
+    echo "This run: \`sh scripts/bench-report.sh $build\`, $(echo "$cases" | wc -w) cases, TMM sweeps repeated $rep times, FEM budget"
     echo "$budget CPU seconds per setting; the whole report took $((secs / 60)) min $((secs % 60)) s."
 } > "$gen/command.md"
 
@@ -211,24 +224,38 @@ NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
         ti[key] = (key in pt) ? lerp(pt[key], pe[key], t[key], e) : t[key]
         tci[key] = (key in pc) ? lerp(pc[key], pe[key], tc[key], e) : tc[key]
     }
-    if (!(key in hit)) { pt[key] = $c["sweep_s"]; pc[key] = $c["median_cold_config_s"]; pe[key] = e
-                         last[key] = $c["elements"] " el./link: " sprintf("%.1e", e) }
+    if (!(key in hit)) {
+        if (key in pt) { qt[key] = pt[key]; qe[key] = pe[key] }
+        pt[key] = $c["sweep_s"]; pc[key] = $c["median_cold_config_s"]; pe[key] = e
+        last[key] = $c["elements"] " el./link: " sprintf("%.1e", e) }
 }
 END {
-    print "| case | TMM: cheapest setting with mode-6 error <= 1e-6 | TMM sweep (s) | FEM: cheapest setting | FEM sweep (s, extrapolated) | **FEM / TMM per sweep** | FEM / TMM per single configuration | interpolated (log-log) FEM / TMM per sweep |"
+    print "| case | TMM: cheapest measured setting with mode-6 error <= 1e-6 | its sweep (s) | FEM: cheapest measured setting | its sweep (s, extrapolated) | FEM / TMM, these settings, per sweep | FEM / TMM, these settings, per single configuration | **FEM / TMM at 1e-6, per sweep** (log-log interpolation) |"
     print "|---|---|---|---|---|---|---|---|"
     for (q = 1; q <= nk; q++) {
         k = order[q]; a = k SUBSEP "tmm"; b = k SUBSEP "fem"
         if (!(a in hit)) { printf "| %s | not reached | | | | | | |\n", k; continue }
         if (!(b in hit)) {
-            printf "| %s | %s (error %.1e) | %.3g | not reached at 128 el./link (%s) | > %.3g | > %.0f | | |\n",
-                k, set[a], err[a], t[a], last[b], pt[b], pt[b] / t[a]
+            ex = (b in qt) ? sprintf("**about %.0f** (FEM extrapolated past its finest mesh)", lerp(qt[b], qe[b], pt[b], pe[b]) / ti[a]) : ""
+            printf "| %s | %s (error %.1e) | %.3g | not reached (%s) | > %.3g | > %.0f | > %.0f | %s |\n",
+                k, set[a], err[a], t[a], last[b], pt[b], pt[b] / t[a], pc[b] / tc[a], ex
             continue
         }
-        printf "| %s | %s (error %.1e) | %.3g | %s (error %.1e) | %.3g | **%.0f** | %.0f | %.0f |\n",
+        printf "| %s | %s (error %.1e) | %.3g | %s (error %.1e) | %.3g | %.0f | %.0f | **%.0f** |\n",
             k, set[a], err[a], t[a], set[b], err[b], t[b], t[b] / t[a], tc[b] / tc[a], ti[b] / ti[a]
     }
 }' "$out/perf.csv" > "$gen/ratio.md"
+
+# the tolerance sequence against the reference
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    $c["method"] == "tmm" { t = $c["tol"] + 0
+        if (t >= 1e-12 * 0.999 && t <= 1e-9 * 1.001)
+            for (m = 1; m <= 6; m++) { e = $c["err" m] + 0; if (e > mx[t]) mx[t] = e }
+        if (!(t in seen)) { seen[t] = 1; ord[++n] = t } }
+    END { print "| tolerance | largest relative difference from the reference |"
+          print "|---|---|"
+          for (i = 1; i <= n; i++) if (ord[i] in mx) printf "| %g | %.1e |\n", ord[i], mx[ord[i]] }' \
+    "$out/perf.csv" > "$gen/selfcheck.md"
 
 # Richardson confirmation of the reference
 awk -F, '

@@ -3,7 +3,7 @@
 # Usage: sh scripts/plot-perf.sh PERF.csv OUT.png
 # One panel per case: relative error of mode 6 (solid) and the worst of modes
 # 1-6 (thin, dotted) against the CPU time of a 360-angle sweep, log-log, for
-# the transfer matrix method (labels: tolerance) and the finite elements
+# the transfer matrix method (labels: every other tolerance) and the finite elements
 # (labels: elements per link; their sweep times are extrapolated from the
 # median time per configuration).  The reference row (error 0 by
 # construction) is not plotted.  The line at 1e-6 is the accuracy at which
@@ -25,8 +25,9 @@ for k in $cases; do
         awk -F, -v c="$cc" -v m="$cm" -v k="$k" -v want="$meth" -v t="$ct" -v e="$ce" \
             -v s="$cs" -v e6="$c6" -v ex="$cx" \
             'NR > 1 && $c == k && $m == want && $e6 + 0 > 0 {
-                 lab = want == "tmm" ? sprintf("%g", $t) : sprintf("%d", $e)
-                 print $s, $e6, $ex, lab }' "$csv" > "$tmp/$n.$meth"
+                 x = int(-log($t) / log(10) + 0.5)   # TMM: label every other tolerance
+                 lab = want == "tmm" ? (x % 2 == 0 ? sprintf("%g", $t) : "") : sprintf("%d", $e)
+                 printf "%s %s %s \"%s\"\n", $s, $e6, $ex, lab }' "$csv" > "$tmp/$n.$meth"
     done
 done
 ncase=$n
@@ -38,10 +39,11 @@ rows=$(( (ncase + 1) / 2 ))
     echo 'set logscale xy'
     echo 'set format x "%.0e"; set format y "%.0e"'
     echo 'set grid'
+    echo 'set offsets graph 0.04, graph 0.04, 0, 0'
     echo 'set xlabel "CPU time per 360-angle sweep (s)"'
     echo 'set ylabel "relative error"'
-    echo 'set key top right box opaque'
-    echo 'set yrange [1e-16:1]'
+    echo 'set key at graph 0.98, graph 0.42 right top box opaque'
+    echo 'set yrange [1e-16:10]'
     n=0
     for k in $cases; do
         n=$((n + 1))

@@ -203,3 +203,18 @@ tf_status tf_eig_band_solve(size_t n, size_t kl, size_t ku, const double *AB, si
             return TF_ERR_NUMERIC;
     return TF_OK;
 }
+
+tf_status tf_eig_svals(size_t m, size_t n, double *A, size_t lda, double *s)
+{
+    if (!A || !s || m == 0 || n == 0 || lda < m || !fits_int(m) || !fits_int(n) || !fits_int(lda))
+        return TF_ERR_INTERNAL;
+    size_t k = m < n ? m : n;
+    double superb_stack[64];
+    double *superb = k <= 64 ? superb_stack : malloc(k * sizeof *superb);
+    if (!superb) return TF_ERR_NOMEM;
+    lapack_int info = LAPACKE_dgesvd(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)m, (lapack_int)n, A,
+                                     (lapack_int)lda, s, NULL, 1, NULL, 1, superb);
+    if (superb != superb_stack) free(superb);
+    if (info < 0) return TF_ERR_INTERNAL;
+    return info == 0 ? TF_OK : TF_ERR_NUMERIC;
+}

@@ -41,6 +41,7 @@
  * tf_kin_alloc (tf_kin_zero_modes, which takes no workspace, allocates per call).
  */
 #include "tmfreq/kinematics.h"
+#include "tmfreq/eig.h"
 
 #include <float.h>
 #include <math.h>
@@ -1012,8 +1013,8 @@ tf_status tf_kin_zero_modes(const tf_model *m, const tf_config *c, double rtol, 
                             tf_diag *d)
 {
     size_t *col = NULL, nt = 0, n, nrow = 0, row, j, l, e, r, rank = 0;
-    gsl_matrix *A = NULL, *V = NULL;
-    gsl_vector *S = NULL, *work = NULL;
+    gsl_matrix *A = NULL;
+    gsl_vector *S = NULL;
     double Lmax = 0.0;
     tf_status st = TF_OK;
 
@@ -1055,10 +1056,8 @@ tf_status tf_kin_zero_modes(const tf_model *m, const tf_config *c, double rtol, 
     if (nrow < n) nrow = n;
 
     A = gsl_matrix_calloc(nrow, n);
-    V = gsl_matrix_alloc(n, n);
     S = gsl_vector_alloc(n);
-    work = gsl_vector_alloc(n);
-    if (!A || !V || !S || !work) {
+    if (!A || !S) {
         st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
         goto done;
     }
@@ -1115,9 +1114,21 @@ tf_status tf_kin_zero_modes(const tf_model *m, const tf_config *c, double rtol, 
         double nr = gsl_blas_dnrm2(&v.vector);
         if (nr > 0) gsl_vector_scale(&v.vector, 1.0 / nr);
     }
-    if (gsl_linalg_SV_decomp(A, V, S, work)) {
-        st = tf_diag_set(d, TF_ERR_NUMERIC, 0, "SVD of the rigid-motion constraints failed");
-        goto done;
+    {
+        /* singular values only (LAPACK dgesvd, column-major copy) */
+        double *Ac = malloc(nrow * n * sizeof *Ac);
+        if (!Ac) {
+            st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
+            goto done;
+        }
+        for (size_t q = 0; q < n; ++q)
+            for (row = 0; row < nrow; ++row) Ac[row + q * nrow] = gsl_matrix_get(A, row, q);
+        tf_status sst = tf_eig_svals(nrow, n, Ac, nrow, S->data);
+        free(Ac);
+        if (sst != TF_OK) {
+            st = tf_diag_set(d, TF_ERR_NUMERIC, 0, "SVD of the rigid-motion constraints failed");
+            goto done;
+        }
     }
     {
         double smax = gsl_vector_get(S, 0);
@@ -1128,9 +1139,7 @@ tf_status tf_kin_zero_modes(const tf_model *m, const tf_config *c, double rtol, 
     *nzero = n - rank;
 done:
     if (A) gsl_matrix_free(A);
-    if (V) gsl_matrix_free(V);
     if (S) gsl_vector_free(S);
-    if (work) gsl_vector_free(work);
     free(col);
     return st;
 }

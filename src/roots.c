@@ -10,7 +10,7 @@
 
 #define TF_ROOTS_MAX_DEPTH 400     /* bisection levels; a double has ~2100 */
 #define TF_ROOTS_BRENT_ITERS 200
-#define TF_ROOTS_DELTA 1e-2         /* Brent's step test, relative to tol */
+#define TF_ROOTS_DELTA 1.0          /* Brent's step test, relative to tol (see below) */
 #define TF_ROOTS_GROW 2.0          /* factor of the upper-bound search */
 #define TF_ROOTS_MAX_GROW 400
 
@@ -141,9 +141,10 @@ static int refine_brent(search *s, const point *a, const point *b, double *root)
             double lo = gsl_root_fsolver_x_lower(so), hi = gsl_root_fsolver_x_upper(so);
             double r = gsl_root_fsolver_root(so);
             if (rs != GSL_SUCCESS) break;
-            /* done when the bracket is within tol, or when an interpolation
-             * step (superlinear) moved the estimate by under a hundredth of
-             * it: the error is then far below the step (GSL's delta test) */
+            /* done when the bracket is within tol, or when the last step
+             * moved the estimate by less than tol (GSL's delta test): after
+             * an interpolation step (superlinear) the error is far below the
+             * step, after a bisection step it is below the half-bracket */
             if (gsl_root_test_interval(lo, hi, 0.0, s->o->tol) == GSL_SUCCESS ||
                 (it > 0 && gsl_root_test_delta(r, rprev, 0.0, TF_ROOTS_DELTA * s->o->tol) == GSL_SUCCESS)) {
                 *root = r;

@@ -21,6 +21,9 @@
 #define TF_TMM_SEG_WAVE 2.5
 #define TF_TMM_MAX_SEGMENTS 100000
 
+/* Local displacement map of one segment end: local d = B q over unknowns idx. */
+typedef struct { long idx[3]; double B[3][3]; } endmap;
+
 typedef struct {
     tf_beam b;          /* scaled properties                                  */
     double L;           /* scaled length                                      */
@@ -53,6 +56,7 @@ struct tf_tmm {
     long *rotslot;
     size_t *lbase;
     int *rotpin;        /* rotation entry is a pinned end (one end, no inertia, no spring) */
+    endmap (*emap)[2];  /* per link, its two end maps in the current configuration */
 };
 
 static tf_beam beam_of(const tf_model *m, size_t l)
@@ -75,9 +79,11 @@ void tf_tmm_free(tf_tmm *w)
     free(w->jmass); free(w->jkx); free(w->jky); free(w->jkxy);
     free(w->rinertia); free(w->rkt);
     free(w->K); free(w->ipiv); free(w->work); free(w->mode);
-    free(w->klink); free(w->lcond); free(w->lpsi); free(w->rotslot); free(w->lbase); free(w->rotpin);
+    free(w->emap); free(w->klink); free(w->lcond); free(w->lpsi); free(w->rotslot); free(w->lbase); free(w->rotpin);
     free(w);
 }
+
+static void end_map_joint(const tmm_link *k, int e, endmap *em);
 
 tf_tmm *tf_tmm_alloc(const tf_model *m)
 {
@@ -175,16 +181,23 @@ tf_tmm *tf_tmm_alloc(const tf_model *m)
         }
     }
 
+    w->emap = malloc(m->nlink * sizeof *w->emap);
     w->klink = malloc(m->nlink * sizeof *w->klink);
     w->lcond = malloc(m->nlink * sizeof *w->lcond);
     w->lpsi = malloc(m->nlink * sizeof *w->lpsi);
     w->lbase = malloc(m->nlink * sizeof *w->lbase);
     w->rotslot = malloc(nr * sizeof *w->rotslot);
     w->rotpin = calloc(nr, sizeof *w->rotpin);
-    if (!w->klink || !w->lcond || !w->lpsi || !w->lbase || !w->rotslot || !w->rotpin) goto fail;
+    if (!w->emap || !w->klink || !w->lcond || !w->lpsi || !w->lbase || !w->rotslot || !w->rotpin) goto fail;
     for (size_t r = 0; r < m->nrot; r++)
         w->rotpin[r] = m->rot[r].kind == TF_ROT_PIN && m->rot[r].nends == 1 &&
                        m->rot[r].inertia == 0 && m->rot[r].kt == 0;
+    for (size_t l = 0; l < m->nlink; l++) { /* until tf_tmm_set_config: along +x */
+        w->lk[l].c = 1.0;
+        w->lk[l].s = 0.0;
+        end_map_joint(&w->lk[l], 0, &w->emap[l][0]);
+        end_map_joint(&w->lk[l], 1, &w->emap[l][1]);
+    }
     tf_tmm_plan(w, 0.0);
     if (w->nomem) goto fail;
     return w;
@@ -198,6 +211,8 @@ void tf_tmm_set_config(tf_tmm *w, const tf_config *c)
     for (size_t l = 0; l < w->nlink; l++) {
         w->lk[l].c = cos(c->phi[l]);
         w->lk[l].s = sin(c->phi[l]);
+        end_map_joint(&w->lk[l], 0, &w->emap[l][0]);
+        end_map_joint(&w->lk[l], 1, &w->emap[l][1]);
     }
 }
 
@@ -298,8 +313,6 @@ static int segment_impedance(const tmm_link *k, double om, double S[6][6])
     return 1;
 }
 
-/* Local displacement map of one segment end: local d = B q over unknowns idx. */
-typedef struct { long idx[3]; double B[3][3]; } endmap;
 
 static void end_map_joint(const tmm_link *k, int e, endmap *em)
 {
@@ -639,9 +652,7 @@ static tf_status assemble_condensed(tf_tmm *w, double om, size_t *j0out, size_t 
     /* pass 2: scatter */
     for (size_t l = 0; l < w->nlink; l++) {
         const tmm_link *k = &w->lk[l];
-        endmap ja, jb, in;
-        end_map_joint(k, 0, &ja);
-        end_map_joint(k, 1, &jb);
+        endmap ja = w->emap[l][0], jb = w->emap[l][1], in;
         for (int e = 0; e < 2; e++) {
             endmap *em = e ? &jb : &ja;
             long g = k->idx[3 * e + 2];

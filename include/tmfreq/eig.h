@@ -23,6 +23,10 @@ tf_status tf_eig_ldlt_inertia(size_t n, double *A, size_t lda, int *ipiv,
                               size_t *nneg, int *sign, double *logabs);
 size_t tf_eig_ldlt_lwork(size_t n);
 
+/* Singular values (descending) of the m x n matrix A (overwritten), dgesvd
+ * without vectors; s has min(m, n) entries. */
+tf_status tf_eig_svals(size_t m, size_t n, double *A, size_t lda, double *s);
+
 /* LU with partial pivoting (dgetrf) of a general A (overwritten); the
  * determinant as sign and log-magnitude (sign 0 when singular). */
 tf_status tf_eig_lu_logdet(size_t n, double *A, size_t lda, int *ipiv,

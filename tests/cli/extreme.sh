@@ -1,0 +1,128 @@
+#!/bin/sh
+# Numerical stability on the extreme cases (cases/extreme/, docs/stability.md).
+# For every case of tests/cli/extreme-ref.csv:
+#   - `freq CASE` (the case's own modes and angle) exits 0 and lists exactly
+#     the reference's modes, each within a relative RTOL of the reference;
+#   - the zero-frequency modes it reports on stderr are the reference's;
+#   - the certified count: `freq CASE --fmax HZ` lists exactly N frequencies
+#     for every probe "N below HZ" of the reference (no mode missed, none
+#     twice), including a probe between the last listed mode and the next.
+# The references come from an independent mpmath evaluation (60-110 digits)
+# and closed forms (scripts/refs/); they are exact to far more digits than
+# a double holds, so the tolerance is the requirement itself:
+#   RTOL = 1e-10: at least 10 correct significant digits.  The root search's
+#   own stopping rule (--tol 1e-10, the default) is a bracket narrower than
+#   1e-10 relative around a sign change or a count step, so a correct
+#   frequency function passes with margin (measured: worst 1.4e-13 on these
+#   cases, docs/stability.md), and anything worse is a formulation failure.
+# A physically degenerate case (deadcentre_exact: a four-bar AT its limit
+# position, a zero-frequency mode with no strain) must either fail with an
+# explicit error (exit 2 or 3 and a message) or report the zero-frequency
+# mode; its elastic modes are then checked to RTOL_DEGEN = 1e-6, since the
+# configuration itself is determined only to about sqrt(DBL_EPSILON) there.
+# Cases the engine does not yet hold are listed in XFAIL (with the reason):
+# their failures print "ok ... # XFAIL" and are not counted as failures;
+# if one starts to pass, the test prints "# XPASS" to say the entry can go.
+# Runs in a few seconds (also under ASan).  From the top of the tree:
+#   TMFREQ=build/tmfreq sh tests/cli/extreme.sh
+here=$(dirname "$0")
+. "$here/lib.sh"
+cases="$here/../../cases/extreme"
+ref="$here/extreme-ref.csv"
+RTOL=1e-10
+RTOL_DEGEN=1e-6
+DEGENERATE="deadcentre_exact"
+# case:reason (space separated); keep in step with docs/stability.md
+XFAIL="deadcentre_exact:a-near-zero-first-mode-from-rounding-is-listed-instead-of-a-zero-mode-or-an-error"
+
+if [ ! -x "$TMFREQ" ]; then
+    bad "setup" "no executable $TMFREQ"
+    summary
+    exit
+fi
+if [ ! -f "$ref" ]; then
+    bad "setup" "no reference file $ref"
+    summary
+    exit
+fi
+
+xfail_reason() {
+    for x in $XFAIL; do
+        case "$x" in "$1":*) echo "${x#*:}" | tr '-' ' '; return 0 ;; esac
+    done
+    return 1
+}
+
+# check NAME CASE OK MSG: record the outcome, honouring XFAIL
+check() {
+    if [ "$3" -eq 1 ]; then
+        if r=$(xfail_reason "$2"); then
+            ok "$1 # XPASS (expected to fail: $r): remove it from XFAIL"
+        else
+            ok "$1"
+        fi
+    elif r=$(xfail_reason "$2"); then
+        ok "$1 # XFAIL ($r): $4"
+    else
+        bad "$1" "$4"
+    fi
+}
+
+for c in $(awk -F, '!/^#/ && NF >= 3 { print $1 }' "$ref" | uniq); do
+    f="$cases/$c.csv"
+    if [ ! -f "$f" ]; then
+        bad "extreme $c" "no case file $f"
+        continue
+    fi
+    degen=0
+    case " $DEGENERATE " in *" $c "*) degen=1 ;; esac
+    tol=$RTOL
+    [ "$degen" -eq 1 ] && tol=$RTOL_DEGEN
+    nref=$(awk -F, -v c="$c" '$1 == c && $2 == "mode"' "$ref" | wc -l)
+    zref=$(awk -F, -v c="$c" '$1 == c && $2 == "zero" { print $3 }' "$ref")
+
+    run "$TMFREQ" freq "$f"
+    if [ "$degen" -eq 1 ] && { [ "$rc" -eq 2 ] || [ "$rc" -eq 3 ]; }; then
+        if [ -s "$err" ] && [ ! -s "$out" ]; then
+            check "extreme $c: explicit error" "$c" 1 ""
+        else
+            check "extreme $c: explicit error" "$c" 0 "exit $rc without a message or with output"
+        fi
+        continue
+    fi
+    if [ "$rc" -ne 0 ]; then
+        check "extreme $c: freq" "$c" 0 "exit $rc: $(head -c 300 "$err" | tr '\n' ' ')"
+        continue
+    fi
+    # modes against the reference
+    why=$(awk -F, -v c="$c" -v tol="$tol" -v n="$nref" '
+        FNR == NR { if ($1 == c && $2 == "mode") r[$3] = $4; next }
+        FNR == 1 { next }
+        {
+            k = $1; got++
+            if (!(k in r)) { if (!w) w = "mode " k " not in the reference"; next }
+            d = ($2 - r[k]) / r[k]; if (d < 0) d = -d
+            if (d > tol && !w) w = sprintf("mode %d: %s, reference %s (rel. error %.2g > %s)", k, $2, r[k], d, tol)
+            if (d > worst) worst = d
+        }
+        END {
+            if (got != n && !w) w = sprintf("%d modes listed, reference has %d", got, n)
+            print w
+        }' "$ref" "$out")
+    if [ -z "$why" ]; then ok_m=1; else ok_m=0; fi
+    check "extreme $c: $nref modes within $tol" "$c" "$ok_m" "$why"
+    # zero-frequency modes (stderr note)
+    zgot=$(sed -n 's/.*note: \([0-9][0-9]*\) zero-frequency mode.*/\1/p' "$err" | head -n 1)
+    zgot=${zgot:-0}
+    if [ "$zgot" = "$zref" ]; then ok_z=1; else ok_z=0; fi
+    check "extreme $c: $zref zero-frequency modes" "$c" "$ok_z" "reported $zgot"
+    # certified count at the probes
+    awk -F, -v c="$c" '$1 == c && $2 == "count" { print $3 " " $4 }' "$ref" > "$tmpd/probes"
+    while read -r n hz; do
+        run "$TMFREQ" freq "$f" --fmax "$hz"
+        got=$(($(wc -l < "$out") - 1))
+        if [ "$rc" -eq 0 ] && [ "$got" -eq "$n" ]; then ok_c=1; else ok_c=0; fi
+        check "extreme $c: $n frequencies below $hz Hz" "$c" "$ok_c" "exit $rc, $got listed"
+    done < "$tmpd/probes"
+done
+summary
