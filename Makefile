@@ -86,7 +86,7 @@ demo: deps
 	@$(MAKE) --no-print-directory all
 	@sh scripts/demo.sh $(BIN)
 
-BENCHBIN := $(BUILD)/bench/bench_sweep
+BENCHBIN := $(BUILD)/bench/bench_sweep $(BUILD)/bench/bench_accuracy
 
 $(BUILD)/bench/%: bench/%.c $(LIB)
 	@mkdir -p $(BUILD)/bench

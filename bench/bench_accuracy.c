@@ -21,7 +21,9 @@
  *              no continuation) at K evenly spaced angles of the same sweep
  *              (default 12, every 30 deg), each solve timed on its own;
  *              the median per configuration over angles x repeats, and the
- *              360-angle sweep time EXTRAPOLATED as angles x that median.
+ *              360-angle sweep time EXTRAPOLATED as angles x that median,
+ *              or, where fem-repeat whole sweeps fit in the budget,
+ *              MEASURED (median of those sweeps).
  *              Where a solve is expensive (a trial solve at the first angle
  *              says how much), fewer angles (K/2, K/4: nested subsets, so
  *              they stay among the K) and one repeat keep each setting
@@ -40,10 +42,14 @@
  * CSV on stdout, one row per setting:
  *   case,method,tol,elements,err_angles,timed_angles,samples,
  *   median_config_s,median_cold_config_s,sweep_s,sweep_time,
- *   err1..errN,err_max,evals_per_config
- * sweep_time is "measured" (TMM) or "extrapolated" (FEM: angles x median
- * per configuration).  The row at the reference tolerance is the reference
- * itself (errors 0 by construction). */
+ *   sweep_extrapolated_s,err1..errN,err_max,evals_per_config
+ * sweep_time says what sweep_s is: "measured" (TMM; FEM where a whole
+ * sweep, repeated, fits in the budget: each angle solved in turn, median of
+ * the FEM repeats) or "extrapolated" (FEM: angles x median per
+ * configuration).  sweep_extrapolated_s: that extrapolation for every FEM
+ * row (empty for TMM), so that the rows measured both ways check it.  The
+ * row at the reference tolerance is the reference itself (errors 0 by
+ * construction). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -168,10 +174,11 @@ static void errors(const bench *b, const double *freq, const size_t *idx, size_t
 
 static void print_row(const bench *b, const char *method, double tol, size_t nel, size_t err_angles,
                       size_t timed_angles, size_t samples, double cfg_s, double cold_s, double sweep_s,
-                      const char *kind, const double *err, double evals)
+                      const char *kind, double extrap_s, const double *err, double evals)
 {
-    printf("%s,%s,%g,%zu,%zu,%zu,%zu,%.6g,%.6g,%.6g,%s", b->path, method, tol, nel, err_angles,
+    printf("%s,%s,%g,%zu,%zu,%zu,%zu,%.6g,%.6g,%.6g,%s,", b->path, method, tol, nel, err_angles,
            timed_angles, samples, cfg_s, cold_s, sweep_s, kind);
+    if (extrap_s > 0) printf("%.6g", extrap_s);
     for (size_t j = 0; j <= b->nmodes; j++) printf(",%.3e", err[j]);
     printf(",%.4g\n", evals);
     fflush(stdout);
@@ -247,7 +254,7 @@ int main(int argc, char **argv)
 
     if (header) {
         printf("case,method,tol,elements,err_angles,timed_angles,samples,median_config_s,"
-               "median_cold_config_s,sweep_s,sweep_time");
+               "median_cold_config_s,sweep_s,sweep_time,sweep_extrapolated_s");
         for (size_t j = 0; j < nmodes; j++) printf(",err%zu", j + 1);
         printf(",err_max,evals_per_config\n");
     }
@@ -283,7 +290,7 @@ int main(int argc, char **argv)
         double sweep = median(tsw + t * rep, rep);
         double cold = median(tcold + t * fem_rep * fem_k, fem_rep * fem_k);
         print_row(&b, "tmm", tols[t], 0, nang, nang, rep, sweep / (double)nang, cold, sweep,
-                  "measured", terr + t * (nmodes + 1), (double)tev[t] / (double)nang);
+                  "measured", 0.0, terr + t * (nmodes + 1), (double)tev[t] / (double)nang);
         tf_solver_free(ts[t]);
     }
     free(ts); free(terr); free(tsw); free(tcold); free(tev);
@@ -321,8 +328,28 @@ int main(int argc, char **argv)
             memcpy(freq + i * nmodes, fe + i * stride * nmodes, nmodes * sizeof *f);
         errors(&b, freq, sub, kk, err);
         double med = median(times, ns);
-        print_row(&b, "fem", 0, (size_t)els[e], kk, kk, ns, med, med, med * (double)nang,
-                  "extrapolated", err, 0.0);
+        /* a whole sweep, where affordable: every angle in turn, fem_rep times */
+        double sweep = med * (double)nang;
+        const char *kind = "extrapolated";
+        if (c * (double)(nang * fem_rep) <= budget) {
+            double *sw = xmalloc(fem_rep * sizeof *sw);
+            for (size_t r = 0; r < fem_rep; r++) {
+                double t0 = now();
+                for (size_t i = 0; i < nang; i++) {
+                    size_t n = 0, nz = 0;
+                    if (tf_solver_run(s, b.cfg[i], NULL, 0, f, nmodes, &n, &nz, &d) != TF_OK) {
+                        fprintf(stderr, "bench_accuracy: %s: angle %zu: %s\n", path, i, d.msg);
+                        return 3;
+                    }
+                }
+                sw[r] = now() - t0;
+            }
+            sweep = median(sw, fem_rep);
+            kind = "measured";
+            free(sw);
+        }
+        print_row(&b, "fem", 0, (size_t)els[e], kk, kk, ns, med, med, sweep, kind,
+                  med * (double)nang, err, 0.0);
         nused[e] = stride;
         free(sub);
         tf_solver_free(s);

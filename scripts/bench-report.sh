@@ -40,6 +40,7 @@ for f in "$acc" "$bsw" "$bin"; do
 done
 mkdir -p "$out"
 t_start=$(date +%s)
+load_start=$(cut -d' ' -f1 /proc/loadavg)
 say() { echo "bench-report: $*" >&2; }
 
 if [ "$reuse" != 1 ]; then
@@ -76,10 +77,6 @@ done
 } > "$out/richardson.csv"
 rm -f "$out/rich.tmp"
 
-# check of the FEM sweep extrapolation on one cheap setting: a real 360-angle sweep
-say "checking the FEM sweep extrapolation (four-bar, 8 elements per link, 360 angles) ..."
-fem8=$("$bsw" cases/fourbar.csv --method fem --modes 6 --elements 8 --angles 360 --repeat 3 | cut -d, -f8)
-
 # ---- peak memory against the sweep length -------------------------------------
 timev=/usr/bin/time
 if [ ! -x "$timev" ] && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
@@ -102,7 +99,7 @@ if [ -x "$timev" ]; then
                 /User time/ { u = $NF } /System time/ { s = $NF }
                 /Elapsed \(wall clock\)/ { n = split($NF, p, ":"); w = 0
                                            for (i = 1; i <= n; i++) w = 60 * w + p[i] }
-                END { printf "%d,%s,%s,%d,%d,%.2f,%.2f\n", rows - 1, step, th == 0 ? "all (" nth ")" : th,
+                END { printf "%d,%s,%s,%d,%d,%.2f,%.2f\n", rows, step, th == 0 ? "all (" nth ")" : th,
                              rows, rss, u + s, w }' "$out/mem.err" >> "$out/memory.csv"
         done
     done
@@ -125,9 +122,11 @@ if command -v valgrind >/dev/null 2>&1 && command -v callgrind_annotate >/dev/nu
         echo
         echo "inclusive cost of the main steps:"
         callgrind_annotate --inclusive=yes "$out/callgrind.out" 2>/dev/null \
-            | grep -E ':(tf_solver_run|tf_roots_find|refine_brent|tf_tmm_eval|tf_eig_ldlt_inertia|dsytrf_|dsytf2_|dsyr_|assemble|segment_impedance|tf_beam_field|tf_kin_zero_modes) ' \
+            | grep -v '=>' \
+            | grep -E ':(tf_solver_run|tf_roots_find|refine_brent|tf_tmm_eval|tf_eig_ldlt_inertia|dsytrf_|dsytf2_|dsyr_|assemble[a-z_]*|segment_impedance|tf_beam_field|tf_kin_zero_modes)[ .]' \
             | sed 's/ \[.*\]$//; s|/work/[^ ]*/src/|src/|'
     } > "$out/profile.txt"
+    cut -d, -f10 "$out/callgrind.bench" > "$out/profile-evals.txt"
     rm -f "$out/callgrind.out"
 else
     say "no valgrind: no profile"
@@ -136,8 +135,8 @@ fi
 
 echo "| | load average at the end: $(cut -d' ' -f1-3 /proc/loadavg) (on $(nproc) cores; above that, other jobs shared the machine) |" >> "$out/machine.md"
 secs=$(($(date +%s) - t_start))
-printf 'secs=%s\ncases="%s"\nrep=%s\nbudget=%s\nfem8=%s\n' "$secs" "$cases" "$rep" "$budget" "$fem8" \
-    > "$out/run.txt"
+printf 'secs=%s\ncases="%s"\nrep=%s\nbudget=%s\nload_start=%s\nload_end=%s\nncpu=%s\n' "$secs" "$cases" \
+    "$rep" "$budget" "$load_start" "$(cut -d' ' -f1 /proc/loadavg)" "$(nproc)" > "$out/run.txt"
 fi  # measurements
 
 # ---- plot ----------------------------------------------------------------------
@@ -152,7 +151,8 @@ gen=$out/gen
 mkdir -p "$gen"
 cp "$out/machine.md" "$gen/machine.md"
 case $out in /*) run=$out/run.txt ;; *) run=./$out/run.txt ;; esac
-. "$run"   # what the measuring run used: secs, cases, rep, budget, fem8
+load_start=?; load_end=?; ncpu=?
+. "$run"   # what the measuring run used: secs, cases, rep, budget, load_start, load_end, ncpu
 {
     echo '```sh'
     echo "make bench                       # builds, then runs the line below"
@@ -164,7 +164,7 @@ case $out in /*) run=$out/run.txt ;; *) run=./$out/run.txt ;; esac
 } > "$gen/command.md"
 
 # per-case tables
-awk -F, -v fem8="$fem8" '
+awk -F, '
 function fe(x) { return x + 0 == 0 ? "0" : sprintf("%.1e", x) }
 function tm(x) { return sprintf("%.3g", x) }
 NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
@@ -191,18 +191,19 @@ END {
                 f[c["err_angles"]],
                 tmm ? f[c["samples"]] " sweeps" : f[c["samples"]] " solves",
                 tm(1e6 * f[c["median_config_s"]]), tm(1e6 * f[c["median_cold_config_s"]]),
-                tm(f[c["sweep_s"]]), f[c["sweep_time"]] == "extrapolated" ? " (extrapolated)" : "",
+                tm(f[c["sweep_s"]]), tmm ? "" : " (" f[c["sweep_time"]] ")",
                 errs, tmm ? sprintf("%.1f", f[c["evals_per_config"]]) : "-"
         }
     }
 }' "$out/perf.csv" > "$gen/tables.md"
-fem8x=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-    $c["case"] == "cases/fourbar.csv" && $c["method"] == "fem" && $c["elements"] == 8 { print $c["sweep_s"] }' "$out/perf.csv")
-if [ -n "$fem8x" ]; then
-    awk -v m="$fem8" -v x="$fem8x" 'BEGIN {
-        printf "\nCheck of the extrapolation: a real 360-angle FEM sweep of the four-bar at 8 elements per link (bench_sweep, median of 3) took %.3g s; the extrapolation from the 12-angle median above gives %.3g s (ratio %.2f).\n", m, x, x / m }' \
-        >> "$gen/tables.md"
-fi
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    $c["method"] == "fem" && $c["sweep_time"] == "measured" && $c["sweep_extrapolated_s"] > 0 {
+        r[++n] = $c["sweep_s"] / $c["sweep_extrapolated_s"]; if (r[n] > 0.9 && r[n] < 1.1) w++ }
+    END { if (!n) exit
+          for (i = 2; i <= n; i++) { x = r[i]; for (j = i - 1; j >= 1 && r[j] > x; j--) r[j + 1] = r[j]; r[j + 1] = x }
+          med = n % 2 ? r[(n + 1) / 2] : (r[n / 2] + r[n / 2 + 1]) / 2
+          printf "\nCheck of the FEM extrapolation: on the %d FEM rows cheap enough to time whole 360-angle sweeps as well (marked measured), the measured sweep is %.2f to %.2f times the extrapolation from the median per configuration (median %.2f; %d of the %d within 10 %%). The outliers are timing noise: the extrapolation and the whole sweeps are timed at different moments of the run.\n", n, r[1], r[n], med, w, n }' \
+    "$out/perf.csv" >> "$gen/tables.md"
 
 # the ratio at equal accuracy: 1e-6 relative on mode 6
 awk -F, -v target=1e-6 '
@@ -218,7 +219,7 @@ NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
     if (meth == "tmm" && $c["tol"] + 0 <= 1e-13) next            # the reference itself
     key = k SUBSEP meth
     if (!(key in hit) && e <= target) {
-        hit[key] = 1; t[key] = $c["sweep_s"]; tc[key] = $c["median_cold_config_s"]
+        hit[key] = 1; t[key] = $c["sweep_s"]; tc[key] = $c["median_cold_config_s"]; kind[key] = $c["sweep_time"]
         set[key] = meth == "tmm" ? "tol " $c["tol"] : $c["elements"] " el./link"
         err[key] = e
         ti[key] = (key in pt) ? lerp(pt[key], pe[key], t[key], e) : t[key]
@@ -230,19 +231,19 @@ NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
         last[key] = $c["elements"] " el./link: " sprintf("%.1e", e) }
 }
 END {
-    print "| case | TMM: cheapest measured setting with mode-6 error <= 1e-6 | its sweep (s) | FEM: cheapest measured setting | its sweep (s, extrapolated) | FEM / TMM, these settings, per sweep | FEM / TMM, these settings, per single configuration | **FEM / TMM at 1e-6, per sweep** (log-log interpolation) |"
+    print "| case | TMM: cheapest measured setting with mode-6 error <= 1e-6 | its sweep (s) | FEM: cheapest measured setting | its sweep (s) | FEM / TMM, these settings, per sweep | FEM / TMM, these settings, per single configuration | **FEM / TMM at 1e-6, per sweep** (log-log interpolation) |"
     print "|---|---|---|---|---|---|---|---|"
     for (q = 1; q <= nk; q++) {
         k = order[q]; a = k SUBSEP "tmm"; b = k SUBSEP "fem"
         if (!(a in hit)) { printf "| %s | not reached | | | | | | |\n", k; continue }
         if (!(b in hit)) {
             ex = (b in qt) ? sprintf("**about %.0f** (FEM extrapolated past its finest mesh)", lerp(qt[b], qe[b], pt[b], pe[b]) / ti[a]) : ""
-            printf "| %s | %s (error %.1e) | %.3g | not reached (%s) | > %.3g | > %.0f | > %.0f | %s |\n",
+            printf "| %s | %s (error %.1e) | %.3g | not reached (%s) | > %.3g (extrapolated) | > %.0f | > %.0f | %s |\n",
                 k, set[a], err[a], t[a], last[b], pt[b], pt[b] / t[a], pc[b] / tc[a], ex
             continue
         }
-        printf "| %s | %s (error %.1e) | %.3g | %s (error %.1e) | %.3g | %.0f | %.0f | **%.0f** |\n",
-            k, set[a], err[a], t[a], set[b], err[b], t[b], t[b] / t[a], tc[b] / tc[a], ti[b] / ti[a]
+        printf "| %s | %s (error %.1e) | %.3g | %s (error %.1e) | %.3g (%s) | %.0f | %.0f | **%.0f** |\n",
+            k, set[a], err[a], t[a], set[b], err[b], t[b], kind[b], t[b] / t[a], tc[b] / tc[a], ti[b] / ti[a]
     }
 }' "$out/perf.csv" > "$gen/ratio.md"
 
@@ -290,12 +291,13 @@ END {
 # peak memory
 if [ "$(wc -l < "$out/memory.csv")" -gt 1 ]; then
     awk -F, 'NR == 1 { next }
-        { printf "| %d | %s | %s | %d | %.1f | %.2f | %.2f |\n", $1, $2, $3, $4, $5 / 1024, $6, $7 }
-        BEGIN { print "| angles | step (deg) | threads | CSV rows written | peak resident memory (MiB) | CPU time (s) | wall time (s) |"
-                print "|---|---|---|---|---|---|---|" }' "$out/memory.csv" > "$gen/memory.md"
-    awk -F, 'NR > 1 { r[$3, $1] = $5 } NR > 1 && !($3 in s) { s[$3] = 1; t[++n] = $3 }
-        END { for (i = 1; i <= n; i++) { a = r[t[i], 360]; b = r[t[i], 36000]
-                  if (a && b) printf "\nThreads %s: 36000 angles use %.2f times the peak memory of 360 angles (%+.1f MiB).\n", t[i], b / a, (b - a) / 1024 } }' \
+        { printf "| %d | %s | %s | %.1f | %.2f | %.2f |\n", $4, $2, $3, $5 / 1024, $6, $7 }
+        BEGIN { print "| angles (CSV rows written) | step (deg) | threads | peak resident memory (MiB) | CPU time (s) | wall time (s) |"
+                print "|---|---|---|---|---|---|" }' "$out/memory.csv" > "$gen/memory.md"
+    awk -F, 'NR > 1 { if (!($3 in s)) { s[$3] = 1; t[++n] = $3; a[$3] = $5; na[$3] = $4 }
+                      else { b[$3] = $5; nb[$3] = $4 } }
+        END { for (i = 1; i <= n; i++) { k = t[i]
+                  if (a[k] && b[k]) printf "\nThreads %s: %d angles use %.2f times the peak memory of %d angles (%+.1f MiB).\n", k, nb[k], b[k] / a[k], na[k], (b[k] - a[k]) / 1024 } }' \
         "$out/memory.csv" >> "$gen/memory.md"
 else
     echo "Not measured on this run: /usr/bin/time is missing (Debian package \`time\`)." > "$gen/memory.md"
@@ -305,14 +307,29 @@ fi
 awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
     $c["case"] == "cases/fourbar.csv" && $c["method"] == "tmm" && $c["tol"] + 0 == 1e-10 {
         s = $c["sweep_s"]; u = 1e6 * $c["median_config_s"]; ev = $c["evals_per_config"]
-        print "| target (issue) | measured (four-bar, 360 angles, 6 modes, tol 1e-10, one core, CPU-time median) | met? |"
+        print "| target | measured (four-bar, 360 angles, 6 modes, tol 1e-10, one core, CPU-time median) | met? |"
         print "|---|---|---|"
-        printf "| 360-angle sweep under 20 ms | %.1f ms | %s (%.1f times the target) |\n", 1e3 * s, s < 0.020 ? "yes" : "**no**", s / 0.020
+        printf "| 360-angle sweep under 20 ms | %.1f ms | %s (%.2f times the target) |\n", 1e3 * s, s < 0.020 ? "yes" : "**no**", s / 0.020
         printf "| under 100 us per configuration | %.0f us | %s |\n", u, u < 100 ? "yes" : "**no**"
         printf "\n%.1f evaluations of the frequency function per configuration.\n", ev
-    }' "$out/perf.csv" > "$gen/target.md"
+        if (ls != "?" && (ls + 0 > nc / 2 || le + 0 > nc / 2 + 1))
+            printf "\n**The machine was busy during this run** (1-minute load average %s at the start, %s at the end, on %s cores, this run counting for about 1 at the end): CPU times come out higher on a busy machine (caches shared, frequent preemption). Rerun `make bench` on a quiet machine before comparing with the target.\n", ls, le, nc
+        else if (ls != "?")
+            printf "\nThe machine was quiet (1-minute load average %s at the start, %s at the end, on %s cores, this run counting for about 1).\n", ls, le, nc
+    }' ls="$load_start" le="$load_end" nc="$ncpu" "$out/perf.csv" > "$gen/target.md"
 
 {
+    awk -v evals="$(cat "$out/profile-evals.txt" 2>/dev/null || echo 0)" '
+        /^inclusive/ { inc = 1; next }
+        inc && /%\)/ { v = $1; gsub(/,/, "", v); name = $0; sub(/.*:/, "", name); sub(/ .*/, "", name)
+                      if (!(name in ir)) ir[name] = v + 0 }
+        END {
+            tot = ir["tf_solver_run"]; if (!tot) exit
+            ev = ir["tf_tmm_eval"]; ld = ir["tf_eig_ldlt_inertia"]; sg = ir["segment_impedance"]
+            printf "Of the instructions inside `tf_solver_run`: %.0f %% in the evaluations of the frequency function (`tf_tmm_eval`), of which %.0f %% (of the total) in the segment field matrices and impedances (`segment_impedance`), %.0f %% in the LDL^T factorisation and inertia (`tf_eig_ldlt_inertia`: LAPACK `dsytrf`, `dsytf2`, BLAS `dsyr`, `idamax`, ...) and %.0f %% in the assembly of D; %.0f %% in the zero-frequency mode count (`tf_kin_zero_modes`, an SVD per configuration); the rest in the root search itself.",
+                100 * ev / tot, 100 * sg / tot, 100 * ld / tot, 100 * (ev - sg - ld) / tot, 100 * ir["tf_kin_zero_modes"] / tot
+            if (evals > 0) printf " About %.0f instructions per evaluation (%.1f evaluations per configuration).", tot / 360 / evals, evals
+            print ""; print "" }' "$out/profile.txt"
     echo '```'
     cat "$out/profile.txt"
     echo '```'

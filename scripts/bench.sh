@@ -12,6 +12,6 @@ echo "case,method,modes,tol,elements,angles,repeat,median_sweep_s,median_per_con
 for c in fourbar slider_crank fourbar_arm watt_sixbar stephenson_sixbar; do
     "$b" "cases/$c.csv" --method tmm --modes 6 --tol 1e-10 --angles 360 --repeat 7
 done
-for n in 8 32; do
-    "$b" cases/fourbar.csv --method fem --modes 6 --elements $n --angles 360 --repeat 3
-done
+# the error-against-time report (TMM tolerances, FEM meshes, memory, profile):
+# bench-out/ and the tables of docs/performance.md
+sh scripts/bench-report.sh "$build"

@@ -3,9 +3,9 @@
 # Usage: sh scripts/plot-perf.sh PERF.csv OUT.png
 # One panel per case: relative error of mode 6 (solid) and the worst of modes
 # 1-6 (thin, dotted) against the CPU time of a 360-angle sweep, log-log, for
-# the transfer matrix method (labels: every other tolerance) and the finite elements
-# (labels: elements per link; their sweep times are extrapolated from the
-# median time per configuration).  The reference row (error 0 by
+# the transfer matrix method (labels: every other tolerance) and the finite
+# elements (labels: elements per link; the sweep times of the fine meshes are
+# extrapolated from the median time per configuration: column sweep_time).  The reference row (error 0 by
 # construction) is not plotted.  The line at 1e-6 is the accuracy at which
 # docs/performance.md compares the methods.
 set -eu
@@ -35,7 +35,7 @@ rows=$(( (ncase + 1) / 2 ))
 {
     echo 'set terminal pngcairo size 1400,'$((rows * 520))' font ",10" noenhanced'
     echo "set output \"$png\""
-    echo "set multiplot layout $rows,2 title \"tmfreq: relative error against CPU time of a 360-angle sweep (medians; FEM sweep times extrapolated from 12 or fewer angles)\""
+    echo "set multiplot layout $rows,2 title \"tmfreq: relative error against CPU time of a 360-angle sweep (CPU-time medians; FEM sweep times of the fine meshes extrapolated)\""
     echo 'set logscale xy'
     echo 'set format x "%.0e"; set format y "%.0e"'
     echo 'set grid'

@@ -134,9 +134,9 @@ modes, 30''')
     # 6. spring support 1e15 N/m --------------------------------------------
     write('spring_stiff.csv', '''
 A spring support of 1e15 N/m: the 10 mm bar, L = 0.5 m, clamped at A, its tip B
-held by springs kx = ky = 1e15 N/m (7e11 times the bar's bending stiffness
-3EI/L^3 ~ 1.4e3 N/m... and 2.4e7 times its axial EA/L = 4.1e7 N/m).  Nearly a
-clamped-pinned beam.
+held by springs kx = ky = 1e15 N/m: 2.4e11 times the bar's tip bending stiffness
+3EI/L^3 = 4.1e3 N/m and 2.4e7 times its axial stiffness EA/L = 4.1e7 N/m.  Nearly
+a clamped-pinned beam.
 ''' + REF + ''': closed form
 lambda^3 (1 + cos cosh) + K (sin cosh - cos sinh) = 0, K = k L^3/EI (bending) and
 tan(kL) = -kL/K_a, K_a = k L/EA (axial); and the mpmath dynamic stiffness.''', '''
@@ -155,7 +155,7 @@ modes, 30''')
 A spring support of 1e-3 N/m: the 10 mm bar, L = 0.5 m at 30 deg, pinned to the
 ground at A; its free tip B is held only by springs kx = ky = 1e-3 N/m.  The
 rigid rotation about A against the springs is a genuine mode of 0.0139 Hz
-(sqrt(3 k/m)/(2 pi)), 4e4 times below the first elastic one: it must be found
+(sqrt(3 k/m)/(2 pi)), 1e4 times below the first elastic one: it must be found
 and not taken for a zero-frequency mode.
 ''' + REF + ''': mpmath dynamic stiffness.''', '''
 title, Pinned bar held by a 1e-3 N/m spring
@@ -177,7 +177,7 @@ modes, 30''' % g(mp.sqrt(3) / 4))
 A crank of 1 mm with a 1 m coupler: a slider-crank (guide along +x through O2), both
 links the 10 mm steel bar, a 0.5 kg piston at B, crank at 60 deg, clamped at O2 by
 the rigid drive.  The crank is 1000 times shorter than the rod (its stiffnesses
-EI/L^3 are 1e9 times the rod's), beta*L on the rod reaches 95 at mode 30.
+EI/L^3 are 1e9 times the rod's), beta*L on the rod reaches 75 at mode 30.
 ''' + REF + ''': mpmath dynamic stiffness.''', '''
 title, Slider-crank with a 1 mm crank and a 1 m connecting rod
 ''' + STEEL + '''
@@ -320,44 +320,50 @@ modes, 30''' % angs)
     A, B = fourbar_B(O2, mpf('0.05'), mp.radians(30), O4, mpf('1.0'), mpf('0.15'), 1)
     write('long_coupler_30.csv', '''
 The first 30 modes of a linkage with beta*L near 100 on its longest link: a
-crank-rocker with a 1 m coupler (crank 0.05 m, rocker 0.15 m, ground 0.98 m),
-all the 10 mm steel bar with 20 g pins, crank at 30 deg.  Mode 30 is at beta*L = 98
-on the coupler; the plain transfer product over it would lose about 42 digits.
-''' + REF + ''': mpmath dynamic stiffness (110 digits).''', '''
-title, Crank-rocker with a 1 m coupler, 30 modes
+crank-rocker with a 1 m coupler of 1 mm square steel wire (crank 0.05 m, the 10 mm
+bar; rocker 0.15 m, a 30 mm bar; ground 0.98 m; 20 g pins; crank at 30 deg).  The
+crank's and the rocker's own modes and the coupler's axial ones lie above 2.5 kHz:
+29 of the 30 lowest modes are the coupler's bending modes (the other, 103 Hz, is the
+rocker swinging on the coupler's axial stiffness), and mode 30 is at beta*L = 89 on
+the coupler: a plain transfer product over it would lose about 39 digits.
+''' + REF + ''': mpmath dynamic stiffness.''', '''
+title, Crank-rocker with a 1 m wire coupler, 30 modes
 ''' + STEEL + '''
 ''' + ROD + '''
+section, wire, 1.0e-6, 8.3333333333333333e-14
+section, bar30, 9.0e-4, 6.75e-8
 joint, O2, 0, 0
 joint, A, %s, %s, 0.02
 joint, B, %s, %s, 0.02
 joint, O4, 0.98, 0
 ground, O2, O4
 link, crank, O2, A, steel, rod, fixed, pin
-link, coupler, A, B, steel, rod
-link, rocker, B, O4, steel, rod
+link, coupler, A, B, steel, wire
+link, rocker, B, O4, steel, bar30
 drive, crank, O2
 modes, 30''' % (g(A[0]), g(A[1]), g(B[0]), g(B[1])))
 
     # 12. a range far below the links' own frequencies: heavy masses, light links
     write('heavy_sixbar.csv', '''
 A frequency range far below the links' own first frequencies: the Watt II six-bar
-of cases/watt_sixbar.csv with 20 kg at every moving pin (about 1000 times a
-link's mass) and 0.05 kg m^2 on the welded star T.  The 11 lowest modes are the
-masses on the links' stiffnesses, all below 1/20 of the shortest link's first
-clamped-clamped frequency (fmax, tests/cli/extreme.sh); then come the
-links' own modes, up to mode 30.
+of cases/watt_sixbar.csv with 2000 kg at every moving pin (about 1e5 times a
+link's mass) and 5 kg m^2 on the welded star T.  Its 11 lowest modes are the
+masses and the inertia on the links' (nearly static) stiffnesses, all below 1/10
+of the shortest link's first clamped-clamped frequency (the count probe at that
+frequency in tests/cli/extreme.sh); then come the links' own modes (the heavy
+pins barely move), up to mode 30.
 ''' + REF + ''': mpmath dynamic stiffness.''', '''
 title, Watt II six-bar with heavy pins
 ''' + STEEL + '''
 ''' + ROD + '''
 joint, O2, 0.0, 0.0
-joint, A, 0.032139380484327, 0.0383022221559489, 20
-joint, B, 0.210074656890783, 0.129620552244481, 20
+joint, A, 0.032139380484327, 0.0383022221559489, 2000
+joint, B, 0.210074656890783, 0.129620552244481, 2000
 joint, O4, 0.22, 0.0
-joint, C, 0.167581763147882, -0.073159609384655, 20
-joint, D, 0.275107128095889, 0.083487433015762, 20
+joint, C, 0.167581763147882, -0.073159609384655, 2000
+joint, D, 0.275107128095889, 0.083487433015762, 2000
 joint, O6, 0.416961550602442, 0.0347296355333861
-joint, T, 0.199218806679555, 0.0188203142866088, 20, 0.05
+joint, T, 0.199218806679555, 0.0188203142866088, 2000, 5
 ground, O2, O4, O6
 link, crank, O2, A, steel, rod, fixed, pin
 link, coupler1, A, B, steel, rod
@@ -374,7 +380,7 @@ modes, 30''')
 A closed frame loop to mode 30: the portal frame of cases/portal_frame.csv (columns
 0.6 m, beam 0.8 m, welded corners) with its 30 lowest modes.  DESIGN.md: the
 closure determinant of a plain loop product turns into noise once the loop's
-accumulated beta*L passes about 30; here it reaches about 100.
+accumulated beta*L passes about 30; here it reaches about 90.
 ''' + REF + ''': mpmath dynamic stiffness.''', '''
 title, Portal frame, 30 modes
 ''' + STEEL + '''

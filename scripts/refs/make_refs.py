@@ -74,12 +74,12 @@ def run_one(name):
         worst = max(abs(mpf(a) - mpf(b)) / mpf(b) for a, b in zip(res['hz'], res['closed']))
         res['closed_vs_mpref'] = mp.nstr(worst, 3)
     if opt.get('probe_low'):
-        # count below 1/20 of the lowest clamped-clamped bending frequency of any link
+        # count below 1/10 of the lowest clamped-clamped bending frequency of any link
         mp.mp.dps = dps
         model = mpref.Model(case, ang)
         fcc = min((mpf('4.730040744862704') / m['L']) ** 2 * mp.sqrt(m['EI'] / m['mu'])
                   for m in model.mem) / (2 * mp.pi)
-        fprobe = fcc / 20
+        fprobe = fcc / 10
         s = mpref.Solver(model)
         s.setup()
         res['probe_low'] = [mp.nstr(fprobe, 12), s.count(2 * mp.pi * fprobe)]

@@ -571,7 +571,8 @@ class Solver:
                 k += 1
             c1 = self.count(r * (1 - rel))
             c2 = self.count(r * (1 + rel))
-            if c1 != i or c2 != i + k:
+            last = i + k == len(roots)   # the list may end inside a multiple root
+            if c1 != i or (c2 != i + k and not (last and c2 > i + k)):
                 bad.append((i + 1, r, c1, c2))
             i += k
         return bad

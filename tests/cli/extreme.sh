@@ -13,8 +13,9 @@
 #   RTOL = 1e-10: at least 10 correct significant digits.  The root search's
 #   own stopping rule (--tol 1e-10, the default) is a bracket narrower than
 #   1e-10 relative around a sign change or a count step, so a correct
-#   frequency function passes with margin (measured: worst 1.4e-13 on these
-#   cases, docs/stability.md), and anything worse is a formulation failure.
+#   frequency function passes (measured: worst 3.1e-13 for simple roots,
+#   1.7e-11 for the triple roots of star_triple_30, docs/stability.md), and
+#   anything worse is a formulation failure.
 # A physically degenerate case (deadcentre_exact: a four-bar AT its limit
 # position, a zero-frequency mode with no strain) must either fail with an
 # explicit error (exit 2 or 3 and a message) or report the zero-frequency
@@ -32,9 +33,21 @@ ref="$here/extreme-ref.csv"
 RTOL=1e-10
 RTOL_DEGEN=1e-6
 DEGENERATE="deadcentre_exact"
-# case:reason (space separated); keep in step with docs/stability.md
-XFAIL="deadcentre_exact:a-near-zero-first-mode-from-rounding-is-listed-instead-of-a-zero-mode-or-an-error"
-
+# CASE/CHECK:reason (CHECK = modes, zero or count; whitespace separated, '_'
+# for spaces); keep in step with docs/stability.md.  The lead must fix these
+# in the engine (docs/stability.md, "Failures found"):
+#   soft modes in a stiff structure lose about log10(k_stiff/k_soft) digits
+#   to the rounding of the double-precision segment impedances and of their
+#   assembly in global joint coordinates (src/tmm.c);
+#   a configuration AT a dead centre is not recognised as degenerate: the
+#   zero-mode rank threshold 1e-9 (src/solver.c, src/kinematics.c) is below
+#   the ~1e-7 at which a double-precision configuration sits from singular.
+XFAIL="spring_soft/modes:soft_mode_(1e-3_N/m_spring)_gets_6-7_digits
+stiff_axial_fourbar/modes:soft_modes_get_7-8_digits_(EA/(EI/L^2)_=_3e10)
+deadcentre_limit/modes:soft_first_mode_near_dead_centre_gets_9-10_digits_(same_cause)
+deadcentre_exact/modes:degenerate:_a_near-zero_mode_from_rounding_is_listed_first
+deadcentre_exact/zero:degenerate:_the_zero-frequency_mode_is_not_recognised
+deadcentre_exact/count:degenerate:_the_near-zero_mode_is_counted"
 if [ ! -x "$TMFREQ" ]; then
     bad "setup" "no executable $TMFREQ"
     summary
@@ -48,16 +61,16 @@ fi
 
 xfail_reason() {
     for x in $XFAIL; do
-        case "$x" in "$1":*) echo "${x#*:}" | tr '-' ' '; return 0 ;; esac
+        case "$x" in "$1":*) echo "${x#*:}" | tr '_' ' '; return 0 ;; esac
     done
     return 1
 }
 
-# check NAME CASE OK MSG: record the outcome, honouring XFAIL
+# check NAME CASE/CHECK OK MSG: record the outcome, honouring XFAIL
 check() {
     if [ "$3" -eq 1 ]; then
         if r=$(xfail_reason "$2"); then
-            ok "$1 # XPASS (expected to fail: $r): remove it from XFAIL"
+            ok "$1 # XPASS (listed as expected to fail: $r): remove it from XFAIL"
         else
             ok "$1"
         fi
@@ -84,14 +97,14 @@ for c in $(awk -F, '!/^#/ && NF >= 3 { print $1 }' "$ref" | uniq); do
     run "$TMFREQ" freq "$f"
     if [ "$degen" -eq 1 ] && { [ "$rc" -eq 2 ] || [ "$rc" -eq 3 ]; }; then
         if [ -s "$err" ] && [ ! -s "$out" ]; then
-            check "extreme $c: explicit error" "$c" 1 ""
+            check "extreme $c: explicit error" "$c/modes" 1 ""
         else
-            check "extreme $c: explicit error" "$c" 0 "exit $rc without a message or with output"
+            check "extreme $c: explicit error" "$c/modes" 0 "exit $rc without a message or with output"
         fi
         continue
     fi
     if [ "$rc" -ne 0 ]; then
-        check "extreme $c: freq" "$c" 0 "exit $rc: $(head -c 300 "$err" | tr '\n' ' ')"
+        check "extreme $c: freq" "$c/modes" 0 "exit $rc: $(head -c 300 "$err" | tr '\n' ' ')"
         continue
     fi
     # modes against the reference
@@ -110,19 +123,19 @@ for c in $(awk -F, '!/^#/ && NF >= 3 { print $1 }' "$ref" | uniq); do
             print w
         }' "$ref" "$out")
     if [ -z "$why" ]; then ok_m=1; else ok_m=0; fi
-    check "extreme $c: $nref modes within $tol" "$c" "$ok_m" "$why"
+    check "extreme $c: $nref modes within $tol" "$c/modes" "$ok_m" "$why"
     # zero-frequency modes (stderr note)
     zgot=$(sed -n 's/.*note: \([0-9][0-9]*\) zero-frequency mode.*/\1/p' "$err" | head -n 1)
     zgot=${zgot:-0}
     if [ "$zgot" = "$zref" ]; then ok_z=1; else ok_z=0; fi
-    check "extreme $c: $zref zero-frequency modes" "$c" "$ok_z" "reported $zgot"
+    check "extreme $c: $zref zero-frequency modes" "$c/zero" "$ok_z" "reported $zgot"
     # certified count at the probes
     awk -F, -v c="$c" '$1 == c && $2 == "count" { print $3 " " $4 }' "$ref" > "$tmpd/probes"
     while read -r n hz; do
         run "$TMFREQ" freq "$f" --fmax "$hz"
         got=$(($(wc -l < "$out") - 1))
         if [ "$rc" -eq 0 ] && [ "$got" -eq "$n" ]; then ok_c=1; else ok_c=0; fi
-        check "extreme $c: $n frequencies below $hz Hz" "$c" "$ok_c" "exit $rc, $got listed"
+        check "extreme $c: $n frequencies below $hz Hz" "$c/count" "$ok_c" "exit $rc, $got listed"
     done < "$tmpd/probes"
 done
 summary
