@@ -1009,21 +1009,24 @@ double tf_kin_residual(const tf_model *m, const tf_config *c)
 
 /* ---- zero-frequency modes ---------------------------------------------- */
 
-tf_status tf_kin_zero_modes(const tf_model *m, const tf_config *c, double rtol, size_t *nzero,
-                            tf_diag *d)
+/* Build the scaled, row-normalised rigid-motion constraint matrix; with
+ * out == NULL only its size.  When out is given it must have room for
+ * (*nrow) * (*ncol) doubles (column-major). */
+static tf_status zero_matrix(const tf_model *m, const tf_config *c, double *out, size_t *nrow_out,
+                             size_t *ncol_out, tf_diag *d)
 {
+    double rtol = 1.0; /* unused here */
     size_t *col = NULL, nt = 0, n, nrow = 0, row, j, l, e, r, rank = 0;
     gsl_matrix *A = NULL;
     gsl_vector *S = NULL;
     double Lmax = 0.0;
     tf_status st = TF_OK;
 
-    if (!m || !c || !nzero || !(rtol > 0.0) || c->njoint != m->njoint || c->nlink != m->nlink)
+    if (!m || !c || !nrow_out || !ncol_out || c->njoint != m->njoint || c->nlink != m->nlink)
         return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_zero_modes: bad argument");
+    *nrow_out = *ncol_out = 0;
     if (m->nlink > 0 && !m->end_rot)
         return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_zero_modes: model not finalised");
-    *nzero = 0;
-
     col = malloc((m->njoint ? m->njoint : 1) * sizeof *col);
     if (!col) return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
     for (j = 0; j < m->njoint; ++j) col[j] = TF_NONE;
@@ -1054,6 +1057,7 @@ tf_status tf_kin_zero_modes(const tf_model *m, const tf_config *c, double rtol, 
     for (r = 0; r < m->nrot; ++r)
         if (m->rot[r].kt > 0) ++nrow;
     if (nrow < n) nrow = n;
+    if (!out) goto done; /* sizes only */
 
     A = gsl_matrix_calloc(nrow, n);
     S = gsl_vector_alloc(n);
@@ -1114,32 +1118,61 @@ tf_status tf_kin_zero_modes(const tf_model *m, const tf_config *c, double rtol, 
         double nr = gsl_blas_dnrm2(&v.vector);
         if (nr > 0) gsl_vector_scale(&v.vector, 1.0 / nr);
     }
-    {
-        /* singular values only (LAPACK dgesvd, column-major copy) */
-        double *Ac = malloc(nrow * n * sizeof *Ac);
-        if (!Ac) {
-            st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
-            goto done;
-        }
+    if (out)
         for (size_t q = 0; q < n; ++q)
-            for (row = 0; row < nrow; ++row) Ac[row + q * nrow] = gsl_matrix_get(A, row, q);
-        tf_status sst = tf_eig_svals(nrow, n, Ac, nrow, S->data);
-        free(Ac);
-        if (sst != TF_OK) {
-            st = tf_diag_set(d, TF_ERR_NUMERIC, 0, "SVD of the rigid-motion constraints failed");
-            goto done;
-        }
-    }
-    {
-        double smax = gsl_vector_get(S, 0);
-        size_t q;
-        for (q = 0; q < n; ++q)
-            if (gsl_vector_get(S, q) > rtol * smax && gsl_vector_get(S, q) > 0) ++rank;
-    }
-    *nzero = n - rank;
+            for (row = 0; row < nrow; ++row) out[row + q * nrow] = gsl_matrix_get(A, row, q);
 done:
+    *nrow_out = nrow;
+    *ncol_out = n;
+    (void)rank;
+    (void)rtol;
     if (A) gsl_matrix_free(A);
     if (S) gsl_vector_free(S);
     free(col);
+    return st;
+}
+
+tf_status tf_kin_zero_matrix(const tf_model *m, const tf_config *c, double *A, size_t cap,
+                             size_t *nrow, size_t *ncol, tf_diag *d)
+{
+    tf_status st = zero_matrix(m, c, NULL, nrow, ncol, d);
+    if (st != TF_OK || !A) return st;
+    if (*nrow * *ncol > cap) return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_zero_matrix: no room");
+    return zero_matrix(m, c, A, nrow, ncol, d);
+}
+
+size_t tf_kin_zero_rank(const double *sv, size_t n, double rtol)
+{
+    size_t rank = 0;
+    for (size_t q = 0; q < n; ++q)
+        if (sv[q] > rtol * sv[0] && sv[q] > 0) ++rank;
+    return rank;
+}
+
+tf_status tf_kin_zero_modes(const tf_model *m, const tf_config *c, double rtol, size_t *nzero,
+                            tf_diag *d)
+{
+    size_t nrow = 0, n = 0;
+    if (!nzero || !(rtol > 0.0)) return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_zero_modes: bad argument");
+    *nzero = 0;
+    tf_status st = tf_kin_zero_matrix(m, c, NULL, 0, &nrow, &n, d);
+    if (st != TF_OK || n == 0) return st;
+    double *A = malloc(nrow * n * sizeof *A), *sv = malloc(n * sizeof *sv);
+    if (!A || !sv) {
+        free(A);
+        free(sv);
+        return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
+    }
+    st = tf_kin_zero_matrix(m, c, A, nrow * n, &nrow, &n, d);
+    if (st == TF_OK) {
+        /* singular values only (LAPACK dgesvd) */
+        st = tf_eig_svals(nrow, n, A, nrow, sv);
+        if (st != TF_OK)
+            st = tf_diag_set(d, TF_ERR_NUMERIC, 0, "SVD of the rigid-motion constraints failed");
+        else
+            *nzero = n - tf_kin_zero_rank(sv, n, rtol);
+    }
+    free(A);
+    free(sv);
     return st;
 }

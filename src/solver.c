@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "tmfreq/eig.h"
 #include "tmfreq/fem.h"
 #include "tmfreq/tmm.h"
 
@@ -23,6 +24,10 @@ struct tf_solver {
     tf_roots_stats st;
     double *omega;
     size_t ncap;
+    /* zero-mode count: the last matrix factored and its singular values */
+    double *zA, *zB, *zW, *zsv;
+    size_t zcap, zr, zn, zrank;
+    int zvalid;
     /* continuation: the last results (Hz), newest first */
     double *hist[TF_SOLVER_HIST];
     size_t nhist, hn;  /* results kept, frequencies in each */
@@ -32,6 +37,72 @@ static void plan_cb(void *ctx, double om) { tf_tmm_plan(ctx, om); }
 static tf_status eval_cb(void *ctx, double om, size_t *c, int *s, double *l)
 {
     return tf_tmm_eval(ctx, om, c, s, l);
+}
+
+
+/* Zero-frequency modes of configuration c: the nullity of the rigid-motion
+ * constraints (kinematics.h).  Along a sweep the matrix changes little from
+ * one angle to the next; by Weyl's inequality each singular value moves by at
+ * most delta = ||A - A_ref||_F from those of the last matrix factored, so
+ * when every kept value stays above the threshold and every dropped one
+ * below it, the count is the same and no new SVD is needed.  The answer is
+ * exactly the one a new SVD would give. */
+static tf_status zero_count(tf_solver *s, const tf_config *c, size_t *nz, tf_diag *d)
+{
+    size_t nr = 0, nc = 0;
+    tf_status st = tf_kin_zero_matrix(s->m, c, NULL, 0, &nr, &nc, d);
+    if (st != TF_OK) return st;
+    *nz = 0;
+    if (nc == 0) return TF_OK;
+    size_t need = nr * nc;
+    if (need > s->zcap || !s->zsv || s->zn < nc) {
+        double *a = realloc(s->zA, need * sizeof *a);
+        if (a) s->zA = a;
+        double *b = realloc(s->zB, need * sizeof *b);
+        if (b) s->zB = b;
+        double *w = realloc(s->zW, need * sizeof *w);
+        if (w) s->zW = w;
+        double *v = realloc(s->zsv, nc * sizeof *v);
+        if (v) s->zsv = v;
+        if (!a || !b || !w || !v) return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
+        s->zcap = need;
+        s->zvalid = 0;
+    }
+    st = tf_kin_zero_matrix(s->m, c, s->zB, s->zcap, &nr, &nc, d);
+    if (st != TF_OK) return st;
+    if (s->zvalid && nr == s->zr && nc == s->zn) {
+        double dl = 0;
+        for (size_t i = 0; i < need; i++) {
+            double e = s->zB[i] - s->zA[i];
+            dl += e * e;
+        }
+        dl = sqrt(dl);
+        const double *sv = s->zsv;
+        int same = sv[0] - dl > 0;
+        for (size_t i = 0; same && i < nc; i++) {
+            if (i < s->zrank)
+                same = sv[i] - dl > TF_SOLVER_ZERO_RTOL * (sv[0] + dl);
+            else
+                same = sv[i] + dl <= TF_SOLVER_ZERO_RTOL * (sv[0] - dl);
+        }
+        if (same) {
+            *nz = nc - s->zrank;
+            return TF_OK;
+        }
+    }
+    memcpy(s->zW, s->zB, need * sizeof *s->zW);
+    st = tf_eig_svals(nr, nc, s->zW, nr, s->zsv);
+    if (st != TF_OK) {
+        s->zvalid = 0;
+        return tf_diag_set(d, TF_ERR_NUMERIC, 0, "SVD of the rigid-motion constraints failed");
+    }
+    memcpy(s->zA, s->zB, need * sizeof *s->zA);
+    s->zr = nr;
+    s->zn = nc;
+    s->zrank = tf_kin_zero_rank(s->zsv, nc, TF_SOLVER_ZERO_RTOL);
+    s->zvalid = 1;
+    *nz = nc - s->zrank;
+    return TF_OK;
 }
 
 tf_solver *tf_solver_alloc(const tf_model *m, const tf_solver_opts *o)
@@ -53,6 +124,7 @@ void tf_solver_free(tf_solver *s)
     tf_tmm_free(s->tmm);
     free(s->omega);
     for (int i = 0; i < TF_SOLVER_HIST; i++) free(s->hist[i]);
+    free(s->zA); free(s->zB); free(s->zW); free(s->zsv);
     free(s);
 }
 
@@ -62,7 +134,7 @@ tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz
                         double *freq_hz, size_t cap, size_t *n, size_t *nzero, tf_diag *d)
 {
     size_t nz = 0;
-    tf_status st = tf_kin_zero_modes(s->m, c, TF_SOLVER_ZERO_RTOL, &nz, d);
+    tf_status st = zero_count(s, c, &nz, d);
     if (st != TF_OK) return st;
     *nzero = nz;
     if (s->o.method == TF_METHOD_FEM) {
@@ -181,7 +253,7 @@ tf_status tf_solver_shape(tf_solver *s, const tf_config *c, size_t mode, size_t 
 {
     if (mode == 0) return tf_diag_set(d, TF_ERR_USAGE, 0, "modes are numbered from 1");
     size_t nz = 0;
-    tf_status st = tf_kin_zero_modes(s->m, c, TF_SOLVER_ZERO_RTOL, &nz, d);
+    tf_status st = zero_count(s, c, &nz, d);
     if (st != TF_OK) return st;
     if (s->o.method == TF_METHOD_FEM) {
         tf_fem_opts fo = { s->o.nel, mode, 0.0, nz, 1 };

@@ -103,4 +103,16 @@ double tf_kin_residual(const tf_model *m, const tf_config *c);
 tf_status tf_kin_zero_modes(const tf_model *m, const tf_config *c, double rtol,
                             size_t *nzero, tf_diag *d);
 
+/* The matrix behind tf_kin_zero_modes: the scaled, row-normalised
+ * rigid-motion constraints of configuration c, column-major *nrow x *ncol
+ * (nrow >= ncol), written into A (room for cap doubles; A == NULL: only the
+ * sizes).  Its rows depend smoothly on the configuration, so by Weyl's
+ * inequality (|sigma_i(A) - sigma_i(B)| <= ||A - B||_F) a caller can tell
+ * that the count cannot have changed without a new SVD (solver.c). */
+tf_status tf_kin_zero_matrix(const tf_model *m, const tf_config *c, double *A, size_t cap,
+                             size_t *nrow, size_t *ncol, tf_diag *d);
+
+/* Rank from singular values sv[0..n) (descending): those above rtol*sv[0]. */
+size_t tf_kin_zero_rank(const double *sv, size_t n, double rtol);
+
 #endif
