@@ -10,7 +10,7 @@
 #include "tmfreq/tmm.h"
 
 /* Singular value threshold of the rigid-motion count (kinematics.h). */
-#define TF_SOLVER_ZERO_RTOL 1e-9
+#define TF_SOLVER_ZERO_RTOL 1e-6
 /* Relative half-width of the brackets around predicted roots: without a
  * history, and the bounds of the one estimated from the history. */
 #define TF_SOLVER_GUESS_REL 2e-3

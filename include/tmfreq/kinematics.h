@@ -99,7 +99,8 @@ double tf_kin_residual(const tf_model *m, const tf_config *c);
  * end clamped; with stiffness: the spring holds it) and by support springs
  * (a spring with k > 0 holds its direction).  From an SVD of the scaled
  * constraint matrix with relative singular value threshold `rtol`
- * (1e-9 is a good value). */
+ * (the solver uses 1e-6: a double-precision configuration at a dead centre
+ * is only determined to about 1e-7 from singular). */
 tf_status tf_kin_zero_modes(const tf_model *m, const tf_config *c, double rtol,
                             size_t *nzero, tf_diag *d);
 

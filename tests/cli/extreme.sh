@@ -38,16 +38,12 @@ DEGENERATE="deadcentre_exact"
 # in the engine (docs/stability.md, "Failures found"):
 #   soft modes in a stiff structure lose about log10(k_stiff/k_soft) digits
 #   to the rounding of the double-precision segment impedances and of their
-#   assembly in global joint coordinates (src/tmm.c);
-#   a configuration AT a dead centre is not recognised as degenerate: the
-#   zero-mode rank threshold 1e-9 (src/solver.c, src/kinematics.c) is below
-#   the ~1e-7 at which a double-precision configuration sits from singular.
+#   assembly in global joint coordinates (src/tmm.c).
+# (Fixed: a configuration AT a dead centre is now recognised: the zero-mode
+# rank threshold is 1e-6, src/solver.c.)
 XFAIL="spring_soft/modes:soft_mode_(1e-3_N/m_spring)_gets_6-7_digits
 stiff_axial_fourbar/modes:soft_modes_get_7-8_digits_(EA/(EI/L^2)_=_3e10)
-deadcentre_limit/modes:soft_first_mode_near_dead_centre_gets_9-10_digits_(same_cause)
-deadcentre_exact/modes:degenerate:_a_near-zero_mode_from_rounding_is_listed_first
-deadcentre_exact/zero:degenerate:_the_zero-frequency_mode_is_not_recognised
-deadcentre_exact/count:degenerate:_the_near-zero_mode_is_counted"
+deadcentre_limit/modes:soft_first_mode_near_dead_centre_gets_9-10_digits_(same_cause)"
 if [ ! -x "$TMFREQ" ]; then
     bad "setup" "no executable $TMFREQ"
     summary
