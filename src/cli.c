@@ -622,7 +622,7 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
         return EXIT_INTERNAL;
     }
     double *rows = NULL;
-    size_t *rown = NULL, maxn = 0;
+    size_t *rown = NULL, maxn = 0, rows_len = 0, rows_cap = 0;
     if (compare)
         printf("angle_deg,mode,tmm_hz,fem_hz,rel_diff\n");
     else if (!collect) {
@@ -704,22 +704,29 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
                 }
                 putchar('\n');
             } else {
-                size_t gi = b0 + i;
-                double *nr = realloc(rows, (gi + 1) * (MAX_FREQ + 1) * sizeof *nr);
+                /* rows of varying length, appended: angle, then its values */
+                size_t gi = b0 + i, need = rows_len + 1 + ar->n;
+                if (need > rows_cap) {
+                    size_t nc = rows_cap ? 2 * rows_cap : 4096;
+                    while (nc < need) nc *= 2;
+                    double *nr = realloc(rows, nc * sizeof *nr);
+                    if (!nr) {
+                        fprintf(stderr, "%s: out of memory\n", prog);
+                        rc = EXIT_INTERNAL;
+                        break;
+                    }
+                    rows = nr;
+                    rows_cap = nc;
+                }
                 size_t *nn = realloc(rown, (gi + 1) * sizeof *nn);
-                if (!nr || !nn) {
-                    free(nr ? nr : rows);
-                    free(nn ? nn : rown);
-                    rows = NULL;
-                    rown = NULL;
+                if (!nn) {
                     fprintf(stderr, "%s: out of memory\n", prog);
                     rc = EXIT_INTERNAL;
                     break;
                 }
-                rows = nr;
                 rown = nn;
-                rows[gi * (MAX_FREQ + 1)] = a;
-                for (size_t j = 0; j < ar->n; j++) rows[gi * (MAX_FREQ + 1) + 1 + j] = f[j];
+                rows[rows_len++] = a;
+                for (size_t j = 0; j < ar->n; j++) rows[rows_len++] = f[j];
                 rown[gi] = ar->n;
                 if (ar->n > maxn) maxn = ar->n;
             }
@@ -733,13 +740,14 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
         printf("angle_deg");
         for (size_t j = 0; j < maxn; j++) printf(",f%zu_hz", j + 1);
         putchar('\n');
-        for (size_t i = 0; i < nang; i++) {
-            print_num(rows[i * (MAX_FREQ + 1)]);
+        for (size_t i = 0, at = 0; i < nang; i++) {
+            print_num(rows[at]);
             for (size_t j = 0; j < maxn; j++) {
                 putchar(',');
-                if (j < rown[i]) print_num(rows[i * (MAX_FREQ + 1) + 1 + j]);
+                if (j < rown[i]) print_num(rows[at + 1 + j]);
             }
             putchar('\n');
+            at += 1 + rown[i];
         }
     }
     free(rows);
@@ -913,8 +921,8 @@ static int parse_opts(int argc, char **argv, opts *o, int *done)
             o->has_step = 1;
             break;
         case OPT_MODES:
-            if (!parse_size(a, &o->modes))
-                return usage_error("--modes needs a positive integer (at most 1000000), not '%s'", a);
+            if (!parse_size(a, &o->modes) || o->modes > 100000)
+                return usage_error("--modes needs a positive integer (at most 100000), not '%s'", a);
             o->has_modes = 1;
             break;
         case OPT_FMAX:
