@@ -218,3 +218,20 @@ tf_status tf_eig_svals(size_t m, size_t n, double *A, size_t lda, double *s)
     if (info < 0) return TF_ERR_INTERNAL;
     return info == 0 ? TF_OK : TF_ERR_NUMERIC;
 }
+
+tf_status tf_eig_jacobi_svd(size_t m, size_t n, double *A, size_t lda, double *sv, double *V,
+                            size_t ldv)
+{
+    if (!A || !sv || !V || n == 0 || m < n || lda < m || ldv < n || !fits_int(m) || !fits_int(lda) ||
+        !fits_int(ldv))
+        return TF_ERR_INTERNAL;
+    double stat[6];
+    lapack_int info = LAPACKE_dgesvj(LAPACK_COL_MAJOR, 'G', 'U', 'V', (lapack_int)m, (lapack_int)n, A,
+                                     (lapack_int)lda, sv, 0, V, (lapack_int)ldv, stat);
+    if (info < 0) return TF_ERR_INTERNAL;
+    /* info > 0: not converged in 30 sweeps; V is still orthogonal (a valid
+     * basis); stat[0] scales sv (sv * stat[0] are the singular values) */
+    if (stat[0] != 1.0)
+        for (size_t i = 0; i < n; i++) sv[i] *= stat[0];
+    return TF_OK;
+}

@@ -1,6 +1,7 @@
 /* tmfreq: transfer matrix engine, multiple shooting in impedance form (see tmm.h). */
 #include "tmfreq/tmm.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -57,6 +58,19 @@ struct tf_tmm {
     size_t *lbase;
     int *rotpin;        /* rotation entry is a pinned end (one end, no inertia, no spring) */
     endmap (*emap)[2];  /* per link, its two end maps in the current configuration */
+    /* stiff/soft basis of the joint translations (translation_basis, at
+     * tf_tmm_set_config and when the plan moves far): T orthogonal (ntrans^2,
+     * column-major), the right singular vectors of the weighted constraint
+     * rows; H row l = T^T g_l (g_l . q = the elongation of link l);
+     * KsT, MT = T^T diag(springs) T, T^T diag(masses) T; tident: T is the
+     * identity (no translation unknowns, or a spread below TF_TMM_SPREAD) */
+    double *T, *H, *KsT, *MT, *tvec;
+    int tident;
+    double *svA;        /* basis workspace: (2 nlink + ntrans) x ntrans rows     */
+    size_t svld;
+    double basis_om;    /* the plan_max T was made for (mass weights)            */
+    int has_mass;       /* some joint has a lumped mass: T depends on the plan   */
+    double *lke;        /* per condensed link: its elongation stiffness (tf_tmm_eval) */
 };
 
 static tf_beam beam_of(const tf_model *m, size_t l)
@@ -79,11 +93,14 @@ void tf_tmm_free(tf_tmm *w)
     free(w->jmass); free(w->jkx); free(w->jky); free(w->jkxy);
     free(w->rinertia); free(w->rkt);
     free(w->K); free(w->ipiv); free(w->work); free(w->mode);
+    free(w->T); free(w->H); free(w->KsT); free(w->MT); free(w->tvec);
+    free(w->svA); free(w->lke);
     free(w->emap); free(w->klink); free(w->lcond); free(w->lpsi); free(w->rotslot); free(w->lbase); free(w->rotpin);
     free(w);
 }
 
 static void end_map_joint(const tmm_link *k, int e, endmap *em);
+static void translation_basis(tf_tmm *w);
 
 tf_tmm *tf_tmm_alloc(const tf_model *m)
 {
@@ -142,6 +159,8 @@ tf_tmm *tf_tmm_alloc(const tf_model *m)
         }
     }
     w->ntrans = nd;
+    for (size_t j = 0; j < m->njoint; j++)
+        if (w->jdof[j] >= 0 && w->jmass[j] != 0) w->has_mass = 1;
     for (size_t r = 0; r < m->nrot; r++) {
         w->rinertia[r] = m->rot[r].inertia / (w->M0 * L0 * L0);
         w->rkt[r] = m->rot[r].kt / (w->F0 * L0);
@@ -189,6 +208,19 @@ tf_tmm *tf_tmm_alloc(const tf_model *m)
     w->rotslot = malloc(nr * sizeof *w->rotslot);
     w->rotpin = calloc(nr, sizeof *w->rotpin);
     if (!w->emap || !w->klink || !w->lcond || !w->lpsi || !w->lbase || !w->rotslot || !w->rotpin) goto fail;
+    {
+        size_t nt = nd ? nd : 1;
+        w->svld = 2 * m->nlink + nt;
+        w->T = malloc(nt * nt * sizeof(double));
+        w->H = malloc(m->nlink * nt * sizeof(double));
+        w->KsT = malloc(nt * nt * sizeof(double));
+        w->MT = malloc(nt * nt * sizeof(double));
+        w->tvec = malloc((nt + nt * nt) * sizeof(double)); /* a vector, then an nt x nt block */
+        w->svA = malloc(w->svld * nt * sizeof(double));
+        w->lke = calloc(m->nlink, sizeof(double));
+        if (!w->T || !w->H || !w->KsT || !w->MT || !w->tvec || !w->svA || !w->lke)
+            goto fail;
+    }
     for (size_t r = 0; r < m->nrot; r++)
         w->rotpin[r] = m->rot[r].kind == TF_ROT_PIN && m->rot[r].nends == 1 &&
                        m->rot[r].inertia == 0 && m->rot[r].kt == 0;
@@ -198,6 +230,7 @@ tf_tmm *tf_tmm_alloc(const tf_model *m)
         end_map_joint(&w->lk[l], 0, &w->emap[l][0]);
         end_map_joint(&w->lk[l], 1, &w->emap[l][1]);
     }
+    translation_basis(w);
     tf_tmm_plan(w, 0.0);
     if (w->nomem) goto fail;
     return w;
@@ -213,6 +246,149 @@ void tf_tmm_set_config(tf_tmm *w, const tf_config *c)
         w->lk[l].s = sin(c->phi[l]);
         end_map_joint(&w->lk[l], 0, &w->emap[l][0]);
         end_map_joint(&w->lk[l], 1, &w->emap[l][1]);
+    }
+    translation_basis(w);
+}
+
+/* ---- stiff/soft basis of the joint translations ---------------------------- *
+ *
+ * A link's axial stiffness EA/h is often many orders above the stiffness of
+ * the modes that matter (bending of slender links, mechanism motions against
+ * soft springs).  Assembled in global Cartesian translations, the rounding
+ * of its c^2, cs, s^2 products and of the elimination leaves errors of about
+ * DBL_EPSILON * EA/h in the inextensional directions, which carry those soft
+ * modes (docs/stability.md).  So the translations are expressed in an
+ * orthonormal basis T (q = T q') in which the stiff terms separate: the
+ * right singular vectors of the constraint rows: each link's elongation row
+ * g_l (g_l . q = e_l . (u_B - u_A), sliders projected) weighted by
+ * sqrt(EA/L), its transverse row weighted by the square root of a static
+ * bending stiffness, and each translation dof's unit row weighted by
+ * sqrt(|k| + omega_max^2 m) (spring, lumped mass at the planned maximum).
+ * In that basis a link's elongation stiffness is assembled as
+ * k_e (T^T g_l)(T^T g_l)^T from the computed rows T^T g_l, whose components
+ * along the (near) null directions are O(eps): the soft block then receives
+ * O(eps^2 k_e), not O(eps k_e).  Springs and masses are assembled the same
+ * way (T^T diag T, precomputed here); everything else is assembled in
+ * Cartesian translations as before and transformed by T^T K T.
+ * Validity for the count and Delta: T^T K T is congruent to K (same inertia,
+ * Sylvester), and det(T^T K T) = det(T)^2 det K = det K since T is
+ * orthogonal (to rounding), so the Wittrick-Williams count and the sign of
+ * Delta are those of the Cartesian system.  T is fixed per configuration, so
+ * within a plan and a configuration the sign stays consistent. */
+/* Below this spread of the constraint stiffnesses (largest over smallest
+ * squared singular value of the weighted rows) the Cartesian assembly is
+ * kept (T = I, no transform per evaluation): its soft modes then lose no
+ * more than about 1e-17 * spread relative (measured on the extreme cases:
+ * 0.3e-17 to 1.5e-17 times the spread), i.e. stay within 2e-12, and the
+ * ordinary linkages (spreads 40 to 3e4) pay nothing for the basis. */
+#define TF_TMM_SPREAD 1e5
+
+static void translation_basis(tf_tmm *w)
+{
+    size_t nt = w->ntrans, ld = w->svld;
+    const tf_model *m = w->m;
+    w->tident = 1;
+    if (nt == 0) return;
+    double *A = w->svA;
+    memset(A, 0, ld * nt * sizeof *A);
+    size_t r = 0;
+    for (size_t l = 0; l < w->nlink; l++) {
+        const tmm_link *k = &w->lk[l];
+        double wg = sqrt(fabs(k->b.EA / k->L));
+        int has = 0;
+        for (int e = 0; e < 2; e++) {
+            const endmap *em = &w->emap[l][e];
+            for (int j = 0; j < 2; j++) {
+                if (em->idx[j] < 0) continue;
+                A[r + ld * (size_t)em->idx[j]] += (e ? wg : -wg) * em->B[0][j];
+                has = 1;
+            }
+        }
+        if (has) r++;
+        /* transverse row n_l . (u_B - u_A), weighted by a static bending
+         * stiffness of the link (12, 3 or 0 EI/L^3 for 0, 1 or 2 pinned
+         * ends): it only steers the basis, so a rough weight is enough */
+        int npin = 0;
+        for (int e = 0; e < 2; e++) {
+            long g = k->idx[3 * e + 2];
+            if (g >= 0 && w->rotpin[(size_t)g - nt]) npin++;
+        }
+        if (npin == 2) continue;
+        wg = sqrt(fabs((npin ? 3.0 : 12.0) * k->b.EI / (k->L * k->L * k->L)));
+        has = 0;
+        for (int e = 0; e < 2; e++) {
+            const endmap *em = &w->emap[l][e];
+            for (int j = 0; j < 2; j++) {
+                if (em->idx[j] < 0) continue;
+                A[r + ld * (size_t)em->idx[j]] += (e ? wg : -wg) * em->B[1][j];
+                has = 1;
+            }
+        }
+        if (has) r++;
+    }
+    double om2 = w->plan_max * w->plan_max;
+    for (size_t j = 0; j < m->njoint; j++) {
+        long t = w->jdof[j];
+        if (t < 0) continue;
+        for (int d = 0; d < (w->jslider[j] ? 1 : 2); d++) {
+            double kk = fabs(d ? w->jky[j] : w->jkx[j]) + om2 * w->jmass[j];
+            if (kk != 0) A[r++ + ld * (size_t)t + ld * (size_t)d] = sqrt(kk);
+        }
+    }
+    w->basis_om = w->plan_max;
+    double *T = w->T;
+    if (r > 0) {
+        /* right singular vectors by one-sided Jacobi (LAPACK dgesvj, rows
+         * beyond r are zero so that m >= n); a failure keeps T = I */
+        size_t mr = r > nt ? r : nt;
+        double *sv = w->tvec;
+        if (tf_eig_jacobi_svd(mr, nt, A, ld, sv, T, nt) == TF_OK) {
+            double smax = 0, smin = INFINITY;
+            for (size_t q = 0; q < nt; q++) {
+                double a2 = sv[q] * sv[q];
+                if (a2 > smax) smax = a2;
+                if (a2 < smin) smin = a2;
+            }
+            w->tident = smax <= TF_TMM_SPREAD * smin;
+        }
+    }
+    if (w->tident) {
+        memset(T, 0, nt * nt * sizeof *T);
+        for (size_t p = 0; p < nt; p++) T[p + nt * p] = 1.0;
+    }
+    /* H row l = T^T g_l */
+    for (size_t l = 0; l < w->nlink; l++) {
+        double *h = w->H + l * nt;
+        for (size_t q = 0; q < nt; q++) h[q] = 0;
+        for (int e = 0; e < 2; e++) {
+            const endmap *em = &w->emap[l][e];
+            for (int j = 0; j < 2; j++) {
+                if (em->idx[j] < 0) continue;
+                double g = e ? em->B[0][j] : -em->B[0][j];
+                size_t a = (size_t)em->idx[j];
+                for (size_t q = 0; q < nt; q++) h[q] += g * T[a + nt * q];
+            }
+        }
+    }
+    /* springs and masses: T^T diag T */
+    memset(w->KsT, 0, nt * nt * sizeof(double));
+    memset(w->MT, 0, nt * nt * sizeof(double));
+    for (size_t j = 0; j < m->njoint; j++) {
+        long t = w->jdof[j];
+        if (t < 0) continue;
+        for (int d = 0; d < (w->jslider[j] ? 1 : 2); d++) {
+            size_t a = (size_t)t + (size_t)d;
+            double kk = d ? w->jky[j] : w->jkx[j], ms = w->jmass[j];
+            if (kk == 0 && ms == 0) continue;
+            for (size_t q2 = 0; q2 < nt; q2++) {
+                double t2 = T[a + nt * q2];
+                if (t2 == 0) continue;
+                for (size_t q1 = 0; q1 < nt; q1++) {
+                    w->KsT[q1 + nt * q2] += kk * T[a + nt * q1] * t2;
+                    w->MT[q1 + nt * q2] += ms * T[a + nt * q1] * t2;
+                }
+            }
+        }
     }
 }
 
@@ -255,6 +431,10 @@ void tf_tmm_plan(tf_tmm *w, double omega_max)
     }
     w->ntot = n;
     w->nomem = 0;
+    /* the basis weighs the joint masses at omega_max^2: remake it when the
+     * plan moves far (within a plan T stays fixed) */
+    if (w->has_mass && w->T && !(om <= 16 * w->basis_om && om >= w->basis_om / 16))
+        translation_basis(w);
     if (n > w->cap || !w->K) {
         size_t c = n > 2 * w->cap ? n : 2 * w->cap;
         if (c < 8) c = 8;
@@ -332,6 +512,18 @@ static void end_map_interior(size_t first, endmap *em)
     memset(em, 0, sizeof *em);
     for (int i = 0; i < 3; i++) {
         em->idx[i] = (long)(first + (size_t)i);
+        em->B[i][i] = 1.0;
+    }
+}
+
+/* The same for an interior section whose axial unknown was condensed: only
+ * (w, psi), at first and first + 1. */
+static void end_map_interior2(size_t first, endmap *em)
+{
+    memset(em, 0, sizeof *em);
+    em->idx[0] = -1;
+    for (int i = 1; i < 3; i++) {
+        em->idx[i] = (long)(first + (size_t)i - 1);
         em->B[i][i] = 1.0;
     }
 }
@@ -487,16 +679,63 @@ static size_t m2neg(m2 x, double det)
     return (x.a + x.d) < 0 ? 2 : 0;
 }
 
-/* Condense the interior sections of link k (nseg equal segments of local
- * impedance S) into its 6x6 end impedance C (local, ends A|B).  Returns 0
- * when a pivot fails the growth test (nothing is accumulated then). */
-static int condense_interior(const tmm_link *k, double S[6][6], double C[6][6], pivacc *acc)
+/* Axial impedance of one segment of link k (impedance S) in split form:
+ * the axial block [[S_aa, S_ab]; [S_ab, S_bb]] = ke [[1, -1]; [-1, 1]] +
+ * diag(r, r) with the elongation stiffness ke = -S_ab = 1/F(u,N) =
+ * EA/(h sinc(kh)) and the remainder r = S_aa + S_ab = (cos(kh) - 1) ke,
+ * written without cancellation: 1 - cos x = sin^2 x/(1 + cos x), with
+ * sin(kh) ke = k EA and cos(kh) ke = S_aa, so r = -mu EA omega^2/(ke + S_aa)
+ * (~ -mu omega^2 h/2 at low frequency; ke + S_aa > 0 below kh = pi). */
+static void axial_split(const tmm_link *k, double om, double S[6][6], double *ke, double *r)
 {
-    /* axial chain: scalars over (A, node k) */
-    double sa = S[0][0], sab = S[0][3], sb = S[3][3];
-    double c00 = sa, c0k = sab, ckk = sb;
-    double scale_a = fabs(sa) > fabs(sb) ? fabs(sa) : fabs(sb);
-    if (fabs(sab) > scale_a) scale_a = fabs(sab);
+    *ke = -S[0][3];
+    *r = -(k->b.mu * k->b.EA * om * om) / (*ke + S[0][0]);
+}
+
+enum { LC_NONE = 0, LC_AXIAL = 1, LC_FULL = 2 }; /* what condense_interior did */
+
+static void pivacc_merge(pivacc *acc, const pivacc *loc)
+{
+    acc->neg += loc->neg;
+    acc->sign *= loc->sign;
+    pivacc_add(acc, loc->mant, 0);
+    acc->ex += loc->ex;
+}
+
+/* Condense the interior sections of link k (nseg equal segments of local
+ * impedance S, whose axial block is ke [[1,-1];[-1,1]] + diag(r, r)) into
+ * its 6x6 end impedance C (local, ends A|B).  The axial chain is condensed
+ * in the same split form, ke_eff [[1,-1];[-1,1]] + diag(RA, RB): C's axial
+ * block holds diag(RA, RB) only and *keo = ke_eff.  Axial and bending
+ * chains decouple and are condensed apart.  Returns LC_FULL when both pass
+ * the growth test (C is the whole end impedance), LC_AXIAL when only the axial chain
+ * does (C holds the axial remainder only; the bending interior unknowns stay
+ * in the joint system), LC_NONE when the axial chain fails (nothing is
+ * accumulated then). */
+static int condense_interior(const tmm_link *k, double S[6][6], double ke, double r, double C[6][6],
+                             double *keo, pivacc *acc)
+{
+    /* axial chain over (A, node k): KE [[1,-1];[-1,1]] + diag(RA, RB).
+     * Adding a segment (ke, r, r) and eliminating the node between them:
+     * pivot p = KE + RB + ke + r, and with m = RB + r (the small part of p)
+     * KE' = KE ke / p, RA' = RA + KE m / p, RB' = r + ke m / p, exactly the
+     * Schur complement, with no difference of large numbers. */
+    double KE = ke, RA = r, RB = r;
+    double scale_a = fabs(ke + r) > fabs(ke) ? fabs(ke + r) : fabs(ke);
+    pivacc la = { 0, 1, 1.0, 0 }, lb = { 0, 1, 1.0, 0 };
+    for (size_t i = 1; i < k->nseg; i++) {
+        /* eliminate node i between (A, i) and the next segment (i, i+1) */
+        double mm = RB + r, p = KE + ke + mm;
+        if (!(p != 0)) return LC_NONE;
+        double big = fabs(KE) > fabs(ke) ? fabs(KE) : fabs(ke);
+        if (big * big / fabs(p) > TF_TMM_GROWTH * scale_a) return LC_NONE;
+        double nKE = KE * ke / p, nRA = RA + KE * mm / p, nRB = r + ke * mm / p;
+        pivacc_add(&la, p, p < 0);
+        KE = nKE; RA = nRA; RB = nRB;
+    }
+    memset(C, 0, 36 * sizeof(double));
+    C[0][0] = RA; C[3][3] = RB;
+    *keo = KE;
     /* bending chain: 2x2 blocks over (A, node k) */
     m2 X = { S[1][1], S[1][2], S[2][1], S[2][2] };
     m2 Y = { S[1][4], S[1][5], S[2][4], S[2][5] };
@@ -505,42 +744,30 @@ static int condense_interior(const tmm_link *k, double S[6][6], double C[6][6], 
     if (m2norm(Y) > scale_b) scale_b = m2norm(Y);
     if (m2norm(Z) > scale_b) scale_b = m2norm(Z);
     m2 BX = X, BY = Y, BZ = Z; /* current (A, node k) blocks */
-    pivacc loc = { 0, 1, 1.0, 0 };
-    for (size_t i = 1; i < k->nseg; i++) {
-        /* axial: eliminate node i between (A, i) and the next segment (i, i+1) */
-        double p = ckk + sa;
-        if (!(p != 0)) return 0;
-        double big = fabs(c0k) > fabs(sab) ? fabs(c0k) : fabs(sab);
-        if (big * big / fabs(p) > TF_TMM_GROWTH * scale_a) return 0;
-        double n00 = c00 - c0k * c0k / p, n0k = -c0k * sab / p, nkk = sb - sab * sab / p;
-        pivacc_add(&loc, p, p < 0);
-        c00 = n00; c0k = n0k; ckk = nkk;
-        /* bending */
+    int bok = 1;
+    for (size_t i = 1; i < k->nseg && bok; i++) {
         m2 P = { BZ.a + X.a, BZ.b + X.b, BZ.c + X.c, BZ.d + X.d };
         double dp = P.a * P.d - P.b * P.c;
-        if (!(dp != 0)) return 0;
+        if (!(dp != 0)) { bok = 0; break; }
         m2 Pi = { P.d / dp, -P.b / dp, -P.c / dp, P.a / dp };
         double by = m2norm(BY) > m2norm(Y) ? m2norm(BY) : m2norm(Y);
-        if (by * by * m2norm(Pi) > TF_TMM_GROWTH * scale_b) return 0;
+        if (by * by * m2norm(Pi) > TF_TMM_GROWTH * scale_b) { bok = 0; break; }
         m2 BYPi = m2mul(BY, Pi), YtPi = m2mul(m2t(Y), Pi);
         m2 t1 = m2mul(BYPi, m2t(BY)), t2 = m2mul(BYPi, Y), t3 = m2mul(YtPi, Y);
         m2 nX = { BX.a - t1.a, BX.b - 0.5 * (t1.b + t1.c), BX.c - 0.5 * (t1.b + t1.c), BX.d - t1.d };
         m2 nY = { -t2.a, -t2.b, -t2.c, -t2.d };
         m2 nZ = { Z.a - t3.a, Z.b - 0.5 * (t3.b + t3.c), Z.c - 0.5 * (t3.b + t3.c), Z.d - t3.d };
-        pivacc_add(&loc, dp, m2neg(P, dp));
+        pivacc_add(&lb, dp, m2neg(P, dp));
         BX = nX; BY = nY; BZ = nZ;
     }
-    memset(C, 0, 36 * sizeof(double));
-    C[0][0] = c00; C[0][3] = C[3][0] = c0k; C[3][3] = ckk;
+    pivacc_merge(acc, &la);
+    if (!bok) return LC_AXIAL;
     C[1][1] = BX.a; C[1][2] = BX.b; C[2][1] = BX.c; C[2][2] = BX.d;
     C[1][4] = BY.a; C[1][5] = BY.b; C[2][4] = BY.c; C[2][5] = BY.d;
     C[4][1] = BY.a; C[5][1] = BY.b; C[4][2] = BY.c; C[5][2] = BY.d;
     C[4][4] = BZ.a; C[4][5] = BZ.b; C[5][4] = BZ.c; C[5][5] = BZ.d;
-    acc->neg += loc.neg;
-    acc->sign *= loc.sign;
-    pivacc_add(acc, loc.mant, 0);
-    acc->ex += loc.ex;
-    return 1;
+    pivacc_merge(acc, &lb);
+    return LC_FULL;
 }
 
 /* Eliminate the pinned end rotations (psi at local index 2 and/or 5) of the
@@ -596,6 +823,45 @@ static void condense_pins(double C[6][6], const int pin[2], int psi_ok[2], pivac
     }
 }
 
+/* Transverse end block of a whole pinned-pinned Euler-Bernoulli member
+ * (both end moments zero), over (w_A, w_B): D_AA = D_BB = (EI b^3/2)(cot x -
+ * coth x), D_AB = (EI b^3/2)(1/sinh x - 1/sin x), x = b L.  Both vanish in
+ * statics (the member's rigid rotation is a mechanism) and tend to the rigid
+ * mass terms -mu omega^2 L (1/3, 1/6); condensed from the segments they come
+ * out as small differences of O(EI/h^3) entries (losing eps EI/h^3, which is
+ * what soft mechanism modes feel), so they are written here without
+ * cancellation: numerators cos x sinh x - sin x cosh x =
+ * sum_k (-1)^(k+1) 4^(k+1) x^(4k+3)/(4k+3)! and sin x - sinh x =
+ * -2 sum_k x^(4k+3)/(4k+3)! by their series for x <= 1. */
+static void pinned_member(const tf_beam *b, double om, double L, double *daa, double *dab)
+{
+    double beta = tf_beam_beta(b, om), x = beta * L;
+    if (!(x > 0)) {
+        *daa = *dab = 0;
+        return;
+    }
+    double n1, n2;
+    if (x <= 1.0) {
+        double x4 = x * x * x * x, t = x * x * x / 6.0; /* x^(4k+3)/(4k+3)! */
+        double s1 = 0, s2 = 0, f4 = 4.0;
+        for (int kk = 0; kk < 7; kk++) {
+            s1 += (kk % 2 ? f4 : -f4) * t;
+            s2 += t;
+            double q = 4.0 * kk + 4.0;
+            t *= x4 / (q * (q + 1) * (q + 2) * (q + 3));
+            f4 *= 4.0;
+        }
+        n1 = s1;
+        n2 = -2.0 * s2;
+    } else {
+        n1 = cos(x) * sinh(x) - sin(x) * cosh(x);
+        n2 = sin(x) - sinh(x);
+    }
+    double c = 0.5 * b->EI * beta * beta * beta / (sin(x) * sinh(x));
+    *daa = c * n1;
+    *dab = c * n2;
+}
+
 /* Assemble the joint system with link-internal unknowns condensed where that
  * is safe; *nout = its size; acc = the eliminated pivots. */
 static tf_status assemble_condensed(tf_tmm *w, double om, size_t *j0out, size_t *nout, pivacc *acc)
@@ -614,19 +880,34 @@ static tf_status assemble_condensed(tf_tmm *w, double om, size_t *j0out, size_t 
             j0 += k->nseg * tf_beam_cc_count(&k->b, om, h);
         w->lcond[l] = 0;
         w->lpsi[l][0] = w->lpsi[l][1] = 0;
+        w->lke[l] = 0;
+        double ke, r;
+        axial_split(k, om, S, &ke, &r);
         if (k->nseg == 1) {
             memcpy(w->klink[l], S, sizeof S);
-            w->lcond[l] = 1;
+            w->klink[l][0][0] = w->klink[l][3][3] = r;
+            w->klink[l][0][3] = w->klink[l][3][0] = 0;
+            w->lke[l] = ke;
+            w->lcond[l] = LC_FULL;
         } else {
-            w->lcond[l] = condense_interior(k, S, w->klink[l], acc);
+            w->lcond[l] = condense_interior(k, S, ke, r, w->klink[l], &w->lke[l], acc);
+            if (w->lcond[l] == LC_NONE) w->lke[l] = 0;
         }
-        if (w->lcond[l]) {
+        if (w->lcond[l] == LC_FULL) {
             int pin[2];
             for (int e = 0; e < 2; e++) {
                 long g = k->idx[3 * e + 2];
                 pin[e] = g >= 0 && w->rotpin[(size_t)g - w->ntrans];
             }
             condense_pins(w->klink[l], pin, w->lpsi[l], acc);
+            /* pinned-pinned: its transverse block without cancellation, where
+             * the stiffness scales are far apart (see TF_TMM_SPREAD) */
+            if (!w->tident && w->lpsi[l][0] && w->lpsi[l][1] && k->b.kGA == 0 && k->b.rhoI == 0) {
+                double daa, dab;
+                pinned_member(&k->b, om, k->L, &daa, &dab);
+                w->klink[l][1][1] = w->klink[l][4][4] = daa;
+                w->klink[l][1][4] = w->klink[l][4][1] = dab;
+            }
         }
     }
     /* unknowns: translations, rotations still present, interior sections of
@@ -638,13 +919,14 @@ static tf_status assemble_condensed(tf_tmm *w, double om, size_t *j0out, size_t 
             long g = w->lk[l].idx[3 * e + 2];
             if (g < 0) continue;
             size_t r = (size_t)g - w->ntrans;
-            if (w->lcond[l] && w->lpsi[l][e]) w->rotslot[r] = -1;
+            if (w->lcond[l] == LC_FULL && w->lpsi[l][e]) w->rotslot[r] = -1;
         }
     for (size_t r = 0; r < m->nrot; r++)
         if (w->rotslot[r] != -1) w->rotslot[r] = (long)n++;
     for (size_t l = 0; l < w->nlink; l++) {
         w->lbase[l] = n;
-        if (!w->lcond[l]) n += 3 * (w->lk[l].nseg - 1);
+        if (w->lcond[l] == LC_NONE) n += 3 * (w->lk[l].nseg - 1);
+        else if (w->lcond[l] == LC_AXIAL) n += 2 * (w->lk[l].nseg - 1);
     }
     *nout = n;
     double *K = w->K;
@@ -658,12 +940,30 @@ static tf_status assemble_condensed(tf_tmm *w, double om, size_t *j0out, size_t 
             long g = k->idx[3 * e + 2];
             em->idx[2] = g < 0 ? -1 : w->rotslot[(size_t)g - w->ntrans];
         }
-        if (w->lcond[l]) {
+        if (w->lcond[l] == LC_FULL) {
             add_segment(K, n, w->klink[l], &ja, &jb);
             continue;
         }
         double S[6][6];
         if (!segment_impedance(k, om, S)) return TF_ERR_INTERNAL;
+        if (w->lcond[l] == LC_AXIAL) {
+            /* the axial remainder at the ends (its elongation part is added
+             * in the basis T below), the bending chain over interior
+             * unknowns (w, psi) at lbase + 2 (node - 1) */
+            add_segment(K, n, w->klink[l], &ja, &jb);
+            S[0][0] = S[0][3] = S[3][0] = S[3][3] = 0;
+            end_map_interior2(w->lbase[l], &in);
+            add_segment(K, n, S, &ja, &in);
+            static const int bi[4] = { 1, 2, 4, 5 };
+            for (size_t sgm = 1; sgm + 1 < k->nseg; sgm++) {
+                double *Kb = K + (w->lbase[l] + 2 * (sgm - 1)) * (n + 1);
+                for (size_t j = 0; j < 4; j++)
+                    for (size_t i = 0; i < 4; i++) Kb[i + j * n] += S[bi[i]][bi[j]];
+            }
+            end_map_interior2(w->lbase[l] + 2 * (k->nseg - 2), &in);
+            add_segment(K, n, S, &in, &jb);
+            continue;
+        }
         end_map_interior(w->lbase[l], &in);
         add_segment(K, n, S, &ja, &in);
         for (size_t sgm = 1; sgm + 1 < k->nseg; sgm++) {
@@ -675,17 +975,79 @@ static tf_status assemble_condensed(tf_tmm *w, double om, size_t *j0out, size_t 
         add_segment(K, n, S, &in, &jb);
     }
     double om2 = om * om;
-    for (size_t j = 0; j < m->njoint; j++) {
-        long t = w->jdof[j];
-        if (t < 0) continue;
-        size_t a = (size_t)t;
-        K[a + a * n] += w->jkx[j] - om2 * w->jmass[j];
-        if (!w->jslider[j]) K[(a + 1) + (a + 1) * n] += w->jky[j] - om2 * w->jmass[j];
-    }
     for (size_t r = 0; r < m->nrot; r++) {
         if (w->rotslot[r] < 0) continue;
         size_t a = (size_t)w->rotslot[r];
         K[a + a * n] += w->rkt[r] - om2 * w->rinertia[r];
+    }
+    /* translations into the basis T (translation_basis): K <- T^T K T on the
+     * translation rows and columns (a congruence: same inertia, and the
+     * determinant times det(T)^2 = 1) */
+    size_t nt = w->ntrans;
+    const double *T = w->T;
+    double *tv = w->tvec;
+    if (!w->tident) {
+        /* K symmetric, and only its lower triangle is read by the LDL^T (the
+         * upper one is left stale from here on): the (other, translation)
+         * block becomes K_xt T = (T^T K_tx)^T, one pass over the columns
+         * j >= nt (skipping those with no entry in the translation rows);
+         * then K_tt <- T^T K_tt T */
+        for (size_t j = nt; j < n; j++) {
+            double *col = K + j * n;
+            int any = 0;
+            for (size_t p = 0; p < nt; p++) {
+                tv[p] = col[p];
+                if (tv[p] != 0) any = 1;
+            }
+            if (!any) continue;
+            /* row j of the (other, translation) block = (T^T K_tx[:, j])^T */
+            for (size_t i = 0; i < nt; i++) {
+                const double *restrict ti = T + nt * i;
+                double a = 0;
+                for (size_t p = 0; p < nt; p++) a += ti[p] * tv[p];
+                K[j + i * n] = a;
+            }
+        }
+        /* K_tt <- T^T K_tt T + KsT - omega^2 MT (lower triangle), as dot
+         * products: M1 = K_tt T by rows of K_tt (symmetric) and columns
+         * of T, then the entries T[:, i] . M1[j, :] */
+        double *restrict M1 = w->tvec + nt;
+        for (size_t j = 0; j < nt; j++) {
+            const double *restrict tj = T + nt * j;
+            for (size_t i = 0; i < nt; i++) {
+                const double *restrict ki = K + i * n; /* column i = row i */
+                double a = 0;
+                for (size_t p = 0; p < nt; p++) a += ki[p] * tj[p];
+                M1[i + nt * j] = a; /* (K_tt T)[i, j] */
+            }
+        }
+        for (size_t j = 0; j < nt; j++) {
+            double *restrict kj = K + j * n;
+            const double *restrict mj = M1 + nt * j; /* (K_tt T)[:, j] */
+            const double *restrict ks = w->KsT + nt * j, *restrict ms = w->MT + nt * j;
+            for (size_t i = j; i < nt; i++) {
+                const double *restrict ti = T + nt * i;
+                double a = ks[i] - om2 * ms[i];
+                for (size_t p = 0; p < nt; p++) a += ti[p] * mj[p];
+                kj[i] = a;
+            }
+        }
+    } else {
+        for (size_t j = 0; j < nt; j++)
+            for (size_t i = 0; i < nt; i++) K[i + j * n] += w->KsT[i + nt * j] - om2 * w->MT[i + nt * j];
+    }
+    /* the condensed links' elongation stiffness, in the basis T:
+     * sum ke h_l h_l^T (h_l = T^T g_l; springs and masses were added above
+     * as KsT - omega^2 MT) */
+    for (size_t l = 0; l < w->nlink; l++) {
+        double ke = w->lke[l];
+        if (ke == 0) continue;
+        const double *h = w->H + l * nt;
+        for (size_t j = 0; j < nt; j++) { /* lower triangle */
+            double a = ke * h[j];
+            double *restrict kj = K + j * n;
+            for (size_t i = j; i < nt; i++) kj[i] += a * h[i];
+        }
     }
     *j0out = j0;
     return TF_OK;

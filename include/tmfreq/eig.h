@@ -27,6 +27,13 @@ size_t tf_eig_ldlt_lwork(size_t n);
  * without vectors; s has min(m, n) entries. */
 tf_status tf_eig_svals(size_t m, size_t n, double *A, size_t lda, double *s);
 
+/* Singular values and right singular vectors of the m x n matrix A (m >= n;
+ * A overwritten) by one-sided Jacobi (LAPACK dgesvj: accurate small singular
+ * vectors for graded rows, Demmel and Veselic 1992): sv (n) descending,
+ * V (n x n, ldv) orthogonal. */
+tf_status tf_eig_jacobi_svd(size_t m, size_t n, double *A, size_t lda, double *sv, double *V,
+                            size_t ldv);
+
 /* LU with partial pivoting (dgetrf) of a general A (overwritten); the
  * determinant as sign and log-magnitude (sign 0 when singular). */
 tf_status tf_eig_lu_logdet(size_t n, double *A, size_t lda, int *ipiv,

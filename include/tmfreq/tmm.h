@@ -35,6 +35,15 @@
  * J = J0 + s{D(omega)}, with J0 = 0 since no segment has a clamped-clamped
  * frequency below the planned maximum.
  *
+ * Soft modes in stiff structures (docs/stability.md, item 3): each
+ * segment's axial impedance is kept split into its elongation stiffness and
+ * a remainder computed without cancellation, and where the constraint
+ * stiffnesses of a configuration span more than 1e5 the joint translations
+ * are taken in an orthonormal basis T (singular vectors of the weighted
+ * elongation, transverse, spring and mass rows) in which each elongation
+ * stiffness is assembled as ke (T^T g)(T^T g)^T: T^T D T is congruent to D
+ * with det T^2 = 1, so count and Delta are unchanged.
+ *
  * Internally everything is scaled: lengths by the longest link, forces by a
  * reference EI/L^2, masses by a reference rho*A*L (so omega is scaled too).
  * Kernel: no stdio, never exits, no allocation in tf_tmm_eval.

@@ -34,16 +34,15 @@ RTOL=1e-10
 RTOL_DEGEN=1e-6
 DEGENERATE="deadcentre_exact"
 # CASE/CHECK:reason (CHECK = modes, zero or count; whitespace separated, '_'
-# for spaces); keep in step with docs/stability.md.  The lead must fix these
-# in the engine (docs/stability.md, "Failures found"):
-#   soft modes in a stiff structure lose about log10(k_stiff/k_soft) digits
-#   to the rounding of the double-precision segment impedances and of their
-#   assembly in global joint coordinates (src/tmm.c).
-# (Fixed: a configuration AT a dead centre is now recognised: the zero-mode
-# rank threshold is 1e-6, src/solver.c.)
-XFAIL="spring_soft/modes:soft_mode_(1e-3_N/m_spring)_gets_6-7_digits
-stiff_axial_fourbar/modes:soft_modes_get_7-8_digits_(EA/(EI/L^2)_=_3e10)
-deadcentre_limit/modes:soft_first_mode_near_dead_centre_gets_9-10_digits_(same_cause)"
+# for spaces); keep in step with docs/stability.md (docs/stability.md,
+# "Failures found"):
+#   deadcentre_limit mode 1 is at the edge of what its double-precision input
+#   determines: one ulp of the input angle moves it by up to 3e-10 (the
+#   first mode's stiffness falls with the distance to the dead centre).
+# (Fixed since the study: spring_soft and stiff_axial_fourbar by the
+# stiff/soft basis of the joint translations, src/tmm.c; deadcentre_exact by
+# the zero-mode rank threshold 1e-6, src/solver.c.)
+XFAIL="deadcentre_limit/modes:first_mode_near_dead_centre:_one_ulp_of_the_input_angle_moves_it_by_3e-10"
 if [ ! -x "$TMFREQ" ]; then
     bad "setup" "no executable $TMFREQ"
     summary
