@@ -566,6 +566,24 @@ static void add_segment(double *K, size_t n, double S[6][6], const endmap *L, co
     }
 }
 
+/* A link of nseg >= 2 equal segments of impedance S, its interior sections
+ * unknowns from `base` on (3 each, link axes), between end maps ja and jb. */
+static void add_chain(double *K, size_t n, double S[6][6], size_t nseg, size_t base,
+                      const endmap *ja, const endmap *jb)
+{
+    endmap in;
+    end_map_interior(base, &in);
+    add_segment(K, n, S, ja, &in);
+    /* segments between interior sections: local unknowns, no transform */
+    for (size_t sgm = 1; sgm + 1 < nseg; sgm++) {
+        double *Kb = K + (base + 3 * (sgm - 1)) * (n + 1);
+        for (size_t j = 0; j < 6; j++)
+            for (size_t i = 0; i < 6; i++) Kb[i + j * n] += S[i][j];
+    }
+    end_map_interior(base + 3 * (nseg - 2), &in);
+    add_segment(K, n, S, &in, jb);
+}
+
 /* Assemble D at scaled omega into w->K; *j0 = the segments' own
  * clamped-clamped count. */
 static tf_status assemble(tf_tmm *w, double om, size_t *j0out)
@@ -591,23 +609,14 @@ static tf_status assemble(tf_tmm *w, double om, size_t *j0out)
                 tf_beam_kaxial(&k->b, om) * h > TF_TMM_SEG_WAVE)
                 j0 += k->nseg * tf_beam_cc_count(&k->b, om, h);
         }
-        endmap ja, jb, in;
+        endmap ja, jb;
         end_map_joint(k, 0, &ja);
         end_map_joint(k, 1, &jb);
         if (k->nseg == 1) {
             add_segment(K, n, S, &ja, &jb);
             continue;
         }
-        end_map_interior(k->base, &in);
-        add_segment(K, n, S, &ja, &in);
-        /* segments between interior sections: local unknowns, no transform */
-        for (size_t sgm = 1; sgm + 1 < k->nseg; sgm++) {
-            double *Kb = K + (k->base + 3 * (sgm - 1)) * (n + 1);
-            for (size_t j = 0; j < 6; j++)
-                for (size_t i = 0; i < 6; i++) Kb[i + j * n] += S[i][j];
-        }
-        end_map_interior(k->base + 3 * (k->nseg - 2), &in);
-        add_segment(K, n, S, &in, &jb);
+        add_chain(K, n, S, k->nseg, k->base, &ja, &jb);
     }
     /* point matrices: lumped masses, springs, rotary inertias */
     const tf_model *m = w->m;
@@ -964,15 +973,7 @@ static tf_status assemble_condensed(tf_tmm *w, double om, size_t *j0out, size_t 
             add_segment(K, n, S, &in, &jb);
             continue;
         }
-        end_map_interior(w->lbase[l], &in);
-        add_segment(K, n, S, &ja, &in);
-        for (size_t sgm = 1; sgm + 1 < k->nseg; sgm++) {
-            double *Kb = K + (w->lbase[l] + 3 * (sgm - 1)) * (n + 1);
-            for (size_t j = 0; j < 6; j++)
-                for (size_t i = 0; i < 6; i++) Kb[i + j * n] += S[i][j];
-        }
-        end_map_interior(w->lbase[l] + 3 * (k->nseg - 2), &in);
-        add_segment(K, n, S, &in, &jb);
+        add_chain(K, n, S, k->nseg, w->lbase[l], &ja, &jb);
     }
     double om2 = om * om;
     for (size_t r = 0; r < m->nrot; r++) {
