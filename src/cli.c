@@ -622,7 +622,7 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
         return EXIT_INTERNAL;
     }
     double *rows = NULL;
-    size_t *rown = NULL, maxn = 0, rows_len = 0, rows_cap = 0;
+    size_t *rown = NULL, maxn = 0, rows_len = 0, rows_cap = 0, nbelow = 0;
     if (compare)
         printf("angle_deg,mode,tmm_hz,fem_hz,rel_diff\n");
     else if (!collect) {
@@ -692,6 +692,20 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
                     putchar(',');
                     print_num((f2[j] - f[j]) / f[j]);
                     putchar('\n');
+                    /* consistent-mass elements bound the exact frequencies
+                     * from above (Rayleigh-Ritz): a finite element value
+                     * clearly below the certified transfer matrix one means
+                     * roundoff has corrupted the eigenproblem (a mesh too
+                     * fine or too graded) */
+                    double below = (f[j] - f2[j]) / f[j];
+                    if (below > 10 * o->tol && below > 1e-8) {
+                        if (nbelow++ == 0)
+                            fprintf(stderr,
+                                    "%s: warning: crank angle %.10g deg, mode %zu: fem is %.3g below tmm; "
+                                    "consistent-mass elements converge from above, so the finite element "
+                                    "eigenproblem is corrupted by roundoff (try fewer --elements)\n",
+                                    o->shown, a, j + 1, below);
+                    }
                 }
                 if (ar->n != ar->n2)
                     fprintf(stderr, "%s: crank angle %.10g deg: tmm found %zu and fem %zu frequencies\n",
@@ -736,6 +750,8 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
             fprintf(stderr, "\r%s: angle %.6g deg (%zu/%zu)", prog, wk.angle[nb - 1], b0 + nb, nang);
     }
     if (tty && nang > 1) fputc('\n', stderr);
+    if (nbelow > 1)
+        fprintf(stderr, "%s: warning: fem below tmm in %zu rows\n", o->shown, nbelow);
     if (collect && !rc) {
         printf("angle_deg");
         for (size_t j = 0; j < maxn; j++) printf(",f%zu_hz", j + 1);

@@ -20,4 +20,19 @@ for c in fourbar slider_crank fourbar_arm watt_sixbar stephenson_sixbar nongrash
         bad "compare $c" "rc $rc, rows $rows (want $((nang * nm))), $nbad out of bounds (worst $worst)"
     fi
 done
+# A finite element value below the transfer matrix one (impossible for
+# consistent mass unless roundoff has taken over: a 1 mm crank meshed as
+# finely as a 1 m rod) is flagged on stderr; a sound mesh is not.
+run "$TMFREQ" compare cases/extreme/tiny_crank.csv --elements 32 --modes 12
+if [ "$rc" -eq 0 ] && grep -q "warning: .*fem is .* below tmm" "$err"; then
+    ok "compare warns when fem falls below tmm (graded mesh, roundoff)"
+else
+    bad "compare below warning" "rc $rc: $(head -c 300 "$err")"
+fi
+run "$TMFREQ" compare cases/fourbar.csv --elements 8
+if [ "$rc" -eq 0 ] && ! grep -q "below tmm" "$err"; then
+    ok "compare: no warning on a sound mesh"
+else
+    bad "compare no warning" "rc $rc"
+fi
 summary
