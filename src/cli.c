@@ -269,6 +269,7 @@ typedef struct {
     size_t cap, nprev;
     size_t last_nzero;
     int zero_reported;
+    int roundoff_warned;
 } run_ctx;
 
 static void run_free(run_ctx *r)
@@ -317,6 +318,19 @@ static void note_zero(run_ctx *r, size_t nzero)
     r->last_nzero = nzero;
 }
 
+/* Warn (once per run) when a finite element solve was dominated by roundoff. */
+static void note_roundoff(run_ctx *r, double q, double angle)
+{
+    if (q > TF_FEM_ROUNDOFF_WARN && !r->roundoff_warned) {
+        fprintf(stderr,
+                "%s: warning: crank angle %.10g deg: fem: the dense eigensolver's roundoff is %.3g times "
+                "the lowest mode's eigenvalue (a mesh too fine or too graded for --elements %zu): "
+                "the finite element frequencies may be wrong; use fewer elements\n",
+                r->o->shown, angle, q, r->o->elements);
+        r->roundoff_warned = 1;
+    }
+}
+
 /* Solve at the current configuration; returns 0 or an exit code. */
 static int solve_here(run_ctx *r, tf_solver *s, double *out, size_t *n, int use_guess)
 {
@@ -337,6 +351,8 @@ static int solve_here(run_ctx *r, tf_solver *s, double *out, size_t *n, int use_
         return exit_of(st);
     }
     note_zero(r, nz);
+    if (s == r->fem || r->o->method == TF_METHOD_FEM)
+        note_roundoff(r, tf_solver_fem_roundoff(s), r->cfg->crank_deg);
     return 0;
 }
 
@@ -451,6 +467,7 @@ typedef struct {
     tf_diag d;
     int fem;            /* the failure was the fem solver's */
     size_t n, n2, nzero, need;
+    double roundoff;    /* fem solves: fem.h roundoff_rel */
 } angle_result;
 
 typedef struct {
@@ -527,10 +544,12 @@ static void sweep_solve_one(sweep_work *w, int t, size_t i, int cont)
     memset(ar, 0, sizeof *ar);
     ar->st = tf_solver_run(w->sol[t], w->cfg[i], prev, nprev, f, cap, &ar->n, &ar->nzero, &ar->d);
     if (ar->st == TF_ERR_USAGE) ar->need = ar->n;
+    ar->roundoff = tf_solver_fem_roundoff(w->sol[t]);
     if (ar->st != TF_OK || !w->compare) return;
     size_t nz2;
     ar->st = tf_solver_run(w->fem[t], w->cfg[i], NULL, 0, w->f2 + i * cap, cap, &ar->n2, &nz2, &ar->d);
     ar->fem = ar->st != TF_OK;
+    ar->roundoff = tf_solver_fem_roundoff(w->fem[t]);
 }
 
 /* Report the failure of one angle like solve_here; returns the exit code. */
@@ -680,6 +699,7 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
                 break;
             }
             note_zero(&r, ar->nzero);
+            note_roundoff(&r, ar->roundoff, a);
             const double *f = wk.f + i * r.cap, *f2 = wk.f2 ? wk.f2 + i * r.cap : NULL;
             if (compare) {
                 size_t nn = ar->n < ar->n2 ? ar->n : ar->n2;
@@ -797,6 +817,8 @@ static int cmd_shape(const opts *o, const tf_model *m)
             rc = exit_of(st == TF_ERR_USAGE ? TF_ERR_USAGE : TF_ERR_NUMERIC);
         } else {
             fprintf(stderr, "%s: mode %zu: %.12g Hz\n", o->shown, o->mode, f);
+            if (o->method == TF_METHOD_FEM)
+                note_roundoff(&r, tf_solver_fem_roundoff(r.sol), r.cfg->crank_deg);
             printf("link,s,x,y,dx,dy\n");
             for (size_t i = 0; i < m->nlink * SHAPE_POINTS; i++) {
                 const tf_shape_point *p = &pts[i];

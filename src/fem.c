@@ -1227,6 +1227,12 @@ tf_status tf_fem_solve(const tf_model *m, const tf_config *c, const tf_fem_opts 
         }
     }
     res->nfreq = nout;
+    /* the dense solver's roundoff relative to the smallest kept eigenvalue */
+    res->roundoff_rel = 0.0;
+    for (size_t i = 0; i < nout; i++) {
+        double q = roundoff / w[order[i]];
+        if (q > res->roundoff_rel) res->roundoff_rel = q;
+    }
     st = TF_OK;
 
 cleanup:

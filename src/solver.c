@@ -22,6 +22,7 @@ struct tf_solver {
     tf_solver_opts o;
     tf_tmm *tmm;
     tf_roots_stats st;
+    double fem_roundoff;  /* of the last FEM solve (fem.h roundoff_rel) */
     double *omega;
     size_t ncap;
     /* zero-mode count: the last matrix factored and its singular values */
@@ -129,6 +130,7 @@ void tf_solver_free(tf_solver *s)
 }
 
 const tf_roots_stats *tf_solver_stats(const tf_solver *s) { return &s->st; }
+double tf_solver_fem_roundoff(const tf_solver *s) { return s->fem_roundoff; }
 
 tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz, size_t nguess,
                         double *freq_hz, size_t cap, size_t *n, size_t *nzero, tf_diag *d)
@@ -149,6 +151,7 @@ tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz
         }
         for (size_t i = 0; i < r.nfreq; i++) freq_hz[i] = r.freq_hz[i];
         *n = r.nfreq;
+        s->fem_roundoff = r.roundoff_rel;
         tf_fem_result_clear(&r);
         return TF_OK;
     }
@@ -265,6 +268,7 @@ tf_status tf_solver_shape(tf_solver *s, const tf_config *c, size_t mode, size_t 
             return tf_diag_set(d, TF_ERR_NUMERIC, 0, "fem found only %zu modes", r.nfreq);
         }
         *freq_hz = r.freq_hz[mode - 1];
+        s->fem_roundoff = r.roundoff_rel;
         fem_shape_ctx fc = { s->m, c, &fo, &r, mode - 1 };
         st = tf_shape_sample(s->m, c, npts, fem_disp, &fc, pts);
         tf_fem_result_clear(&r);

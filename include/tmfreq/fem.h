@@ -31,6 +31,12 @@ typedef struct {
     double *freq_hz;     /* ascending, Hz                                   */
     size_t ndof;         /* size of the eigenproblem                        */
     double *vec;         /* ndof x nfreq column-major, or NULL              */
+    double roundoff_rel; /* eps * lambda_max / lambda over the returned
+                          * modes (largest): the dense solver's roundoff
+                          * relative to them.  Refinement recovers values
+                          * up to about 10; above it (a mesh too fine or too
+                          * graded, e.g. a 1 mm link meshed like a 1 m one)
+                          * the values may be wrong: the CLI warns. */
 } tf_fem_result;
 
 /* Solve; *res is filled with arrays owned by it (tf_fem_result_clear). */

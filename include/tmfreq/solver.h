@@ -45,6 +45,11 @@ tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz
 tf_status tf_solver_shape(tf_solver *s, const tf_config *c, size_t mode, size_t npts,
                           tf_shape_point *pts, double *freq_hz, tf_diag *d);
 
+/* FEM: the last solve's roundoff level relative to its modes (fem.h
+ * roundoff_rel); 0 for TMM. */
+double tf_solver_fem_roundoff(const tf_solver *s);
+#define TF_FEM_ROUNDOFF_WARN 1e-2 /* above it the CLI warns */
+
 /* Statistics of the last TMM run (evaluations etc.). */
 const tf_roots_stats *tf_solver_stats(const tf_solver *s);
 

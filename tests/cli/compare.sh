@@ -35,4 +35,18 @@ if [ "$rc" -eq 0 ] && ! grep -q "below tmm" "$err"; then
 else
     bad "compare no warning" "rc $rc"
 fi
+# --method fem alone cannot compare, but it knows its own roundoff level
+# (eps * lambda_max against its modes) and warns when it is not small.
+run "$TMFREQ" freq cases/extreme/tiny_crank.csv --method fem --elements 32 --modes 3
+if [ "$rc" -eq 0 ] && grep -q "warning: .*fem: the dense eigensolver's roundoff" "$err"; then
+    ok "fem warns about its roundoff on a graded mesh"
+else
+    bad "fem roundoff warning" "rc $rc: $(head -c 300 "$err")"
+fi
+run "$TMFREQ" freq cases/fourbar.csv --method fem --elements 32
+if [ "$rc" -eq 0 ] && ! grep -q "roundoff" "$err"; then
+    ok "fem: no roundoff warning on a sound mesh"
+else
+    bad "fem no roundoff warning" "rc $rc"
+fi
 summary
