@@ -825,6 +825,18 @@ static tf_status kin_undetermined(tf_kin *k, double angle_deg, tf_config *out, t
                        k->mobility, k->ref_deg);
 }
 
+/* The working configuration (Pw, tanw) reached angle_deg (unwrapped target):
+ * make it the current one. */
+static void kin_commit(tf_kin *k, double cond, double angle_deg, double target, tf_config *out)
+{
+    memcpy(k->P, k->Pw, 2 * k->nj * sizeof *k->P);
+    memcpy(k->tan, k->tanw, k->nvar * sizeof *k->tan);
+    k->cur_cond = cond;
+    k->cur_deg = angle_deg;
+    k->cur_unw = target;
+    if (out) config_fill(k->m, k->P, angle_deg, out);
+}
+
 tf_status tf_kin_at(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d)
 {
     double delta, target, reached, cond;
@@ -850,12 +862,7 @@ tf_status tf_kin_at(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d)
         if (!kin_start_ref(k, k->Pw, k->tanw, &cond)) return kin_numeric(d, angle_deg, k->ref_deg);
         o = kin_continue(k, k->Pw, k->tanw, &cond, k->ref_deg, target, &reached);
         if (o == KIN_REACHED) {
-            memcpy(k->P, k->Pw, 2 * k->nj * sizeof *k->P);
-            memcpy(k->tan, k->tanw, k->nvar * sizeof *k->tan);
-            k->cur_cond = cond;
-            k->cur_deg = angle_deg;
-            k->cur_unw = target;
-            if (out) config_fill(k->m, k->P, angle_deg, out);
+            kin_commit(k, cond, angle_deg, target, out);
             return TF_OK;
         }
         if (o == KIN_FAILED) return kin_numeric(d, angle_deg, reached);
@@ -889,12 +896,7 @@ tf_status tf_kin_step(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d)
     cond = k->cur_cond;
     o = kin_continue(k, k->Pw, k->tanw, &cond, k->cur_deg, angle_deg, &reached);
     if (o == KIN_REACHED) {
-        memcpy(k->P, k->Pw, 2 * k->nj * sizeof *k->P);
-        memcpy(k->tan, k->tanw, k->nvar * sizeof *k->tan);
-        k->cur_cond = cond;
-        k->cur_deg = angle_deg;
-        k->cur_unw = target;
-        if (out) config_fill(k->m, k->P, angle_deg, out);
+        kin_commit(k, cond, angle_deg, target, out);
         return TF_OK;
     }
     if (o == KIN_FAILED) return kin_numeric(d, angle_deg, reached);
