@@ -234,6 +234,7 @@ typedef struct {
     size_t idx;      /* DEF_LINK: link index */
     char *name[4];   /* referenced names (owned) */
     double v[3];     /* DEF_SLIDER: angle; DEF_SPRING: kx, ky, kt */
+    long double ve;  /* DEF_SLIDER: the angle in long double */
     int has_kt;
 } deferred;
 
@@ -323,6 +324,19 @@ static tf_status get_num(const char *f, const char *ctx, const char *what, long 
 notnum:
     return tf_diag_set(d, TF_ERR_CASE, line, "%s: %s '%s' is not a (finite, decimal) number", ctx, what,
                        esc(e1, sizeof e1, f));
+}
+
+/* get_num, and the same decimal rounded to long double (*oute): geometry and
+ * crank angles, which near a dead centre need more than a double's digits. */
+static tf_status get_num_e(const char *f, const char *ctx, const char *what, long line, tf_diag *d, double *out,
+                           long double *oute)
+{
+    tf_status st = get_num(f, ctx, what, line, d, out);
+    if (st == TF_OK) {
+        long double v = strtold(f, NULL);
+        *oute = (double)v == *out ? v : (long double)*out; /* a double rounding of its own */
+    }
+    return st;
 }
 
 static tf_status get_pos(const char *f, const char *ctx, const char *what, long line, tf_diag *d, double *out)
@@ -507,8 +521,8 @@ static tf_status rec_joint(reader *r, char **f, size_t n, long line, tf_diag *d)
     if ((prev = ht_find(&r->h_joint, f[0])) != TF_NONE)
         return tf_diag_set(d, TF_ERR_CASE, line, "duplicate joint '%s' (first defined on line %ld)", f[0],
                            r->m->joint[prev].line);
-    if ((st = get_num(f[1], ctx, "x", line, d, &j.x)) != TF_OK ||
-        (st = get_num(f[2], ctx, "y", line, d, &j.y)) != TF_OK ||
+    if ((st = get_num_e(f[1], ctx, "x", line, d, &j.x, &j.xe)) != TF_OK ||
+        (st = get_num_e(f[2], ctx, "y", line, d, &j.y, &j.ye)) != TF_OK ||
         (st = opt_num(f, n, 3, get_nonneg, ctx, "mass", line, d, &j.mass, &has)) != TF_OK ||
         (st = opt_num(f, n, 4, get_nonneg, ctx, "inertia", line, d, &j.inertia, &has)) != TF_OK)
         return st;
@@ -629,16 +643,18 @@ static tf_status rec_slider(reader *r, char **f, size_t n, long line, tf_diag *d
     tf_status st;
     deferred *x;
     double a;
+    long double ae;
 
     (void)n;
     if ((st = check_name(f[0], "slider", "JOINT", line, d)) != TF_OK)
         return st;
     ctx_of(ctx, sizeof ctx, "slider", f[0]);
-    if ((st = get_num(f[1], ctx, "guide_angle", line, d, &a)) != TF_OK)
+    if ((st = get_num_e(f[1], ctx, "guide_angle", line, d, &a, &ae)) != TF_OK)
         return st;
     if ((st = add_deferred(r, DEF_SLIDER, line, &x, d)) != TF_OK || (st = set_def_name(x, 0, f[0], line, d)) != TF_OK)
         return st;
     x->v[0] = a;
+    x->ve = ae;
     return TF_OK;
 }
 
@@ -670,14 +686,16 @@ static tf_status rec_angle(reader *r, char **f, size_t n, long line, tf_diag *d)
 {
     tf_status st;
     double a;
+    long double ae;
 
     (void)n;
     if (r->m->has_angle)
         return tf_diag_set(d, TF_ERR_CASE, line, "second angle record (the first is on line %ld)", r->m->angle_line);
-    if ((st = get_num(f[0], "angle", "DEG", line, d, &a)) != TF_OK)
+    if ((st = get_num_e(f[0], "angle", "DEG", line, d, &a, &ae)) != TF_OK)
         return st;
     r->m->has_angle = 1;
     r->m->angle_deg = a;
+    r->m->angle_deg_e = ae;
     r->m->angle_line = line;
     return TF_OK;
 }
@@ -687,13 +705,14 @@ static tf_status rec_sweep(reader *r, char **f, size_t n, long line, tf_diag *d)
     char e1[ESC_SZ];
     tf_status st;
     double from, to, step;
+    long double frome, toe, stepe;
 
     (void)n;
     if (r->m->has_sweep)
         return tf_diag_set(d, TF_ERR_CASE, line, "second sweep record (the first is on line %ld)", r->m->sweep_line);
-    if ((st = get_num(f[0], "sweep", "FROM", line, d, &from)) != TF_OK ||
-        (st = get_num(f[1], "sweep", "TO", line, d, &to)) != TF_OK ||
-        (st = get_num(f[2], "sweep", "STEP", line, d, &step)) != TF_OK)
+    if ((st = get_num_e(f[0], "sweep", "FROM", line, d, &from, &frome)) != TF_OK ||
+        (st = get_num_e(f[1], "sweep", "TO", line, d, &to, &toe)) != TF_OK ||
+        (st = get_num_e(f[2], "sweep", "STEP", line, d, &step, &stepe)) != TF_OK)
         return st;
     if (step == 0)
         return tf_diag_set(d, TF_ERR_CASE, line, "sweep: STEP must not be zero");
@@ -704,6 +723,9 @@ static tf_status rec_sweep(reader *r, char **f, size_t n, long line, tf_diag *d)
     r->m->sweep_from = from;
     r->m->sweep_to = to;
     r->m->sweep_step = step;
+    r->m->sweep_from_e = frome;
+    r->m->sweep_to_e = toe;
+    r->m->sweep_step_e = stepe;
     r->m->sweep_line = line;
     return TF_OK;
 }
@@ -846,6 +868,7 @@ static tf_status resolve(reader *r, tf_diag *d)
                                    m->joint[j].name, m->joint[j].slider_line);
             m->joint[j].slider = 1;
             m->joint[j].guide_deg = x->v[0];
+            m->joint[j].guide_deg_e = x->ve;
             m->joint[j].slider_line = x->line;
             break;
         case DEF_SPRING:

@@ -43,6 +43,7 @@ typedef struct {
     const char *shown;     /* name in messages ("<stdin>" for -)          */
     int has_angle; double angle;
     int has_from, has_to, has_step; double from, to, step;
+    long double angle_e, from_e, to_e, step_e; /* the same to long double precision */
     int has_modes; size_t modes;
     int has_fmax; double fmax;
     tf_method method;
@@ -160,6 +161,16 @@ static int parse_double(const char *s, double *v)
     double x = strtod(s, &end);
     if (*end != '\0' || errno == ERANGE || !isfinite(x)) return 0;
     *v = x;
+    return 1;
+}
+
+/* parse_double, and the same number to long double precision (*ve): crank
+ * angles, which near a dead centre need more than a double's digits. */
+static int parse_double_e(const char *s, double *v, long double *ve)
+{
+    if (!parse_double(s, v)) return 0;
+    long double x = strtold(s, NULL);
+    *ve = tf_model_ext(*v, x);
     return 1;
 }
 
@@ -356,13 +367,14 @@ static int solve_here(run_ctx *r, tf_solver *s, double *out, size_t *n, int use_
     return 0;
 }
 
-static double chosen_angle(const opts *o, const tf_model *m, const tf_kin *k, long *line)
+/* The crank angle asked, to long double precision (kinematics.h). */
+static long double chosen_angle(const opts *o, const tf_model *m, const tf_kin *k, long *line)
 {
     *line = m->drive.line;
-    if (o->has_angle) return o->angle;
+    if (o->has_angle) return tf_model_ext(o->angle, o->angle_e);
     if (m->has_angle) {
         *line = m->angle_line;
-        return m->angle_deg;
+        return tf_model_ext(m->angle_deg, m->angle_deg_e);
     }
     return tf_kin_reference_angle(k);
 }
@@ -381,7 +393,7 @@ static int place(run_ctx *r)
         return 0;
     }
     long line;
-    double a = chosen_angle(o, m, r->kin, &line);
+    long double a = chosen_angle(o, m, r->kin, &line);
     tf_status st = tf_kin_at(r->kin, a, r->cfg, &d);
     if (st != TF_OK) return report(o, st, &d, line, "kinematics");
     return 0;
@@ -414,7 +426,18 @@ static int cmd_freq(const opts *o, const tf_model *m)
 }
 
 /* The angles of a sweep: FROM, FROM+STEP, ..., TO included. */
-typedef struct { double from, to, step; size_t n; } sweep_range;
+typedef struct {
+    double from, to, step; size_t n;
+    long double from_e, to_e, step_e; /* the same to long double precision */
+} sweep_range;
+
+/* A range's long double companions from its doubles. */
+static void sweep_range_widen(sweep_range *sr)
+{
+    sr->from_e = sr->from;
+    sr->to_e = sr->to;
+    sr->step_e = sr->step;
+}
 
 static int sweep_angles(const opts *o, const tf_model *m, sweep_range *sr, long *line)
 {
@@ -434,6 +457,9 @@ static int sweep_angles(const opts *o, const tf_model *m, sweep_range *sr, long 
     sr->from = o->has_from ? o->from : m->sweep_from;
     sr->to = o->has_to ? o->to : m->sweep_to;
     sr->step = o->has_step ? o->step : m->sweep_step;
+    sr->from_e = o->has_from ? tf_model_ext(o->from, o->from_e) : tf_model_ext(m->sweep_from, m->sweep_from_e);
+    sr->to_e = o->has_to ? tf_model_ext(o->to, o->to_e) : tf_model_ext(m->sweep_to, m->sweep_to_e);
+    sr->step_e = o->has_step ? tf_model_ext(o->step, o->step_e) : tf_model_ext(m->sweep_step, m->sweep_step_e);
     if (any) *line = m->drive.line;
     if (sr->step == 0 || (sr->to - sr->from) * sr->step < 0) {
         fprintf(stderr, "%s: the sweep step must be non-zero and go from FROM towards TO\n", prog);
@@ -451,10 +477,11 @@ static int sweep_angles(const opts *o, const tf_model *m, sweep_range *sr, long 
     return 0;
 }
 
-static double sweep_at(const sweep_range *sr, size_t i)
+/* Angle i of a sweep, to long double precision (its label: rounded). */
+static long double sweep_at(const sweep_range *sr, size_t i)
 {
-    double a = sr->from + (double)i * sr->step;
-    if (i + 1 == sr->n) a = sr->to;
+    long double a = sr->from_e + (long double)i * sr->step_e;
+    if (i + 1 == sr->n) a = sr->to_e;
     return a;
 }
 
@@ -665,11 +692,11 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
                 wk.angle[i] = m->drive.present ? r.cfg->crank_deg : 0.0;
                 continue;
             }
-            double a = sweep_at(&sr, b0 + i);
+            long double a = sweep_at(&sr, b0 + i);
             tf_status st = b0 + i == 0 ? tf_kin_at(r.kin, a, wk.cfg[i], &d)
                                        : tf_kin_step(r.kin, a, wk.cfg[i], &d);
             if (st != TF_OK) rc = report(o, st, &d, line, "kinematics");
-            wk.angle[i] = a;
+            wk.angle[i] = (double)a;
         }
         if (rc) break;
         size_t nchunk = (nb + SWEEP_CHUNK - 1) / SWEEP_CHUNK;
@@ -848,7 +875,7 @@ static int cmd_critical(const opts *o, const tf_model *m)
         fprintf(stderr, "%s: out of memory\n", prog);
         rc = EXIT_INTERNAL;
     }
-    sweep_range sr = { 0, 0, 1, 1 };
+    sweep_range sr = { 0, 0, 1, 1, 0, 0, 1 };
     long line = m->drive.line;
     int moving = !rc && m->drive.present && tf_kin_angle_determines(r.kin);
     if (moving) {
@@ -866,13 +893,14 @@ static int cmd_critical(const opts *o, const tf_model *m)
             sr.to = hi;
             sr.step = (hi - lo) / CRITICAL_STEPS;
             sr.n = CRITICAL_STEPS + 1;
+            sweep_range_widen(&sr);
         }
     }
     size_t nseen = 0;
     for (size_t i = 0; !rc && i < (moving ? sr.n : 1); i++) {
         tf_diag d = { 0, "" };
         if (moving) {
-            double a = sweep_at(&sr, i);
+            long double a = sweep_at(&sr, i);
             tf_status st = i == 0 ? tf_kin_at(r.kin, a, r.cfg, &d) : tf_kin_step(r.kin, a, r.cfg, &d);
             if (st != TF_OK) {
                 rc = report(o, st, &d, line, "kinematics");
@@ -942,19 +970,19 @@ static int parse_opts(int argc, char **argv, opts *o, int *done)
         const char *a = optarg;
         switch (c) {
         case OPT_ANGLE:
-            if (!parse_double(a, &o->angle)) return usage_error("--angle needs a number, not '%s'", a);
+            if (!parse_double_e(a, &o->angle, &o->angle_e)) return usage_error("--angle needs a number, not '%s'", a);
             o->has_angle = 1;
             break;
         case OPT_FROM:
-            if (!parse_double(a, &o->from)) return usage_error("--from needs a number, not '%s'", a);
+            if (!parse_double_e(a, &o->from, &o->from_e)) return usage_error("--from needs a number, not '%s'", a);
             o->has_from = 1;
             break;
         case OPT_TO:
-            if (!parse_double(a, &o->to)) return usage_error("--to needs a number, not '%s'", a);
+            if (!parse_double_e(a, &o->to, &o->to_e)) return usage_error("--to needs a number, not '%s'", a);
             o->has_to = 1;
             break;
         case OPT_STEP:
-            if (!parse_double(a, &o->step) || o->step == 0)
+            if (!parse_double_e(a, &o->step, &o->step_e) || o->step == 0)
                 return usage_error("--step needs a non-zero number, not '%s'", a);
             o->has_step = 1;
             break;

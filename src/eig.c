@@ -226,6 +226,9 @@ tf_status tf_eig_jacobi_svd(size_t m, size_t n, double *A, size_t lda, double *s
         !fits_int(ldv))
         return TF_ERR_INTERNAL;
     double stat[6];
+    /* V is output only, but LAPACKE's NaN check reads it (jobv = 'V') */
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < n; i++) V[i + ldv * j] = 0.0;
     lapack_int info = LAPACKE_dgesvj(LAPACK_COL_MAJOR, 'G', 'U', 'V', (lapack_int)m, (lapack_int)n, A,
                                      (lapack_int)lda, sv, 0, V, (lapack_int)ldv, stat);
     if (info < 0) return TF_ERR_INTERNAL;

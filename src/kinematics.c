@@ -29,6 +29,17 @@
  * halving bisects towards it.  The limit reported is the last angle reached,
  * so it is always inside the reachable range.
  *
+ * Every configuration made current at a requested angle (kin_commit, the
+ * reference) is then polished in long double (kin_polish): the constraints'
+ * lengths, reference angles and guide normals are formed in long double from
+ * the case's numbers as read (tf_joint xe, ye, guide_deg_e), the residuals
+ * kin_resid_e are evaluated in long double at the requested long double
+ * angle, and Newton corrections from the double Jacobian's SVD bring them from
+ * ~1e-16 to ~1e-20.  Near a dead centre the positions' condition number in
+ * their data is ~1/sigma_min (1e3 at 1e-6 rad from a limit), so this keeps 3
+ * to 4 more digits in the configuration; elsewhere it changes the last bit.
+ * The continuation itself runs in double from the rounded polished solution.
+ *
  * Mobility: unknowns minus the rank (KIN_RANK_RTOL) of the Jacobian without
  * the drive row at the reference configuration.  The crank angle determines
  * the configuration when there is a drive, the mobility is 1 and the drive
@@ -89,6 +100,13 @@
 
 #define KIN_PI 3.14159265358979323846
 #define KIN_DEG (KIN_PI / 180.0)
+#define KIN_PI_E 3.141592653589793238462643383279502884L
+#define KIN_DEG_E (KIN_PI_E / 180.0L)
+/* Polishing in long double (kin_polish): at most this many corrections; done
+ * when the largest residual is below KIN_POLISH_ROUND * LDBL_EPSILON *
+ * (largest coordinate / shortest link). */
+#define KIN_POLISH_MAXIT 4
+#define KIN_POLISH_ROUND 16.0L
 
 typedef enum { KC_LEN, KC_REL, KC_ABS, KC_SLIDER } kin_con_kind;
 
@@ -100,6 +118,7 @@ typedef struct {
     double c, s;     /* KC_REL/KC_ABS: cos, sin of the reference angle;
                         KC_SLIDER: guide normal (c, s)                         */
     double L;        /* KC_LEN: reference length, m                            */
+    long double ce, se, Le; /* c, s, L in long double (c, s, L are these rounded) */
 } kin_con;
 
 typedef enum { KIN_REACHED = 0, KIN_LIMIT, KIN_FAILED } kin_outcome;
@@ -116,8 +135,12 @@ struct tf_kin {
     size_t nrow;             /* max(ncon + 1, nvar)                           */
     double Lmin, Lmax;       /* shortest / longest link, m                    */
     double tol;              /* Newton convergence threshold                  */
+    long double tol_e;       /* the same for the polish in long double        */
     double *Pref;            /* 2 nj reference positions                      */
+    long double *Pref_e;     /* the same in long double (as read)             */
     double *P, *tan;         /* current configuration and its tangent         */
+    long double *P_e;        /* current configuration polished in long double
+                                (P is P_e rounded)                            */
     double cur_deg, ref_deg, cur_cond;
     double cur_unw;          /* current angle on the continuation from the
                                 reference (cur_deg may differ by 360 k), deg */
@@ -127,6 +150,7 @@ struct tf_kin {
     double hi, lo;           /* reachable limits (unwrapped), deg             */
     /* workspace */
     double *Pw, *tanw, *Ptry, *Ppred, *tantry, *r, *dx;
+    long double *r_e, *Pw_e;
     gsl_matrix *J, *V;
     gsl_vector *S, *work;
 };
@@ -150,10 +174,27 @@ static void cs_deg(double deg, double *c, double *s)
     *s = sin(a * KIN_DEG);
 }
 
+/* The same in long double. */
+static void cs_deg_e(long double deg, long double *c, long double *s)
+{
+    long double a = fmodl(deg, 360.0L);
+    if (a < 0) a += 360.0L;
+    *c = cosl(a * KIN_DEG_E);
+    *s = sinl(a * KIN_DEG_E);
+}
+
 static size_t other_end(size_t e) { return e ? 0 : 1; }
 
 /* Direction of link l seen from its end e: from that end's joint to the other. */
 static void end_dir(const tf_model *m, const double *P, size_t l, size_t e, double *dx, double *dy)
+{
+    size_t jh = m->link[l].joint[e], jo = m->link[l].joint[other_end(e)];
+    *dx = P[2 * jo] - P[2 * jh];
+    *dy = P[2 * jo + 1] - P[2 * jh + 1];
+}
+
+static void end_dir_e(const tf_model *m, const long double *P, size_t l, size_t e, long double *dx,
+                      long double *dy)
 {
     size_t jh = m->link[l].joint[e], jo = m->link[l].joint[other_end(e)];
     *dx = P[2 * jo] - P[2 * jh];
@@ -166,12 +207,22 @@ static double angle_from(double ux, double uy, double dx, double dy)
     return atan2(ux * dy - uy * dx, ux * dx + uy * dy);
 }
 
-static void ref_positions(const tf_model *m, double *P)
+static long double angle_from_e(long double ux, long double uy, long double dx, long double dy)
+{
+    return atan2l(ux * dy - uy * dx, ux * dx + uy * dy);
+}
+
+/* Reference positions as read (long double); P (if not NULL) gets them rounded. */
+static void ref_positions(const tf_model *m, long double *Pe, double *P)
 {
     size_t j;
     for (j = 0; j < m->njoint; ++j) {
-        P[2 * j] = m->joint[j].x;
-        P[2 * j + 1] = m->joint[j].y;
+        Pe[2 * j] = tf_model_ext(m->joint[j].x, m->joint[j].xe);
+        Pe[2 * j + 1] = tf_model_ext(m->joint[j].y, m->joint[j].ye);
+        if (P) {
+            P[2 * j] = (double)Pe[2 * j];
+            P[2 * j + 1] = (double)Pe[2 * j + 1];
+        }
     }
 }
 
@@ -244,23 +295,21 @@ void tf_config_copy(tf_config *dst, const tf_config *src)
     dst->crank_deg = src->crank_deg;
 }
 
-static double ref_length(const tf_model *m, size_t l)
-{
-    const tf_joint *a = &m->joint[m->link[l].joint[0]], *b = &m->joint[m->link[l].joint[1]];
-    return hypot(b->x - a->x, b->y - a->y);
-}
+/* Reference length of link l (tf_model_link_length: long double, rounded once). */
+static double ref_length(const tf_model *m, size_t l) { return tf_model_link_length(m, l); }
 
-/* Fill c from positions P (2 per joint) and the crank angle label. */
-static void config_fill(const tf_model *m, const double *P, double crank_deg, tf_config *c)
+/* Fill c from positions P (2 per joint, long double) and the crank angle
+ * label: positions and directions are rounded once from long double. */
+static void config_fill(const tf_model *m, const long double *P, double crank_deg, tf_config *c)
 {
     size_t j, l;
     for (j = 0; j < m->njoint && j < c->njoint; ++j) {
-        c->x[j] = P[2 * j];
-        c->y[j] = P[2 * j + 1];
+        c->x[j] = (double)P[2 * j];
+        c->y[j] = (double)P[2 * j + 1];
     }
     for (l = 0; l < m->nlink && l < c->nlink; ++l) {
         size_t a = m->link[l].joint[0], b = m->link[l].joint[1];
-        c->phi[l] = atan2(P[2 * b + 1] - P[2 * a + 1], P[2 * b] - P[2 * a]);
+        c->phi[l] = (double)atan2l(P[2 * b + 1] - P[2 * a + 1], P[2 * b] - P[2 * a]);
         c->len[l] = ref_length(m, l);
     }
     c->crank_deg = crank_deg;
@@ -269,17 +318,31 @@ static void config_fill(const tf_model *m, const double *P, double crank_deg, tf
 static double reference_crank_deg(const tf_model *m)
 {
     size_t e, jh, jo;
+    const tf_joint *h, *o;
     if (!drive_valid(m)) return 0.0;
     e = drive_end(m);
     jh = m->link[m->drive.link].joint[e];
     jo = m->link[m->drive.link].joint[other_end(e)];
-    return atan2(m->joint[jo].y - m->joint[jh].y, m->joint[jo].x - m->joint[jh].x) / KIN_DEG;
+    h = &m->joint[jh];
+    o = &m->joint[jo];
+    return (double)(atan2l(tf_model_ext(o->y, o->ye) - tf_model_ext(h->y, h->ye),
+                           tf_model_ext(o->x, o->xe) - tf_model_ext(h->x, h->xe))
+                    / KIN_DEG_E);
 }
 
 void tf_config_reference(const tf_model *m, tf_config *c)
 {
+    long double *Pe;
     size_t j, l;
     if (!m || !c) return;
+    Pe = malloc(2 * (m->njoint ? m->njoint : 1) * sizeof *Pe);
+    if (Pe) {
+        ref_positions(m, Pe, NULL);
+        config_fill(m, Pe, reference_crank_deg(m), c);
+        free(Pe);
+        return;
+    }
+    /* no memory for the long double copy: the same from the doubles */
     for (j = 0; j < m->njoint && j < c->njoint; ++j) {
         c->x[j] = m->joint[j].x;
         c->y[j] = m->joint[j].y;
@@ -365,6 +428,64 @@ static void kin_eval(const tf_kin *k, const double *P, int with_drive, double dc
         r[k->ncon] = angle_from(dc, ds, dx, dy);
         add_angle_grad(k, J, k->ncon, k->crank, k->crank_end, dx, dy, 1.0);
     }
+}
+
+/* The residuals of kin_eval (with the drive at crank angle angle_deg), in
+ * long double from the constraints' long double data: what kin_polish
+ * drives to zero. */
+static void kin_resid_e(const tf_kin *k, const long double *P, long double angle_deg, long double *r)
+{
+    const tf_model *m = k->m;
+    size_t i;
+    for (i = 0; i < k->nrow; ++i) r[i] = 0.0L;
+    for (i = 0; i < k->ncon; ++i) {
+        const kin_con *c = &k->con[i];
+        long double dx, dy, ux, uy, d2x, d2y;
+        switch (c->kind) {
+        case KC_LEN: {
+            size_t a = m->link[c->l1].joint[0], b = m->link[c->l1].joint[1];
+            long double L2 = c->Le * c->Le;
+            dx = P[2 * b] - P[2 * a];
+            dy = P[2 * b + 1] - P[2 * a + 1];
+            r[i] = (dx * dx + dy * dy - L2) / (2.0L * L2);
+            break;
+        }
+        case KC_REL:
+            end_dir_e(m, P, c->l1, c->e1, &dx, &dy);
+            end_dir_e(m, P, c->l2, c->e2, &d2x, &d2y);
+            ux = dx * c->ce - dy * c->se;
+            uy = dx * c->se + dy * c->ce;
+            r[i] = angle_from_e(ux, uy, d2x, d2y);
+            break;
+        case KC_ABS:
+            end_dir_e(m, P, c->l1, c->e1, &dx, &dy);
+            r[i] = angle_from_e(c->ce, c->se, dx, dy);
+            break;
+        case KC_SLIDER: {
+            size_t j = c->j;
+            r[i] = ((P[2 * j] - k->Pref_e[2 * j]) * c->ce + (P[2 * j + 1] - k->Pref_e[2 * j + 1]) * c->se)
+                   / (long double)k->Lmax;
+            break;
+        }
+        }
+    }
+    if (k->has_drive) {
+        long double dx, dy, dc, ds;
+        cs_deg_e(angle_deg, &dc, &ds);
+        end_dir_e(m, P, k->crank, k->crank_end, &dx, &dy);
+        r[k->ncon] = angle_from_e(dc, ds, dx, dy);
+    }
+}
+
+static long double max_abs_e(const long double *v, size_t n)
+{
+    long double a = 0.0L;
+    size_t i;
+    for (i = 0; i < n; ++i) {
+        long double t = fabsl(v[i]);
+        if (!(t <= a)) a = t; /* NaN propagates */
+    }
+    return a;
 }
 
 static double max_abs(const double *v, size_t n)
@@ -460,6 +581,50 @@ static int kin_newton(tf_kin *k, double *P, double dc, double ds, int maxit, dou
     return 1;
 }
 
+/* Mixed-precision polish of a configuration solved in double: residuals in
+ * long double (kin_resid_e, from the case's numbers as read), corrections
+ * from the double Jacobian's SVD (Newton with the Jacobian frozen at the
+ * double solution).  Near a dead centre the crank angle and the link lengths
+ * fix the configuration only to (their rounding / the distance to the dead
+ * centre): the double solution carries that error times DBL_EPSILON, the
+ * polished one times LDBL_EPSILON.  Pe (2 nj) holds the double solution on
+ * entry, widened, and the polished one on return; it is never made worse
+ * (the smallest residual seen is kept).  Ends when the residual reaches
+ * k->tol_e, stops falling by half, or after KIN_POLISH_MAXIT corrections.
+ * Uses k->J, V, S, work, r, dx, r_e, Pw_e; k->Ptry as scratch. */
+static void kin_polish(tf_kin *k, long double *Pe, long double angle_deg)
+{
+    long double rn, best;
+    double c, s;
+    size_t i, j;
+    int it;
+    if (k->nvar == 0) return;
+    kin_resid_e(k, Pe, angle_deg, k->r_e);
+    best = max_abs_e(k->r_e, k->nrow);
+    if (!isfinite(best) || best <= k->tol_e) return;
+    for (j = 0; j < 2 * k->nj; ++j) k->Ptry[j] = (double)Pe[j];
+    cs_deg((double)angle_deg, &c, &s);
+    kin_eval(k, k->Ptry, 1, c, s, k->r, k->J);
+    if (kin_svd(k)) return;
+    for (it = 0; it < KIN_POLISH_MAXIT; ++it) {
+        for (i = 0; i < k->nrow; ++i) k->r[i] = (double)k->r_e[i];
+        kin_svd_apply(k, k->r, k->dx);
+        memcpy(k->Pw_e, Pe, 2 * k->nj * sizeof *Pe);
+        for (j = 0; j < k->nj; ++j) {
+            size_t v = k->var[j];
+            if (v == TF_NONE) continue;
+            k->Pw_e[2 * j] = Pe[2 * j] - (long double)k->Lmax * k->dx[v];
+            k->Pw_e[2 * j + 1] = Pe[2 * j + 1] - (long double)k->Lmax * k->dx[v + 1];
+        }
+        kin_resid_e(k, k->Pw_e, angle_deg, k->r_e);
+        rn = max_abs_e(k->r_e, k->nrow);
+        if (!(rn < best)) break;
+        memcpy(Pe, k->Pw_e, 2 * k->nj * sizeof *Pe);
+        if (rn <= k->tol_e || rn > 0.5L * best) break;
+        best = rn;
+    }
+}
+
 /* Continue from P (the configuration at from_deg, tangent tan, both in/out)
  * towards to_deg.  *reached_deg is where it stopped. */
 static kin_outcome kin_continue(tf_kin *k, double *P, double *tan, double *cond, double from_deg,
@@ -542,6 +707,22 @@ static int kin_start_ref(tf_kin *k, double *P, double *tan, double *cond)
 
 /* ---- workspace ---------------------------------------------------------- */
 
+/* Length of link l from the long double reference positions. */
+static long double con_length_e(const tf_kin *k, size_t l)
+{
+    size_t a = k->m->link[l].joint[0], b = k->m->link[l].joint[1];
+    return hypotl(k->Pref_e[2 * b] - k->Pref_e[2 * a], k->Pref_e[2 * b + 1] - k->Pref_e[2 * a + 1]);
+}
+
+/* A constraint's (cos, sin) pair, kept in long double and rounded. */
+static void con_angle(kin_con *c, long double ce, long double se)
+{
+    c->ce = ce;
+    c->se = se;
+    c->c = (double)ce;
+    c->s = (double)se;
+}
+
 static tf_status kin_build(tf_kin *k)
 {
     const tf_model *m = k->m;
@@ -575,6 +756,7 @@ static tf_status kin_build(tf_kin *k)
     if (xmax < k->Lmax) xmax = k->Lmax;
     k->tol = KIN_RES_ROUND * DBL_EPSILON * xmax / k->Lmin;
     if (k->tol < KIN_RES_TOL) k->tol = KIN_RES_TOL;
+    k->tol_e = KIN_POLISH_ROUND * LDBL_EPSILON * (long double)(xmax / k->Lmin);
 
     /* upper bound: a length per link, an angle per end, a slider per joint */
     cap = 3 * k->nl + k->nj + 1;
@@ -587,27 +769,27 @@ static tf_status kin_build(tf_kin *k)
         k->con[nc].kind = KC_LEN;
         k->con[nc].l1 = l;
         k->con[nc].L = ref_length(m, l);
+        k->con[nc].Le = con_length_e(k, l);
         ++nc;
     }
     for (j = 0; j < k->nj; ++j) {
         const tf_joint *jt = &m->joint[j];
         size_t first_l = TF_NONE, first_e = 0;
-        double fx = 0.0, fy = 0.0;
+        long double fx = 0.0L, fy = 0.0L;
         for (l = 0; l < k->nl; ++l)
             for (e = 0; e < 2; ++e) {
                 const tf_link *lk = &m->link[l];
-                double dx, dy, q;
+                long double dx, dy, q;
                 if (lk->joint[e] != j || lk->end[e] != TF_END_FIXED) continue;
-                end_dir(m, k->Pref, l, e, &dx, &dy);
-                q = hypot(dx, dy);
+                end_dir_e(m, k->Pref_e, l, e, &dx, &dy);
+                q = hypotl(dx, dy);
                 if (jt->ground) {
                     if (is_crank_drive_end(m, k->has_drive, l, e)) continue;
                     if (m->joint[lk->joint[other_end(e)]].ground) continue;
                     k->con[nc].kind = KC_ABS;
                     k->con[nc].l1 = l;
                     k->con[nc].e1 = e;
-                    k->con[nc].c = dx / q;
-                    k->con[nc].s = dy / q;
+                    con_angle(&k->con[nc], dx / q, dy / q);
                     ++nc;
                 } else if (first_l == TF_NONE) {
                     first_l = l;
@@ -615,24 +797,22 @@ static tf_status kin_build(tf_kin *k)
                     fx = dx;
                     fy = dy;
                 } else {
-                    double q1 = hypot(fx, fy);
+                    long double q1 = hypotl(fx, fy);
                     k->con[nc].kind = KC_REL;
                     k->con[nc].l1 = first_l;
                     k->con[nc].e1 = first_e;
                     k->con[nc].l2 = l;
                     k->con[nc].e2 = e;
-                    k->con[nc].c = (fx * dx + fy * dy) / (q1 * q);
-                    k->con[nc].s = (fx * dy - fy * dx) / (q1 * q);
+                    con_angle(&k->con[nc], (fx * dx + fy * dy) / (q1 * q), (fx * dy - fy * dx) / (q1 * q));
                     ++nc;
                 }
             }
         if (jt->slider && !jt->ground && k->var[j] != TF_NONE) {
-            double c, s;
-            cs_deg(jt->guide_deg, &c, &s);
+            long double c, s;
+            cs_deg_e(tf_model_ext(jt->guide_deg, jt->guide_deg_e), &c, &s);
             k->con[nc].kind = KC_SLIDER;
             k->con[nc].j = j;
-            k->con[nc].c = -s;
-            k->con[nc].s = c;
+            con_angle(&k->con[nc], -s, c);
             ++nc;
         }
     }
@@ -664,8 +844,12 @@ tf_kin *tf_kin_alloc(const tf_model *m)
     k->Pw = calloc(n2, sizeof *k->Pw);
     k->Ptry = calloc(n2, sizeof *k->Ptry);
     k->Ppred = calloc(n2, sizeof *k->Ppred);
-    if (!k->var || !k->Pref || !k->P || !k->Pw || !k->Ptry || !k->Ppred) goto fail;
-    ref_positions(m, k->Pref);
+    k->Pref_e = calloc(n2, sizeof *k->Pref_e);
+    k->P_e = calloc(n2, sizeof *k->P_e);
+    k->Pw_e = calloc(n2, sizeof *k->Pw_e);
+    if (!k->var || !k->Pref || !k->P || !k->Pw || !k->Ptry || !k->Ppred || !k->Pref_e || !k->P_e || !k->Pw_e)
+        goto fail;
+    ref_positions(m, k->Pref_e, k->Pref);
     if (kin_build(k) != TF_OK) goto fail;
     {
         size_t nv = k->nvar ? k->nvar : 1;
@@ -674,11 +858,13 @@ tf_kin *tf_kin_alloc(const tf_model *m)
         k->tantry = calloc(nv, sizeof *k->tantry);
         k->dx = calloc(nv, sizeof *k->dx);
         k->r = calloc(k->nrow ? k->nrow : 1, sizeof *k->r);
-        if (!k->tan || !k->tanw || !k->tantry || !k->dx || !k->r) goto fail;
+        k->r_e = calloc(k->nrow ? k->nrow : 1, sizeof *k->r_e);
+        if (!k->tan || !k->tanw || !k->tantry || !k->dx || !k->r || !k->r_e) goto fail;
     }
     k->ref_deg = reference_crank_deg(m);
     k->cur_deg = k->cur_unw = k->ref_deg;
     memcpy(k->P, k->Pref, n2 * sizeof *k->P);
+    memcpy(k->P_e, k->Pref_e, n2 * sizeof *k->P_e);
     k->cur_cond = 1.0;
 
     if (k->nvar > 0) {
@@ -729,6 +915,10 @@ void tf_kin_free(tf_kin *k)
     free(k->Ppred);
     free(k->tantry);
     free(k->r);
+    free(k->r_e);
+    free(k->Pref_e);
+    free(k->P_e);
+    free(k->Pw_e);
     free(k->dx);
     if (k->J) gsl_matrix_free(k->J);
     if (k->V) gsl_matrix_free(k->V);
@@ -804,13 +994,20 @@ static tf_status kin_unreachable(tf_kin *k, double angle_deg, tf_diag *d)
                        angle_deg, k->lo, k->hi);
 }
 
+/* Make the reference configuration the current one. */
+static void kin_set_reference(tf_kin *k)
+{
+    memcpy(k->P, k->Pref, 2 * k->nj * sizeof *k->P);
+    memcpy(k->P_e, k->Pref_e, 2 * k->nj * sizeof *k->P_e);
+}
+
 /* Not determined by the crank angle: only the reference angle is possible. */
 static tf_status kin_undetermined(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d)
 {
     if (fabs(wrap180(angle_deg - k->ref_deg)) <= KIN_ANGLE_EQ_DEG) {
-        memcpy(k->P, k->Pref, 2 * k->nj * sizeof *k->P);
+        kin_set_reference(k);
         k->cur_deg = angle_deg;
-        if (out) config_fill(k->m, k->P, angle_deg, out);
+        if (out) config_fill(k->m, k->P_e, angle_deg, out);
         return TF_OK;
     }
     if (k->mobility == 0)
@@ -825,29 +1022,38 @@ static tf_status kin_undetermined(tf_kin *k, double angle_deg, tf_config *out, t
                        k->mobility, k->ref_deg);
 }
 
-/* The working configuration (Pw, tanw) reached angle_deg (unwrapped target):
- * make it the current one. */
-static void kin_commit(tf_kin *k, double cond, double angle_deg, double target, tf_config *out)
+/* The working configuration (Pw, tanw), solved in double, reached angle_e
+ * (angle_deg is angle_e rounded; target: unwrapped): polish it in long
+ * double and make it the current one. */
+static void kin_commit(tf_kin *k, double cond, long double angle_e, double angle_deg, double target,
+                       tf_config *out)
 {
-    memcpy(k->P, k->Pw, 2 * k->nj * sizeof *k->P);
+    size_t j;
+    for (j = 0; j < k->nj; ++j) {
+        int fixed = k->var[j] == TF_NONE; /* ground, or on no link: as read */
+        k->P_e[2 * j] = fixed ? k->Pref_e[2 * j] : (long double)k->Pw[2 * j];
+        k->P_e[2 * j + 1] = fixed ? k->Pref_e[2 * j + 1] : (long double)k->Pw[2 * j + 1];
+    }
+    kin_polish(k, k->P_e, angle_e);
+    for (j = 0; j < 2 * k->nj; ++j) k->P[j] = (double)k->P_e[j];
     memcpy(k->tan, k->tanw, k->nvar * sizeof *k->tan);
     k->cur_cond = cond;
     k->cur_deg = angle_deg;
     k->cur_unw = target;
-    if (out) config_fill(k->m, k->P, angle_deg, out);
+    if (out) config_fill(k->m, k->P_e, angle_deg, out);
 }
 
-tf_status tf_kin_at(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d)
+tf_status tf_kin_at(tf_kin *k, long double angle_e, tf_config *out, tf_diag *d)
 {
-    double delta, target, reached, cond;
+    double angle_deg = (double)angle_e, delta, target, reached, cond;
     kin_outcome o;
     int pass;
     if (!k || !isfinite(angle_deg))
         return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_at: bad argument");
     if (!k->has_drive) {
-        memcpy(k->P, k->Pref, 2 * k->nj * sizeof *k->P);
+        kin_set_reference(k);
         k->cur_deg = 0.0;
-        if (out) config_fill(k->m, k->P, 0.0, out);
+        if (out) config_fill(k->m, k->P_e, 0.0, out);
         return TF_OK;
     }
     if (!k->determines) return kin_undetermined(k, angle_deg, out, d);
@@ -862,7 +1068,7 @@ tf_status tf_kin_at(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d)
         if (!kin_start_ref(k, k->Pw, k->tanw, &cond)) return kin_numeric(d, angle_deg, k->ref_deg);
         o = kin_continue(k, k->Pw, k->tanw, &cond, k->ref_deg, target, &reached);
         if (o == KIN_REACHED) {
-            kin_commit(k, cond, angle_deg, target, out);
+            kin_commit(k, cond, angle_e, angle_deg, target, out);
             return TF_OK;
         }
         if (o == KIN_FAILED) return kin_numeric(d, angle_deg, reached);
@@ -872,17 +1078,17 @@ tf_status tf_kin_at(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d)
     return kin_unreachable(k, angle_deg, d);
 }
 
-tf_status tf_kin_step(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d)
+tf_status tf_kin_step(tf_kin *k, long double angle_e, tf_config *out, tf_diag *d)
 {
-    double reached, cond, target;
+    double angle_deg = (double)angle_e, reached, cond, target;
     kin_outcome o;
     if (!k || !isfinite(angle_deg))
         return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_step: bad argument");
-    if (!k->has_drive) return tf_kin_at(k, angle_deg, out, d);
+    if (!k->has_drive) return tf_kin_at(k, angle_e, out, d);
     if (!k->determines) {
         if (fabs(wrap180(angle_deg - k->cur_deg)) <= KIN_ANGLE_EQ_DEG) {
             k->cur_deg = angle_deg;
-            if (out) config_fill(k->m, k->P, angle_deg, out);
+            if (out) config_fill(k->m, k->P_e, angle_deg, out);
             return TF_OK;
         }
         return kin_undetermined(k, angle_deg, out, d);
@@ -896,7 +1102,7 @@ tf_status tf_kin_step(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d)
     cond = k->cur_cond;
     o = kin_continue(k, k->Pw, k->tanw, &cond, k->cur_deg, angle_deg, &reached);
     if (o == KIN_REACHED) {
-        kin_commit(k, cond, angle_deg, target, out);
+        kin_commit(k, cond, angle_e, angle_deg, target, out);
         return TF_OK;
     }
     if (o == KIN_FAILED) return kin_numeric(d, angle_deg, reached);

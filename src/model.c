@@ -149,7 +149,8 @@ double tf_model_link_length(const tf_model *m, size_t l)
         return NAN;
     a = &m->joint[m->link[l].joint[0]];
     b = &m->joint[m->link[l].joint[1]];
-    return hypot(b->x - a->x, b->y - a->y);
+    return (double)hypotl(tf_model_ext(b->x, b->xe) - tf_model_ext(a->x, a->xe),
+                          tf_model_ext(b->y, b->ye) - tf_model_ext(a->y, a->ye));
 }
 
 /* ---- finalize: checks ----------------------------------------------------- */

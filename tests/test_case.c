@@ -288,6 +288,54 @@ static void test_case_reads_every_optional_field_with_non_round_values(void **st
     tf_model_free(m);
 }
 
+/* Geometry and crank angles are also kept to long double precision (the
+ * kinematics near a dead centre need them); the doubles are unchanged. */
+static void test_case_keeps_geometry_and_angles_in_long_double(void **state)
+{
+    static const char text[] =
+        "material, steel, 2.1e11, 7850\n"
+        "section, rod, 1e-4, 1e-9\n"
+        "joint, O, 0.1, -0.3\n"
+        "joint, P, 0.06488396433217744, 0.05444411054044988\n"
+        "joint, Q, 0.29730000000000000001, 0.7\n"
+        "ground, O\n"
+        "slider, Q, 30.1\n"
+        "link, a, O, P, steel, rod\n"
+        "link, b, P, Q, steel, rod\n"
+        "drive, a, O\n"
+        "angle, 127.52560053998027303\n"
+        "sweep, 0.1, 120.3, 0.7\n";
+    tf_model *m;
+    int i;
+    (void)state;
+
+    m = read_ok(text);
+    {
+        const char *s[] = { "0.1", "-0.3", "0.06488396433217744", "0.05444411054044988",
+                            "0.29730000000000000001", "0.7" };
+        for (i = 0; i < 6; i++) {
+            const tf_joint *j = &m->joint[i / 2];
+            double v = i % 2 ? j->y : j->x;
+            long double ve = i % 2 ? j->ye : j->xe;
+            assert_true(v == strtod(s[i], NULL));
+            assert_true(ve == strtold(s[i], NULL));
+            assert_true(tf_model_ext(v, ve) == ve);
+        }
+    }
+    /* 0.1 is not a double: the long double is nearer to it */
+    assert_true(fabsl(m->joint[0].xe - 0.1L) < fabsl((long double)m->joint[0].x - 0.1L));
+    /* the digits after the 17th reach the long double */
+    assert_true(m->joint[2].xe != (long double)m->joint[2].x);
+    assert_true(m->angle_deg == 127.52560053998027303 && m->angle_deg_e == 127.52560053998027303L);
+    assert_true(m->angle_deg_e != (long double)m->angle_deg);
+    assert_true(m->joint[2].guide_deg == 30.1 && m->joint[2].guide_deg_e == 30.1L);
+    assert_true(m->sweep_from_e == 0.1L && m->sweep_to_e == 120.3L && m->sweep_step_e == 0.7L);
+    /* a field changed by hand: its stale long double companion is ignored */
+    m->joint[1].x = 0.25;
+    assert_true(tf_model_ext(m->joint[1].x, m->joint[1].xe) == 0.25L);
+    tf_model_free(m);
+}
+
 static void test_case_ignores_comments_blanks_spaces_and_reads_quoted_fields(void **state)
 {
     static const char text[] =
@@ -576,6 +624,7 @@ int main(void)
         cmocka_unit_test(test_case_rejects_each_broken_input_with_its_line_and_message),
         cmocka_unit_test(test_case_reads_the_contract_example_exactly),
         cmocka_unit_test(test_case_reads_every_optional_field_with_non_round_values),
+        cmocka_unit_test(test_case_keeps_geometry_and_angles_in_long_double),
         cmocka_unit_test(test_case_ignores_comments_blanks_spaces_and_reads_quoted_fields),
         cmocka_unit_test(test_case_resolves_forward_references),
         cmocka_unit_test(test_case_collects_warnings_with_their_lines_in_order),

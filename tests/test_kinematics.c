@@ -2,6 +2,7 @@
  * Run from the repository root: the bundled cases are read from cases/. */
 #include "testutil.h"
 
+#include <float.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -107,6 +108,103 @@ static void test_kin_fourbar_matches_freudenstein_on_one_branch(void **state)
         assert_true(tf_kin_residual(m, c) < 1e-13);
         assert_phi_consistent(m, c);
     }
+    tf_config_free(c);
+    tf_kin_free(k);
+    tf_model_free(m);
+}
+
+/* ---- near a dead centre: the case's digits beyond a double count ---------- */
+
+/* 1e-6 rad from a limit position the crank angle and the lengths fix the
+ * configuration only to (their rounding / 1e-3: the smallest singular value
+ * of the scaled position Jacobian there is about 1e-3): solved in double
+ * from doubles, B of this four-bar is 1.4e-15 m off.  The kinematics read
+ * the case's numbers to long double and polish the double solution with
+ * long double residuals: the error is then LDBL_EPSILON (1.1e-19) * 1e3 *
+ * the link length (0.3 m), about 3e-17 m, plus the rounding of the result
+ * to double (<= 1.4e-17 m here).  Allowed: 1e-16 m.  The references are
+ * exact to 25 digits (mpmath closed forms, scripts/refs/kin_refs.py). */
+static void assert_near(double got, long double want)
+{
+    if (!(fabsl((long double)got - want) <= 1e-16L))
+        fail_msg("%.17g, exact %.21Lg: %.3g m off (allowed 1e-16 m)", got, want,
+                 (double)fabsl((long double)got - want));
+    if (getenv("TF_TEST_VERBOSE"))
+        fprintf(stderr, "near limit: %.3g m off\n", (double)fabsl((long double)got - want));
+}
+
+/* 1 when long double arithmetic is wider than double here (not under
+ * valgrind, which computes x87 long doubles in double precision). */
+static int long_double_is_wider(void)
+{
+    volatile long double one = 1.0L, x = one + LDBL_EPSILON;
+    return LDBL_MANT_DIG > DBL_MANT_DIG && x != one;
+}
+
+static void test_kin_near_a_limit_uses_every_digit_of_the_case(void **state)
+{
+    static const char fourbar[] =
+        "material, steel, 2.06e11, 7800\n"
+        "section, rod, 1.0e-4, 8.33e-10\n"
+        "joint, O2, 0.0, 0.0\n"
+        "joint, A, 0.06488396433217744, 0.05444411054044988\n"
+        "joint, B, 0.23324095996461033, 0.1490143596763223\n"
+        "joint, O4, 0.2973, 0.0\n"
+        "ground, O2, O4\n"
+        "link, crank, O2, A, steel, rod\n"
+        "link, coupler, A, B, steel, rod\n"
+        "link, rocker, B, O4, steel, rod\n"
+        "drive, crank, O2\n";
+    static const char slider[] =
+        "material, steel, 2.06e11, 7800\n"
+        "section, rod, 1.0e-4, 8.33e-10\n"
+        "joint, O, 0, 0\n"
+        "joint, A, 0.09396926207859083840541093, 0.03420201433256687330440996\n"
+        "joint, C, 0.1428226683625711528879697, 0.1438074188272921902958687\n"
+        "ground, O\n"
+        "slider, C, 30.1\n"
+        "link, crank, O, A, steel, rod\n"
+        "link, coupler, A, C, steel, rod\n"
+        "drive, crank, O\n";
+    tf_model *m;
+    tf_kin *k;
+    tf_config *c;
+    tf_diag d;
+    (void)state;
+
+    if (!long_double_is_wider()) {
+        print_message("long double arithmetic is not wider than double here: skipped\n");
+        skip();
+    }
+    m = parse(fourbar);
+    k = tf_kin_alloc(m);
+    c = tf_config_alloc(m);
+    assert_true(k && c);
+    assert_int_equal(tf_kin_at(k, 127.52560053998027303L, c, &d), TF_OK);
+    assert_near(c->x[J(m, "A")], -0.05159211244259221012306408L);
+    assert_near(c->y[J(m, "A")], 0.06717398256550613365683369L);
+    assert_near(c->x[J(m, "B")], 0.1380441264584106144445216L);
+    assert_near(c->y[J(m, "B")], 0.03076372445763509878741813L);
+    /* a step of a sweep gets there the same */
+    assert_int_equal(tf_kin_at(k, 120.0L, c, &d), TF_OK);
+    assert_int_equal(tf_kin_step(k, 127.52560053998027303L, c, &d), TF_OK);
+    assert_near(c->x[J(m, "B")], 0.1380441264584106144445216L);
+    assert_near(c->y[J(m, "B")], 0.03076372445763509878741813L);
+    tf_config_free(c);
+    tf_kin_free(k);
+    tf_model_free(m);
+
+    /* an offset slider-crank 1e-6 rad inside its limit (-12.1308286 deg),
+     * guide at 30.1 deg (not a double either) */
+    m = parse(slider);
+    k = tf_kin_alloc(m);
+    c = tf_config_alloc(m);
+    assert_true(k && c);
+    assert_int_equal(tf_kin_at(k, -12.13077132369997811708451L, c, &d), TF_OK);
+    assert_near(c->x[J(m, "A")], 0.09776705178139140631345942L);
+    assert_near(c->y[J(m, "A")], -0.02101436618065678052745394L);
+    assert_near(c->x[J(m, "C")], 0.03770113080677311624398547L);
+    assert_near(c->y[J(m, "C")], 0.08287059489394203248482883L);
     tf_config_free(c);
     tf_kin_free(k);
     tf_model_free(m);
@@ -751,6 +849,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_kin_fourbar_matches_freudenstein_on_one_branch),
         cmocka_unit_test(test_kin_slider_crank_matches_closed_form),
+        cmocka_unit_test(test_kin_near_a_limit_uses_every_digit_of_the_case),
         cmocka_unit_test(test_kin_every_bundled_linkage_closes_over_a_full_sweep),
         cmocka_unit_test(test_kin_bundled_sweep_records_are_reachable),
         cmocka_unit_test(test_kin_structures_stay_in_their_reference_configuration),

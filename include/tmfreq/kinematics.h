@@ -8,7 +8,12 @@
  * crank's other joint, degrees CCW from +x).  Solved by Newton / Gauss-Newton
  * (least squares: redundant constraints such as a welded triangle are fine),
  * continued in small steps from the reference configuration so that the
- * assembly branch is kept.  Kernel: no stdio, never exits.
+ * assembly branch is kept.  The solution is then polished in long double:
+ * Newton corrections with residuals evaluated in long double from the case's
+ * numbers as read (tf_joint xe/ye, guide_deg_e; the angle argument below), the
+ * corrections from the double Jacobian; the configuration returned is that
+ * solution rounded once.  Near a dead centre this keeps digits that the
+ * double data would lose (docs/method.md).  Kernel: no stdio, never exits.
  */
 #ifndef TMFREQ_KINEMATICS_H
 #define TMFREQ_KINEMATICS_H
@@ -51,7 +56,8 @@ int tf_kin_angle_determines(const tf_kin *k);
 /* Crank angle of the reference configuration, deg (0 without a drive). */
 double tf_kin_reference_angle(const tf_kin *k);
 
-/* Configuration at `angle_deg` reached from the reference configuration the
+/* Configuration at `angle_deg` (long double: pass the angle as read, e.g.
+ * tf_model_ext(m->angle_deg, m->angle_deg_e)) reached from the reference configuration the
  * shorter way, or the other way if it cannot pass (contract).  Makes it the
  * current configuration of k.  TF_ERR_CASE with a message naming the
  * reachable range when the angle cannot be reached; TF_ERR_CASE too (the
@@ -59,12 +65,12 @@ double tf_kin_reference_angle(const tf_kin *k);
  * exit 2) when the model's configuration is not determined by the crank
  * angle and the angle differs from the reference one: "the crank angle does
  * not determine the configuration (mobility N): ...". */
-tf_status tf_kin_at(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d);
+tf_status tf_kin_at(tf_kin *k, long double angle_deg, tf_config *out, tf_diag *d);
 
 /* Continue from the current configuration of k to `angle_deg` (unwrapped:
  * 0 -> 360 turns once CCW), in small steps, and make it current.  Used by
  * sweeps: tf_kin_at(FROM) then tf_kin_step for each next angle. */
-tf_status tf_kin_step(tf_kin *k, double angle_deg, tf_config *out, tf_diag *d);
+tf_status tf_kin_step(tf_kin *k, long double angle_deg, tf_config *out, tf_diag *d);
 
 /* Check before printing anything that a whole sweep can be assembled:
  * tf_kin_at(from_deg), then one continuation to to_deg (which passes every

@@ -42,11 +42,15 @@ typedef enum { TF_END_PIN = 0, TF_END_FIXED = 1 } tf_end_kind;
 typedef struct {
     char *name;
     double x, y;       /* reference position, m                             */
+    long double xe, ye;/* the same as read, to long double precision: the
+                          kinematics solve positions from these (x, y are
+                          these rounded to double)                          */
     double mass;       /* lumped mass, kg (both translations)               */
     double inertia;    /* rotary inertia, kg*m^2 (on the welded group)      */
     int ground;        /* 1: does not translate                             */
     int slider;        /* 1: moves along a guide through (x, y)             */
     double guide_deg;  /* guide direction, degrees CCW from +x              */
+    long double guide_deg_e; /* the same to long double precision           */
     int has_spring;
     double kx, ky;     /* support springs to ground, N/m                    */
     double kt;         /* torsional support spring, N*m/rad (welded group)  */
@@ -116,6 +120,11 @@ typedef struct {
 
     int has_angle;  double angle_deg;   long angle_line;
     int has_sweep;  double sweep_from, sweep_to, sweep_step; long sweep_line;
+    /* angle and sweep as read, to long double precision (the doubles above
+     * are these rounded): crank angles close to a dead centre determine the
+     * configuration only to (rounding / distance to the dead centre), so the
+     * kinematics take the angle from these (kinematics.h) */
+    long double angle_deg_e, sweep_from_e, sweep_to_e, sweep_step_e;
     int has_modes;  size_t modes;       long modes_line;
 
     /* derived by tf_model_finalize */
@@ -148,7 +157,16 @@ tf_status tf_model_warn(tf_model *m, long line, const char *fmt, ...)
  * Idempotent.  Errors carry the line of the offending record. */
 tf_status tf_model_finalize(tf_model *m, tf_diag *d);
 
-/* Reference length of link l, m. */
+/* The long double companion `e` of a double field `v` (joint xe/ye,
+ * guide_deg_e, angle_deg_e, sweep_*_e): e when it rounds to v (the value
+ * as read), else v itself (a model built or changed field by field). */
+static inline long double tf_model_ext(double v, long double e)
+{
+    return (double)e == v ? e : (long double)v;
+}
+
+/* Reference length of link l, m (from the joints' xe, ye in long double,
+ * rounded once). */
 double tf_model_link_length(const tf_model *m, size_t l);
 
 /* Topology summary for `check` and for sizing. */

@@ -35,14 +35,14 @@ RTOL_DEGEN=1e-6
 DEGENERATE="deadcentre_exact"
 # CASE/CHECK:reason (CHECK = modes, zero or count; whitespace separated, '_'
 # for spaces); keep in step with docs/stability.md (docs/stability.md,
-# "Failures found"):
-#   deadcentre_limit mode 1 is at the edge of what its double-precision input
-#   determines: one ulp of the input angle moves it by up to 3e-10 (the
-#   first mode's stiffness falls with the distance to the dead centre).
+# "Failures found").  Empty: every case holds.
 # (Fixed since the study: spring_soft and stiff_axial_fourbar by the
 # stiff/soft basis of the joint translations, src/tmm.c; deadcentre_exact by
-# the zero-mode rank threshold 1e-6, src/solver.c.)
-XFAIL="deadcentre_limit/modes:first_mode_near_dead_centre:_one_ulp_of_the_input_angle_moves_it_by_3e-10"
+# the zero-mode rank threshold 1e-6, src/solver.c; deadcentre_limit mode 1,
+# whose crank angle and lengths a double does not hold to 10 digits of that
+# mode, by reading them to long double and polishing the positions with long
+# double residuals, src/kinematics.c.)
+XFAIL=""
 if [ ! -x "$TMFREQ" ]; then
     bad "setup" "no executable $TMFREQ"
     summary
@@ -133,4 +133,25 @@ for c in $(awk -F, '!/^#/ && NF >= 3 { print $1 }' "$ref" | uniq); do
         check "extreme $c: $n frequencies below $hz Hz" "$c/count" "$ok_c" "exit $rc, $got listed"
     done < "$tmpd/probes"
 done
+
+# The digits of a crank angle beyond a double's reach the kinematics from
+# the command line too (--angle, and a sweep's FROM/TO): the same numbers as
+# from the case's angle record.
+f="$cases/deadcentre_limit.csv"
+run "$TMFREQ" freq "$f" --modes 3
+cp "$out" "$tmpd/rec"
+run "$TMFREQ" freq "$f" --modes 3 --angle 127.52560053998027303
+if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/rec"; then
+    ok "extreme deadcentre_limit: --angle with 20 digits = the angle record"
+else
+    bad "extreme deadcentre_limit: --angle with 20 digits = the angle record" "exit $rc: $(tr '\n' ' ' < "$out")"
+fi
+run "$TMFREQ" sweep "$f" --modes 3 --from 127.52560053998027303 --to 127.52560053998027303 --step 1
+got=$(awk -F, 'NR == 2 { print $2 "," $3 "," $4 }' "$out")
+want=$(awk -F, 'NR > 1 { printf "%s%s", (NR > 2 ? "," : ""), $2 }' "$tmpd/rec")
+if [ "$rc" -eq 0 ] && [ "$got" = "$want" ]; then
+    ok "extreme deadcentre_limit: sweep FROM with 20 digits = the angle record"
+else
+    bad "extreme deadcentre_limit: sweep FROM with 20 digits = the angle record" "exit $rc: got $got, want $want"
+fi
 summary
