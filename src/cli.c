@@ -281,6 +281,7 @@ typedef struct {
     size_t last_nzero;
     int zero_reported;
     int roundoff_warned;
+    int deadcentre_warned;
 } run_ctx;
 
 static void run_free(run_ctx *r)
@@ -342,6 +343,30 @@ static void note_roundoff(run_ctx *r, double q, double angle)
     }
 }
 
+/* Warn (once per run) when the configuration just solved is at or very near
+ * a dead centre: the smallest singular value ratio of its position Jacobian
+ * (tf_kin_condition) below DEADCENTRE_WARN.  Measured on the four-bar of
+ * cases/extreme/deadcentre_limit.csv (docs/stability.md, item 7): the ratio
+ * is 3.2e-4, 3.2e-5, 3.2e-6 at 1e-6, 1e-8, 1e-10 rad before its limit and
+ * the soft mode's error 1e-13, 1.8e-12, 2.3e-10; at 1e-5 the warning comes
+ * about one decade of distance before 10 digits are lost.  The ratio also
+ * falls with the spread of link lengths (1e-3 for a 1 mm crank on a 1 m rod),
+ * so the warning errs on the early side on graded linkages. */
+#define DEADCENTRE_WARN 1e-5
+
+static void note_deadcentre(run_ctx *r, double angle)
+{
+    double s = tf_kin_condition(r->kin);
+    if (s < DEADCENTRE_WARN && !r->deadcentre_warned) {
+        fprintf(stderr,
+                "%s: warning: crank angle %.10g deg: the configuration is at or near a dead centre "
+                "(position Jacobian singular value ratio %.2g): it is ill-conditioned there, and the "
+                "modes that soften at the dead centre may have fewer than 10 correct digits\n",
+                r->o->shown, angle, s);
+        r->deadcentre_warned = 1;
+    }
+}
+
 /* Solve at the current configuration; returns 0 or an exit code. */
 static int solve_here(run_ctx *r, tf_solver *s, double *out, size_t *n, int use_guess)
 {
@@ -396,6 +421,7 @@ static int place(run_ctx *r)
     long double a = chosen_angle(o, m, r->kin, &line);
     tf_status st = tf_kin_at(r->kin, a, r->cfg, &d);
     if (st != TF_OK) return report(o, st, &d, line, "kinematics");
+    note_deadcentre(r, r->cfg->crank_deg);
     return 0;
 }
 
@@ -696,6 +722,7 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
             tf_status st = b0 + i == 0 ? tf_kin_at(r.kin, a, wk.cfg[i], &d)
                                        : tf_kin_step(r.kin, a, wk.cfg[i], &d);
             if (st != TF_OK) rc = report(o, st, &d, line, "kinematics");
+            else note_deadcentre(&r, (double)a);
             wk.angle[i] = (double)a;
         }
         if (rc) break;
@@ -906,6 +933,7 @@ static int cmd_critical(const opts *o, const tf_model *m)
                 rc = report(o, st, &d, line, "kinematics");
                 break;
             }
+            note_deadcentre(&r, (double)a);
         } else {
             rc = place(&r);
             if (rc) break;

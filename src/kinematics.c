@@ -933,6 +933,12 @@ int tf_kin_angle_determines(const tf_kin *k) { return k ? k->determines : 0; }
 
 double tf_kin_reference_angle(const tf_kin *k) { return k ? k->ref_deg : 0.0; }
 
+double tf_kin_condition(const tf_kin *k)
+{
+    if (!k || !k->has_drive || !k->determines || k->nvar == 0) return 1.0;
+    return k->cur_cond;
+}
+
 /* ---- moving the crank --------------------------------------------------- */
 
 static void record_limit(tf_kin *k, double from_deg, double to_deg, double reached)

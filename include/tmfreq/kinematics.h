@@ -53,6 +53,15 @@ size_t tf_kin_mobility(const tf_kin *k);
  * and the crank angle constraint independent of the others). */
 int tf_kin_angle_determines(const tf_kin *k);
 
+/* Conditioning of the current configuration: smallest / largest singular
+ * value of the scaled, crank-driven position Jacobian there (the solution
+ * of the last tf_kin_at / tf_kin_step).  Near a dead-centre (limit)
+ * position it falls like the square root of the distance to it, rad
+ * (four-bar of cases/extreme/deadcentre_limit.csv: 1.2e-3 at 1e-6 rad);
+ * 1 without a drive or when the crank angle does not determine the
+ * configuration. */
+double tf_kin_condition(const tf_kin *k);
+
 /* Crank angle of the reference configuration, deg (0 without a drive). */
 double tf_kin_reference_angle(const tf_kin *k);
 

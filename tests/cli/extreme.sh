@@ -154,4 +154,26 @@ if [ "$rc" -eq 0 ] && [ "$got" = "$want" ]; then
 else
     bad "extreme deadcentre_limit: sweep FROM with 20 digits = the angle record" "exit $rc: got $got, want $want"
 fi
+
+# A configuration at a dead centre is said to be one (a warning on stderr,
+# exit 0); 1e-6 rad away, where every mode holds 13 digits, nothing is said;
+# nor anywhere on the bundled four-bar's full turn.
+run "$TMFREQ" freq "$cases/deadcentre_exact.csv"
+if [ "$rc" -eq 0 ] && grep -q "warning: crank angle 127.5256578 deg: the configuration is at or near a dead centre" "$err"; then
+    ok "extreme deadcentre_exact: dead-centre warning"
+else
+    bad "extreme deadcentre_exact: dead-centre warning" "exit $rc: $(tr '\n' ' ' < "$err")"
+fi
+run "$TMFREQ" freq "$f"
+if [ "$rc" -eq 0 ] && ! grep -q "dead centre" "$err"; then
+    ok "extreme deadcentre_limit: no dead-centre warning"
+else
+    bad "extreme deadcentre_limit: no dead-centre warning" "exit $rc: $(tr '\n' ' ' < "$err")"
+fi
+run "$TMFREQ" sweep "$here/../../cases/fourbar.csv" --modes 1 --from 0 --to 359 --step 1
+if [ "$rc" -eq 0 ] && ! grep -q "dead centre" "$err"; then
+    ok "extreme fourbar sweep: no dead-centre warning"
+else
+    bad "extreme fourbar sweep: no dead-centre warning" "exit $rc: $(tr '\n' ' ' < "$err")"
+fi
 summary
