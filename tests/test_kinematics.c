@@ -133,14 +133,6 @@ static void assert_near(double got, long double want)
         fprintf(stderr, "near limit: %.3g m off\n", (double)fabsl((long double)got - want));
 }
 
-/* 1 when long double arithmetic is wider than double here (not under
- * valgrind, which computes x87 long doubles in double precision). */
-static int long_double_is_wider(void)
-{
-    volatile long double one = 1.0L, x = one + LDBL_EPSILON;
-    return LDBL_MANT_DIG > DBL_MANT_DIG && x != one;
-}
-
 static void test_kin_near_a_limit_uses_every_digit_of_the_case(void **state)
 {
     static const char fourbar[] =
@@ -172,7 +164,7 @@ static void test_kin_near_a_limit_uses_every_digit_of_the_case(void **state)
     tf_diag d;
     (void)state;
 
-    if (!long_double_is_wider()) {
+    if (!tf_long_double_is_wider()) {
         print_message("long double arithmetic is not wider than double here: skipped\n");
         skip();
     }

@@ -2,6 +2,7 @@
 #ifndef TMFREQ_TESTUTIL_H
 #define TMFREQ_TESTUTIL_H
 
+#include <float.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -12,6 +13,14 @@
 /* |actual - expected| <= atol + rtol*|expected|, else fail with both values. */
 #define assert_close(actual, expected, rtol, atol) \
     tf_assert_close_((actual), (expected), (rtol), (atol), #actual, __FILE__, __LINE__)
+
+/* 1 when long double arithmetic is wider than double here (not under
+ * valgrind, which computes x87 long doubles in double precision). */
+static inline int tf_long_double_is_wider(void)
+{
+    volatile long double one = 1.0L, x = one + LDBL_EPSILON;
+    return LDBL_MANT_DIG > DBL_MANT_DIG && x != one;
+}
 
 static inline void tf_assert_close_(double a, double e, double rtol, double atol,
                                     const char *what, const char *file, int line)
