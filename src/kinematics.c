@@ -93,6 +93,15 @@
 /* A failed step at a configuration whose crank-driven Jacobian has
  * smin/smax below this is a dead-centre limit; above it, a numerical failure. */
 #define KIN_LIMIT_COND 1e-2
+/* At a configuration whose crank-driven Jacobian has smin/smax below this
+ * (at or next to a change point of a parallelogram, where two assembly
+ * branches cross, or a dead centre) the computed tangent is not to be
+ * trusted: Newton converges only linearly at a singular point, so the
+ * solution found sits up to ~sqrt(tolerance) (1e-8) off it, where the
+ * tangent of the nearby solution curves turns wildly.  The continuation
+ * keeps the incoming tangent there (the next step then stays on the same
+ * branch) and skips the reversal test. */
+#define KIN_SING_COND 1e-6
 /* Two crank angles closer than this are the same angle, deg. */
 #define KIN_ANGLE_EQ_DEG 1e-9
 /* A request further than this beyond a known limit fails without a search, deg. */
@@ -676,15 +685,19 @@ static kin_outcome kin_continue(tf_kin *k, double *P, double *tan, double *cond,
                 t0 += tan[j] * tan[j];
                 t1 += k->tantry[j] * k->tantry[j];
             }
+            /* a tangent computed at a singular point means nothing: no
+             * reversal test against it */
             ok = turn <= KIN_MAX_TURN && corr <= KIN_PRED_FRAC * move + 1e-12 * k->Lmax
-                 && tt > KIN_TAN_COS * sqrt(t0 * t1);
+                 && (cond_try < KIN_SING_COND || *cond < KIN_SING_COND || tt > KIN_TAN_COS * sqrt(t0 * t1));
         }
         if (!ok) {
             h *= 0.5;
             continue;
         }
         memcpy(P, k->Ptry, n2 * sizeof *P);
-        memcpy(tan, k->tantry, k->nvar * sizeof *tan);
+        /* at a singular point (a change point, where two branches cross) keep
+         * the incoming tangent: the next step continues the same branch */
+        if (cond_try >= KIN_SING_COND) memcpy(tan, k->tantry, k->nvar * sizeof *tan);
         *cond = cond_try;
         theta = th;
         *reached_deg = theta;

@@ -202,6 +202,79 @@ static void test_kin_near_a_limit_uses_every_digit_of_the_case(void **state)
     tf_model_free(m);
 }
 
+/* ---- change points: a parallelogram keeps its branch ---------------------- */
+
+/* A parallelogram four-bar (crank = rocker = 0.1 m, coupler = ground = 0.3 m)
+ * has change points at crank angles 0 and 180 deg: all links collinear, where
+ * the parallelogram and the antiparallelogram branches cross and the
+ * Jacobian is singular.  Stepping through them, by 1 deg and landing on
+ * them, over two turns, B - A must stay (0.3, 0) (the parallelogram) up to
+ * the position's uncertainty at the change point itself (Newton converges
+ * linearly there: about sqrt(1e-16) = 1e-8, measured 6e-9); assembled
+ * crossed (antiparallelogram), it must stay crossed: B on the circle
+ * intersection that is not A + (0.3, 0), in closed form. */
+static void test_kin_parallelogram_keeps_its_branch_through_change_points(void **state)
+{
+    static const char para[] =
+        "material, steel, 2.06e11, 7800\n"
+        "section, rod, 1.0e-4, 8.33e-10\n"
+        "joint, O2, 0.0, 0.0\n"
+        "joint, A, 0.07071067811865475, 0.07071067811865475\n"
+        "joint, B, %s\n"
+        "joint, O4, 0.3, 0.0\n"
+        "ground, O2, O4\n"
+        "link, crank, O2, A, steel, rod\n"
+        "link, coupler, A, B, steel, rod\n"
+        "link, rocker, O4, B, steel, rod\n"
+        "drive, crank, O2\n";
+    /* B of the parallelogram, and of the antiparallelogram at 45 deg */
+    static const char *Bs[2] = { "0.37071067811865475, 0.07071067811865475",
+                                 "0.3186034560926086, -0.09825432011576075" };
+    char text[1024];
+    int crossed, deg;
+    (void)state;
+    for (crossed = 0; crossed < 2; ++crossed) {
+        tf_model *m;
+        tf_kin *k;
+        tf_config *c;
+        tf_diag d;
+        size_t A, B;
+        snprintf(text, sizeof text, para, Bs[crossed]);
+        m = parse(text);
+        k = tf_kin_alloc(m);
+        c = tf_config_alloc(m);
+        assert_true(k && c);
+        assert_true(tf_kin_angle_determines(k));
+        A = J(m, "A");
+        B = J(m, "B");
+        for (deg = 0; deg <= 720; ++deg) {
+            double t = deg * DEG, ax = 0.1 * cos(t), ay = 0.1 * sin(t), bx, by;
+            assert_int_equal(deg == 0 ? tf_kin_at(k, 0.0L, c, &d) : tf_kin_step(k, (long double)deg, c, &d),
+                             TF_OK);
+            if (!crossed) {
+                bx = ax + 0.3;
+                by = ay;
+            } else {
+                /* circle(A, 0.3) and circle(O4, 0.1): the point other than A + (0.3, 0) */
+                double ex = 0.3 - ax, ey = -ay, e = hypot(ex, ey), ux = ex / e, uy = ey / e;
+                double x = (0.09 - 0.01 + e * e) / (2 * e), h = sqrt(fmax(0.09 - x * x, 0.0));
+                double b1x = ax + x * ux - h * uy, b1y = ay + x * uy + h * ux;
+                double b2x = ax + x * ux + h * uy, b2y = ay + x * uy - h * ux;
+                int first = hypot(b1x - ax - 0.3, b1y - ay) > hypot(b2x - ax - 0.3, b2y - ay);
+                bx = first ? b1x : b2x;
+                by = first ? b1y : b2y;
+            }
+            if (!(hypot(c->x[B] - bx, c->y[B] - by) < 1e-7))
+                fail_msg("%s at %d deg: B = (%.12g, %.12g), want (%.12g, %.12g)",
+                         crossed ? "antiparallelogram" : "parallelogram", deg, c->x[B], c->y[B], bx, by);
+            assert_close(c->x[A], ax, 0.0, 1e-13);
+        }
+        tf_config_free(c);
+        tf_kin_free(k);
+        tf_model_free(m);
+    }
+}
+
 /* ---- slider-crank closed form -------------------------------------------- */
 
 static void test_kin_slider_crank_matches_closed_form(void **state)
@@ -842,6 +915,7 @@ int main(void)
         cmocka_unit_test(test_kin_fourbar_matches_freudenstein_on_one_branch),
         cmocka_unit_test(test_kin_slider_crank_matches_closed_form),
         cmocka_unit_test(test_kin_near_a_limit_uses_every_digit_of_the_case),
+        cmocka_unit_test(test_kin_parallelogram_keeps_its_branch_through_change_points),
         cmocka_unit_test(test_kin_every_bundled_linkage_closes_over_a_full_sweep),
         cmocka_unit_test(test_kin_bundled_sweep_records_are_reachable),
         cmocka_unit_test(test_kin_structures_stay_in_their_reference_configuration),

@@ -127,4 +127,48 @@ if [ "$rc" -eq 0 ] && [ "$(wc -l <"$out")" -eq 3 ]; then ok "five-bar reference"
 run "$TMFREQ" freq "$tmpd/fivebar.csv" --angle 80
 if [ "$rc" -eq 2 ] && grep -q 'fivebar.csv:[0-9]*: the crank angle does not determine the configuration (mobility 2)' "$err" && [ ! -s "$out" ]; then ok "five-bar other angle is a case error"; else bad "five-bar --angle" "exit $rc: $(head -c 300 "$err")"; fi
 
+# a parallelogram four-bar through its change points (0 and 180 deg: all links
+# collinear, where it could fold into an antiparallelogram): the sweep keeps
+# the parallelogram, whose frequencies repeat at -t, 180-t and 180+t (mirror
+# images of the same structure), and at a change point it reports the extra
+# zero-frequency mode and the dead-centre warning
+cat >"$tmpd/para.csv" <<'EOF'
+title, Parallelogram four-bar
+material, steel, 2.06e11, 7800
+section, rod, 1.0e-4, 8.33e-10
+joint, O2, 0.0, 0.0
+joint, A, 0.07071067811865475, 0.07071067811865475
+joint, B, 0.37071067811865475, 0.07071067811865475
+joint, O4, 0.3, 0.0
+ground, O2, O4
+link, crank, O2, A, steel, rod
+link, coupler, A, B, steel, rod
+link, rocker, O4, B, steel, rod
+drive, crank, O2
+EOF
+run "$TMFREQ" sweep "$tmpd/para.csv" --from -30 --to 390 --step 1 --modes 2
+if [ "$rc" -eq 0 ]; then
+    why=$(awk -F, 'NR > 1 { a = $1 % 360; if (a < 0) a += 360; f[a] = $2; g[a] = $3 }
+        END {
+            for (a in f) {
+                split((360 - a) % 360 " " (540 - a) % 360 " " (a + 180) % 360, b, " ")
+                for (i = 1; i <= 3; i++) {
+                    if (!(b[i] in f)) continue
+                    d = f[a] - f[b[i]]; if (d < 0) d = -d
+                    e = g[a] - g[b[i]]; if (e < 0) e = -e
+                    if ((d > 1e-9 * f[a] || e > 1e-9 * g[a]) && !w) w = sprintf("%g deg: %s, %s; %g deg: %s, %s", a, f[a], g[a], b[i], f[b[i]], g[b[i]])
+                }
+            }
+            print w
+        }' "$out")
+    if [ -z "$why" ]; then ok "parallelogram keeps its branch through change points"; else bad "parallelogram keeps its branch" "$why"; fi
+    if grep -q "note: 1 zero-frequency mode" "$err" && grep -q "dead centre" "$err"; then
+        ok "parallelogram change point: zero-frequency mode and warning"
+    else
+        bad "parallelogram change point: zero-frequency mode and warning" "$(head -c 300 "$err")"
+    fi
+else
+    bad "parallelogram sweep" "exit $rc: $(head -c 300 "$err")"
+fi
+
 summary
