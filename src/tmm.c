@@ -70,6 +70,10 @@ struct tf_tmm {
     size_t svld;
     double basis_om;    /* the plan_max T was made for (mass weights)            */
     int has_mass;       /* some joint has a lumped mass: T depends on the plan   */
+    int basis_stale;    /* has_mass and a new configuration: T is made at the
+                           next tf_tmm_plan, so that it does not depend on the
+                           plan of an earlier configuration (a sweep's output
+                           must not depend on which angles a thread did before) */
     double *lke;        /* per condensed link: its elongation stiffness (tf_tmm_eval) */
 };
 
@@ -247,7 +251,10 @@ void tf_tmm_set_config(tf_tmm *w, const tf_config *c)
         end_map_joint(&w->lk[l], 0, &w->emap[l][0]);
         end_map_joint(&w->lk[l], 1, &w->emap[l][1]);
     }
-    translation_basis(w);
+    if (w->has_mass)
+        w->basis_stale = 1; /* made at the next plan, from this configuration's own plan */
+    else
+        translation_basis(w);
 }
 
 /* ---- stiff/soft basis of the joint translations ---------------------------- *
@@ -394,6 +401,15 @@ static void translation_basis(tf_tmm *w)
 
 double tf_tmm_time_scale(const tf_tmm *w) { return w->t0; }
 size_t tf_tmm_joint_dofs(const tf_tmm *w) { return w->ndof; }
+/* An evaluation with no plan since tf_tmm_set_config: the basis for the
+ * plan in force. */
+static void basis_fresh(tf_tmm *w)
+{
+    if (!w->basis_stale) return;
+    translation_basis(w);
+    w->basis_stale = 0;
+}
+
 double tf_tmm_plan_max(const tf_tmm *w) { return w->plan_max / w->t0; }
 
 size_t tf_tmm_total_dofs(const tf_tmm *w) { return w->ntot; }
@@ -433,8 +449,9 @@ void tf_tmm_plan(tf_tmm *w, double omega_max)
     w->nomem = 0;
     /* the basis weighs the joint masses at omega_max^2: remake it when the
      * plan moves far (within a plan T stays fixed) */
-    if (w->has_mass && w->T && !(om <= 16 * w->basis_om && om >= w->basis_om / 16))
+    if (w->has_mass && w->T && (w->basis_stale || !(om <= 16 * w->basis_om && om >= w->basis_om / 16)))
         translation_basis(w);
+    w->basis_stale = 0;
     if (n > w->cap || !w->K) {
         size_t c = n > 2 * w->cap ? n : 2 * w->cap;
         if (c < 8) c = 8;
@@ -1060,6 +1077,7 @@ tf_status tf_tmm_eval(tf_tmm *w, double omega, size_t *count, int *sign, double 
     if (w->nomem) return TF_ERR_NOMEM;
     if (!(om >= 0) || om > w->plan_max * (1 + 1e-12))
         return TF_ERR_INTERNAL;
+    basis_fresh(w);
     size_t n = 0, j0 = 0;
     pivacc acc = { 0, 1, 1.0, 0 };
     tf_status ast = assemble_condensed(w, om, &j0, &n, &acc);
@@ -1090,6 +1108,7 @@ tf_status tf_tmm_mode(tf_tmm *w, double omega)
     if (w->nomem) return TF_ERR_NOMEM;
     double om = omega * w->t0;
     if (!(om > 0) || om > w->plan_max * (1 + 1e-12)) return TF_ERR_INTERNAL;
+    basis_fresh(w);
     size_t n = w->ntot;
     if (w->modecap < n) {
         double *p = realloc(w->mode, n * sizeof *p);

@@ -488,6 +488,73 @@ static void test_tmm_agrees_with_fem_on_a_branched_linkage(void **state)
     tf_model_free(m);
 }
 
+/* A configuration's frequencies must not depend on what the solver did
+ * before (the chunks of a parallel sweep go to whichever thread is free):
+ * the same configuration, solved fresh and after other solves (another
+ * angle, whose plan differs by less than the factor 16 at which the basis
+ * is remade anyway; and mode 30 elsewhere, a much higher plan), bit for bit.  The case
+ * has joint masses, so the stiff/soft translation basis weighs them at the
+ * plan's top frequency (found by a random differential test: the sweep's
+ * last digits changed with the thread schedule). */
+static void test_tmm_result_does_not_depend_on_the_previous_solve(void **state)
+{
+    static const char text[] =
+        "material, m0, 69787157580.36311, 2720.136414979415\n"
+        "section, s0, 2.6185002679318e-05, 2.374874221981829e-11, 0.8333333333333334\n"
+        "section, s1, 6.4679335538771e-05, 1.3519595725510373e-09\n"
+        "section, s2, 0.00020419774052835525, 3.0292461238987274e-09\n"
+        "section, s3, 2.250424359636746e-05, 1.6878182697275595e-11, 0.8333333333333334\n"
+        "joint, O2, 0.6312533088982528, -0.7128554097687991\n"
+        "joint, A, 0.6831176087913705, -0.5675772918700579, 0.018850866817607677\n"
+        "joint, B, 0.59524591885652, -1.0261138625823112\n"
+        "joint, O4, 1.029585315506593, -1.0457196969448823\n"
+        "joint, C, 0.34961401844239504, -1.1052551784268847, 0.0, 0.0007394646942901477\n"
+        "ground, O2, O4\n"
+        "link, crank, O2, A, m0, s0, fixed, pin\n"
+        "link, coupler, A, B, m0, s1, pin, fixed\n"
+        "link, rocker, B, O4, m0, s2, pin, pin\n"
+        "link, arm, B, C, m0, s3, fixed, fixed\n"
+        "drive, crank, O2\n";
+    enum { N = 4, MODE = 30, NPTS = 3 };
+    (void)state;
+    tf_model *m = read_case(text);
+    tf_kin *k = tf_kin_alloc(m);
+    tf_config *c16 = tf_config_alloc(m), *c200 = tf_config_alloc(m);
+    tf_diag d;
+    assert_true(k && c16 && c200);
+    assert_int_equal(tf_kin_at(k, 16.0L, c16, &d), TF_OK);
+    assert_int_equal(tf_kin_at(k, 200.0L, c200, &d), TF_OK);
+    tf_solver_opts o = { TF_METHOD_TMM, N, 0.0, 1e-10, 0 };
+    tf_solver *fresh = tf_solver_alloc(m, &o), *used = tf_solver_alloc(m, &o);
+    tf_shape_point *pts = calloc(m->nlink * NPTS, sizeof *pts);
+    assert_true(fresh && used && pts);
+    double f1[N], f2[N], f3[N], fs;
+    size_t n1 = 0, n2 = 0, nz = 0;
+    assert_int_equal(tf_solver_run(fresh, c16, NULL, 0, f1, N, &n1, &nz, &d), TF_OK);
+    assert_int_equal(n1, N);
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass == 0) /* another angle */
+            assert_int_equal(tf_solver_run(used, c200, NULL, 0, f3, N, &n2, &nz, &d), TF_OK);
+        else { /* mode 30 elsewhere: the solver's last plan is far above mode 4's */
+            assert_int_equal(tf_solver_shape(used, c200, MODE, NPTS, pts, &fs, &d), TF_OK);
+            assert_true(fs > 16 * f1[N - 1]);
+        }
+        assert_int_equal(tf_solver_run(used, c16, NULL, 0, f2, N, &n2, &nz, &d), TF_OK);
+        assert_int_equal(n2, N);
+        for (size_t i = 0; i < N; i++)
+            if (memcmp(&f1[i], &f2[i], sizeof f1[i]) != 0)
+                fail_msg("pass %d, mode %zu: %.17g fresh, %.17g after another solve", pass, i + 1, f1[i],
+                         f2[i]);
+    }
+    free(pts);
+    tf_config_free(c200);
+    tf_config_free(c16);
+    tf_solver_free(used);
+    tf_solver_free(fresh);
+    tf_kin_free(k);
+    tf_model_free(m);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -504,6 +571,7 @@ int main(void)
         cmocka_unit_test(test_tmm_determinant_changes_sign_at_simple_roots),
         cmocka_unit_test(test_tmm_free_free_beam_has_three_zero_modes_and_closed_form),
         cmocka_unit_test(test_tmm_agrees_with_fem_on_a_branched_linkage),
+        cmocka_unit_test(test_tmm_result_does_not_depend_on_the_previous_solve),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
