@@ -330,15 +330,25 @@ static void note_zero(run_ctx *r, size_t nzero)
     r->last_nzero = nzero;
 }
 
+/* "crank angle A deg" and sep, or "" for a structure (no drive): the
+ * prefix of messages about one configuration. */
+static const char *at_angle(const tf_model *m, double angle, const char *sep, char *buf, size_t n)
+{
+    if (!m->drive.present) return "";
+    snprintf(buf, n, "crank angle %.10g deg%s", angle, sep);
+    return buf;
+}
+
 /* Warn (once per run) when a finite element solve was dominated by roundoff. */
 static void note_roundoff(run_ctx *r, double q, double angle)
 {
     if (q > TF_FEM_ROUNDOFF_WARN && !r->roundoff_warned) {
+        char b[64];
         fprintf(stderr,
-                "%s: warning: crank angle %.10g deg: fem: the dense eigensolver's roundoff is %.3g times "
+                "%s: warning: %sfem: the dense eigensolver's roundoff is %.3g times "
                 "the lowest mode's eigenvalue (a mesh too fine or too graded for --elements %zu): "
                 "the finite element frequencies may be wrong; use fewer elements\n",
-                r->o->shown, angle, q, r->o->elements);
+                r->o->shown, at_angle(r->m, angle, ": ", b, sizeof b), q, r->o->elements);
         r->roundoff_warned = 1;
     }
 }
@@ -382,8 +392,9 @@ static int solve_here(run_ctx *r, tf_solver *s, double *out, size_t *n, int use_
             return EXIT_USAGE;
         }
         if (st == TF_ERR_USAGE || st == TF_ERR_NUMERIC) st = TF_ERR_NUMERIC;
-        fprintf(stderr, "%s: %s: crank angle %.10g deg: method %s: %s\n", prog, r->o->shown,
-                r->cfg->crank_deg, meth, d.msg);
+        char b[64];
+        fprintf(stderr, "%s: %s: %smethod %s: %s\n", prog, r->o->shown,
+                at_angle(r->m, r->cfg->crank_deg, ": ", b, sizeof b), meth, d.msg);
         return exit_of(st);
     }
     note_zero(r, nz);
@@ -615,8 +626,9 @@ static int sweep_fail(const run_ctx *r, const angle_result *ar)
         return EXIT_USAGE;
     }
     if (st == TF_ERR_USAGE || st == TF_ERR_NUMERIC) st = TF_ERR_NUMERIC;
-    fprintf(stderr, "%s: %s: crank angle %.10g deg: method %s: %s\n", prog, r->o->shown,
-            r->cfg->crank_deg, meth, ar->d.msg);
+    char b[64];
+    fprintf(stderr, "%s: %s: %smethod %s: %s\n", prog, r->o->shown,
+            at_angle(r->m, r->cfg->crank_deg, ": ", b, sizeof b), meth, ar->d.msg);
     return exit_of(st);
 }
 
@@ -773,17 +785,20 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
                      * fine or too graded) */
                     double below = (f[j] - f2[j]) / f[j];
                     if (below > 10 * o->tol && below > 1e-8) {
+                        char b[64];
                         if (nbelow++ == 0)
                             fprintf(stderr,
-                                    "%s: warning: crank angle %.10g deg, mode %zu: fem is %.3g below tmm; "
+                                    "%s: warning: %smode %zu: fem is %.3g below tmm; "
                                     "consistent-mass elements converge from above, so the finite element "
                                     "eigenproblem is corrupted by roundoff (try fewer --elements)\n",
-                                    o->shown, a, j + 1, below);
+                                    o->shown, at_angle(m, a, ", ", b, sizeof b), j + 1, below);
                     }
                 }
-                if (ar->n != ar->n2)
-                    fprintf(stderr, "%s: crank angle %.10g deg: tmm found %zu and fem %zu frequencies\n",
-                            o->shown, a, ar->n, ar->n2);
+                if (ar->n != ar->n2) {
+                    char b[64];
+                    fprintf(stderr, "%s: %stmm found %zu and fem %zu frequencies\n", o->shown,
+                            at_angle(m, a, ": ", b, sizeof b), ar->n, ar->n2);
+                }
             } else if (!collect) {
                 print_num(a);
                 for (size_t j = 0; j < ar->n; j++) {
@@ -866,8 +881,10 @@ static int cmd_shape(const opts *o, const tf_model *m)
         double f = 0;
         tf_status st = tf_solver_shape(r.sol, r.cfg, o->mode, SHAPE_POINTS, pts, &f, &d);
         if (st != TF_OK) {
-            fprintf(stderr, "%s: %s: crank angle %.10g deg: method %s: %s\n", prog, o->shown,
-                    r.cfg->crank_deg, o->method == TF_METHOD_FEM ? "fem" : "tmm", d.msg);
+            char b[64];
+            fprintf(stderr, "%s: %s: %smethod %s: %s\n", prog, o->shown,
+                    at_angle(m, r.cfg->crank_deg, ": ", b, sizeof b), o->method == TF_METHOD_FEM ? "fem" : "tmm",
+                    d.msg);
             rc = exit_of(st == TF_ERR_USAGE ? TF_ERR_USAGE : TF_ERR_NUMERIC);
         } else {
             fprintf(stderr, "%s: mode %zu: %.12g Hz\n", o->shown, o->mode, f);

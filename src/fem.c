@@ -925,11 +925,15 @@ static double pair_residual(const fem_sys *s, size_t p, const double *V, const d
 }
 
 /* Keep candidate (th, W) for the cluster (lam, V) when its residual is below
- * *best and every value stays within tolmove of the dense solver's lam0. */
+ * *best, or at the roundoff level tolmove (two residuals there differ by
+ * chance, and the candidate's values, from the strain-energy form, are the
+ * better ones: a free body's rigid modes come out at eps^2 lambda_max
+ * instead of the dense solver's eps lambda_max), and every value stays
+ * within tolmove of the dense solver's lam0. */
 static int accept(const fem_sys *s, size_t p, double res, double *best, const double *th,
                   const double *W, const double *lam0, double tolmove, double *lam, double *V)
 {
-    if (!(res >= 0) || !(res < *best))
+    if (!(res >= 0) || !(res < *best || res <= tolmove))
         return 0;
     for (size_t j = 0; j < p; j++)
         if (!(fabs(th[j] - lam0[j]) <= tolmove))

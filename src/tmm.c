@@ -56,7 +56,9 @@ struct tf_tmm {
     int *lcond, (*lpsi)[2];
     long *rotslot;
     size_t *lbase;
-    int *rotpin;        /* rotation entry is a pinned end (one end, no inertia, no spring) */
+    int *rotpin;        /* rotation entry is free: one end, no inertia, no spring (a
+                           pin; also a zero-stiffness drive without flywheel, or a
+                           lone fixed end at a free joint) */
     endmap (*emap)[2];  /* per link, its two end maps in the current configuration */
     /* stiff/soft basis of the joint translations (translation_basis, at
      * tf_tmm_set_config and when the plan moves far): T orthogonal (ntrans^2,
@@ -226,8 +228,7 @@ tf_tmm *tf_tmm_alloc(const tf_model *m)
             goto fail;
     }
     for (size_t r = 0; r < m->nrot; r++)
-        w->rotpin[r] = m->rot[r].kind == TF_ROT_PIN && m->rot[r].nends == 1 &&
-                       m->rot[r].inertia == 0 && m->rot[r].kt == 0;
+        w->rotpin[r] = m->rot[r].nends == 1 && m->rot[r].inertia == 0 && m->rot[r].kt == 0;
     for (size_t l = 0; l < m->nlink; l++) { /* until tf_tmm_set_config: along +x */
         w->lk[l].c = 1.0;
         w->lk[l].s = 0.0;

@@ -461,6 +461,43 @@ static void test_fem_free_free_beam_has_three_zero_modes_then_closed_form(void *
     unload(&f);
 }
 
+/* The same on every mesh from 2 to 70 elements, for another free bar (a
+ * random differential test found meshes where the rigid modes' refinement
+ * was rejected by chance and the solve failed with "fewer zero modes than
+ * expected": 13, 20, 32, 41, 70 elements of this bar). */
+static void test_fem_free_free_bar_solves_on_every_mesh(void **state)
+{
+    static const char text[] =
+        "material, steel, 2.06e11, 7800\n"
+        "section, flat, 2.4e-4, 1.28e-9\n"
+        "joint, A, 0, 0\n"
+        "joint, B, 0.5, 0\n"
+        "link, bar, A, B, steel, flat\n";
+    static const double bl[3] = {4.730040744862704, 7.853204624095838, 10.995607838001671};
+    tf_model *m = NULL;
+    tf_diag d;
+    (void)state;
+    assert_int_equal(tf_case_read_string(text, &m, &d), TF_OK);
+    tf_config *c = tf_config_alloc(m);
+    assert_non_null(c);
+    tf_config_reference(m, c);
+    for (size_t nel = 2; nel <= 70; nel++) {
+        tf_fem_opts o = {.nel = nel, .nmodes = 3, .nzero = 3};
+        tf_fem_result r;
+        memset(&r, 0, sizeof r);
+        if (tf_fem_solve(m, c, &o, &r, &d) != TF_OK) fail_msg("%zu elements: %s", nel, d.msg);
+        double ex[3], tol[3];
+        for (int i = 0; i < 3; i++) {
+            ex[i] = hz(eb_omega(bl[i], 0.5, 2.06e11, 1.28e-9, 7800, 2.4e-4));
+            tol[i] = eb_tol(bl[i], nel);
+        }
+        check_from_above(&r, ex, tol, 3);
+        tf_fem_result_clear(&r);
+    }
+    tf_config_free(c);
+    tf_model_free(m);
+}
+
 /* Timoshenko simply supported beam, w = W sin(k x), psi = P cos(k x),
  * k = n pi/L:  (mu w^2 - kGA k^2)(rhoI w^2 - EI k^2 - kGA) = (kGA k)^2,
  * the lower root in w^2. */
@@ -991,6 +1028,7 @@ int main(void)
         cmocka_unit_test(test_fem_cantilever_with_tip_mass_and_rotary_inertia_matches_frequency_equation),
         cmocka_unit_test(test_fem_cantilever_axial_modes_match_fixed_free_rod),
         cmocka_unit_test(test_fem_free_free_beam_has_three_zero_modes_then_closed_form),
+        cmocka_unit_test(test_fem_free_free_bar_solves_on_every_mesh),
         cmocka_unit_test(test_fem_timoshenko_simply_supported_beam_matches_exact),
         cmocka_unit_test(test_fem_nested_refinement_lowers_every_frequency_monotonically),
         cmocka_unit_test(test_fem_cantilever_bending_error_falls_like_h4),

@@ -555,6 +555,52 @@ static void test_tmm_result_does_not_depend_on_the_previous_solve(void **state)
     tf_model_free(m);
 }
 
+/* A slider-crank with a free crank (drive stiffness 0) held by a 1000 N/m
+ * spring on the slider, 0.1 deg from its toggle: its mechanism mode (0.043
+ * Hz) has a stiffness 1e-12 of the links' axial ones.  A zero-stiffness
+ * drive without a flywheel is a pin, so the crank gets the pinned-pinned
+ * closed form of the stiff/soft basis (it did not: 1.4e-7 off, found by a
+ * random differential test).  Reference: the FEM at 16 elements; its 8, 16
+ * and 32 element meshes agree on this mode to 2e-11 (its bending strain is
+ * tiny), so 1e-9 is the TMM's error, not the FEM's. */
+static void test_tmm_free_drive_spring_held_mechanism_mode(void **state)
+{
+    static const char text[] =
+        "material, steel, 2.06e11, 7800\n"
+        "section, rod, 1.0e-4, 8.33e-10\n"
+        "joint, O2, 0.0, 0.0\n"
+        "joint, A, 0.05, 0.0\n"
+        "joint, B, 0.25, 0, 0.35\n"
+        "ground, O2\n"
+        "slider, B, 0\n"
+        "spring, B, 1000, 1000\n"
+        "link, crank, O2, A, steel, rod\n"
+        "link, rod, A, B, steel, rod\n"
+        "drive, crank, O2, 0\n";
+    (void)state;
+    tf_model *m = read_case(text);
+    tf_kin *k = tf_kin_alloc(m);
+    tf_config *c = tf_config_alloc(m);
+    tf_diag d;
+    assert_true(k && c);
+    assert_int_equal(tf_kin_at(k, 0.1L, c, &d), TF_OK);
+    double ft[2], ff[2];
+    size_t n = 0, nz = 0;
+    tf_solver_opts ot = { TF_METHOD_TMM, 2, 0.0, 1e-12, 0 }, of = { TF_METHOD_FEM, 2, 0.0, 0, 16 };
+    tf_solver *st = tf_solver_alloc(m, &ot), *sf = tf_solver_alloc(m, &of);
+    assert_true(st && sf);
+    assert_int_equal(tf_solver_run(st, c, NULL, 0, ft, 2, &n, &nz, &d), TF_OK);
+    assert_int_equal(nz, 0);
+    assert_int_equal(tf_solver_run(sf, c, NULL, 0, ff, 2, &n, &nz, &d), TF_OK);
+    assert_true(ft[0] > 0.043 && ft[0] < 0.044);
+    assert_close(ft[0], ff[0], 1e-9, 0);
+    tf_solver_free(st);
+    tf_solver_free(sf);
+    tf_config_free(c);
+    tf_kin_free(k);
+    tf_model_free(m);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -572,6 +618,7 @@ int main(void)
         cmocka_unit_test(test_tmm_free_free_beam_has_three_zero_modes_and_closed_form),
         cmocka_unit_test(test_tmm_agrees_with_fem_on_a_branched_linkage),
         cmocka_unit_test(test_tmm_result_does_not_depend_on_the_previous_solve),
+        cmocka_unit_test(test_tmm_free_drive_spring_held_mechanism_mode),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
