@@ -41,7 +41,7 @@ TESTBIN  := $(TESTSRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libtmfreq.a
 BIN      := $(BUILD)/tmfreq
 
-.PHONY: all test quick suite asan demo bench lint clean install deps valgrind
+.PHONY: all test quick suite asan demo bench lint clean install deps valgrind valgrind-cli
 all: $(BIN)
 
 $(BUILD)/obj/%.o: src/%.c | $(BUILD)/obj
@@ -81,6 +81,10 @@ asan: deps
 
 valgrind: $(BIN) $(TESTBIN)
 	@VALGRIND="valgrind -q --error-exitcode=99 --leak-check=full" sh tests/run.sh $(BUILD)
+
+# the input-handling and command tests with the binary under valgrind (~7 min)
+valgrind-cli: $(BIN)
+	@sh tests/valgrind-cli.sh $(BUILD)
 
 demo: deps
 	@$(MAKE) --no-print-directory all
