@@ -12,6 +12,13 @@
 #define TF_ROOTS_BRENT_ITERS 200
 #define TF_ROOTS_DELTA 1.0          /* Brent's step test, relative to tol (see below) */
 #define TF_ROOTS_GROW 2.0          /* factor of the upper-bound search */
+/* Brent only on an interval with b <= TF_ROOTS_BRENT_SPAN * a: wider ones
+ * are split first (by the count, at the geometric mean), so that a root is
+ * refined under a plan near its own frequency.  The frequency function's
+ * rounding depends on its plan (the engine's stiff/soft basis weighs joint
+ * masses at the plan's top frequency): a 0.11 Hz mode refined under a 52 Hz
+ * plan, where a sweep's prediction had missed it, came out 7.5e-9 off. */
+#define TF_ROOTS_BRENT_SPAN 2.0
 #define TF_ROOTS_MAX_GROW 400
 
 typedef struct {
@@ -179,7 +186,7 @@ static int solve(search *s, const point *a, const point *b, int depth)
         s->st.nbisect_only++;
         return 1;
     }
-    if (k == 1 && a->om > 0) {
+    if (k == 1 && a->om > 0 && b->om <= TF_ROOTS_BRENT_SPAN * a->om) {
         double r;
         int rc = refine_brent(s, a, b, &r);
         if (rc < 0) return 0;
@@ -190,7 +197,8 @@ static int solve(search *s, const point *a, const point *b, int depth)
         }
     }
     point m;
-    if (!eval_point(s, 0.5 * (a->om + b->om), &m)) return 0;
+    double mid = a->om > 0 && b->om > TF_ROOTS_BRENT_SPAN * a->om ? sqrt(a->om * b->om) : 0.5 * (a->om + b->om);
+    if (!eval_point(s, mid, &m)) return 0;
     if (m.n < a->n || m.n > b->n) {
         s->err = tf_diag_set(s->d, TF_ERR_NUMERIC, 0,
                              "root count not monotone near omega = %.6g rad/s (%ld, %ld, %ld)",

@@ -136,6 +136,53 @@ static void test_roots_uses_guesses_and_still_certifies(void **state)
     for (size_t i = 0; i < 3; i++) assert_close(out[i], r[i], 1e-12, 0);
 }
 
+/* A predicted root missed (a sweep's guess 2 % below a soft mode, outside
+ * its bracket; the next root 470 times above it, so the root lies in the
+ * gap between the two brackets): the root is still refined under
+ * a plan within TF_ROOTS_BRENT_SPAN = 2 of its own frequency, since the
+ * engine's rounding depends on the plan (its stiff/soft basis weighs joint
+ * masses at the plan's top frequency; refined under a 52 Hz plan, a 0.11
+ * Hz mode was 7.5e-9 off).  Every evaluation within 1e-3 of the root
+ * records the plan it was made under. */
+typedef struct {
+    synth s;
+    double root, worst; /* largest plan / root near the root */
+} plan_probe;
+
+static tf_status probe_eval(void *ctx, double om, size_t *count, int *sign, double *logabs)
+{
+    plan_probe *p = ctx;
+    if (fabs(om - p->root) <= 1e-3 * p->root && p->s.planned / p->root > p->worst)
+        p->worst = p->s.planned / p->root;
+    return synth_eval(&p->s, om, count, sign, logabs);
+}
+
+static void probe_plan(void *ctx, double om) { ((plan_probe *)ctx)->s.planned = om; }
+
+static void test_roots_refines_a_missed_root_under_a_plan_near_it(void **state)
+{
+    (void)state;
+    static const double r[] = { 0.11136, 52.04, 208.14 };
+    static const double g[] = { 0.10921, 52.05, 208.13 };
+    plan_probe p = { { r, 3, 0, 0, 0 }, r[0], 0 };
+    tf_freqfun f = { &p, probe_plan, probe_eval };
+    tf_roots_opts o = { 0 };
+    o.nmodes = 3;
+    o.tol = 1e-10;
+    o.guess = g;
+    o.nguess = 3;
+    o.guess_rel = 2e-3;
+    double out[3];
+    size_t nf;
+    tf_diag d;
+    assert_int_equal(tf_roots_find(&f, &o, out, 3, &nf, NULL, &d), TF_OK);
+    assert_int_equal(nf, 3);
+    for (size_t i = 0; i < 3; i++) assert_close(out[i], r[i], 1e-10, 0);
+    assert_true(p.worst > 0);
+    if (!(p.worst <= 2.0 * (1 + 1e-3)))
+        fail_msg("the root %g was evaluated under a plan %g times above it", r[0], p.worst);
+}
+
 static void test_roots_rejects_bad_arguments(void **state)
 {
     (void)state;
@@ -162,6 +209,7 @@ int main(void)
         cmocka_unit_test(test_roots_skips_zero_modes_and_honours_fmax),
         cmocka_unit_test(test_roots_bisection_alone_when_sign_useless),
         cmocka_unit_test(test_roots_uses_guesses_and_still_certifies),
+        cmocka_unit_test(test_roots_refines_a_missed_root_under_a_plan_near_it),
         cmocka_unit_test(test_roots_rejects_bad_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
