@@ -160,6 +160,9 @@ struct tf_kin {
     /* workspace */
     double *Pw, *tanw, *Ptry, *Ppred, *tantry, *r, *dx;
     long double *r_e, *Pw_e;
+    double *Psvd;            /* 2 nj: where k->J, V, S hold the SVD of the
+                                crank-driven Jacobian, when svd_ok           */
+    int svd_ok;
     gsl_matrix *J, *V;
     gsl_vector *S, *work;
 };
@@ -511,7 +514,15 @@ static double max_abs(const double *v, size_t n)
 /* SVD of k->J (overwritten by U).  0 on success. */
 static int kin_svd(tf_kin *k)
 {
+    k->svd_ok = 0;
     return gsl_linalg_SV_decomp(k->J, k->V, k->S, k->work) == 0 ? 0 : -1;
+}
+
+/* k->J, V, S now hold the SVD of the crank-driven Jacobian at P. */
+static void kin_svd_mark(tf_kin *k, const double *P)
+{
+    memcpy(k->Psvd, P, 2 * k->nj * sizeof *P);
+    k->svd_ok = 1;
 }
 
 /* x = V S^+ U^T rhs (rhs has nrow entries, x nvar), after kin_svd. */
@@ -549,6 +560,7 @@ static int kin_newton(tf_kin *k, double *P, double dc, double ds, int maxit, dou
     if (k->nvar == 0) return 1;
     for (it = 0;; ++it) {
         kin_eval(k, P, 1, dc, ds, k->r, k->J);
+        k->svd_ok = 0;
         rn = max_abs(k->r, k->nrow);
         if (!isfinite(rn)) return 0;
         if (rn <= k->tol) {
@@ -575,6 +587,7 @@ static int kin_newton(tf_kin *k, double *P, double dc, double ds, int maxit, dou
     if (tan || cond) {
         /* k->J holds the Jacobian at the solution */
         if (kin_svd(k)) return 0;
+        kin_svd_mark(k, P);
         if (cond) {
             double smax = gsl_vector_get(k->S, 0), smin = gsl_vector_get(k->S, k->nvar - 1);
             *cond = smax > 0 ? smin / smax : 0.0;
@@ -600,7 +613,8 @@ static int kin_newton(tf_kin *k, double *P, double dc, double ds, int maxit, dou
  * entry, widened, and the polished one on return; it is never made worse
  * (the smallest residual seen is kept).  Ends when the residual reaches
  * k->tol_e, stops falling by half, or after KIN_POLISH_MAXIT corrections.
- * Uses k->J, V, S, work, r, dx, r_e, Pw_e; k->Ptry as scratch. */
+ * Uses k->J, V, S (reused when they hold the SVD at the double solution),
+ * work, r, dx, r_e, Pw_e; k->Ptry as scratch. */
 static void kin_polish(tf_kin *k, long double *Pe, long double angle_deg)
 {
     long double rn, best;
@@ -612,9 +626,14 @@ static void kin_polish(tf_kin *k, long double *Pe, long double angle_deg)
     best = max_abs_e(k->r_e, k->nrow);
     if (!isfinite(best) || best <= k->tol_e) return;
     for (j = 0; j < 2 * k->nj; ++j) k->Ptry[j] = (double)Pe[j];
-    cs_deg((double)angle_deg, &c, &s);
-    kin_eval(k, k->Ptry, 1, c, s, k->r, k->J);
-    if (kin_svd(k)) return;
+    /* the Jacobian's SVD at the double solution: usually the continuation's
+     * last Newton step left it */
+    if (!k->svd_ok || memcmp(k->Psvd, k->Ptry, 2 * k->nj * sizeof *k->Ptry) != 0) {
+        cs_deg((double)angle_deg, &c, &s);
+        kin_eval(k, k->Ptry, 1, c, s, k->r, k->J);
+        if (kin_svd(k)) return;
+        kin_svd_mark(k, k->Ptry);
+    }
     for (it = 0; it < KIN_POLISH_MAXIT; ++it) {
         for (i = 0; i < k->nrow; ++i) k->r[i] = (double)k->r_e[i];
         kin_svd_apply(k, k->r, k->dx);
@@ -860,7 +879,9 @@ tf_kin *tf_kin_alloc(const tf_model *m)
     k->Pref_e = calloc(n2, sizeof *k->Pref_e);
     k->P_e = calloc(n2, sizeof *k->P_e);
     k->Pw_e = calloc(n2, sizeof *k->Pw_e);
-    if (!k->var || !k->Pref || !k->P || !k->Pw || !k->Ptry || !k->Ppred || !k->Pref_e || !k->P_e || !k->Pw_e)
+    k->Psvd = calloc(n2, sizeof *k->Psvd);
+    if (!k->var || !k->Pref || !k->P || !k->Pw || !k->Ptry || !k->Ppred || !k->Pref_e || !k->P_e || !k->Pw_e ||
+        !k->Psvd)
         goto fail;
     ref_positions(m, k->Pref_e, k->Pref);
     if (kin_build(k) != TF_OK) goto fail;
@@ -932,6 +953,7 @@ void tf_kin_free(tf_kin *k)
     free(k->Pref_e);
     free(k->P_e);
     free(k->Pw_e);
+    free(k->Psvd);
     free(k->dx);
     if (k->J) gsl_matrix_free(k->J);
     if (k->V) gsl_matrix_free(k->V);
