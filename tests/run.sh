@@ -2,9 +2,14 @@
 # Runs every unit test program and every command-line test script and adds up
 # the results.  Ends with the line "N passed, N failed".  Exit 0 iff none failed.
 # Usage: sh tests/run.sh BUILD_DIR
+# Environment: VALGRIND (a command prefix for the unit tests); RUN_UNITS=0
+# skips the unit tests; RUN_CLI (the scripts to run, default every
+# tests/cli/*.sh) and RUN_BIN (the binary they test, default BUILD/tmfreq).
 build=${1:-build}
+bin=${RUN_BIN:-$build/tmfreq}
 pass=0; fail=0
 for t in "$build"/tests/test_*; do
+    [ "${RUN_UNITS:-1}" = 0 ] && break
     [ -x "$t" ] || continue
     case "$t" in *.d) continue ;; esac
     out=$(${VALGRIND:-} "$t" 2>&1); rc=$?
@@ -16,10 +21,10 @@ for t in "$build"/tests/test_*; do
     printf '%-40s %3s passed, %s failed\n' "$(basename "$t")" "$p" "$f"
     pass=$((pass + p)); fail=$((fail + f))
 done
-for s in tests/cli/*.sh; do
+for s in ${RUN_CLI:-tests/cli/*.sh}; do
     case "$s" in */lib.sh) continue ;; esac
     [ -f "$s" ] || continue
-    out=$(TMFREQ="$build/tmfreq" sh "$s" 2>&1); rc=$?
+    out=$(TMFREQ="$bin" sh "$s" 2>&1); rc=$?
     p=$(printf '%s\n' "$out" | sed -n 's/^cli: \([0-9]*\) passed, \([0-9]*\) failed$/\1/p' | tail -n 1)
     f=$(printf '%s\n' "$out" | sed -n 's/^cli: \([0-9]*\) passed, \([0-9]*\) failed$/\2/p' | tail -n 1)
     p=${p:-0}; f=${f:-0}
