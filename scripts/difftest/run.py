@@ -62,7 +62,13 @@ band       the TMM frequency lies in the band of the Richardson extrapolation
            asymptotic (r >= 3.5, i.e. rate above h^1.8) or converged (steps
            below 1e-10); elsewhere (a coarse mesh before the asymptotic range,
            mostly high modes of many-link cases) the mode is counted as "not
-           asymptotic" and only the `far` test applies.
+           asymptotic" and only the `far` test applies.  A mode outside its
+           band is checked again on the next finer triple (2N, 4N, 8N) before
+           it is flagged: a Timoshenko mode mixes h^2 (shear) and h^4
+           (bending) terms whose balance shifts with the mesh, so a coarse
+           triple can look asymptotic at p = 3.6 and still be 1e-7 off (a
+           Stephenson six-bar's mode 8: 10/20/40 elements gave a band 1.1e-7
+           above the TMM, 40/80/160 a (2,4) limit 6e-12 from it).
 far        |f_4N - f_TMM| <= 1e-2 f_TMM: a gross mismatch (a missed or doubled
            mode) even where the band cannot be fitted; 1e-2 is far above the
            discretisation error of 4+ elements per half-wave.
@@ -251,6 +257,21 @@ class CaseTest:
         if self.ok(r, "check"):
             self.ck = parse_check(r.out)
 
+    @staticmethod
+    def band_of(fa, fb, fc, ft):
+        """The `band` classification of one mode from three nested meshes:
+        (kind, band or None, extra row fields)."""
+        d1, d2 = fa - fb, fb - fc
+        if abs(d1) <= 1e-10 * ft and abs(d2) <= 1e-10 * ft:
+            return "converged", (fc, fc, BAND_FLOOR * ft), {}
+        if d1 > 0 and d2 > 0 and d1 >= 3.5 * d2:
+            p = math.log2(d1 / d2)
+            f24, f46 = fit3(fa, fb, fc, (2, 4)), fit3(fa, fb, fc, (4, 6))
+            fext = f46 if p > 3.6 else f24
+            return "fit", (min(f24, f46), max(f24, f46), BAND_FRAC * abs(fc - fext) + BAND_FLOOR * ft), \
+                dict(p=p, f24=f24, f46=f46, fext=fext)
+        return "not asymptotic", None, {}
+
     def g_block(self, angle=None):
         """TMM and three FEM meshes at one configuration: modes, zeros, band,
         far, monotone, upper."""
@@ -311,20 +332,29 @@ class CaseTest:
                     if not all(warned) else None
             if any(warned):
                 row["band"] = "skipped: fem roundoff"
-            elif abs(d1) <= 1e-10 * ft and abs(d2) <= 1e-10 * ft:
-                row["band"] = "converged"
-                band = (fc, fc, BAND_FLOOR * ft)
-            elif d1 > 0 and d2 > 0 and d1 >= 3.5 * d2:
-                p = math.log2(d1 / d2)
-                f24, f46 = fit3(fa, fb, fc, (2, 4)), fit3(fa, fb, fc, (4, 6))
-                fext = f46 if p > 3.6 else f24
-                row.update(band="fit", p=p, f24=f24, f46=f46, fext=fext)
-                band = (min(f24, f46), max(f24, f46), BAND_FRAC * abs(fc - fext) + BAND_FLOOR * ft)
             else:
-                row["band"] = "not asymptotic"
+                kind, band, extra = self.band_of(fa, fb, fc, ft)
+                row["band"] = kind
+                row.update(extra)
             if row["band"] in ("converged", "fit"):
                 lo, hi, tol = band
                 out = max(lo - tol - ft, ft - hi - tol, 0.0)
+                if out > 0:
+                    # confirm on the next finer triple before flagging
+                    N8 = 2 * Ns[2]
+                    r8, f8 = self.freq(aa + ["--method", "fem", "--elements", N8],
+                                       what="fem N=%d (%s)" % (N8, tag))
+                    if f8 is not None and len(f8) == len(tmm) and not roundoff_warned(r8.err):
+                        kind2, band2, extra2 = self.band_of(fb, fc, f8[i], ft)
+                        row["band_confirm"] = {"Ns": [Ns[1], Ns[2], N8], "kind": kind2, "fem": f8[i]}
+                        if band2 is not None:
+                            lo2, hi2, tol2 = band2
+                            if max(lo2 - tol2 - ft, ft - hi2 - tol2, 0.0) == 0.0:
+                                out = 0.0  # the finer triple takes the TMM in
+                                lo, hi, tol = band2
+                                row.update(extra2)
+                                row["band"] = kind2
+                        allruns = allruns + [r8]
                 row["dist"] = (ft - min(max(ft, lo), hi)) / ft   # signed distance from the band
                 row["dist_rel_corr"] = abs(ft - min(max(ft, lo), hi)) / max(abs(fc - ft), 1e-300)
                 if out > 0:
