@@ -224,17 +224,16 @@ static long double angle_from_e(long double ux, long double uy, long double dx, 
     return atan2l(ux * dy - uy * dx, ux * dx + uy * dy);
 }
 
-/* Reference positions as read (long double); P (if not NULL) gets them rounded. */
+/* Reference positions as read (long double) in Pe, and rounded (the
+ * joints' doubles) in P. */
 static void ref_positions(const tf_model *m, long double *Pe, double *P)
 {
     size_t j;
     for (j = 0; j < m->njoint; ++j) {
         Pe[2 * j] = tf_model_ext(m->joint[j].x, m->joint[j].xe);
         Pe[2 * j + 1] = tf_model_ext(m->joint[j].y, m->joint[j].ye);
-        if (P) {
-            P[2 * j] = (double)Pe[2 * j];
-            P[2 * j + 1] = (double)Pe[2 * j + 1];
-        }
+        P[2 * j] = m->joint[j].x;
+        P[2 * j + 1] = m->joint[j].y;
     }
 }
 
@@ -342,26 +341,21 @@ static double reference_crank_deg(const tf_model *m)
                     / KIN_DEG_E);
 }
 
+/* The reference configuration as config_fill makes it from the long double
+ * positions as read: the positions rounded are the joints' doubles
+ * (tf_model_ext), the directions come from long double differences. */
 void tf_config_reference(const tf_model *m, tf_config *c)
 {
-    long double *Pe;
     size_t j, l;
     if (!m || !c) return;
-    Pe = malloc(2 * (m->njoint ? m->njoint : 1) * sizeof *Pe);
-    if (Pe) {
-        ref_positions(m, Pe, NULL);
-        config_fill(m, Pe, reference_crank_deg(m), c);
-        free(Pe);
-        return;
-    }
-    /* no memory for the long double copy: the same from the doubles */
     for (j = 0; j < m->njoint && j < c->njoint; ++j) {
         c->x[j] = m->joint[j].x;
         c->y[j] = m->joint[j].y;
     }
     for (l = 0; l < m->nlink && l < c->nlink; ++l) {
         const tf_joint *a = &m->joint[m->link[l].joint[0]], *b = &m->joint[m->link[l].joint[1]];
-        c->phi[l] = atan2(b->y - a->y, b->x - a->x);
+        c->phi[l] = (double)atan2l(tf_model_ext(b->y, b->ye) - tf_model_ext(a->y, a->ye),
+                                   tf_model_ext(b->x, b->xe) - tf_model_ext(a->x, a->xe));
         c->len[l] = ref_length(m, l);
     }
     c->crank_deg = reference_crank_deg(m);

@@ -309,10 +309,7 @@ static void test_case_keeps_geometry_and_angles_in_long_double(void **state)
     int i;
     (void)state;
 
-    if (!tf_long_double_is_wider()) {
-        print_message("long double arithmetic is not wider than double here: skipped\n");
-        skip();
-    }
+    TF_SKIP_UNLESS_WIDE_LONG_DOUBLE();
     m = read_ok(text);
     {
         const char *s[] = { "0.1", "-0.3", "0.06488396433217744", "0.05444411054044988",

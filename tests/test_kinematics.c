@@ -164,10 +164,7 @@ static void test_kin_near_a_limit_uses_every_digit_of_the_case(void **state)
     tf_diag d;
     (void)state;
 
-    if (!tf_long_double_is_wider()) {
-        print_message("long double arithmetic is not wider than double here: skipped\n");
-        skip();
-    }
+    TF_SKIP_UNLESS_WIDE_LONG_DOUBLE();
     m = parse(fourbar);
     k = tf_kin_alloc(m);
     c = tf_config_alloc(m);

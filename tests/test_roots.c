@@ -114,6 +114,24 @@ static void test_roots_bisection_alone_when_sign_useless(void **state)
     assert_close(out[1], 3.75, 1e-9, 0);
 }
 
+/* The three roots r of f found from the predicted g (brackets of half-width
+ * rel), each to tol. */
+static void run_guessed(const tf_freqfun *f, const double r[3], const double g[3], double rel, double tol)
+{
+    tf_roots_opts o = { 0 };
+    o.nmodes = 3;
+    o.tol = tol;
+    o.guess = g;
+    o.nguess = 3;
+    o.guess_rel = rel;
+    double out[3];
+    size_t nf;
+    tf_diag d;
+    assert_int_equal(tf_roots_find(f, &o, out, 3, &nf, NULL, &d), TF_OK);
+    assert_int_equal(nf, 3);
+    for (size_t i = 0; i < 3; i++) assert_close(out[i], r[i], tol, 0);
+}
+
 static void test_roots_uses_guesses_and_still_certifies(void **state)
 {
     (void)state;
@@ -122,18 +140,7 @@ static void test_roots_uses_guesses_and_still_certifies(void **state)
     static const double g[] = { 5.001, 10.2, 11.001 };
     synth s = { r, 3, 0, 0, 0 };
     tf_freqfun f = { &s, synth_plan, synth_eval };
-    tf_roots_opts o = { 0 };
-    o.nmodes = 3;
-    o.tol = 1e-12;
-    o.guess = g;
-    o.nguess = 3;
-    o.guess_rel = 1e-3;
-    double out[3];
-    size_t nf;
-    tf_diag d;
-    assert_int_equal(tf_roots_find(&f, &o, out, 3, &nf, NULL, &d), TF_OK);
-    assert_int_equal(nf, 3);
-    for (size_t i = 0; i < 3; i++) assert_close(out[i], r[i], 1e-12, 0);
+    run_guessed(&f, r, g, 1e-3, 1e-12);
 }
 
 /* A predicted root missed (a sweep's guess 2 % below a soft mode, outside
@@ -166,18 +173,7 @@ static void test_roots_refines_a_missed_root_under_a_plan_near_it(void **state)
     static const double g[] = { 0.10921, 52.05, 208.13 };
     plan_probe p = { { r, 3, 0, 0, 0 }, r[0], 0 };
     tf_freqfun f = { &p, probe_plan, probe_eval };
-    tf_roots_opts o = { 0 };
-    o.nmodes = 3;
-    o.tol = 1e-10;
-    o.guess = g;
-    o.nguess = 3;
-    o.guess_rel = 2e-3;
-    double out[3];
-    size_t nf;
-    tf_diag d;
-    assert_int_equal(tf_roots_find(&f, &o, out, 3, &nf, NULL, &d), TF_OK);
-    assert_int_equal(nf, 3);
-    for (size_t i = 0; i < 3; i++) assert_close(out[i], r[i], 1e-10, 0);
+    run_guessed(&f, r, g, 2e-3, 1e-10);
     assert_true(p.worst > 0);
     if (!(p.worst <= 2.0 * (1 + 1e-3)))
         fail_msg("the root %g was evaluated under a plan %g times above it", r[0], p.worst);

@@ -22,6 +22,15 @@ static inline int tf_long_double_is_wider(void)
     return LDBL_MANT_DIG > DBL_MANT_DIG && x != one;
 }
 
+/* Skip the running cmocka test where long double is no wider than double. */
+#define TF_SKIP_UNLESS_WIDE_LONG_DOUBLE()                                                   \
+    do {                                                                                   \
+        if (!tf_long_double_is_wider()) {                                                  \
+            print_message("long double arithmetic is not wider than double here: skipped\n"); \
+            skip();                                                                        \
+        }                                                                                  \
+    } while (0)
+
 static inline void tf_assert_close_(double a, double e, double rtol, double atol,
                                     const char *what, const char *file, int line)
 {
