@@ -318,6 +318,23 @@ static void check_links(const tf_model *m)
                len[3]);
 }
 
+/* check: the joints that their support springs hold in the position analysis. */
+static void print_holds(const tf_model *m, const tf_kin *k)
+{
+    size_t n = tf_kin_nhold(k), j, jprev = SIZE_MAX;
+    int ax;
+    if (n == 0) return;
+    printf("held:      ");
+    for (size_t i = 0; i < n; i++) {
+        if (tf_kin_hold(k, i, &j, &ax) != TF_OK) continue;
+        if (j != jprev) printf("%s'%s' %s", i ? "; " : "", m->joint[j].name, ax ? "y" : "x");
+        else printf(", %s", ax ? "y" : "x");
+        jprev = j;
+    }
+    printf(" by its spring in the position analysis (without: mobility %zu)\n",
+           tf_kin_mobility_rigid(k));
+}
+
 static int cmd_check(const opts *o, const tf_model *m)
 {
     tf_diag d = { 0, "" };
@@ -337,6 +354,7 @@ static int cmd_check(const opts *o, const tf_model *m)
     if (st != TF_OK) return report(o, st, &d, 0, "kinematics");
     printf("mobility:  %zu (without the drive; Kutzbach count %ld)\n", tf_kin_mobility(k),
            t.gruebler);
+    print_holds(m, k);
     if (m->drive.present) {
         printf("drive:     crank '%s' about '%s', %s\n", m->link[m->drive.link].name,
                m->joint[m->drive.joint].name, m->drive.has_stiffness ? "torsional spring" : "rigid");

@@ -130,7 +130,9 @@ typedef struct {
     size_t l2, e2;   /* KC_REL: the other end                                  */
     size_t j;        /* KC_SLIDER: the joint                                   */
     double c, s;     /* KC_REL/KC_ABS: cos, sin of the reference angle;
-                        KC_SLIDER: guide normal (c, s)                         */
+                        KC_SLIDER: normal (c, s) of the line the joint keeps to
+                        (a slider's guide, or a spring's hold: (1, 0) holds x,
+                        (0, 1) holds y)                                        */
     double L;        /* KC_LEN: reference length, m                            */
     long double ce, se, Le; /* c, s, L in long double (c, s, L are these rounded) */
 } kin_con;
@@ -160,6 +162,9 @@ struct tf_kin {
                                 reference (cur_deg may differ by 360 k), deg */
     size_t mobility;
     int determines;
+    int springs;             /* sprung joints may hold their positions        */
+    size_t ncon_rigid;       /* constraints before the spring holds           */
+    size_t mobility_rigid;   /* mobility before the spring holds              */
     int hi_known, lo_known, full;
     double hi, lo;           /* reachable limits (unwrapped), deg             */
     /* workspace */
@@ -833,14 +838,35 @@ static void kin_joint_cons(tf_kin *k, size_t j, size_t *nc)
     }
 }
 
+/* Candidate spring holds, appended at k->con[*nc]: x and y (where kx, ky >
+ * 0) of every moving joint with a support spring, in joint order.
+ * kin_analyse keeps those that take out a freedom the rigid constraints
+ * leave (k->ncon counts the kept ones). */
+static void kin_spring_cons(tf_kin *k, size_t *nc)
+{
+    const tf_model *m = k->m;
+    for (size_t j = 0; j < k->nj; ++j) {
+        const tf_joint *jt = &m->joint[j];
+        if (!jt->has_spring || k->var[j] == TF_NONE) continue;
+        for (int ax = 0; ax < 2; ++ax) {
+            if (!((ax ? jt->ky : jt->kx) > 0.0)) continue;
+            k->con[*nc].kind = KC_SLIDER;
+            k->con[*nc].j = j;
+            con_angle(&k->con[*nc], ax ? 0.0L : 1.0L, ax ? 1.0L : 0.0L);
+            ++*nc;
+        }
+    }
+}
+
 static tf_status kin_build(tf_kin *k)
 {
     const tf_model *m = k->m;
     size_t j, l, nc = 0;
     kin_number(k);
     kin_scales(k);
-    /* upper bound: a length per link, an angle per end, a slider per joint */
-    k->con = calloc(3 * k->nl + k->nj + 1, sizeof *k->con);
+    /* upper bound: a length per link, an angle per end, a slider per joint,
+     * two spring holds per joint */
+    k->con = calloc(3 * k->nl + 3 * k->nj + 1, sizeof *k->con);
     if (!k->con) return TF_ERR_NOMEM;
     for (l = 0; l < k->nl; ++l) {
         const tf_link *lk = &m->link[l];
@@ -852,6 +878,8 @@ static tf_status kin_build(tf_kin *k)
         ++nc;
     }
     for (j = 0; j < k->nj; ++j) kin_joint_cons(k, j, &nc);
+    k->ncon_rigid = nc;
+    if (k->springs) kin_spring_cons(k, &nc);
     k->ncon = nc;
     k->nrow = nc + 1 > k->nvar ? nc + 1 : k->nvar;
     return TF_OK;
@@ -891,22 +919,56 @@ static int kin_arrays(tf_kin *k)
     return k->J && k->VT && k->S && k->work && k->b && k->jpvt ? 0 : -1;
 }
 
+/* Rank of the reference Jacobian with the first k->ncon constraints, and
+ * the drive row when with_drive.  0 on success. */
+static int ref_rank(tf_kin *k, int with_drive, double c, double s, size_t *rank)
+{
+    kin_eval(k, k->Pref, with_drive, c, s, k->r, k->J);
+    if (kin_svd(k)) return -1;
+    *rank = kin_rank(k, KIN_RANK_RTOL);
+    return 0;
+}
+
+/* Of the candidate spring holds con[ncon_rigid .. nall), keep (moved to the
+ * front, in order) each that takes out a freedom the rigid constraints and
+ * the holds kept so far leave, other than the crank's own (it raises the
+ * rank both without and with the drive row), until one freedom is left. */
+static int kin_choose_holds(tf_kin *k, size_t nall, double c, double s)
+{
+    size_t base = k->ncon_rigid, kept = 0, r0, r1, r0n, r1n;
+    k->ncon = base;
+    if (ref_rank(k, 0, c, s, &r0) || ref_rank(k, 1, c, s, &r1)) return -1;
+    k->mobility_rigid = k->nvar - r0;
+    for (size_t i = base; i < nall && k->nvar - r0 > 1; ++i) {
+        kin_con t = k->con[base + kept];
+        k->con[base + kept] = k->con[i];
+        k->con[i] = t;
+        k->ncon = base + kept + 1;
+        if (ref_rank(k, 0, c, s, &r0n) || ref_rank(k, 1, c, s, &r1n)) return -1;
+        if (r0n > r0 && r1n > r1) {
+            ++kept;
+            r0 = r0n;
+            r1 = r1n;
+        }
+    }
+    k->ncon = base + kept;
+    return 0;
+}
+
 /* Mobility (rank without the drive row at the reference), whether the
  * crank angle determines the configuration, and the start there. */
 static int kin_analyse(tf_kin *k)
 {
-    size_t rank0, rank1, n2 = 2 * k->nj;
+    size_t rank0, rank1, n2 = 2 * k->nj, nall = k->ncon;
     double c, s;
     if (k->nvar == 0) return 0;
     tf_cs_deg(k->ref_deg, &c, &s);
-    kin_eval(k, k->Pref, 0, c, s, k->r, k->J);
-    if (kin_svd(k)) return -1;
-    rank0 = kin_rank(k, KIN_RANK_RTOL);
+    if (k->springs && kin_choose_holds(k, nall, c, s)) return -1;
+    if (ref_rank(k, 0, c, s, &rank0)) return -1;
     k->mobility = k->nvar - rank0;
+    if (!k->springs) k->mobility_rigid = k->mobility;
     if (k->has_drive) {
-        kin_eval(k, k->Pref, 1, c, s, k->r, k->J);
-        if (kin_svd(k)) return -1;
-        rank1 = kin_rank(k, KIN_RANK_RTOL);
+        if (ref_rank(k, 1, c, s, &rank1)) return -1;
         k->determines = k->mobility == 1 && rank1 == k->nvar;
     }
     if (k->determines) {
@@ -920,19 +982,18 @@ static int kin_analyse(tf_kin *k)
     return 0;
 }
 
-tf_status tf_kin_alloc(const tf_model *m, tf_kin **out, tf_diag *d)
+/* A workspace; with springs, sprung joints may hold their positions. */
+static tf_status kin_create(const tf_model *m, int springs, tf_kin **out, tf_diag *d)
 {
     tf_kin *k;
     size_t n2;
     *out = NULL;
-    if (!m) return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_alloc: no model");
-    if (m->drive.present && !tf_drive_valid(m))
-        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_alloc: the drive of an unchecked model");
     k = calloc(1, sizeof *k);
     if (!k) return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory for the position solver");
     k->m = m;
     k->nj = m->njoint;
     k->nl = m->nlink;
+    k->springs = springs;
     k->has_drive = m->drive.present;
     if (k->has_drive) {
         k->crank = m->drive.link;
@@ -960,6 +1021,58 @@ tf_status tf_kin_alloc(const tf_model *m, tf_kin **out, tf_diag *d)
 nomem:
     tf_kin_free(k);
     return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory for the position solver of %zu joints", m->njoint);
+}
+
+/* A moving joint on a link with a support spring (a candidate hold). */
+static int has_sprung_joint(const tf_model *m)
+{
+    for (size_t l = 0; l < m->nlink; ++l)
+        for (size_t e = 0; e < 2; ++e) {
+            const tf_joint *jt = &m->joint[m->link[l].joint[e]];
+            if (!jt->ground && jt->has_spring && (jt->kx > 0.0 || jt->ky > 0.0)) return 1;
+        }
+    return 0;
+}
+
+tf_status tf_kin_alloc(const tf_model *m, tf_kin **out, tf_diag *d)
+{
+    tf_kin *k, *ks;
+    tf_status st;
+    *out = NULL;
+    if (!m) return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_alloc: no model");
+    if (m->drive.present && !tf_drive_valid(m))
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_alloc: the drive of an unchecked model");
+    st = kin_create(m, 0, &k, d);
+    if (st != TF_OK || k->determines || !k->has_drive || !has_sprung_joint(m)) {
+        *out = k;
+        return st;
+    }
+    st = kin_create(m, 1, &ks, d);
+    if (st != TF_OK) {
+        tf_kin_free(k);
+        return st;
+    }
+    if (ks->determines) {
+        tf_kin_free(k);
+        k = ks;
+    } else {
+        tf_kin_free(ks);
+    }
+    *out = k;
+    return TF_OK;
+}
+
+size_t tf_kin_nhold(const tf_kin *k) { return k ? k->ncon - k->ncon_rigid : 0; }
+
+size_t tf_kin_mobility_rigid(const tf_kin *k) { return k ? k->mobility_rigid : 0; }
+
+tf_status tf_kin_hold(const tf_kin *k, size_t i, size_t *joint, int *axis)
+{
+    if (!k || i >= k->ncon - k->ncon_rigid) return TF_ERR_INTERNAL;
+    const kin_con *c = &k->con[k->ncon_rigid + i];
+    *joint = c->j;
+    *axis = c->s > 0.5 ? 1 : 0;
+    return TF_OK;
 }
 
 void tf_kin_free(tf_kin *k)

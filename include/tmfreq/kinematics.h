@@ -38,9 +38,27 @@ tf_status tf_kin_alloc(const tf_model *m, tf_kin **out, tf_diag *d);
 void tf_kin_free(tf_kin *k);
 
 /* Mobility of the model without the drive (number of independent rigid
- * motions of the linkage with ground joints and sliders held), from the rank
- * of the constraint Jacobian at the reference configuration. */
+ * motions of the linkage with ground joints and sliders held, and the
+ * spring holds below), from the rank of the constraint Jacobian at the
+ * reference configuration. */
 size_t tf_kin_mobility(const tf_kin *k);
+
+/* Spring holds.  A support spring is elastic, not a rigid-body freedom:
+ * when the rigid constraints alone leave the crank angle short of
+ * determining the configuration, the moving joints with a support spring
+ * (`spring`, kx or ky > 0) hold their reference position in the position
+ * analysis (an elastic bearing does not move with the mechanism), one
+ * direction at a time (x where kx > 0, then y where ky > 0, joints in case
+ * order), each kept only if it takes out a freedom other than the crank's,
+ * until the crank angle determines the configuration.  If the holds cannot
+ * make it so, none is kept.  The frozen vibration model is not affected
+ * (the spring stays elastic there).
+ * tf_kin_mobility_rigid: the mobility before the holds; tf_kin_nhold: the
+ * number kept; tf_kin_hold: the i-th (joint index, axis 0 = x, 1 = y),
+ * TF_ERR_INTERNAL for i out of range. */
+size_t tf_kin_mobility_rigid(const tf_kin *k);
+size_t tf_kin_nhold(const tf_kin *k);
+tf_status tf_kin_hold(const tf_kin *k, size_t i, size_t *joint, int *axis);
 
 /* 1 when the crank angle determines the configuration (a drive, mobility 1
  * and the crank angle constraint independent of the others). */

@@ -52,4 +52,42 @@ r=$(paste -d, "$tmpd/c8" "$out" | awk -F, 'NR > 1 && $2 == 1 { a = $5; b = $10; 
 # (mode 1 carries axial motion: the linear axial elements converge like h^2, bending like h^4)
 if [ "$rc" -eq 0 ] && awk -v r="$r" 'BEGIN { exit !(r > 3.5) }'; then ok "bell-crank four-bar: the FEM converges onto the TMM (error ratio per halving >= $r)"
 else bad "bell compare" "rc $rc ratio $r"; fi
+# An elastic ground bearing: the bell crank's pivot O4 on a spring instead of
+# ground.  The spring is elastic, not a rigid-body freedom: the position
+# analysis holds O4 and the crank still turns fully; as the bearing stiffens
+# the frequencies converge onto the pivoted (ground) bell crank's, like 1/k.
+sprung() {
+    sed -e 's/^ground, O2, O4/ground, O2/' -e 's/^pivot, O4/spring, O4, '"$1, $1"'/' \
+        cases/bellcrank_fourbar.csv > "$tmpd/sprung.csv"
+}
+sprung 1e8
+run "$TMFREQ" check "$tmpd/sprung.csv"
+if [ "$rc" -eq 0 ] && grep -q "^held:      'O4' x, y by its spring in the position analysis (without: mobility 3)" "$out" &&
+   grep -q "mobility:  1 " "$out" && grep -q "the crank turns fully" "$out"; then ok "sprung pivot: held in the position analysis, the crank turns fully"
+else bad "sprung check" "$(o) $(e)"; fi
+run "$TMFREQ" sweep cases/bellcrank_fourbar.csv --from 0 --to 180 --step 60 --modes 3
+cp "$out" "$tmpd/ground"
+prev=1
+for k in 1e10 1e12; do
+    sprung $k
+    run "$TMFREQ" sweep "$tmpd/sprung.csv" --from 0 --to 180 --step 60 --modes 3
+    dev=$(paste -d, "$tmpd/ground" "$out" | awk -F, 'NR > 1 { for (i = 2; i <= 4; i++) { d = ($(i + 4) - $i) / $i; if (d < 0) d = -d; if (d > m) m = d } } END { printf "%.3g", m }')
+    if [ "$rc" -eq 0 ] && awk -v d="$dev" -v p="$prev" 'BEGIN { exit !(d < p / 30 && d > 0) }'; then
+        ok "sprung pivot k $k swept: $dev from the ground pivot"
+    else bad "sprung sweep k $k" "rc $rc dev $dev prev $prev $(e)"; fi
+    prev=$dev
+done
+# a spring where the rigid constraints already determine the configuration
+# holds nothing: the four-bar with a spring at its coupler pin
+sed 's/^drive, crank, O2/drive, crank, O2\nspring, B, 3e5, 3e5/' cases/fourbar.csv > "$tmpd/sprB.csv"
+run "$TMFREQ" check "$tmpd/sprB.csv"
+if [ "$rc" -eq 0 ] && ! grep -q "^held:" "$out" && grep -q "the crank turns fully" "$out"; then ok "a spring on a moving joint of a determined linkage holds nothing"
+else bad "sprB" "$(o)"; fi
+# holds that cannot make the crank angle determine the configuration: none
+# kept (a free dyad on an unsprung joint stays free)
+sed -e 's/^ground, O2, O4/ground, O2, O4\njoint, E, 0.4, 0.05\njoint, F, 0.45, 0.12\nspring, F, 1e6, 0/' \
+    -e 's/^drive, crank, O2/drive, crank, O2\nlink, d1, O4, E, steel, rod\nlink, d2, E, F, steel, rod/' cases/fourbar.csv > "$tmpd/dyad.csv"
+run "$TMFREQ" check "$tmpd/dyad.csv"
+if [ "$rc" -eq 0 ] && ! grep -q "^held:" "$out" && grep -q "does not determine the configuration" "$out"; then ok "holds that cannot determine the configuration are not kept"
+else bad "dyad" "$(o) $(e)"; fi
 summary
