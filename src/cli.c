@@ -2,6 +2,7 @@
  * library, prints CSV on stdout and messages on stderr, picks the exit code. */
 #define _GNU_SOURCE 1 /* getopt_long */
 #include "cli.h"
+#include "const.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -254,33 +255,51 @@ static int report(const opts *o, tf_status st, const tf_diag *d, long line, cons
 }
 
 /* ---- check ---------------------------------------------------------------- */
-/* The Grashof class of a single four-bar loop (three links between two
- * ground joints, the crank driven), or NULL for another linkage. */
-static const char *grashof_class(const tf_model *m, double len[4])
+/* The link other than `not1`, `not2` with an end at joint j whose other end
+ * satisfies want_ground (1: a ground joint other than `skip`, 0: a moving
+ * joint), pinned to its neighbour `prev` at j (not both ends fixed); TF_NONE
+ * if there is none or more than one.  *far: its other joint. */
+static size_t next_link(const tf_model *m, size_t j, size_t prev, size_t not2, int want_ground, size_t skip,
+                        size_t *far)
 {
-    if (!m->drive.present || m->nlink != 3) return NULL;
-    size_t g[2], ng = 0;
-    for (size_t j = 0; j < m->njoint; j++) {
-        if (m->joint[j].slider) return NULL;
-        if (m->joint[j].ground) {
-            if (ng == 2) return NULL;
-            g[ng++] = j;
+    size_t found = TF_NONE;
+    for (size_t l = 0; l < m->nlink; l++) {
+        if (l == prev || l == not2) continue;
+        for (size_t e = 0; e < 2; e++) {
+            size_t o = m->link[l].joint[1 - e];
+            if (m->link[l].joint[e] != j || m->joint[o].ground != want_ground || (want_ground && o == skip)) continue;
+            size_t pe = m->link[prev].joint[0] == j ? 0 : 1;
+            if (m->link[l].end[e] == TF_END_FIXED && m->link[prev].end[pe] == TF_END_FIXED) continue;
+            if (found != TF_NONE) return TF_NONE;
+            found = l;
+            *far = o;
         }
     }
-    if (ng != 2) return NULL;
-    /* the crank at one ground joint, the rocker at the other, the coupler between */
-    size_t crank = m->drive.link, rocker = TF_NONE, coupler = TF_NONE;
-    size_t other = m->drive.joint == g[0] ? g[1] : g[0];
-    for (size_t l = 0; l < 3; l++) {
-        if (l == crank) continue;
-        if (m->link[l].joint[0] == other || m->link[l].joint[1] == other) rocker = l;
-        else coupler = l;
-    }
-    if (rocker == TF_NONE || coupler == TF_NONE) return NULL;
+    return found;
+}
+
+/* The Grashof class of a four-bar loop (crank, coupler, rocker pinned in
+ * turn between the drive joint and a second ground joint, the linkage's only
+ * loop; branches such as a bell crank's arm allowed), or NULL for another
+ * linkage; len: crank, coupler, rocker, ground (m); *gdir: direction of the
+ * ground line from the drive joint to the rocker's pivot (rad). */
+static const char *grashof_class(const tf_model *m, size_t nloop, double len[4], double *gdir)
+{
+    if (!m->drive.present || nloop != 1) return NULL;
+    for (size_t j = 0; j < m->njoint; j++)
+        if (m->joint[j].slider) return NULL;
+    size_t crank = m->drive.link, b = TF_NONE, other = TF_NONE;
+    size_t a = m->link[crank].joint[m->link[crank].joint[0] == m->drive.joint ? 1 : 0];
+    if (m->joint[a].ground) return NULL;
+    size_t coupler = next_link(m, a, crank, TF_NONE, 0, TF_NONE, &b);
+    if (coupler == TF_NONE) return NULL;
+    size_t rocker = next_link(m, b, coupler, crank, 1, m->drive.joint, &other);
+    if (rocker == TF_NONE) return NULL;
     len[0] = tf_model_link_length(m, crank);
     len[1] = tf_model_link_length(m, coupler);
     len[2] = tf_model_link_length(m, rocker);
-    len[3] = hypot(m->joint[g[0]].x - m->joint[g[1]].x, m->joint[g[0]].y - m->joint[g[1]].y);
+    len[3] = hypot(m->joint[other].x - m->joint[m->drive.joint].x, m->joint[other].y - m->joint[m->drive.joint].y);
+    *gdir = atan2(m->joint[other].y - m->joint[m->drive.joint].y, m->joint[other].x - m->joint[m->drive.joint].x);
     size_t is = 0, il = 0;
     for (size_t i = 1; i < 4; i++) {
         if (len[i] < len[is]) is = i;
@@ -296,8 +315,44 @@ static const char *grashof_class(const tf_model *m, double len[4])
     return cls[is];
 }
 
-/* Every link's length, mass and EI, the moving mass, a four-bar's Grashof class. */
-static void check_links(const tf_model *m)
+/* Transmission angle of a four-bar (len: crank a, coupler b, rocker c,
+ * ground d) at crank angle theta2 from the ground line: the angle mu at the
+ * coupler-rocker joint, 0..pi, from cos mu = (b^2 + c^2 - a^2 - d^2 +
+ * 2 a d cos theta2) / (2 b c) (the diagonal from the crank pin to the
+ * rocker's pivot, by the law of cosines twice). */
+static double transmission(const double len[4], double cos2)
+{
+    double a = len[0], b = len[1], c = len[2], dd = len[3];
+    double cm = (b * b + c * c - a * a - dd * dd + 2 * a * dd * cos2) / (2 * b * c);
+    return acos(cm > 1 ? 1 : cm < -1 ? -1 : cm);
+}
+
+/* The four-bar's transmission angle range over the crank range (full, or lo
+ * to hi deg, gdir the ground line's direction, rad): mu falls as cos theta2
+ * rises, so its extremes are at the ends of the range or where theta2 is a
+ * multiple of pi inside it. */
+static void check_transmission(const double len[4], double gdir, int full, double lo, double hi)
+{
+    double g = gdir / TF_RAD_PER_DEG, t0 = full ? g : lo, t1 = full ? g + 360 : hi;
+    double cand[8];
+    size_t nc = 0;
+    cand[nc++] = t0;
+    cand[nc++] = t1;
+    for (double t = g + 180 * ceil((t0 - g) / 180); t <= t1 && nc < 8; t += 180) cand[nc++] = t;
+    double mu_lo = 181, mu_hi = -1, at_lo = 0, at_hi = 0;
+    for (size_t i = 0; i < nc; i++) {
+        double mu = transmission(len, cos((cand[i] - g) * TF_RAD_PER_DEG)) / TF_RAD_PER_DEG;
+        if (mu < mu_lo) { mu_lo = mu; at_lo = cand[i]; }
+        if (mu > mu_hi) { mu_hi = mu; at_hi = cand[i]; }
+    }
+    printf("transmission: %.6g to %.6g deg (the coupler-rocker angle, 90 ideal; %.6g at crank %.6g deg, "
+           "%.6g at %.6g deg)\n",
+           mu_lo, mu_hi, mu_lo, full ? fmod(at_lo + 720, 360) : at_lo, mu_hi, full ? fmod(at_hi + 720, 360) : at_hi);
+}
+
+/* Every link's length, mass and EI, the moving mass, a four-bar's Grashof
+ * class and (range known: full, or lo to hi deg) its transmission angle range. */
+static void check_links(const tf_model *m, size_t nloop, int ranged, int full, double lo, double hi)
 {
     double mass = 0;
     printf("link lengths, masses and bending stiffnesses:\n");
@@ -311,11 +366,13 @@ static void check_links(const tf_model *m)
     for (size_t j = 0; j < m->njoint; j++)
         if (!m->joint[j].ground) mass += m->joint[j].mass;
     printf("mass:      %.6g kg (the links and the joint masses off the ground)\n", mass);
-    double len[4];
-    const char *g = grashof_class(m, len);
-    if (g)
+    double len[4], gdir = 0;
+    const char *g = grashof_class(m, nloop, len, &gdir);
+    if (g) {
         printf("four-bar:  %s; crank %.6g, coupler %.6g, rocker %.6g, ground %.6g m\n", g, len[0], len[1], len[2],
                len[3]);
+        if (ranged) check_transmission(len, gdir, full, lo, hi);
+    }
 }
 
 /* check: the joints that their support springs hold in the position analysis. */
@@ -364,9 +421,10 @@ static int cmd_check(const opts *o, const tf_model *m)
     printf("unknowns:  %zu joint unknowns (%zu translations, %zu rotations) of the transfer\n"
            "           matrix system; each link adds 3 per extra segment at high frequency\n",
            t.ntrans + t.nrot, t.ntrans, t.nrot);
+    int ranged = 0, full = 0;
+    double lo = 0, hi = 0;
     if (m->drive.present && tf_kin_angle_determines(k)) {
-        int full = 0;
-        double lo = 0, hi = 0;
+        ranged = 1;
         st = tf_kin_range(k, &full, &lo, &hi, &d);
         if (st != TF_OK) {
             tf_kin_free(k);
@@ -380,7 +438,7 @@ static int cmd_check(const opts *o, const tf_model *m)
     } else if (m->drive.present) {
         printf("range:     the crank angle does not determine the configuration: reference only\n");
     }
-    check_links(m);
+    check_links(m, t.nloop, ranged, full, lo, hi);
     tf_kin_free(k);
     return 0;
 }

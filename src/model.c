@@ -394,9 +394,69 @@ static tf_status material_warnings(tf_model *m)
     return st;
 }
 
+/* Sections and parts no machine or frame has: the likely unit slip named.
+ * A above 1 m^2 or I above 1 m^4 (mm^2, mm^4 read as m^2, m^4); I / A^2
+ * outside 1e-4 (a strip 800 times wider than deep) to 100 (no real
+ * section: a tube with d / t = 2500 has 10): A and I in different units.  Links: slenderness L / r
+ * (r = sqrt(I / A)) above 3000 (the slenderest machine links and frames
+ * are near 1000: lengths in mm with the section in m?) or below 2 (shorter
+ * than deep: beam theory does not hold), the extreme link named, the
+ * others counted; a joint mass above 1000 times the links' total mass
+ * (given in g?), the heaviest named. */
+static tf_status part_warnings(tf_model *m)
+{
+    tf_status st = TF_OK;
+    for (size_t i = 0; i < m->nsec && st == TF_OK; i++) {
+        const tf_section *c = &m->sec[i];
+        double q = c->I / (c->A * c->A);
+        if (c->A > 1)
+            st = tf_model_warn(m, c->line, "section '%s': A = %g m^2 is larger than any machine part: given in mm^2 or "
+                               "cm^2? (a 10 mm square bar: 1e-4 m^2)", nm(c->name), c->A);
+        else if (c->I > 1)
+            st = tf_model_warn(m, c->line, "section '%s': I = %g m^4 is larger than any machine part: given in mm^4 or "
+                               "cm^4? (a 10 mm square bar: 8.33e-10 m^4)", nm(c->name), c->I);
+        else if (q > 100 || q < 1e-4)
+            st = tf_model_warn(m, c->line, "section '%s': I / A^2 = %g is outside what real sections have (a solid "
+                               "square: 0.083, a thin tube with d/t = 100: 0.4): A and I in different units?",
+                               nm(c->name), q);
+    }
+    double lmass = 0, rmax = 0, rmin = HUGE_VAL;
+    size_t lmax = 0, lmin = 0, nhi = 0, nlo = 0;
+    for (size_t l = 0; l < m->nlink; l++) {
+        const tf_section *c = &m->sec[m->link[l].sec];
+        double L = tf_model_link_length(m, l), sr = L / sqrt(c->I / c->A);
+        lmass += m->mat[m->link[l].mat].rho * c->A * L;
+        nhi += sr > 3000;
+        nlo += sr < 2;
+        if (sr > rmax) { rmax = sr; lmax = l; }
+        if (sr < rmin) { rmin = sr; lmin = l; }
+    }
+    if (st == TF_OK && nhi)
+        st = tf_model_warn(m, m->link[lmax].line, "link '%s'%s: slenderness L/r = %.3g is beyond any machine link "
+                           "(about 1000 at most): lengths in mm with the section in m?", nm(m->link[lmax].name),
+                           nhi > 1 ? " and others" : "", rmax);
+    if (st == TF_OK && nlo)
+        st = tf_model_warn(m, m->link[lmin].line, "link '%s'%s: slenderness L/r = %.3g: shorter than it is deep, "
+                           "beam theory does not hold (Euler-Bernoulli needs L/r above about 10, Timoshenko above "
+                           "about 3)", nm(m->link[lmin].name), nlo > 1 ? " and others" : "", rmin);
+    size_t jbig = TF_NONE, nbig = 0;
+    for (size_t j = 0; j < m->njoint; j++) {
+        const tf_joint *jt = &m->joint[j];
+        if (jt->ground || !(jt->mass > 1000 * lmass)) continue;
+        nbig++;
+        if (jbig == TF_NONE || jt->mass > m->joint[jbig].mass) jbig = j;
+    }
+    if (st == TF_OK && nbig)
+        st = tf_model_warn(m, m->joint[jbig].line, "joint '%s'%s: mass %g kg is %.3g times the links' total mass: "
+                           "given in g?", nm(m->joint[jbig].name), nbig > 1 ? " and others" : "",
+                           m->joint[jbig].mass, m->joint[jbig].mass / lmass);
+    return st;
+}
+
 static tf_status collect_warnings(tf_model *m)
 {
     tf_status st = material_warnings(m);
+    if (st == TF_OK) st = part_warnings(m);
 
     for (size_t j = 0; j < m->njoint && st == TF_OK; j++) {
         const tf_joint *jt = &m->joint[j];

@@ -52,4 +52,56 @@ if [ "$rc" -eq 0 ] && [ "$res" = 1 ]; then ok "sweep --reachable: limit to limit
 else bad "sweep --reachable" "rc $rc, $lo $hi, $(head -3 "$out" | tr '\n' ' ')"; fi
 run "$TMFREQ" critical cases/nongrashof_fourbar.csv --rpm 0:60000 --reachable --frozen
 if [ "$rc" -eq 0 ] && [ "$(wc -l < "$out")" -gt 1 ]; then ok "critical --reachable"; else bad "critical --reachable" "rc $rc $(e)"; fi
+# check's transmission angle against the positions the kinematics gives
+# (shape output: the coupler's and rocker's end points) at crank angles 5 deg
+# apart, the four-bar turned by 30 deg so that the extremes (at crank angles
+# 30 and 210 deg, on the ground line) are among the samples
+awk -F, 'BEGIN { OFS = ", "; c = cos(30 * 3.14159265358979 / 180); s = sin(30 * 3.14159265358979 / 180) }
+         $1 == "joint" { x = $3; y = $4; $3 = sprintf("%.17g", x * c - y * s); $4 = sprintf("%.17g", x * s + y * c) } { print }' \
+    cases/fourbar.csv > "$tmpd/turned.csv"
+run "$TMFREQ" check "$tmpd/turned.csv"
+line=$(grep "^transmission:" "$out")
+rep=$(echo "$line" | awk '{ print $2, $4 }')
+: > "$tmpd/mu"
+a=0
+while [ $a -lt 360 ]; do
+    "$TMFREQ" shape "$tmpd/turned.csv" --mode 1 --angle $a 2>/dev/null | awk -F, -v a=$a '
+        $1 == "coupler" { if (!ca) { ax = $3; ay = $4; ca = 1 } bx = $3; by = $4 }
+        $1 == "rocker" { ox = $3; oy = $4 }
+        END { ux = ax - bx; uy = ay - by; vx = ox - bx; vy = oy - by
+              print a, atan2(ux * vy - uy * vx < 0 ? -(ux * vy - uy * vx) : ux * vy - uy * vx, ux * vx + uy * vy) * 180 / 3.14159265358979 }' >> "$tmpd/mu"
+    a=$((a + 5))
+done
+sam=$(awk 'NR == 1 || $2 < lo { lo = $2 } NR == 1 || $2 > hi { hi = $2 } END { print lo, hi }' "$tmpd/mu")
+if [ "$rc" -eq 0 ] && [ -n "$line" ] && close "${rep% *}" "${sam% *}" 1e-6 && close "${rep#* }" "${sam#* }" 1e-6 &&
+   echo "$line" | grep -q "at crank 30 deg.* at 210 deg"; then
+    ok "check: transmission angle $rep deg, the kinematics' extremes $sam over the cycle"
+else bad "transmission" "check '$line', samples $sam"; fi
+# parts: A in mm^2, I in mm^4, A and I in different units, lengths in mm,
+# a link shorter than deep, a joint mass in g; the numbers are still computed
+part_case() { # $1 A, $2 I, $3 length, $4 tip mass
+printf 'material, m, 2.06e11, 7800\nsection, r, %s, %s\njoint, A, 0, 0\njoint, B, %s, 0, %s\nground, A\nlink, l, A, B, m, r, fixed, pin\nmodes, 1\n' "$1" "$2" "$3" "$4" > "$tmpd/p.csv"
+}
+part_check() { # $1 name, $2 expected message
+    run "$TMFREQ" freq "$tmpd/p.csv"
+    if [ "$rc" -eq 0 ] && [ "$(wc -l < "$out")" -eq 2 ] && grep -qF "$2" "$err"; then ok "$1: warned"
+    else bad "$1" "rc $rc $(e)"; fi
+}
+part_case 100 8.33e-10 0.731 0
+part_check "A in mm^2" "p.csv:2: warning: section 'r': A = 100 m^2 is larger than any machine part: given in mm^2 or cm^2?"
+part_case 1e-4 833 0.731 0
+part_check "I in mm^4" "p.csv:2: warning: section 'r': I = 833 m^4 is larger than any machine part: given in mm^4 or cm^4?"
+part_case 1e-4 8.33e-4 0.731 0
+part_check "I in cm^4 with A in m^2" "p.csv:2: warning: section 'r': I / A^2 = 83300 is outside what real sections have"
+part_case 1e-4 8.33e-10 731 0
+part_check "lengths in mm" "p.csv:6: warning: link 'l': slenderness L/r = 2.53e+05 is beyond any machine link"
+part_case 1e-4 8.33e-10 0.005 0
+part_check "a link shorter than deep" "p.csv:6: warning: link 'l': slenderness L/r = 1.73: shorter than it is deep"
+part_case 1e-4 8.33e-10 0.731 2000
+part_check "a joint mass in g" "p.csv:4: warning: joint 'B': mass 2000 kg is 3.51e+03 times the links' total mass: given in g?"
+for c in cases/*.csv; do
+    run "$TMFREQ" check "$c"
+    if grep -q "machine part\|machine link\|real sections\|than it is deep\|given in g?" "$err"; then bad "bundled parts $c" "$(e)"; fi
+done
+ok "no bundled case (outside cases/extreme) draws a part warning"
 summary
