@@ -400,7 +400,8 @@ static tf_status material_warnings(tf_model *m)
  * section: a tube with d / t = 2500 has 10): A and I in different units.  Links: slenderness L / r
  * (r = sqrt(I / A)) above 3000 (the slenderest machine links and frames
  * are near 1000: lengths in mm with the section in m?) or below 2 (shorter
- * than deep: beam theory does not hold), the extreme link named, the
+ * than deep: beam theory does not hold; not for a link welded at both ends,
+ * which may be a piece of a longer member), the extreme link named, the
  * others counted; a joint mass above 1000 times the links' total mass
  * (given in g?), the heaviest named. */
 static tf_status part_warnings(tf_model *m)
@@ -426,10 +427,12 @@ static tf_status part_warnings(tf_model *m)
         const tf_section *c = &m->sec[m->link[l].sec];
         double L = tf_model_link_length(m, l), sr = L / sqrt(c->I / c->A);
         lmass += m->mat[m->link[l].mat].rho * c->A * L;
+        /* a link welded at both ends may be a piece of a longer member */
+        int piece = m->link[l].end[0] == TF_END_FIXED && m->link[l].end[1] == TF_END_FIXED;
         nhi += sr > 3000;
-        nlo += sr < 2;
+        nlo += sr < 2 && !piece;
         if (sr > rmax) { rmax = sr; lmax = l; }
-        if (sr < rmin) { rmin = sr; lmin = l; }
+        if (sr < rmin && !piece) { rmin = sr; lmin = l; }
     }
     if (st == TF_OK && nhi)
         st = tf_model_warn(m, m->link[lmax].line, "link '%s'%s: slenderness L/r = %.3g is beyond any machine link "
