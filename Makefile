@@ -4,7 +4,7 @@
 #   make test       unit tests (cmocka) + command-line tests
 #   make asan       the same suite built with AddressSanitizer + UBSan
 #   make demo       crank-angle sweep of the bundled four-bar, with a plot
-#   make bench      benchmarks (scripts/bench.sh)
+#   make bench      benchmarks (scripts/bench.sh); make bench-scaling: cost growth
 #   make lint       kernels include no stdio and never exit
 #   make install PREFIX=/usr/local [DESTDIR=...]   (make uninstall: the same)
 #
@@ -41,7 +41,7 @@ TESTBIN  := $(TESTSRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libtmfreq.a
 BIN      := $(BUILD)/tmfreq
 
-.PHONY: all test quick suite asan demo bench lint clean deps valgrind valgrind-cli
+.PHONY: all test quick suite asan demo bench bench-scaling lint clean deps valgrind valgrind-cli
 all: $(BIN)
 
 $(BUILD)/obj/%.o: src/%.c | $(BUILD)/obj
@@ -100,6 +100,11 @@ $(BUILD)/bench/%: bench/%.c $(LIB)
 bench: deps
 	@$(MAKE) --no-print-directory all $(BENCHBIN)
 	@sh scripts/bench.sh $(BUILD)
+
+# How the cost grows with the structure (generated ladders, welded chains,
+# grids; a few minutes): scripts/bench-scaling.sh, docs/performance.md.
+bench-scaling: $(BIN)
+	@sh scripts/bench-scaling.sh $(BUILD)
 
 lint:
 	@sh scripts/lint.sh
