@@ -19,6 +19,7 @@
 #include "tmfreq/model.h"
 #include "tmfreq/solver.h"
 #include "tmfreq/sweep.h"
+#include "tmfreq/track.h"
 
 #define EXIT_USAGE 1
 #define EXIT_CASE 2
@@ -52,6 +53,7 @@ typedef struct {
     int has_speed; double speed;          /* --rpm N: the crank speed, rev/min */
     int frozen;                           /* --frozen (critical)               */
     int reachable;                        /* --reachable (sweep, compare, critical) */
+    int track;                            /* --track (sweep, critical)            */
     size_t harmonics;
     size_t threads;        /* 0: all (OpenMP default)                     */
 } opts;
@@ -508,7 +510,11 @@ static tf_solver_opts solver_opts(const opts *o, const tf_model *m)
 
 static int open_sweep(const opts *o, const tf_model *m, int compare, tf_sweep **sw)
 {
-    tf_sweep_opts so = { solver_opts(o, m), compare, o->threads };
+    tf_sweep_opts so = { solver_opts(o, m), compare, o->threads, 0 };
+    if (o->track && !compare) { /* the candidates and shapes of the tracker (track.h) */
+        so.solver.nmodes += TF_TRACK_EXTRA;
+        so.shape_points = TF_TRACK_POINTS;
+    }
     tf_diag d = { 0, "" };
     tf_status st = tf_sweep_alloc(m, &so, sw, &d);
     if (st != TF_OK) {
@@ -666,6 +672,9 @@ typedef struct {
     size_t nbelow;              /* compare rows with fem below tmm       */
     double *rows;               /* collect (--fmax): angle, then values  */
     size_t *rown, rows_len, rows_cap, maxn;
+    tf_track *trk;              /* --track: the tracker, its row and extremes */
+    double *tf, *tmin, *tmax;
+    double tlast;               /* the last row's angle, deg */
 } sweep_client;
 
 static void sweep_header(void *ctx)
@@ -749,11 +758,78 @@ static void print_collected(const sweep_client *c, size_t nang)
     }
 }
 
+/* --track: what the step to this row showed, on stderr (track.h). */
+static void track_notes(const sweep_client *c, const tf_track_event *ev, double from, double to)
+{
+    const char *sh = c->nt.o->shown;
+    if (ev->ncross)
+        fprintf(stderr, "%s: track: crossing of f%zu and f%zu between %.10g and %.10g deg", sh, ev->cross[0] + 1,
+                ev->cross[1] + 1, ev->cross_from, to);
+    if (ev->ncross > 1) fprintf(stderr, " (and %zu more pairs)", ev->ncross - 1);
+    if (ev->ncross) fputc('\n', stderr);
+    if (ev->nveer)
+        fprintf(stderr, "%s: track: veer of f%zu and f%zu between %.10g and %.10g deg", sh, ev->veer[0] + 1,
+                ev->veer[1] + 1, from, to);
+    if (ev->nveer > 1) fprintf(stderr, " (and %zu more pairs)", ev->nveer - 1);
+    if (ev->nveer) fputc('\n', stderr);
+    if (ev->nlost)
+        fprintf(stderr, "%s: warning: track: f%zu lost between %.10g and %.10g deg (MAC %.3g after refinement): "
+                "it follows another mode from there\n", sh, ev->lost + 1, from, to, ev->lost_mac);
+}
+
+/* --track: the tracked values of row r into c->tf, its notes, the extremes. */
+static tf_status track_row(sweep_client *c, const tf_sweep_row *r, tf_diag *d)
+{
+    tf_track_event ev;
+    tf_status st = tf_track_row(c->trk, r, c->tf, &ev, d);
+    if (st != TF_OK) return st;
+    if (r->index > 0) track_notes(c, &ev, c->tlast, r->angle_deg);
+    c->tlast = r->angle_deg;
+    for (size_t k = 0; k < c->cap; k++) {
+        if (r->index == 0 || c->tf[k] < c->tmin[k]) c->tmin[k] = c->tf[k];
+        if (r->index == 0 || c->tf[k] > c->tmax[k]) c->tmax[k] = c->tf[k];
+    }
+    return TF_OK;
+}
+
+/* --track: the tracker of c's columns at crank speed rpm; 0 or the exit code. */
+static int track_open(const opts *o, const tf_model *m, double rpm, sweep_client *c)
+{
+    tf_solver_opts so = solver_opts(o, m);
+    so.nmodes += TF_TRACK_EXTRA;
+    tf_diag d = { 0, "" };
+    tf_status st = tf_track_alloc(m, &so, rpm, c->cap, &c->trk, &d);
+    if (st == TF_OK) {
+        c->tf = malloc(c->cap * sizeof *c->tf);
+        c->tmin = malloc(c->cap * sizeof *c->tmin);
+        c->tmax = malloc(c->cap * sizeof *c->tmax);
+        if (!c->tf || !c->tmin || !c->tmax) st = tf_diag_set(&d, TF_ERR_NOMEM, 0, "out of memory");
+    }
+    return st == TF_OK ? 0 : report(o, st, &d, o->has_speed ? 0 : m->speed_line, "set-up");
+}
+
+static void track_close(sweep_client *c)
+{
+    tf_track_free(c->trk);
+    free(c->tf);
+    free(c->tmin);
+    free(c->tmax);
+}
+
 static tf_status sweep_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
 {
     sweep_client *c = ctx;
     note_row(&c->nt, r);
-    if (c->compare) {
+    if (c->trk) {
+        tf_status st = track_row(c, r, d);
+        if (st != TF_OK) return st;
+        print_num(r->angle_deg);
+        for (size_t j = 0; j < c->cap; j++) {
+            putchar(',');
+            print_num(c->tf[j]);
+        }
+        putchar('\n');
+    } else if (c->compare) {
         compare_row(c, r);
     } else if (!c->collect) {
         print_num(r->angle_deg);
@@ -805,6 +881,7 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
     long line = 0;
     int rc = open_sweep(o, m, compare, &sw);
     if (!rc) rc = sweep_angles(o, m, compare, sw, &line);
+    if (!rc && o->track) rc = track_open(o, m, chosen_rpm(o, m), &c);
     size_t nang = sw ? tf_sweep_count(sw) : 0;
     if (!rc) {
         rc = run_sweep(sw, line, sweep_header, sweep_row, &c.nt);
@@ -814,6 +891,7 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
     }
     free(c.rows);
     free(c.rown);
+    track_close(&c);
     tf_sweep_free(sw);
     return rc;
 }
@@ -1155,7 +1233,7 @@ static int cmd_critical(const opts *o, const tf_model *m)
 
 /* ---- options -------------------------------------------------------------- */
 enum { OPT_ANGLE = 256, OPT_FROM, OPT_TO, OPT_STEP, OPT_MODES, OPT_FMAX, OPT_METHOD,
-       OPT_ELEMENTS, OPT_TOL, OPT_MODE, OPT_RPM, OPT_HARMONICS, OPT_THREADS, OPT_FROZEN, OPT_REACHABLE, OPT_HELP, OPT_VERSION };
+       OPT_ELEMENTS, OPT_TOL, OPT_MODE, OPT_RPM, OPT_HARMONICS, OPT_THREADS, OPT_FROZEN, OPT_REACHABLE, OPT_TRACK, OPT_HELP, OPT_VERSION };
 
 static const struct option longopts[] = {
     { "angle", required_argument, NULL, OPT_ANGLE },
@@ -1172,6 +1250,7 @@ static const struct option longopts[] = {
     { "harmonics", required_argument, NULL, OPT_HARMONICS },
     { "frozen", no_argument, NULL, OPT_FROZEN },
     { "reachable", no_argument, NULL, OPT_REACHABLE },
+    { "track", no_argument, NULL, OPT_TRACK },
     { "threads", required_argument, NULL, OPT_THREADS },
     { "help", no_argument, NULL, OPT_HELP },
     { "version", no_argument, NULL, OPT_VERSION },
@@ -1257,6 +1336,9 @@ static int set_option(opts *o, int c, const char *a)
     case OPT_REACHABLE:
         o->reachable = 1;
         break;
+    case OPT_TRACK:
+        o->track = 1;
+        break;
     case OPT_HARMONICS:
         if (!parse_size(a, &o->harmonics) || o->harmonics > 1000)
             return usage_error("--harmonics needs a positive integer, not '%s'", a);
@@ -1290,7 +1372,7 @@ static int parse_opts(int argc, char **argv, opts *o, int *done)
         case ':':
             return usage_error("option '%s' needs an argument", argv[optind - 1]);
         default: {
-            if (c < OPT_ANGLE || c > OPT_REACHABLE)
+            if (c < OPT_ANGLE || c > OPT_TRACK)
                 return usage_error("unknown option '%s'", argv[optind - 1]);
             int rc = set_option(o, c, optarg);
             if (rc) return rc;
@@ -1322,6 +1404,14 @@ static int check_command(opts *o, int npos, char **pos)
         return usage_error("critical takes a speed range --rpm FROM:TO, not one speed");
     if (strcmp(o->cmd, "buckling") == 0 && o->has_speed)
         return usage_error("buckling finds the speed itself: no --rpm");
+    if (o->track && strcmp(o->cmd, "sweep") != 0 && strcmp(o->cmd, "critical") != 0)
+        return usage_error("--track is an option of sweep and critical, not of %s", o->cmd);
+    if (o->track && o->has_fmax)
+        return usage_error("--track follows a number of modes: give --modes N, not --fmax");
+    if (o->track && o->has_modes && o->modes > TF_TRACK_MAX)
+        return usage_error("--track follows at most %d modes, not %zu", TF_TRACK_MAX, o->modes);
+    if (o->track && strcmp(o->cmd, "critical") == 0 && !o->frozen)
+        return usage_error("critical --track needs --frozen (the tracked bands of the frozen model)");
     return 0;
 }
 

@@ -40,6 +40,7 @@ struct tf_solver {
     tf_roots_stats st;
     double fem_roundoff;  /* of the last FEM solve (fem.h roundoff_rel) */
     double *omega;        /* ncap roots, rad/s                         */
+    size_t nlast;         /* frequencies found by the last run (0: none) */
     double *guess;        /* ncap predicted roots, rad/s               */
     /* zero-mode count: the last matrix factored and its singular values */
     double *zA, *zB, *zW, *zsv;
@@ -510,6 +511,7 @@ static tf_status run_fem(tf_solver *s, const tf_config *c, size_t nz, double *fr
         return tf_diag_set(d, TF_ERR_USAGE, 0, "%zu frequencies found, room for %zu", *n, cap);
     }
     for (size_t i = 0; i < r.nfreq; i++) freq_hz[i] = r.freq_hz[i];
+    s->nlast = r.nfreq;
     s->fem_roundoff = r.roundoff_rel;
     neglected_terms(s, r.nfreq ? 2 * TF_PI * r.freq_hz[0] : 0.0);
     tf_fem_result_clear(&r);
@@ -569,6 +571,7 @@ tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz
                         double *freq_hz, size_t cap, size_t *n, size_t *nzero, tf_diag *d)
 {
     size_t nz = 0;
+    s->nlast = 0;
     tf_status st = zero_count(s, c, &nz, d);
     if (st != TF_OK) return st;
     *nzero = nz;
@@ -594,6 +597,7 @@ tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz
     if (st != TF_OK) return st;
     neglected_terms(s, *n ? s->omega[0] : 0.0);
     for (size_t i = 0; i < *n; i++) freq_hz[i] = s->omega[i] / (2 * TF_PI);
+    s->nlast = *n;
     remember(s, freq_hz, *n, cont);
     return TF_OK;
 }
@@ -682,4 +686,43 @@ tf_status tf_solver_shape(tf_solver *s, const tf_config *c, size_t mode, size_t 
         return TF_OK;
     }
     return tmm_shape(s, c, mode, npts, pts, freq_hz, d);
+}
+
+/* FEM: the eigenvectors of the last run's nlast modes, by a new solve at c. */
+static tf_status fem_shapes(tf_solver *s, const tf_config *c, size_t npts, tf_shape_point *pts, tf_diag *d)
+{
+    size_t nz = 0;
+    tf_status st = zero_count(s, c, &nz, d);
+    if (st != TF_OK) return st;
+    tf_fem_opts fo = { s->o.nel, s->nlast, 0.0, nz, 1, NULL };
+    tf_fem_result r = { 0 };
+    st = fem_run(s, c, nz, &fo, &r, d);
+    if (st != TF_OK) return st;
+    size_t per = s->m->nlink * npts;
+    for (size_t k = 0; st == TF_OK && k < s->nlast; k++) {
+        if (k >= r.nfreq) {
+            st = tf_diag_set(d, TF_ERR_NUMERIC, 0, "fem found only %zu modes", r.nfreq);
+            break;
+        }
+        fem_shape_ctx fc = { s->m, c, &fo, &r, k };
+        st = tf_shape_sample(s->m, c, npts, fem_disp, &fc, pts + k * per);
+        if (st != TF_OK) tf_diag_set(d, st, 0, "fem mode shape %zu failed", k + 1);
+    }
+    tf_fem_result_clear(&r);
+    return st;
+}
+
+tf_status tf_solver_shapes(tf_solver *s, const tf_config *c, size_t npts, tf_shape_point *pts, tf_diag *d)
+{
+    if (s->nlast == 0) return tf_diag_set(d, TF_ERR_USAGE, 0, "tf_solver_shapes: no frequencies found by a last run");
+    if (s->o.method == TF_METHOD_FEM) return fem_shapes(s, c, npts, pts, d);
+    size_t per = s->m->nlink * npts;
+    for (size_t k = 0; k < s->nlast; k++) {
+        double om = s->omega[k];
+        tf_status st = tf_tmm_plan(s->tmm, om);
+        if (st == TF_OK) st = tf_tmm_mode(s->tmm, om);
+        if (st == TF_OK) st = tf_shape_sample(s->m, c, npts, tmm_disp, s->tmm, pts + k * per);
+        if (st != TF_OK) return tf_diag_set(d, st, 0, "tmm mode shape %zu failed (%s)", k + 1, tf_status_name(st));
+    }
+    return TF_OK;
 }

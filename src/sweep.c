@@ -56,6 +56,8 @@ struct tf_sweep {
     double angle[SWEEP_BLOCK], cond[SWEEP_BLOCK];
     angle_result res[SWEEP_BLOCK];
     double *f, *f2;          /* ncfg x cap (f2: compare only) */
+    size_t per;              /* shape points per mode: nlink x shape_points (0: none) */
+    tf_shape_point *shp;     /* ncfg x cap x per (shape_points > 0 only) */
 };
 
 static size_t thread_count(size_t asked)
@@ -85,6 +87,11 @@ tf_status tf_sweep_alloc(const tf_model *m, const tf_sweep_opts *o, tf_sweep **o
     s->m = m;
     s->o = *o;
     s->cap = o->solver.nmodes;
+    if (o->shape_points > 0 && (o->compare || o->shape_points == 1 || !(o->solver.fmax_hz == 0))) {
+        free(s);
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "sweep: mode shapes need nmodes, 2 points or more and no compare");
+    }
+    s->per = o->shape_points * m->nlink;
     s->nth_max = thread_count(o->threads);
     tf_status kst = tf_kin_alloc(m, &s->kin, d);
     if (kst != TF_OK) {
@@ -98,10 +105,11 @@ tf_status tf_sweep_alloc(const tf_model *m, const tf_sweep_opts *o, tf_sweep **o
         tf_sweep_free(s);
         return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
     }
-    /* long rows (fmax: up to nmodes values): fewer angles per block, so
+    /* long rows (fmax: up to nmodes values; mode shapes): fewer angles per block, so
      * that a block's rows stay within SWEEP_BLOCK_BYTES */
     s->nblk = SWEEP_BLOCK;
-    while (s->nblk > SWEEP_CHUNK * s->nth_max && s->nblk * s->cap * sizeof(double) > SWEEP_BLOCK_BYTES)
+    size_t row_bytes = s->cap * (sizeof(double) + s->per * sizeof(tf_shape_point));
+    while (s->nblk > SWEEP_CHUNK * s->nth_max && s->nblk * row_bytes > SWEEP_BLOCK_BYTES)
         s->nblk -= SWEEP_CHUNK;
     *out = s;
     return TF_OK;
@@ -119,6 +127,7 @@ void tf_sweep_free(tf_sweep *s)
     for (size_t i = 0; i < s->ncfg; i++) tf_config_free(s->cfg[i]);
     free(s->f);
     free(s->f2);
+    free(s->shp);
     tf_config_free(s->at);
     tf_kin_free(s->kin);
     free(s);
@@ -345,6 +354,12 @@ static tf_status grow(tf_sweep *s, size_t nth, size_t nb, tf_diag *d)
     double *f2 = s->o.compare ? realloc(s->f2, nb * s->cap * sizeof *f2) : NULL;
     if (f2) s->f2 = f2;
     if (!f || (s->o.compare && !f2)) return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
+    if (s->per > 0) {
+        tf_shape_point *p = nb * s->cap <= SIZE_MAX / s->per / sizeof *p
+                                ? realloc(s->shp, nb * s->cap * s->per * sizeof *p) : NULL;
+        if (!p) return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory for the mode shapes");
+        s->shp = p;
+    }
     for (; s->ncfg < nb; s->ncfg++)
         if (!(s->cfg[s->ncfg] = tf_config_alloc(s->m)))
             return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
@@ -386,6 +401,8 @@ static void solve_one(tf_sweep *s, size_t t, size_t i, int cont)
     tf_solver_neglected(s->sol[t], ar->neglected);
     if (ar->st == TF_OK && (s->o.compare || s->o.solver.method == TF_METHOD_TMM))
         ar->nevals = tf_solver_evals(s->sol[t]);
+    if (ar->st == TF_OK && s->per > 0 && ar->n > 0)
+        ar->st = tf_solver_shapes(s->sol[t], s->cfg[i], s->o.shape_points, s->shp + i * s->cap * s->per, &ar->d);
     if (ar->st != TF_OK || !s->o.compare) return;
     size_t nz2;
     ar->st = tf_solver_run(s->fem[t], s->cfg[i], NULL, 0, s->f2 + i * cap, cap, &ar->n2, &nz2, &ar->d);
@@ -444,7 +461,8 @@ static tf_status deliver(tf_sweep *s, size_t b0, size_t nb, tf_sweep_row_fn row,
         tf_sweep_row r = { b0 + i, s->n, s->angle[i], s->f + i * s->cap, ar->n,
                            s->o.compare ? s->f2 + i * s->cap : NULL, ar->n2, ar->nzero,
                            ar->roundoff, s->cond[i], ar->nevals, i + 1 == nb,
-                           { ar->neglected[0], ar->neglected[1], ar->neglected[2] } };
+                           { ar->neglected[0], ar->neglected[1], ar->neglected[2] },
+                           s->per > 0 ? s->shp + i * s->cap * s->per : NULL };
         tf_status st = row(ctx, &r, d);
         if (st != TF_OK) return fault_at(fault, TF_SWEEP_STAGE_CLIENT, b0 + i, s->angle[i], st);
     }

@@ -55,6 +55,16 @@ tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz
 tf_status tf_solver_shape(tf_solver *s, const tf_config *c, size_t mode, size_t npts,
                           tf_shape_point *pts, double *freq_hz, tf_diag *d);
 
+/* Mode shapes of every frequency the last tf_solver_run found (it ran on
+ * configuration c, which must not have changed since): npts points per
+ * link for each of them, mode after mode (pts: room for n*nlink*npts, n
+ * the number of frequencies of that run), sampled and normalised as
+ * tf_solver_shape does.  TMM: the null vector at each root found (no new
+ * root search); FEM: the eigenvectors of a new solve.  A repeated
+ * frequency gives one vector of its eigenspace, the same for each copy.
+ * TF_ERR_USAGE before any run. */
+tf_status tf_solver_shapes(tf_solver *s, const tf_config *c, size_t npts, tf_shape_point *pts, tf_diag *d);
+
 /* FEM: the last solve's roundoff level relative to its modes (fem.h
  * roundoff_rel); 0 for TMM. */
 double tf_solver_fem_roundoff(const tf_solver *s);

@@ -45,6 +45,9 @@ typedef struct {
                               fmax_hz > 0, nmodes is the most per angle)       */
     int compare;           /* 1: transfer matrix and finite element at each angle */
     size_t threads;        /* 0: OpenMP's default (all cores); at most 16 are used */
+    size_t shape_points;   /* > 0 (not with compare): each row also carries the
+                              mode shapes of its frequencies, this many points
+                              per link (solver.h tf_solver_shapes)             */
 } tf_sweep_opts;
 
 /* One angle's results, handed to the row callback. */
@@ -64,6 +67,8 @@ typedef struct {
     int block_end;         /* 1 on the last row of a block solved together: the
                               rows so far are final (a streaming client flushes) */
     double neglected[3];   /* at a speed: tf_solver_neglected of this angle's solve */
+    const tf_shape_point *shapes; /* shape_points > 0: n shapes of nlink *
+                              shape_points points each, mode after mode; else NULL */
 } tf_sweep_row;
 
 /* Row callback: a status other than TF_OK stops the run, which returns it
