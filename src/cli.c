@@ -1191,6 +1191,42 @@ static int critical_limit(const opts *o, const tf_model *m, tf_campbell *cb, dou
     return 0;
 }
 
+/* critical --track --frozen: the tracked columns over the sampled angles
+ * (a sweep of the frozen model, rows fed to the tracker), then each
+ * column's band from its extremes over those angles. */
+static tf_status critical_track_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
+{
+    sweep_client *c = ctx;
+    note_row(&c->nt, r);
+    return track_row(c, r, d);
+}
+
+static int critical_tracked(const opts *o, const tf_model *m, tf_sweep *sw, long line)
+{
+    sweep_client c;
+    memset(&c, 0, sizeof c);
+    c.nt = (notes){ o, m, 0, 0, 0, 0, 0 };
+    c.cap = solver_opts(o, m).nmodes;
+    int rc = track_open(o, m, 0.0, &c);
+    tf_band *bands = NULL;
+    if (!rc && !(bands = malloc(c.cap * o->harmonics * sizeof *bands))) rc = report(o, TF_ERR_NOMEM, NULL, 0, "critical");
+    if (!rc) {
+        tf_diag d = { 0, "" };
+        tf_sweep_fault f;
+        tf_status st = tf_sweep_run(sw, critical_track_row, &c, &f, &d);
+        if (st != TF_OK) rc = sweep_failure(&c.nt, st, &f, &d, line);
+    }
+    if (!rc) {
+        size_t nb = tf_critical_bands(c.cap, c.tmin, c.tmax, o->harmonics, o->rpm_lo, o->rpm_hi, bands);
+        printf("mode,harmonic,rpm_low,rpm_high\n");
+        for (size_t i = 0; i < nb; i++)
+            printf("%zu,%zu,%.15g,%.15g\n", bands[i].mode, bands[i].harmonic, bands[i].rpm_low, bands[i].rpm_high);
+    }
+    free(bands);
+    track_close(&c);
+    return rc;
+}
+
 static int cmd_critical(const opts *o, const tf_model *m)
 {
     notes nt = { o, m, 0, 0, 0, 0, 0 };
@@ -1207,6 +1243,11 @@ static int cmd_critical(const opts *o, const tf_model *m)
         tf_status st = tf_sweep_set_speed(sw, 0.0, &d);
         if (st == TF_OK) st = tf_sweep_check(sw, &f, &d);
         if (st != TF_OK) rc = sweep_failure(&nt, st, &f, &d, line);
+    }
+    if (!rc && o->track) {
+        rc = critical_tracked(o, m, sw, line);
+        tf_sweep_free(sw);
+        return rc;
     }
     if (!rc) {
         tf_campbell_opts co = { solver_opts(o, m), o->harmonics, o->rpm_lo, o->rpm_hi, o->frozen, critical_row, &nt };
