@@ -23,6 +23,7 @@ struct tf_track {
     tf_config *cfg;
     size_t nt, nc, per;      /* columns, candidates per angle, points per shape */
     size_t rows;             /* rows seen                                       */
+    double rep;              /* relative: repeated frequencies (track.h)        */
     int first_repeated;      /* the first row had repeated frequencies          */
     double prev_ang;         /* the last row's angle, deg                       */
     double *prevf;           /* nt: the last row's tracked values               */
@@ -87,6 +88,7 @@ tf_status tf_track_alloc(const tf_model *m, const tf_solver_opts *so, double rpm
     t->nt = ntrack;
     t->nc = nc;
     t->per = per;
+    t->rep = fmax(TF_TRACK_REPEAT, TF_TRACK_REPEAT_TOL * so->tol);
     tf_status st = tf_solver_alloc(m, so, &t->sol, d);
     if (st == TF_OK) st = tf_solver_set_speed(t->sol, rpm, d);
     if (st == TF_OK) st = tf_kin_alloc(m, &t->kin, d);
@@ -194,17 +196,33 @@ static void veers(tf_track *t, const double *f, int coarse)
         }
 }
 
+static tf_status solve_at(tf_track *t, double a, cand *c, tf_diag *d);
+
 /* 1 when candidate j of f (nc ascending) is repeated to relative tolerance rel. */
 static int repeated(const double *f, size_t nc, size_t j, double rel)
 {
     return (j > 0 && f[j] - f[j - 1] <= rel * f[j]) || (j + 1 < nc && f[j + 1] - f[j] <= rel * f[j + 1]);
 }
 
-static int any_repeated(const double *f, size_t nc)
+static int any_repeated(const tf_track *t, const double *f)
 {
-    for (size_t j = 0; j < nc; j++)
-        if (repeated(f, nc, j, TF_TRACK_REPEAT)) return 1;
+    for (size_t j = 0; j < t->nc; j++)
+        if (repeated(f, t->nc, j, t->rep)) return 1;
     return 0;
+}
+
+/* Candidates beside angle x towards y, where repeated frequencies of x
+ * have separated: TF_TRACK_BESIDE of the way, else ten and a hundred
+ * times that. */
+static tf_status solve_beside(tf_track *t, double x, double y, cand *c, tf_diag *d)
+{
+    tf_status st = TF_OK;
+    double frac = TF_TRACK_BESIDE;
+    for (int i = 0; i < 3 && st == TF_OK; i++, frac *= 10) {
+        st = solve_at(t, x + frac * (y - x), c, d);
+        if (st == TF_OK && !any_repeated(t, c->f)) break;
+    }
+    return st;
 }
 
 /* ---- solves between the rows ---------------------------------------------------- */
@@ -265,9 +283,9 @@ static tf_status follow(tf_track *t, double a, double b, const double *fb, const
     const double *f = fb;
     const tf_shape_point *S = Sb;
     tf_status st = TF_OK;
-    if (any_repeated(fb, t->nc)) { /* the shapes beside b, where they separate */
+    if (any_repeated(t, fb)) { /* the shapes beside b, where they separate */
         cand *cs = &t->beside[depth];
-        st = solve_at(t, b + TF_TRACK_BESIDE * (a - b), cs, d);
+        st = solve_beside(t, b, a, cs, d);
         if (st != TF_OK) return st;
         f = cs->f;
         S = cs->S;
@@ -290,7 +308,7 @@ static tf_status follow(tf_track *t, double a, double b, const double *fb, const
             t->ev.lost = k;
             t->ev.lost_mac = t->mac[k * t->nc + j];
         }
-        if (!repeated(f, t->nc, j, TF_TRACK_REPEAT)) /* else: persistent, keep the reference */
+        if (!repeated(f, t->nc, j, t->rep)) /* else: persistent, keep the reference */
             memcpy(t->ref + k * t->per, S + j * t->per, t->per * sizeof *t->ref);
     }
     if (f != fb) remap(t, f, fb);
@@ -298,14 +316,14 @@ static tf_status follow(tf_track *t, double a, double b, const double *fb, const
 }
 
 /* Crossings (track.h): pairs whose strict order (values apart by more
- * than TF_TRACK_REPEAT relative) is the reverse of the last strict one. */
+ * than t->rep relative) is the reverse of the last strict one. */
 static void crossings(tf_track *t, const double *f, double ang)
 {
     size_t nt = t->nt;
     for (size_t j = 0; j < nt; j++)
         for (size_t k = j + 1; k < nt; k++) {
             double gap = f[j] - f[k];
-            signed char sg = fabs(gap) <= TF_TRACK_REPEAT * fmax(f[j], f[k]) ? 0 : gap < 0 ? -1 : 1;
+            signed char sg = fabs(gap) <= t->rep * fmax(f[j], f[k]) ? 0 : gap < 0 ? -1 : 1;
             if (sg == 0) continue;
             size_t i = j * nt + k;
             if (t->ord[i] != 0 && sg != t->ord[i] && t->ev.ncross == 0) t->ev.cross_from = t->ord_ang[i];
@@ -326,11 +344,11 @@ tf_status tf_track_row(tf_track *t, const tf_sweep_row *r, double *out_hz, tf_tr
     if (t->rows == 0) {
         for (size_t k = 0; k < t->nt; k++) t->asg[k] = k;
         memcpy(t->ref, r->shapes, t->nt * t->per * sizeof *t->ref);
-        t->first_repeated = any_repeated(r->freq_hz, t->nc);
+        t->first_repeated = any_repeated(t, r->freq_hz);
     } else {
         if (t->first_repeated) { /* the first row's references, beside it towards this one */
             cand *c0 = &t->beside[TF_TRACK_BISECT];
-            st = solve_at(t, t->prev_ang + TF_TRACK_BESIDE * (r->angle_deg - t->prev_ang), c0, d);
+            st = solve_beside(t, t->prev_ang, r->angle_deg, c0, d);
             if (st == TF_OK) memcpy(t->ref, c0->S, t->nt * t->per * sizeof *t->ref);
             t->first_repeated = 0;
         }

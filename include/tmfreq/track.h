@@ -18,13 +18,16 @@
  *    TF_TRACK_MAC_MIN, the step is halved (a new solve at the middle
  *    angle: the columns are followed to it, then on to the end), at most
  *    TF_TRACK_BISECT times (up to 2^TF_TRACK_BISECT sub-steps).
- *  - Repeated frequencies: where two candidates agree to TF_TRACK_REPEAT
- *    relative, the shapes there are arbitrary vectors of the eigenspace;
- *    the matching then uses the shapes of a solve beside that angle
- *    (TF_TRACK_BESIDE of the step towards the previous one, or towards the
- *    next one at the first angle), where the frequencies have separated,
- *    and hands each column the value at the angle nearest to its own
- *    beside it.  Modes that stay repeated there too (a persistent
+ *  - Repeated frequencies: where two candidates agree to within
+ *    max(TF_TRACK_REPEAT, TF_TRACK_REPEAT_TOL x the root search's relative
+ *    tolerance), the shapes there are arbitrary vectors of the eigenspace
+ *    (or, for roots closer than the search resolves, mixtures of the two
+ *    modes); the matching then uses the shapes of a solve beside that
+ *    angle (TF_TRACK_BESIDE of the step towards the previous angle, or
+ *    towards the next one at the first angle; 10 and 100 times that while
+ *    they are still repeated there), where the frequencies have
+ *    separated, and hands each column the value at the angle nearest to
+ *    its own beside it.  Modes that stay repeated there too (a persistent
  *    degeneracy) keep their columns' reference shapes.
  *  - A lost mode: when even the finest sub-step leaves a column below
  *    TF_TRACK_MAC_MIN (its mode rose above the candidates, or changed
@@ -34,7 +37,7 @@
  * Events of a step (between the last angle and this one):
  *  - crossing: two columns j < k whose frequencies change order: f_j - f_k
  *    has the sign opposite to the one at the last angle where the two were
- *    apart by more than TF_TRACK_REPEAT relative (cross_from: that angle;
+ *    apart by more than the repeated-frequency tolerance above (cross_from: that angle;
  *    a crossing exactly at a sampled angle is reported from the angle
  *    before it);
  *  - veer: two columns j, k, matched to candidates p, q, where the
@@ -63,7 +66,8 @@
 #define TF_TRACK_POINTS 11        /* shape points per link                       */
 #define TF_TRACK_MAC_MIN 0.8      /* below it a step is refined                  */
 #define TF_TRACK_BISECT 4         /* halvings of a step at most                  */
-#define TF_TRACK_REPEAT 1e-6      /* relative: frequencies taken as repeated     */
+#define TF_TRACK_REPEAT 1e-6      /* relative: frequencies taken as repeated,    */
+#define TF_TRACK_REPEAT_TOL 100   /* or this many root tolerances if more        */
 #define TF_TRACK_BESIDE 1e-3      /* fraction of the step to the solve beside    */
 #define TF_TRACK_VEER_MARGIN 0.5  /* of the total MAC: an ambiguous pair         */
 #define TF_TRACK_VEER_GAP 0.1     /* relative: frequencies approaching           */
