@@ -3,6 +3,8 @@
 # The frequency axis is linear when the plotted frequencies span less than a
 # decade (a 19 % swing of one mode stays visible), logarithmic otherwise.
 # The legend sits outside the plot, to the right of the curves.
+# A `tmfreq sweep --track` CSV plots the same way: each curve is one tracked
+# mode (the k-th lowest at the first angle, followed by its shape).
 # Usage: sh scripts/plot-sweep.sh SWEEP.csv OUT.png [TITLE]
 set -eu
 # the shared line styles: beside this script, or installed as tmfreq-plot-palette

@@ -107,6 +107,9 @@ static const char *help_text =
     "  --frozen         critical: the bands of the frozen model (no inertia preload)\n"
     "  --reachable      sweep, compare, critical: the whole reachable crank range\n"
     "                   (a full turn, or limit to limit) in steps of at most --step\n"
+    "  --track          sweep, critical --frozen: column k follows the mode that was\n"
+    "                   k-th lowest at the first angle by its shape (MAC) through\n"
+    "                   crossings and veers, which stderr names\n"
     "  --threads N      sweep/compare: threads (default: all cores); the output\n"
     "                   does not depend on it\n"
     "  --version        print the version\n"
@@ -131,7 +134,11 @@ static int cmd_help(const char *cmd)
                    "streamed.  With --fmax the rows are collected first and padded with empty\n"
                    "fields to the largest count.  With a preload (--rpm N, the case's `speed`,\n"
                    "`gravity`, `load`) every angle is checked for buckling before any row is\n"
-                   "printed (exit 5).\n" },
+                   "printed (exit 5).  --track: column k follows the mode that was the k-th\n"
+                   "lowest at the first angle, by the continuity of its shape (MAC between\n"
+                   "neighbouring angles, steps refined where it drops below 0.8), instead of\n"
+                   "the k-th lowest frequency; stderr names the angles of each crossing and\n"
+                   "veer (docs/cli.md).\n" },
         { "compare", "tmfreq compare CASE [--angle DEG | --from A --to B --step S] [--elements N]\n"
                      "  [--rpm N]\n"
                      "Transfer matrix against finite element frequencies.  Output:\n"
@@ -152,11 +159,13 @@ static int cmd_help(const char *cmd)
                       "angle_deg,rpm_buckle (0: it buckles at rest; empty: at no speed), then on\n"
                       "stderr the lowest speed over the angles, refined between them, and its\n"
                       "angle.\n" },
-        { "critical", "tmfreq critical CASE --rpm FROM:TO [--harmonics K] [--frozen]\n"
+        { "critical", "tmfreq critical CASE --rpm FROM:TO [--harmonics K] [--frozen [--track]]\n"
                       "Crank speeds where harmonic k of the running speed meets mode i somewhere\n"
                       "in the cycle, each speed with its own inertia preload (the frozen model\n"
                       "with --frozen); the bands stop at the lowest buckling speed.  Output:\n"
-                      "mode,harmonic,rpm_low,rpm_high.\n" },
+                      "mode,harmonic,rpm_low,rpm_high.  --frozen --track: mode i is the i-th\n"
+                      "tracked mode (as sweep --track), its band from its extremes over the\n"
+                      "sampled angles.\n" },
         { "check", "tmfreq check CASE\n"
                    "Reads and validates the case; prints joints, links, loops, branches,\n"
                    "chains, unknowns and the reachable crank range (human readable).\n" },

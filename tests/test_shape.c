@@ -1,5 +1,6 @@
 /* Mode shapes: a pinned-pinned beam's shapes are its sine modes; transfer
- * matrix and finite element shapes of the bundled linkages agree (MAC). */
+ * matrix and finite element shapes of the bundled linkages agree (MAC); the
+ * shapes of all the roots of a run are those of each mode alone. */
 #include "testutil.h"
 #include "const.h"
 
@@ -95,6 +96,50 @@ static void test_shape_tmm_and_fem_agree_slider_crank(void **state) { (void)stat
 static void test_shape_tmm_and_fem_agree_branched(void **state) { (void)state; check_mac(TF_SRC("cases/fourbar_arm.csv"), 250.0); }
 static void test_shape_tmm_and_fem_agree_watt_sixbar(void **state) { (void)state; check_mac(TF_SRC("cases/watt_sixbar.csv"), 200.0); }
 static void test_shape_tmm_and_fem_agree_portal_frame(void **state) { (void)state; check_mac(TF_SRC("cases/portal_frame.csv"), 0.0); }
+/* tf_solver_shapes: the shapes of every root of one run are the shapes
+ * tf_solver_shape finds for each mode on its own (same points, same
+ * normalisation), for both methods; none before a run. */
+static void shapes_of_run(tf_method meth, size_t nel)
+{
+    tf_model *m = tf_test_read_path(TF_SRC("cases/fourbar.csv"));
+    tf_config *c = tf_config_alloc(m);
+    tf_kin *k = tf_test_kin(m);
+    tf_diag d;
+    if (tf_kin_at(k, 37.0, c, &d) != TF_OK) fail_msg("%s", d.msg);
+    tf_solver_opts o = { meth, 6, 0.0, 1e-12, nel };
+    tf_solver *s = tf_test_solver(m, &o);
+    size_t per = m->nlink * NPTS;
+    tf_shape_point *all = malloc(6 * per * sizeof *all), *one = malloc(per * sizeof *one);
+    assert_int_equal(tf_solver_shapes(s, c, NPTS, all, &d), TF_ERR_USAGE);
+    double f[6];
+    size_t n = 0, nz = 0;
+    assert_int_equal(tf_solver_run(s, c, NULL, 0, f, 6, &n, &nz, &d), TF_OK);
+    assert_int_equal(n, 6);
+    if (tf_solver_shapes(s, c, NPTS, all, &d) != TF_OK) fail_msg("shapes: %s", d.msg);
+    for (size_t mode = 1; mode <= 6; mode++) {
+        double fm;
+        shape_of(m, c, meth, nel, mode, one, &fm);
+        assert_close(fm, f[mode - 1], 1e-9, 0);
+        const tf_shape_point *a = all + (mode - 1) * per;
+        for (size_t i = 0; i < per; i++) {
+            assert_int_equal(a[i].link, one[i].link);
+            assert_close(a[i].dx, one[i].dx, 0, 1e-7);
+            assert_close(a[i].dy, one[i].dy, 0, 1e-7);
+        }
+        for (size_t j = 1; j < mode; j++) /* distinct modes: distinct shapes */
+            if (!(tf_shape_mac(a, all + (j - 1) * per, per) < 0.9)) fail_msg("modes %zu and %zu alike", j, mode);
+    }
+    free(all);
+    free(one);
+    tf_solver_free(s);
+    tf_kin_free(k);
+    tf_config_free(c);
+    tf_model_free(m);
+}
+
+static void test_shapes_of_a_run_tmm(void **state) { (void)state; shapes_of_run(TF_METHOD_TMM, 0); }
+static void test_shapes_of_a_run_fem(void **state) { (void)state; shapes_of_run(TF_METHOD_FEM, 16); }
+
 /* Near its limit the non-Grashof four-bar's condensed joint system has an
  * exactly zero last pivot at the converged root (124, 125 and 127 deg):
  * the shape must still come out (a zero pivot is regularised). */
@@ -138,6 +183,8 @@ int main(void)
         cmocka_unit_test(test_shape_tmm_and_fem_agree_watt_sixbar),
         cmocka_unit_test(test_shape_tmm_and_fem_agree_portal_frame),
         cmocka_unit_test(test_shape_exactly_singular_pivot_at_the_root),
+        cmocka_unit_test(test_shapes_of_a_run_tmm),
+        cmocka_unit_test(test_shapes_of_a_run_fem),
         cmocka_unit_test(test_critical_bands_are_the_frequency_ranges_over_harmonics),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
