@@ -37,6 +37,9 @@ struct tf_campbell {
     size_t next;            /* modes with extremes                               */
     double *work;           /* nm: one solve's frequencies                       */
     tf_status err;          /* first failure inside a GSL callback                */
+    tf_track *trk;          /* track: the tracker of the sampled sweeps           */
+    int noted;              /* track: the first tracked sweep has been run        */
+    double prev_ang;        /* track: the last sampled row's angle, deg           */
     tf_diag *d;
 };
 
@@ -44,6 +47,7 @@ void tf_campbell_free(tf_campbell *c)
 {
     if (!c) return;
     tf_solver_free(c->sol);
+    tf_track_free(c->trk);
     tf_kin_free(c->kin);
     tf_config_free(c->cfg);
     free(c->ang); free(c->f); free(c->nf); free(c->fmin); free(c->fmax);
@@ -70,6 +74,11 @@ tf_status tf_campbell_alloc(const tf_model *m, const tf_campbell_opts *o, tf_swe
     if (na > SIZE_MAX / nm / sizeof(double)) st = tf_diag_set(d, TF_ERR_USAGE, 0, "critical: too many angles");
     if (st == TF_OK) st = tf_kin_alloc(m, &c->kin, d);
     if (st == TF_OK) st = tf_solver_alloc(m, &o->solver, &c->sol, d);
+    if (st == TF_OK && o->track) {
+        tf_solver_opts to = o->solver;
+        to.nmodes += TF_TRACK_EXTRA;
+        st = tf_track_alloc(m, &to, 0.0, c->nm, &c->trk, d);
+    }
     if (st == TF_OK) {
         c->cfg = tf_config_alloc(m);
         c->ang = malloc(na * sizeof *c->ang);
@@ -97,9 +106,17 @@ tf_status tf_campbell_alloc(const tf_model *m, const tf_campbell_opts *o, tf_swe
 static tf_status sample_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
 {
     tf_campbell *c = ctx;
-    (void)d;
     size_t n = r->n < c->nm ? r->n : c->nm;
-    memcpy(c->f + r->index * c->nm, r->freq_hz, n * sizeof *r->freq_hz);
+    if (c->trk) {
+        tf_track_event ev;
+        tf_status st = tf_track_row(c->trk, r, c->f + r->index * c->nm, &ev, d);
+        if (st != TF_OK) return st;
+        n = c->nm;
+        if (!c->noted && c->o.track_note && r->index > 0) c->o.track_note(c->o.row_ctx, &ev, c->prev_ang, r->angle_deg);
+        c->prev_ang = r->angle_deg;
+    } else {
+        memcpy(c->f + r->index * c->nm, r->freq_hz, n * sizeof *r->freq_hz);
+    }
     c->nf[r->index] = n;
     if (c->o.row) return c->o.row(c->o.row_ctx, r, d);
     return TF_OK;
@@ -251,6 +268,19 @@ static tf_status mode_extremes(tf_campbell *c, size_t k)
     return TF_OK;
 }
 
+/* track: the extremes of tracked mode k over the sampled angles. */
+static void sampled_extremes(tf_campbell *c, size_t k)
+{
+    size_t nm = c->nm;
+    c->fmin[k] = c->fmax[k] = c->f[k];
+    c->amin[k] = c->amax[k] = c->ang[0];
+    for (size_t i = 1; i < c->nang; i++) {
+        double f = c->f[i * nm + k];
+        if (f < c->fmin[k]) { c->fmin[k] = f; c->amin[k] = c->ang[i]; }
+        if (f > c->fmax[k]) { c->fmax[k] = f; c->amax[k] = c->ang[i]; }
+    }
+}
+
 /* Extremes of every mode over the cycle at speed rpm (cached). */
 static tf_status extremes(tf_campbell *c, double rpm)
 {
@@ -259,17 +289,19 @@ static tf_status extremes(tf_campbell *c, double rpm)
     double speed = c->o.frozen ? 0.0 : rpm;
     tf_status st = tf_sweep_set_speed(c->sw, speed, d);
     if (st == TF_OK) st = tf_solver_set_speed(c->sol, speed, d);
+    if (st == TF_OK && c->trk) st = tf_track_reset(c->trk, speed, d);
     tf_sweep_fault fault;
     if (st == TF_OK) st = tf_sweep_run(c->sw, sample_row, c, &fault, d);
     if (st != TF_OK) return st;
+    c->noted = 1;
     c->f_rpm = rpm;
     size_t nm = c->nm;
     for (size_t i = 0; i < c->nang; i++)
         if (c->nf[i] < nm) nm = c->nf[i];
     c->next = nm;
     for (size_t k = 0; k < nm; k++) {
-        st = mode_extremes(c, k);
-        if (st != TF_OK) return st;
+        if (c->trk) sampled_extremes(c, k);
+        else if ((st = mode_extremes(c, k)) != TF_OK) return st;
     }
     c->ext_rpm = rpm;
     return TF_OK;
@@ -387,7 +419,7 @@ static double edge_gsl(double n, void *vp)
 static tf_status edge_root(tf_campbell *c, size_t k, size_t h, int lower, double a, double b, double a0,
                            double *root)
 {
-    double step = c->nang >= 2 ? fabs(c->ang[1] - c->ang[0]) : 0.0;
+    double step = c->nang >= 2 && !c->trk ? fabs(c->ang[1] - c->ang[0]) : 0.0; /* 0: whole sweeps */
     edge_ctx e = { c, k, h, lower, a0, step };
     gsl_function F = { edge_gsl, &e };
     gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);

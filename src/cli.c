@@ -107,7 +107,7 @@ static const char *help_text =
     "  --frozen         critical: the bands of the frozen model (no inertia preload)\n"
     "  --reachable      sweep, compare, critical: the whole reachable crank range\n"
     "                   (a full turn, or limit to limit) in steps of at most --step\n"
-    "  --track          sweep, critical --frozen: column k follows the mode that was\n"
+    "  --track          sweep, critical: column k follows the mode that was\n"
     "                   k-th lowest at the first angle by its shape (MAC) through\n"
     "                   crossings and veers, which stderr names\n"
     "  --threads N      sweep/compare: threads (default: all cores); the output\n"
@@ -159,13 +159,13 @@ static int cmd_help(const char *cmd)
                       "angle_deg,rpm_buckle (0: it buckles at rest; empty: at no speed), then on\n"
                       "stderr the lowest speed over the angles, refined between them, and its\n"
                       "angle.\n" },
-        { "critical", "tmfreq critical CASE --rpm FROM:TO [--harmonics K] [--frozen [--track]]\n"
+        { "critical", "tmfreq critical CASE --rpm FROM:TO [--harmonics K] [--frozen] [--track]\n"
                       "Crank speeds where harmonic k of the running speed meets mode i somewhere\n"
                       "in the cycle, each speed with its own inertia preload (the frozen model\n"
                       "with --frozen); the bands stop at the lowest buckling speed.  Output:\n"
-                      "mode,harmonic,rpm_low,rpm_high.  --frozen --track: mode i is the i-th\n"
-                      "tracked mode (as sweep --track), its band from its extremes over the\n"
-                      "sampled angles.\n" },
+                      "mode,harmonic,rpm_low,rpm_high.  --track: mode i is the i-th tracked\n"
+                      "mode (as sweep --track, at each speed), its band from its extremes over\n"
+                      "the sampled angles.\n" },
         { "check", "tmfreq check CASE\n"
                    "Reads and validates the case; prints joints, links, loops, branches,\n"
                    "chains, unknowns and the reachable crank range (human readable).\n" },
@@ -681,8 +681,8 @@ typedef struct {
     size_t nbelow;              /* compare rows with fem below tmm       */
     double *rows;               /* collect (--fmax): angle, then values  */
     size_t *rown, rows_len, rows_cap, maxn;
-    tf_track *trk;              /* --track: the tracker, its row and extremes */
-    double *tf, *tmin, *tmax;
+    tf_track *trk;              /* --track: the tracker and its row */
+    double *tf;
     double tlast;               /* the last row's angle, deg */
 } sweep_client;
 
@@ -768,9 +768,8 @@ static void print_collected(const sweep_client *c, size_t nang)
 }
 
 /* --track: what the step to this row showed, on stderr (track.h). */
-static void track_notes(const sweep_client *c, const tf_track_event *ev, double from, double to)
+static void track_notes(const char *sh, const tf_track_event *ev, double from, double to)
 {
-    const char *sh = c->nt.o->shown;
     if (ev->ncross)
         fprintf(stderr, "%s: track: crossing of f%zu and f%zu between %.10g and %.10g deg", sh, ev->cross[0] + 1,
                 ev->cross[1] + 1, ev->cross_from, to);
@@ -786,18 +785,14 @@ static void track_notes(const sweep_client *c, const tf_track_event *ev, double 
                 "it follows another mode from there\n", sh, ev->lost + 1, from, to, ev->lost_mac);
 }
 
-/* --track: the tracked values of row r into c->tf, its notes, the extremes. */
+/* --track: the tracked values of row r into c->tf, and its notes. */
 static tf_status track_row(sweep_client *c, const tf_sweep_row *r, tf_diag *d)
 {
     tf_track_event ev;
     tf_status st = tf_track_row(c->trk, r, c->tf, &ev, d);
     if (st != TF_OK) return st;
-    if (r->index > 0) track_notes(c, &ev, c->tlast, r->angle_deg);
+    if (r->index > 0) track_notes(c->nt.o->shown, &ev, c->tlast, r->angle_deg);
     c->tlast = r->angle_deg;
-    for (size_t k = 0; k < c->cap; k++) {
-        if (r->index == 0 || c->tf[k] < c->tmin[k]) c->tmin[k] = c->tf[k];
-        if (r->index == 0 || c->tf[k] > c->tmax[k]) c->tmax[k] = c->tf[k];
-    }
     return TF_OK;
 }
 
@@ -808,12 +803,7 @@ static int track_open(const opts *o, const tf_model *m, double rpm, sweep_client
     so.nmodes += TF_TRACK_EXTRA;
     tf_diag d = { 0, "" };
     tf_status st = tf_track_alloc(m, &so, rpm, c->cap, &c->trk, &d);
-    if (st == TF_OK) {
-        c->tf = malloc(c->cap * sizeof *c->tf);
-        c->tmin = malloc(c->cap * sizeof *c->tmin);
-        c->tmax = malloc(c->cap * sizeof *c->tmax);
-        if (!c->tf || !c->tmin || !c->tmax) st = tf_diag_set(&d, TF_ERR_NOMEM, 0, "out of memory");
-    }
+    if (st == TF_OK && !(c->tf = malloc(c->cap * sizeof *c->tf))) st = tf_diag_set(&d, TF_ERR_NOMEM, 0, "out of memory");
     return st == TF_OK ? 0 : report(o, st, &d, o->has_speed ? 0 : m->speed_line, "set-up");
 }
 
@@ -821,8 +811,6 @@ static void track_close(sweep_client *c)
 {
     tf_track_free(c->trk);
     free(c->tf);
-    free(c->tmin);
-    free(c->tmax);
 }
 
 static tf_status sweep_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
@@ -1200,40 +1188,11 @@ static int critical_limit(const opts *o, const tf_model *m, tf_campbell *cb, dou
     return 0;
 }
 
-/* critical --track --frozen: the tracked columns over the sampled angles
- * (a sweep of the frozen model, rows fed to the tracker), then each
- * column's band from its extremes over those angles. */
-static tf_status critical_track_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
+/* critical --track: the crossings and veers of the first tracked sweep. */
+static void critical_track_note(void *ctx, const tf_track_event *ev, double from, double to)
 {
-    sweep_client *c = ctx;
-    note_row(&c->nt, r);
-    return track_row(c, r, d);
-}
-
-static int critical_tracked(const opts *o, const tf_model *m, tf_sweep *sw, long line)
-{
-    sweep_client c;
-    memset(&c, 0, sizeof c);
-    c.nt = (notes){ o, m, 0, 0, 0, 0, 0 };
-    c.cap = solver_opts(o, m).nmodes;
-    int rc = track_open(o, m, 0.0, &c);
-    tf_band *bands = NULL;
-    if (!rc && !(bands = malloc(c.cap * o->harmonics * sizeof *bands))) rc = report(o, TF_ERR_NOMEM, NULL, 0, "critical");
-    if (!rc) {
-        tf_diag d = { 0, "" };
-        tf_sweep_fault f;
-        tf_status st = tf_sweep_run(sw, critical_track_row, &c, &f, &d);
-        if (st != TF_OK) rc = sweep_failure(&c.nt, st, &f, &d, line);
-    }
-    if (!rc) {
-        size_t nb = tf_critical_bands(c.cap, c.tmin, c.tmax, o->harmonics, o->rpm_lo, o->rpm_hi, bands);
-        printf("mode,harmonic,rpm_low,rpm_high\n");
-        for (size_t i = 0; i < nb; i++)
-            printf("%zu,%zu,%.15g,%.15g\n", bands[i].mode, bands[i].harmonic, bands[i].rpm_low, bands[i].rpm_high);
-    }
-    free(bands);
-    track_close(&c);
-    return rc;
+    const notes *nt = ctx;
+    track_notes(nt->o->shown, ev, from, to);
 }
 
 static int cmd_critical(const opts *o, const tf_model *m)
@@ -1253,13 +1212,9 @@ static int cmd_critical(const opts *o, const tf_model *m)
         if (st == TF_OK) st = tf_sweep_check(sw, &f, &d);
         if (st != TF_OK) rc = sweep_failure(&nt, st, &f, &d, line);
     }
-    if (!rc && o->track) {
-        rc = critical_tracked(o, m, sw, line);
-        tf_sweep_free(sw);
-        return rc;
-    }
     if (!rc) {
-        tf_campbell_opts co = { solver_opts(o, m), o->harmonics, o->rpm_lo, o->rpm_hi, o->frozen, critical_row, &nt };
+        tf_campbell_opts co = { solver_opts(o, m), o->harmonics, o->rpm_lo, o->rpm_hi, o->frozen, critical_row, &nt,
+                                o->track, critical_track_note };
         tf_status st = tf_campbell_alloc(m, &co, sw, &cb, &d);
         if (st != TF_OK) rc = report(o, st, &d, 0, "critical");
     }
@@ -1460,8 +1415,6 @@ static int check_command(opts *o, int npos, char **pos)
         return usage_error("--track follows a number of modes: give --modes N, not --fmax");
     if (o->track && o->has_modes && o->modes > TF_TRACK_MAX)
         return usage_error("--track follows at most %d modes, not %zu", TF_TRACK_MAX, o->modes);
-    if (o->track && strcmp(o->cmd, "critical") == 0 && !o->frozen)
-        return usage_error("critical --track needs --frozen (the tracked bands of the frozen model)");
     return 0;
 }
 

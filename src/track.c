@@ -109,6 +109,14 @@ tf_status tf_track_alloc(const tf_model *m, const tf_solver_opts *so, double rpm
     return TF_OK;
 }
 
+tf_status tf_track_reset(tf_track *t, double rpm, tf_diag *d)
+{
+    t->rows = 0;
+    t->first_repeated = 0;
+    memset(t->ord, 0, t->nt * t->nt);
+    return tf_solver_set_speed(t->sol, rpm, d);
+}
+
 /* ---- the assignment ----------------------------------------------------------- */
 
 /* The assignment of the nt columns to distinct candidates of maximal total

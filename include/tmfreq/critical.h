@@ -41,8 +41,20 @@ size_t tf_critical_bands(size_t nmodes, const double *fmin_hz, const double *fma
  * neighbouring samples would be missed).  No band goes beyond the lowest
  * buckling speed over the cycle (tf_campbell_buckling).  frozen: the
  * frozen model (no inertia preload; gravity and loads still act), the
- * extremes refined the same way.  Kernel: no stdio. */
+ * extremes refined the same way.
+ * track: mode i is the mode that was the i-th lowest at the first sampled
+ * angle (at each speed: the ranking there may change with the speed),
+ * followed over the cycle by its shape (track.h; the sweep sw then runs
+ * nmodes + TF_TRACK_EXTRA modes with TF_TRACK_POINTS shape points, and
+ * solver.nmodes is the number of tracked modes); its extremes are those
+ * of the sampled angles (not refined between them), and each evaluation of
+ * an edge function is a tracked sweep of the cycle.  Kernel: no stdio. */
 #include "tmfreq/sweep.h"
+#include "tmfreq/track.h"
+
+/* With track: what the step to each row of the first tracked sweep showed
+ * (track.h), the angles of the step. */
+typedef void (*tf_campbell_track_fn)(void *ctx, const tf_track_event *ev, double from_deg, double to_deg);
 
 typedef struct {
     tf_solver_opts solver;  /* the method, modes, tolerance (TMM for buckling) */
@@ -50,7 +62,9 @@ typedef struct {
     double rpm_from, rpm_to;/* the speed range, rev/min, 0 <= from < to        */
     int frozen;             /* 1: the frozen model's bands                     */
     tf_sweep_row_fn row;    /* optional: each sampled row, as the sweep runs   */
-    void *row_ctx;
+    void *row_ctx;          /* also the context of track_note                  */
+    int track;              /* 1: mode i is the i-th tracked mode (below)      */
+    tf_campbell_track_fn track_note; /* optional, with track                   */
 } tf_campbell_opts;
 
 typedef struct tf_campbell tf_campbell;

@@ -96,6 +96,10 @@ tf_status tf_track_alloc(const tf_model *m, const tf_solver_opts *so, double rpm
                          tf_track **out, tf_diag *d);
 void tf_track_free(tf_track *t); /* NULL: nothing */
 
+/* Start again (the next row is a first row) at crank speed rpm (the
+ * speed of the sweep that follows; tf_solver_set_speed's errors). */
+tf_status tf_track_reset(tf_track *t, double rpm, tf_diag *d);
+
 /* The next row of the sweep (in order; its n candidates and shapes):
  * out_hz (ntrack) the tracked frequencies in column order, *ev what the
  * step from the last row showed (zeros at the first row).  The errors of

@@ -1,6 +1,6 @@
 #!/bin/sh
 # --track: sweep columns that follow each mode by its shape through crossings
-# and veers; critical --track --frozen: a band per tracked mode.
+# and veers; critical --track: a band per tracked mode.
 . "$(dirname "$0")/lib.sh"
 
 # ---- an exact crossing: the four-bar and a cantilever that does not touch it --
@@ -101,6 +101,21 @@ if [ "$rc" -eq 0 ] && close "${b1% *}" "$want1" 1e-9 && close "${b1#* }" "$want1
     ok "critical --track --frozen: the cantilever's band $b1, the four-bar's $b2"
 else bad "critical --track" "rc $rc, $b1 (want $want1), $b2 (want $lo2 $hi2), $(e)"; fi
 
+# critical --track with the inertia preload: the cantilever's band (one
+# speed, 60 fc) lies above the four-bar's buckling speed, so only the
+# four-bar's mode is left, its lower edge n the self-consistent speed where
+# n = 60 min f(theta, n) over the sampled angles: checked by a sweep of the
+# four-bar alone at that speed
+run "$TMFREQ" critical "$tmpd/fc.csv" --rpm 0:30000 --track --modes 2 --from 0 --to 360 --step 30
+nlo=$(awk -F, '$1 == 2 && $2 == 1 { print $3 }' "$out")
+rows=$(awk 'END { print NR }' "$out")
+fmin=$("$TMFREQ" sweep cases/fourbar.csv --rpm "$nlo" --from 0 --to 360 --step 30 --modes 1 2>/dev/null |
+       awk -F, 'NR > 1 { if (m == "" || $2 < m) m = $2 } END { printf "%.17g", 60 * m }')
+if [ "$rc" -eq 0 ] && [ "$rows" -eq 2 ] && close "$nlo" "$fmin" 1e-8 && grep -q 'buckling speed' "$err" &&
+   grep -q 'track: crossing of f1 and f2 between 30 and 90 deg' "$err"; then
+    ok "critical --track at speed: the four-bar's band starts at $nlo rpm = 60 min f1 there; no band for the cantilever above buckling"
+else bad "critical --track at speed" "rc $rc, rows $rows, $nlo against $fmin, $(e)"; fi
+
 # ---- the slider-crank's modes 2 and 3 veer near the dead centres ------------------
 run "$TMFREQ" sweep cases/slider_crank.csv --modes 3 --from 150 --to 210 --step 5 --track
 if [ "$rc" -eq 0 ] && grep -q 'track: veer of f2 and f3 between 175 and 180 deg' "$err" &&
@@ -152,7 +167,4 @@ else bad "freq --track" "rc $rc, $(e)"; fi
 run "$TMFREQ" sweep cases/fourbar.csv --track --fmax 2000
 if [ "$rc" -eq 1 ] && grep -q 'not --fmax' "$err"; then ok "sweep --track --fmax: usage error"
 else bad "--track --fmax" "rc $rc, $(e)"; fi
-run "$TMFREQ" critical cases/fourbar.csv --rpm 0:60000 --track
-if [ "$rc" -eq 1 ] && grep -q 'needs --frozen' "$err"; then ok "critical --track without --frozen: usage error"
-else bad "critical --track" "rc $rc, $(e)"; fi
 summary
