@@ -76,7 +76,9 @@ tf_status tf_track_alloc(const tf_model *m, const tf_solver_opts *so, double rpm
                          tf_track **out, tf_diag *d)
 {
     *out = NULL;
-    if (!m || !so || ntrack == 0 || ntrack > TF_TRACK_MAX || so->fmax_hz > 0 || so->nmodes != ntrack + TF_TRACK_EXTRA)
+    if (ntrack > TF_TRACK_MAX)
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "mode tracking follows at most %d modes, not %zu", TF_TRACK_MAX, ntrack);
+    if (!m || !so || ntrack == 0 || so->fmax_hz > 0 || so->nmodes != ntrack + TF_TRACK_EXTRA)
         return tf_diag_set(d, TF_ERR_USAGE, 0, "track: %zu columns need %zu modes per angle and no fmax", ntrack,
                            ntrack + TF_TRACK_EXTRA);
     size_t nc = so->nmodes, per = m->nlink * TF_TRACK_POINTS;
