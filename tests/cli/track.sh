@@ -53,6 +53,15 @@ case $swaps in
     *) ok "untracked: the cantilever's frequency is in f1 at some angles, not at others ($swaps)" ;;
 esac
 
+# and without --track ranked as ever: each row the sorted union of the parts'
+worst=$(paste -d, "$tmpd/untracked.csv" "$tmpd/fb.csv" | awk -F, -v fc="$fc" 'NR > 1 {
+    a[1] = fc; a[2] = $6; a[3] = $7
+    for (i = 1; i <= 3; i++) for (j = i + 1; j <= 3; j++) if (a[j] < a[i]) { t = a[i]; a[i] = a[j]; a[j] = t }
+    for (k = 1; k <= 3; k++) { c = ($(1 + k) - a[k]) / a[k]; if (c < 0) c = -c; if (c > w) w = c } }
+    END { printf "%.3g", w }')
+if awk -v w="$worst" 'BEGIN { exit !(w <= 1e-9) }'; then ok "untracked rows are the ranked frequencies of the two parts (to $worst)"
+else bad "untracked ranking" "worst $worst"; fi
+
 run "$TMFREQ" sweep "$tmpd/fc.csv" --track
 cp "$out" "$tmpd/tracked.csv"; cp "$err" "$tmpd/tracked.err"
 if [ "$rc" -eq 0 ] && [ "$(head -1 "$out")" = "angle_deg,f1_hz,f2_hz,f3_hz" ] &&
