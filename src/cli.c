@@ -20,6 +20,7 @@
 #include "tmfreq/model.h"
 #include "tmfreq/solver.h"
 #include "tmfreq/sweep.h"
+#include "tmfreq/track.h"
 
 #define EXIT_USAGE 1
 #define EXIT_CASE 2
@@ -53,6 +54,7 @@ typedef struct {
     int has_speed; double speed;          /* --rpm N: the crank speed, rev/min */
     int frozen;                           /* --frozen (critical)               */
     int reachable;                        /* --reachable (sweep, compare, critical) */
+    int track;                            /* --track (sweep, critical)            */
     size_t harmonics;
     size_t threads;        /* 0: all (OpenMP default)                     */
 } opts;
@@ -106,6 +108,9 @@ static const char *help_text =
     "  --frozen         critical: the bands of the frozen model (no inertia preload)\n"
     "  --reachable      sweep, compare, critical: the whole reachable crank range\n"
     "                   (a full turn, or limit to limit) in steps of at most --step\n"
+    "  --track          sweep, critical: column k follows the mode that was\n"
+    "                   k-th lowest at the first angle by its shape (MAC) through\n"
+    "                   crossings and veers, which stderr names\n"
     "  --threads N      sweep/compare: threads (default: all cores); the output\n"
     "                   does not depend on it\n"
     "  --version        print the version\n"
@@ -130,7 +135,11 @@ static int cmd_help(const char *cmd)
                    "streamed.  With --fmax the rows are collected first and padded with empty\n"
                    "fields to the largest count.  With a preload (--rpm N, the case's `speed`,\n"
                    "`gravity`, `load`) every angle is checked for buckling before any row is\n"
-                   "printed (exit 5).\n" },
+                   "printed (exit 5).  --track: column k follows the mode that was the k-th\n"
+                   "lowest at the first angle, by the continuity of its shape (MAC between\n"
+                   "neighbouring angles, steps refined where it drops below 0.8), instead of\n"
+                   "the k-th lowest frequency; stderr names the angles of each crossing and\n"
+                   "veer (docs/cli.md).\n" },
         { "compare", "tmfreq compare CASE [--angle DEG | --from A --to B --step S] [--elements N]\n"
                      "  [--rpm N]\n"
                      "Transfer matrix against finite element frequencies.  Output:\n"
@@ -151,11 +160,13 @@ static int cmd_help(const char *cmd)
                       "angle_deg,rpm_buckle (0: it buckles at rest; empty: at no speed), then on\n"
                       "stderr the lowest speed over the angles, refined between them, and its\n"
                       "angle.\n" },
-        { "critical", "tmfreq critical CASE --rpm FROM:TO [--harmonics K] [--frozen]\n"
+        { "critical", "tmfreq critical CASE --rpm FROM:TO [--harmonics K] [--frozen] [--track]\n"
                       "Crank speeds where harmonic k of the running speed meets mode i somewhere\n"
                       "in the cycle, each speed with its own inertia preload (the frozen model\n"
                       "with --frozen); the bands stop at the lowest buckling speed.  Output:\n"
-                      "mode,harmonic,rpm_low,rpm_high.\n" },
+                      "mode,harmonic,rpm_low,rpm_high.  --track: mode i is the i-th tracked\n"
+                      "mode (as sweep --track, at each speed), its band from its extremes over\n"
+                      "the sampled angles.\n" },
         { "check", "tmfreq check CASE\n"
                    "Reads and validates the case; prints joints, links, loops, branches,\n"
                    "chains, unknowns and the reachable crank range (human readable).\n" },
@@ -584,7 +595,11 @@ static tf_solver_opts solver_opts(const opts *o, const tf_model *m)
 
 static int open_sweep(const opts *o, const tf_model *m, int compare, tf_sweep **sw)
 {
-    tf_sweep_opts so = { solver_opts(o, m), compare, o->threads };
+    tf_sweep_opts so = { solver_opts(o, m), compare, o->threads, 0 };
+    if (o->track && !compare) { /* the candidates and shapes of the tracker (track.h) */
+        so.solver.nmodes += TF_TRACK_EXTRA;
+        so.shape_points = TF_TRACK_POINTS;
+    }
     tf_diag d = { 0, "" };
     tf_status st = tf_sweep_alloc(m, &so, sw, &d);
     if (st != TF_OK) {
@@ -742,6 +757,9 @@ typedef struct {
     size_t nbelow;              /* compare rows with fem below tmm       */
     double *rows;               /* collect (--fmax): angle, then values  */
     size_t *rown, rows_len, rows_cap, maxn;
+    tf_track *trk;              /* --track: the tracker and its row */
+    double *tf;
+    double tlast;               /* the last row's angle, deg */
 } sweep_client;
 
 static void sweep_header(void *ctx)
@@ -825,11 +843,66 @@ static void print_collected(const sweep_client *c, size_t nang)
     }
 }
 
+/* --track: what the step to this row showed, on stderr (track.h). */
+static void track_notes(const char *sh, const tf_track_event *ev, double from, double to)
+{
+    if (ev->ncross)
+        fprintf(stderr, "%s: track: crossing of f%zu and f%zu between %.10g and %.10g deg", sh, ev->cross[0] + 1,
+                ev->cross[1] + 1, ev->cross_from, to);
+    if (ev->ncross > 1) fprintf(stderr, " (and %zu more pairs)", ev->ncross - 1);
+    if (ev->ncross) fputc('\n', stderr);
+    if (ev->nveer)
+        fprintf(stderr, "%s: track: veer of f%zu and f%zu between %.10g and %.10g deg", sh, ev->veer[0] + 1,
+                ev->veer[1] + 1, from, to);
+    if (ev->nveer > 1) fprintf(stderr, " (and %zu more pairs)", ev->nveer - 1);
+    if (ev->nveer) fputc('\n', stderr);
+    if (ev->nlost)
+        fprintf(stderr, "%s: warning: track: f%zu lost between %.10g and %.10g deg (MAC %.3g after refinement): "
+                "it follows another mode from there\n", sh, ev->lost + 1, from, to, ev->lost_mac);
+}
+
+/* --track: the tracked values of row r into c->tf, and its notes. */
+static tf_status track_row(sweep_client *c, const tf_sweep_row *r, tf_diag *d)
+{
+    tf_track_event ev;
+    tf_status st = tf_track_row(c->trk, r, c->tf, &ev, d);
+    if (st != TF_OK) return st;
+    if (r->index > 0) track_notes(c->nt.o->shown, &ev, c->tlast, r->angle_deg);
+    c->tlast = r->angle_deg;
+    return TF_OK;
+}
+
+/* --track: the tracker of c's columns at crank speed rpm; 0 or the exit code. */
+static int track_open(const opts *o, const tf_model *m, double rpm, sweep_client *c)
+{
+    tf_solver_opts so = solver_opts(o, m);
+    so.nmodes += TF_TRACK_EXTRA;
+    tf_diag d = { 0, "" };
+    tf_status st = tf_track_alloc(m, &so, rpm, c->cap, &c->trk, &d);
+    if (st == TF_OK && !(c->tf = malloc(c->cap * sizeof *c->tf))) st = tf_diag_set(&d, TF_ERR_NOMEM, 0, "out of memory");
+    return st == TF_OK ? 0 : report(o, st, &d, o->has_speed ? 0 : m->speed_line, "set-up");
+}
+
+static void track_close(sweep_client *c)
+{
+    tf_track_free(c->trk);
+    free(c->tf);
+}
+
 static tf_status sweep_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
 {
     sweep_client *c = ctx;
     note_row(&c->nt, r);
-    if (c->compare) {
+    if (c->trk) {
+        tf_status st = track_row(c, r, d);
+        if (st != TF_OK) return st;
+        print_num(r->angle_deg);
+        for (size_t j = 0; j < c->cap; j++) {
+            putchar(',');
+            print_num(c->tf[j]);
+        }
+        putchar('\n');
+    } else if (c->compare) {
         compare_row(c, r);
     } else if (!c->collect) {
         print_num(r->angle_deg);
@@ -881,6 +954,7 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
     long line = 0;
     int rc = open_sweep(o, m, compare, &sw);
     if (!rc) rc = sweep_angles(o, m, compare, sw, &line);
+    if (!rc && o->track) rc = track_open(o, m, chosen_rpm(o, m), &c);
     size_t nang = sw ? tf_sweep_count(sw) : 0;
     if (!rc) {
         rc = run_sweep(sw, line, sweep_header, sweep_row, &c.nt);
@@ -890,6 +964,7 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
     }
     free(c.rows);
     free(c.rown);
+    track_close(&c);
     tf_sweep_free(sw);
     return rc;
 }
@@ -1189,6 +1264,13 @@ static int critical_limit(const opts *o, const tf_model *m, tf_campbell *cb, dou
     return 0;
 }
 
+/* critical --track: the crossings and veers of the first tracked sweep. */
+static void critical_track_note(void *ctx, const tf_track_event *ev, double from, double to)
+{
+    const notes *nt = ctx;
+    track_notes(nt->o->shown, ev, from, to);
+}
+
 static int cmd_critical(const opts *o, const tf_model *m)
 {
     notes nt = { o, m, 0, 0, 0, 0, 0 };
@@ -1207,7 +1289,8 @@ static int cmd_critical(const opts *o, const tf_model *m)
         if (st != TF_OK) rc = sweep_failure(&nt, st, &f, &d, line);
     }
     if (!rc) {
-        tf_campbell_opts co = { solver_opts(o, m), o->harmonics, o->rpm_lo, o->rpm_hi, o->frozen, critical_row, &nt };
+        tf_campbell_opts co = { solver_opts(o, m), o->harmonics, o->rpm_lo, o->rpm_hi, o->frozen, critical_row, &nt,
+                                o->track, critical_track_note };
         tf_status st = tf_campbell_alloc(m, &co, sw, &cb, &d);
         if (st != TF_OK) rc = report(o, st, &d, 0, "critical");
     }
@@ -1231,7 +1314,7 @@ static int cmd_critical(const opts *o, const tf_model *m)
 
 /* ---- options -------------------------------------------------------------- */
 enum { OPT_ANGLE = 256, OPT_FROM, OPT_TO, OPT_STEP, OPT_MODES, OPT_FMAX, OPT_METHOD,
-       OPT_ELEMENTS, OPT_TOL, OPT_MODE, OPT_RPM, OPT_HARMONICS, OPT_THREADS, OPT_FROZEN, OPT_REACHABLE, OPT_HELP, OPT_VERSION };
+       OPT_ELEMENTS, OPT_TOL, OPT_MODE, OPT_RPM, OPT_HARMONICS, OPT_THREADS, OPT_FROZEN, OPT_REACHABLE, OPT_TRACK, OPT_HELP, OPT_VERSION };
 
 static const struct option longopts[] = {
     { "angle", required_argument, NULL, OPT_ANGLE },
@@ -1248,6 +1331,7 @@ static const struct option longopts[] = {
     { "harmonics", required_argument, NULL, OPT_HARMONICS },
     { "frozen", no_argument, NULL, OPT_FROZEN },
     { "reachable", no_argument, NULL, OPT_REACHABLE },
+    { "track", no_argument, NULL, OPT_TRACK },
     { "threads", required_argument, NULL, OPT_THREADS },
     { "help", no_argument, NULL, OPT_HELP },
     { "version", no_argument, NULL, OPT_VERSION },
@@ -1333,6 +1417,9 @@ static int set_option(opts *o, int c, const char *a)
     case OPT_REACHABLE:
         o->reachable = 1;
         break;
+    case OPT_TRACK:
+        o->track = 1;
+        break;
     case OPT_HARMONICS:
         if (!parse_size(a, &o->harmonics) || o->harmonics > 1000)
             return usage_error("--harmonics needs a positive integer, not '%s'", a);
@@ -1366,7 +1453,7 @@ static int parse_opts(int argc, char **argv, opts *o, int *done)
         case ':':
             return usage_error("option '%s' needs an argument", argv[optind - 1]);
         default: {
-            if (c < OPT_ANGLE || c > OPT_REACHABLE)
+            if (c < OPT_ANGLE || c > OPT_TRACK)
                 return usage_error("unknown option '%s'", argv[optind - 1]);
             int rc = set_option(o, c, optarg);
             if (rc) return rc;
@@ -1398,6 +1485,12 @@ static int check_command(opts *o, int npos, char **pos)
         return usage_error("critical takes a speed range --rpm FROM:TO, not one speed");
     if (strcmp(o->cmd, "buckling") == 0 && o->has_speed)
         return usage_error("buckling finds the speed itself: no --rpm");
+    if (o->track && strcmp(o->cmd, "sweep") != 0 && strcmp(o->cmd, "critical") != 0)
+        return usage_error("--track is an option of sweep and critical, not of %s", o->cmd);
+    if (o->track && o->has_fmax)
+        return usage_error("--track follows a number of modes: give --modes N, not --fmax");
+    if (o->track && o->has_modes && o->modes > TF_TRACK_MAX)
+        return usage_error("--track follows at most %d modes, not %zu", TF_TRACK_MAX, o->modes);
     return 0;
 }
 
