@@ -938,6 +938,90 @@ static int cmd_preload(const opts *o, const tf_model *m)
     return rc;
 }
 
+/* ---- energy ------------------------------------------------------------------ */
+/* Above this relative difference of a mode's strain and kinetic energies
+ * its shape is flagged (an exact mode has them equal to roundoff; the
+ * tests see at most about 1e-12). */
+#define ENERGY_BALANCE_WARN 1e-6
+
+static const char *const link_param[TF_ENERGY_NLINK] = { "EI", "EA", "kGA", "preload", "rhoA", "rhoI" };
+static const char *const joint_param[TF_ENERGY_NJOINT] = { "mass", "inertia", "kx", "ky", "kt" };
+
+/* One row: stiffness (kinetic 0) or mass parameter of energy v. */
+static void energy_row(size_t mode, const tf_energy *e, const char *item, const char *param, double v, int kinetic)
+{
+    double share = v / (kinetic ? e->kinetic : e->strain);
+    printf("%zu,", mode);
+    print_num(e->freq_hz);
+    printf(",%s,%s,%.10g,%.10g\n", item, param, share + 0.0, (kinetic ? -share : share) / 2 + 0.0);
+}
+
+static void energy_mode(const opts *o, const tf_model *m, size_t k, const tf_energy *e)
+{
+    double imb = fabs(e->strain - e->kinetic) / fmax(e->strain, e->kinetic);
+    if (e->multiplicity > 1)
+        fprintf(stderr,
+                "%s: note: mode %zu (%.10g Hz) is repeated (multiplicity %zu): its shares are those of one "
+                "arbitrary vector of its eigenspace\n",
+                o->shown, k, e->freq_hz, e->multiplicity);
+    if (!(imb <= ENERGY_BALANCE_WARN))
+        fprintf(stderr,
+                "%s: warning: mode %zu (%.10g Hz): strain and kinetic energies differ by %.3g (relative): "
+                "the mode shape is inaccurate\n",
+                o->shown, k, e->freq_hz, imb);
+    for (size_t l = 0; l < m->nlink; l++)
+        for (int i = 0; i < TF_ENERGY_NLINK; i++)
+            if (tf_energy_link_listed(m, l, i, e->preload))
+                energy_row(k, e, m->link[l].name, link_param[i], e->link[TF_ENERGY_NLINK * l + i],
+                           i >= TF_ENERGY_RHOA);
+    for (size_t j = 0; j < m->njoint; j++)
+        for (int i = 0; i < TF_ENERGY_NJOINT; i++)
+            if (tf_energy_joint_listed(m, j, i))
+                energy_row(k, e, m->joint[j].name, joint_param[i], e->joint[TF_ENERGY_NJOINT * j + i],
+                           i <= TF_ENERGY_INERTIA);
+    if (tf_energy_drive_listed(m)) energy_row(k, e, "drive", "k", e->drive, 0);
+}
+
+static int energy_print(const opts *o, const tf_model *m, tf_solver *sol, const tf_config *cfg, tf_energy *e,
+                        size_t n, notes *nt)
+{
+    tf_diag d = { 0, "" };
+    size_t nf = 0;
+    tf_status st = tf_solver_energy(sol, cfg, n, e, &nf, &d);
+    if (st != TF_OK) {
+        char b[64];
+        if (st == TF_ERR_CASE || st == TF_ERR_USAGE) return report(o, st, &d, preload_line(m), "energy");
+        fprintf(stderr, "%s: %s: %smethod tmm: %s\n", prog, o->shown, at_angle(m, cfg->crank_deg, ": ", b, sizeof b),
+                diag_text(&d, st));
+        return exit_of(st);
+    }
+    printf("mode,freq_hz,item,parameter,share,dlnf_dlnp\n");
+    for (size_t k = 0; k < nf; k++) energy_mode(o, m, k + 1, &e[k]);
+    (void)nt;
+    return 0;
+}
+
+static int cmd_energy(const opts *o, const tf_model *m)
+{
+    notes nt = { o, m, 0, 0, 0, 0, 0 };
+    size_t n = solver_opts(o, m).nmodes, nl = m->nlink * TF_ENERGY_NLINK, nj = m->njoint * TF_ENERGY_NJOINT;
+    tf_energy *e = calloc(n, sizeof *e);
+    double *buf = calloc(n * (nl + nj) + 1, sizeof *buf);
+    one_config c;
+    int rc = e && buf ? one_open(o, m, &c, &nt) : report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
+    if (e && buf) {
+        for (size_t k = 0; k < n; k++) {
+            e[k].link = buf + k * (nl + nj);
+            e[k].joint = e[k].link + nl;
+        }
+        if (!rc) rc = energy_print(o, m, c.sol, c.cfg, e, n, &nt);
+        one_free(&c);
+    }
+    free(e);
+    free(buf);
+    return rc;
+}
+
 /* ---- buckling ----------------------------------------------------------------- */
 typedef struct {
     const opts *o;
@@ -1300,10 +1384,22 @@ static int parse_opts(int argc, char **argv, opts *o, int *done)
     return 0;
 }
 
+/* The options energy does not take: 0 or the exit code. */
+static int check_energy(const opts *o)
+{
+    if (o->has_mode) return usage_error("energy takes --modes N (the lowest N modes), not --mode");
+    if (o->has_fmax) return usage_error("energy takes --modes N, not --fmax");
+    if (o->has_from || o->has_to || o->has_step || o->reachable)
+        return usage_error("energy is computed at one crank angle (--angle DEG), not over a range");
+    if (o->method != TF_METHOD_TMM) return usage_error("energy is computed by the transfer matrix method only");
+    return 0;
+}
+
 /* The command and its arguments (after the options): 0 or exit code. */
 static int check_command(opts *o, int npos, char **pos)
 {
-    static const char *cmds[] = { "freq", "sweep", "compare", "shape", "critical", "check", "preload", "buckling" };
+    static const char *cmds[] = { "freq", "sweep", "compare", "shape", "critical", "check", "preload", "buckling",
+                                  "energy" };
     int known = 0;
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
         if (strcmp(o->cmd, cmds[i]) == 0) known = 1;
@@ -1322,6 +1418,7 @@ static int check_command(opts *o, int npos, char **pos)
         return usage_error("critical takes a speed range --rpm FROM:TO, not one speed");
     if (strcmp(o->cmd, "buckling") == 0 && o->has_speed)
         return usage_error("buckling finds the speed itself: no --rpm");
+    if (strcmp(o->cmd, "energy") == 0) return check_energy(o);
     return 0;
 }
 
@@ -1345,6 +1442,7 @@ static int run_command(const opts *o)
     else if (strcmp(o->cmd, "shape") == 0) rc = cmd_shape(o, m);
     else if (strcmp(o->cmd, "preload") == 0) rc = cmd_preload(o, m);
     else if (strcmp(o->cmd, "buckling") == 0) rc = cmd_buckling(o, m);
+    else if (strcmp(o->cmd, "energy") == 0) rc = cmd_energy(o, m);
     else rc = cmd_critical(o, m);
     tf_model_free(m);
     return rc;

@@ -13,6 +13,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "dofmap.h"
+#include "energy.h"
 #include "linalg.h"
 #include "fem.h"
 #include "preload.h"
@@ -682,4 +683,50 @@ tf_status tf_solver_shape(tf_solver *s, const tf_config *c, size_t mode, size_t 
         return TF_OK;
     }
     return tmm_shape(s, c, mode, npts, pts, freq_hz, d);
+}
+
+/* ---- energies -------------------------------------------------------------- */
+/* Relative half-width of the interval around a root whose count jump is
+ * the root's multiplicity (far wider than the root search's tolerance,
+ * far narrower than any two distinct frequencies of a model). */
+#define TF_SOLVER_MULT_REL 1e-8
+
+/* The multiplicity of the root omega (rad/s): the count's jump across it;
+ * leaves the workspace planned above omega. */
+static tf_status multiplicity(tf_tmm *w, double omega, size_t *mult)
+{
+    size_t lo = 0, hi = 0;
+    tf_status st = tf_tmm_plan(w, omega * (1 + 2 * TF_SOLVER_MULT_REL));
+    if (st == TF_OK) st = tf_tmm_eval(w, omega * (1 - TF_SOLVER_MULT_REL), &lo, NULL, NULL);
+    if (st == TF_OK) st = tf_tmm_eval(w, omega * (1 + TF_SOLVER_MULT_REL), &hi, NULL, NULL);
+    *mult = hi > lo ? hi - lo : 1;
+    return st;
+}
+
+tf_status tf_solver_energy(tf_solver *s, const tf_config *c, size_t n, tf_energy *e, size_t *nout, tf_diag *d)
+{
+    *nout = 0;
+    if (s->o.method != TF_METHOD_TMM)
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "energies are computed by the transfer matrix method only");
+    if (n == 0 || n > s->ncap || s->o.fmax_hz > 0)
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "energies of %zu modes asked, room for %zu", n, s->ncap);
+    double *f = malloc(n * sizeof *f), *q = malloc((s->m->topo->dofs->n + 1) * sizeof *q);
+    size_t keep = s->o.nmodes, nf = 0, nz = 0;
+    s->o.nmodes = n;
+    tf_status st = f && q ? TF_OK : tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory for %zu modes", n);
+    if (st == TF_OK) st = tf_solver_run(s, c, NULL, 0, f, n, &nf, &nz, d);
+    s->o.nmodes = keep;
+    for (size_t i = 0; st == TF_OK && i < nf; i++) {
+        double om = 2 * TF_PI * f[i];
+        e[i].freq_hz = f[i];
+        e[i].preload = s->pre;
+        st = multiplicity(s->tmm, om, &e[i].multiplicity);
+        if (st == TF_OK) st = tf_tmm_mode(s->tmm, om);
+        if (st == TF_OK) st = tf_energy_tmm(s->m, s->tmm, om, s->pre ? s->npoly : NULL, q, &e[i]);
+        if (st != TF_OK) tf_diag_set(d, st, 0, "tmm mode %zu: energies failed (%s)", i + 1, tf_status_name(st));
+        else *nout = i + 1;
+    }
+    free(f);
+    free(q);
+    return st;
 }

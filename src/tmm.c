@@ -1626,11 +1626,13 @@ tf_status tf_tmm_mode(tf_tmm *w, double omega)
     return TF_ERR_NUMERIC;
 }
 
-tf_status tf_tmm_mode_displacement(const tf_tmm *w, size_t link, double s_m, double *dx, double *dy)
+/* The state (u, w, psi, N, T, M) of the mode at scaled arc length s of
+ * link l, scaled, link axes: that of the segment holding s at its start
+ * (displacements from the mode vector, section forces from the segment
+ * impedance) carried by the field matrix to s. */
+static tf_status mode_state_scaled(const tf_tmm *w, size_t link, double s, double out[6])
 {
-    if (link >= w->nlink || !w->mode || w->mode_plan != w->plan_max) return TF_ERR_INTERNAL;
     const tmm_link *k = &w->lk[link];
-    double s = s_m / w->L0;
     double h = k->L / (double)k->nseg;
     if (s < 0) s = 0;
     if (s > k->L) s = k->L;
@@ -1659,13 +1661,49 @@ tf_status tf_tmm_mode_displacement(const tf_tmm *w, size_t link, double s_m, dou
     double F[36];
     if (pn) tf_beam_field_pre(&k->b, pn, w->mode_om, x, F);
     else tf_beam_field(&k->b, w->mode_om, x, F);
-    double u = 0, wv = 0;
-    for (int c = 0; c < 6; c++) {
-        u += F[0 + 6 * c] * st0[c];
-        wv += F[1 + 6 * c] * st0[c];
+    for (int r = 0; r < 6; r++) {
+        double acc = 0;
+        for (int c = 0; c < 6; c++) acc += F[r + 6 * c] * st0[c];
+        out[r] = acc;
     }
-    *dx = (k->c * u - k->s * wv) * w->L0;
-    *dy = (k->s * u + k->c * wv) * w->L0;
+    return TF_OK;
+}
+
+static int mode_ready(const tf_tmm *w) { return w->mode && w->mode_plan == w->plan_max; }
+
+tf_status tf_tmm_mode_displacement(const tf_tmm *w, size_t link, double s_m, double *dx, double *dy)
+{
+    if (link >= w->nlink || !mode_ready(w)) return TF_ERR_INTERNAL;
+    const tmm_link *k = &w->lk[link];
+    double st[6];
+    tf_status r = mode_state_scaled(w, link, s_m / w->L0, st);
+    if (r != TF_OK) return r;
+    *dx = (k->c * st[0] - k->s * st[1]) * w->L0;
+    *dy = (k->s * st[0] + k->c * st[1]) * w->L0;
+    return TF_OK;
+}
+
+tf_status tf_tmm_mode_state(const tf_tmm *w, size_t link, double s_m, double state[6])
+{
+    if (link >= w->nlink || !mode_ready(w)) return TF_ERR_INTERNAL;
+    double st[6];
+    tf_status r = mode_state_scaled(w, link, s_m / w->L0, st);
+    if (r != TF_OK) return r;
+    state[0] = st[0] * w->L0;
+    state[1] = st[1] * w->L0;
+    state[2] = st[2];
+    state[3] = st[3] * w->F0;
+    state[4] = st[4] * w->F0;
+    state[5] = st[5] * w->F0 * w->L0;
+    return TF_OK;
+}
+
+size_t tf_tmm_mode_segments(const tf_tmm *w, size_t link) { return link < w->nlink ? w->lk[link].nseg : 0; }
+
+tf_status tf_tmm_mode_joints(const tf_tmm *w, double *q)
+{
+    if (!mode_ready(w)) return TF_ERR_INTERNAL;
+    for (size_t i = 0; i < w->ndof; i++) q[i] = i < w->ntrans ? w->mode[i] * w->L0 : w->mode[i];
     return TF_OK;
 }
 

@@ -154,6 +154,25 @@ tf_status tf_tmm_mode(tf_tmm *w, double omega);
  * in force. */
 tf_status tf_tmm_mode_displacement(const tf_tmm *w, size_t link, double s, double *dx, double *dy);
 
+/* The whole state of that mode at arc length s (m) from end A of `link`,
+ * in the link's axes (beam.h): state = (u, w, psi, N, T, M) in m, m, rad,
+ * N, N, N*m, the same common scale as tf_tmm_mode_displacement (whose
+ * (dx, dy) are (u, w) turned to global axes).  With a preload T is the
+ * total transverse force (beam.h, tf_tmm_set_preload).  Computed as
+ * tf_tmm_mode_displacement does; the same errors. */
+tf_status tf_tmm_mode_state(const tf_tmm *w, size_t link, double s, double state[6]);
+
+/* Segments of `link` under the plan in force (equal lengths; 0 for a link
+ * out of range): inside each the state of tf_tmm_mode_state is an entire
+ * function of s whose wave numbers times the segment length are at most
+ * about 4 (the plan's sizing rules). */
+size_t tf_tmm_mode_segments(const tf_tmm *w, size_t link);
+
+/* The joint unknowns of that mode (tf_tmm_joint_dofs of them, dofmap.h
+ * order: translations in m, rotations in rad), the same scale, into q.
+ * TF_ERR_INTERNAL with no mode under the plan in force. */
+tf_status tf_tmm_mode_joints(const tf_tmm *w, double *q);
+
 /* Static solution of configuration c under the loads q (preload.h) into out
  * (both sized for the workspace's model): the omega = 0 system of
  * tf_tmm_eval, assembled the same way (set to c, planned for omega = 0:

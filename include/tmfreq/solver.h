@@ -105,6 +105,62 @@ tf_status tf_solver_preload(tf_solver *s, const tf_config *c, double *npoly, tf_
 tf_status tf_solver_buckling_rpm(tf_solver *s, const tf_config *c, double rtol, double *rpm, int *found,
                                  tf_diag *d);
 
+/* Energy distribution of a mode (docs/cli.md, `energy`).  For a mode phi
+ * at omega (rad/s) of K phi = omega^2 M phi, at an arbitrary common scale
+ * (only ratios mean anything), in J:
+ *   link[TF_ENERGY_NLINK l + i]: link l's strain energies (EI: bending,
+ *     int M^2/(2 EI); EA: axial, int N^2/(2 EA); KGA: shear, int Q^2/(2 kGA),
+ *     Timoshenko links; PRELOAD: geometric, int N0 w'^2/2 with the preload
+ *     N0 held fixed, 0 without one) and kinetic energies (RHOA: omega^2
+ *     int rho A (u^2 + w^2)/2; RHOI: omega^2 int rho I psi^2/2, Timoshenko);
+ *   joint[TF_ENERGY_NJOINT j + i]: joint j's kinetic energies (MASS:
+ *     omega^2 m |d|^2/2; INERTIA: omega^2 J theta^2/2 on its welded group,
+ *     pivot or elastic drive) and its springs' strain energies (KX, KY:
+ *     kx dx^2/2, ky dy^2/2; KT: kt theta^2/2);
+ *   drive: an elastic drive's k theta^2/2;
+ *   strain, kinetic: the totals, equal for an exact mode (their relative
+ *     difference is the energy balance check);
+ *   preload: 1 when the configuration carries a preload (the PRELOAD terms
+ *     are then listed).
+ * Every parameter p here enters K or M linearly, so for a simple mode
+ *   d ln f / d ln p = +E_p / (2 strain) (stiffness), -E_p / (2 kinetic) (mass)
+ * (Rayleigh).  multiplicity: the number of natural frequencies at freq_hz
+ * (the count's jump across it); above 1 the energies are those of one
+ * arbitrary vector of the eigenspace.  The caller provides link (nlink *
+ * TF_ENERGY_NLINK) and joint (njoint * TF_ENERGY_NJOINT). */
+enum { TF_ENERGY_EI, TF_ENERGY_EA, TF_ENERGY_KGA, TF_ENERGY_PRELOAD, TF_ENERGY_RHOA, TF_ENERGY_RHOI,
+       TF_ENERGY_NLINK };
+enum { TF_ENERGY_MASS, TF_ENERGY_INERTIA, TF_ENERGY_KX, TF_ENERGY_KY, TF_ENERGY_KT, TF_ENERGY_NJOINT };
+
+typedef struct {
+    double freq_hz;
+    size_t multiplicity;
+    double *link, *joint;
+    double drive;
+    double strain, kinetic;
+    int preload;
+} tf_energy;
+
+/* Which parameters a listing of the energies shows: link l's parameter i
+ * (TF_ENERGY_EI ...): EI, EA, rhoA always, kGA and rhoI for a Timoshenko
+ * link, PRELOAD when preload is 1; joint j's parameter i (TF_ENERGY_MASS
+ * ...) when the case gives it and it acts (a translating joint's mass and
+ * springs, the inertia and kt of a rotation the joint carries); the drive
+ * when it is elastic.  The model must be finalised. */
+int tf_energy_link_listed(const tf_model *m, size_t l, int i, int preload);
+int tf_energy_joint_listed(const tf_model *m, size_t j, int i);
+int tf_energy_drive_listed(const tf_model *m);
+
+/* The lowest n modes of configuration c (n at most the solver's capacity;
+ * not with fmax_hz), each from the transfer matrix mode shape (the null
+ * vector at the root), its energies integrated along every link by
+ * Gauss-Legendre quadrature accurate to roundoff, into e[0 .. n-1].  *nout:
+ * the modes found (fewer than n when the model has fewer).  With a preload
+ * (tf_solver_set_speed) the one of c at the solver's speed.  Errors: those
+ * of tf_solver_run; TF_ERR_USAGE for the FEM method or n out of range;
+ * TF_ERR_NUMERIC when a mode shape is not found. */
+tf_status tf_solver_energy(tf_solver *s, const tf_config *c, size_t n, tf_energy *e, size_t *nout, tf_diag *d);
+
 /* Evaluations of the frequency function in the last TMM run (0 for FEM). */
 size_t tf_solver_evals(const tf_solver *s);
 
