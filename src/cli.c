@@ -956,13 +956,16 @@ static void energy_row(size_t mode, const tf_energy *e, const char *item, const 
     printf(",%s,%s,%.10g,%.10g\n", item, param, share + 0.0, (kinetic ? -share : share) / 2 + 0.0);
 }
 
-static void energy_mode(const opts *o, const tf_model *m, size_t k, const tf_energy *e)
+/* Mode k (1-based) with energies e[k - 1]: its notes and rows. */
+static void energy_mode(const opts *o, const tf_model *m, size_t k, const tf_energy *all)
 {
+    const tf_energy *e = &all[k - 1], *prev = k > 1 ? &all[k - 2] : NULL;
     double imb = fabs(e->strain - e->kinetic) / fmax(e->strain, e->kinetic);
-    if (e->multiplicity > 1)
+    int same = prev && prev->multiplicity > 1 && fabs(e->freq_hz - prev->freq_hz) <= 1e-8 * e->freq_hz;
+    if (e->multiplicity > 1 && !same) /* once per repeated frequency */
         fprintf(stderr,
-                "%s: note: mode %zu (%.10g Hz) is repeated (multiplicity %zu): its shares are those of one "
-                "arbitrary vector of its eigenspace\n",
+                "%s: note: mode %zu (%.10g Hz) is a repeated frequency (multiplicity %zu): the shares of each of "
+                "its modes are those of one arbitrary vector of its eigenspace\n",
                 o->shown, k, e->freq_hz, e->multiplicity);
     if (!(imb <= ENERGY_BALANCE_WARN))
         fprintf(stderr,
@@ -983,7 +986,7 @@ static void energy_mode(const opts *o, const tf_model *m, size_t k, const tf_ene
 }
 
 static int energy_print(const opts *o, const tf_model *m, tf_solver *sol, const tf_config *cfg, tf_energy *e,
-                        size_t n, notes *nt)
+                        size_t n)
 {
     tf_diag d = { 0, "" };
     size_t nf = 0;
@@ -996,8 +999,7 @@ static int energy_print(const opts *o, const tf_model *m, tf_solver *sol, const 
         return exit_of(st);
     }
     printf("mode,freq_hz,item,parameter,share,dlnf_dlnp\n");
-    for (size_t k = 0; k < nf; k++) energy_mode(o, m, k + 1, &e[k]);
-    (void)nt;
+    for (size_t k = 0; k < nf; k++) energy_mode(o, m, k + 1, e);
     return 0;
 }
 
@@ -1014,7 +1016,7 @@ static int cmd_energy(const opts *o, const tf_model *m)
             e[k].link = buf + k * (nl + nj);
             e[k].joint = e[k].link + nl;
         }
-        if (!rc) rc = energy_print(o, m, c.sol, c.cfg, e, n, &nt);
+        if (!rc) rc = energy_print(o, m, c.sol, c.cfg, e, n);
         one_free(&c);
     }
     free(e);
