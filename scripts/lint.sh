@@ -4,7 +4,7 @@
 set -u
 cd "$(dirname "$0")/.."
 bad=0
-for f in src/beam.c src/tmm.c src/roots.c src/fem.c src/linalg.c src/config.c src/kinematics.c src/motion.c src/preload.c src/speed.c src/rigid.c src/solver.c; do
+for f in src/beam.c src/tmm.c src/roots.c src/fem.c src/linalg.c src/config.c src/kinematics.c src/motion.c src/preload.c src/speed.c src/rigid.c src/solver.c src/energy.c; do
     [ -f "$f" ] || continue
     if grep -nE '#include <stdio.h>|\b(printf|fprintf|puts|exit|abort)\s*\(' "$f"; then
         echo "lint: $f: a kernel must not print or exit" >&2; bad=1
