@@ -450,9 +450,8 @@ static void note_deadcentre(notes *nt, double cond, double angle)
  * the tangential term first exceeds 1e-3 (the Coriolis coupling shifts the
  * frequencies to second order, like them). */
 #define NEGLECT_NOTE 1e-3
-static void note_neglected(notes *nt, const tf_sweep_row *r)
+static void note_neglected_at(notes *nt, double angle_deg, const double g[3])
 {
-    const double *g = r->neglected;
     if (nt->neglect_noted || !(g[0] > NEGLECT_NOTE || g[2] > NEGLECT_NOTE)) return; /* Coriolis: second order */
     nt->neglect_noted = 1;
     char b[64];
@@ -460,8 +459,10 @@ static void note_neglected(notes *nt, const tf_sweep_row *r)
             "%s: note: %sthe neglected rotating-frame terms are of relative size %.2g (spin softening, "
             "(phi'/omega_1)^2), %.2g (Coriolis, phi'/omega_1), %.2g (tangential, phi''/omega_1^2) "
             "(docs/speed.md)\n",
-            nt->o->shown, at_angle(nt->m, r->angle_deg, ": ", b, sizeof b), g[0], g[1], g[2]);
+            nt->o->shown, at_angle(nt->m, angle_deg, ": ", b, sizeof b), g[0], g[1], g[2]);
 }
+
+static void note_neglected(notes *nt, const tf_sweep_row *r) { note_neglected_at(nt, r->angle_deg, r->neglected); }
 
 static void note_row(notes *nt, const tf_sweep_row *r)
 {
@@ -996,11 +997,11 @@ static void energy_mode(const opts *o, const tf_model *m, size_t k, const tf_ene
 }
 
 static int energy_print(const opts *o, const tf_model *m, tf_solver *sol, const tf_config *cfg, tf_energy *e,
-                        size_t n)
+                        size_t n, notes *nt)
 {
     tf_diag d = { 0, "" };
-    size_t nf = 0;
-    tf_status st = tf_solver_energy(sol, cfg, n, e, &nf, &d);
+    size_t nf = 0, nz = 0;
+    tf_status st = tf_solver_energy(sol, cfg, n, e, &nf, &nz, &d);
     if (st != TF_OK) {
         char b[64];
         if (st == TF_ERR_CASE || st == TF_ERR_USAGE) return report(o, st, &d, preload_line(m), "energy");
@@ -1008,6 +1009,10 @@ static int energy_print(const opts *o, const tf_model *m, tf_solver *sol, const 
                 diag_text(&d, st));
         return exit_of(st);
     }
+    double g[3];
+    tf_solver_neglected(sol, g);
+    note_neglected_at(nt, cfg->crank_deg, g);
+    note_zero(nt, nz);
     printf("mode,freq_hz,item,parameter,share,dlnf_dlnp\n");
     for (size_t k = 0; k < nf; k++) energy_mode(o, m, k + 1, e);
     return 0;
@@ -1026,7 +1031,7 @@ static int cmd_energy(const opts *o, const tf_model *m)
             e[k].link = buf + k * (nl + nj);
             e[k].joint = e[k].link + nl;
         }
-        if (!rc) rc = energy_print(o, m, c.sol, c.cfg, e, n);
+        if (!rc) rc = energy_print(o, m, c.sol, c.cfg, e, n, &nt);
         one_free(&c);
     }
     free(e);

@@ -703,18 +703,20 @@ static tf_status multiplicity(tf_tmm *w, double omega, size_t *mult)
     return st;
 }
 
-tf_status tf_solver_energy(tf_solver *s, const tf_config *c, size_t n, tf_energy *e, size_t *nout, tf_diag *d)
+tf_status tf_solver_energy(tf_solver *s, const tf_config *c, size_t n, tf_energy *e, size_t *nout, size_t *nzero,
+                           tf_diag *d)
 {
     *nout = 0;
+    *nzero = 0;
     if (s->o.method != TF_METHOD_TMM)
         return tf_diag_set(d, TF_ERR_USAGE, 0, "energies are computed by the transfer matrix method only");
     if (n == 0 || n > s->ncap || s->o.fmax_hz > 0)
         return tf_diag_set(d, TF_ERR_USAGE, 0, "energies of %zu modes asked, room for %zu", n, s->ncap);
     double *f = malloc(n * sizeof *f), *q = malloc((s->m->topo->dofs->n + 1) * sizeof *q);
-    size_t keep = s->o.nmodes, nf = 0, nz = 0;
+    size_t keep = s->o.nmodes, nf = 0;
     s->o.nmodes = n;
     tf_status st = f && q ? TF_OK : tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory for %zu modes", n);
-    if (st == TF_OK) st = tf_solver_run(s, c, NULL, 0, f, n, &nf, &nz, d);
+    if (st == TF_OK) st = tf_solver_run(s, c, NULL, 0, f, n, &nf, nzero, d);
     s->o.nmodes = keep;
     for (size_t i = 0; st == TF_OK && i < nf; i++) {
         double om = 2 * TF_PI * f[i];

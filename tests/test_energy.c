@@ -15,22 +15,26 @@
 
 #define NM 4 /* modes per test */
 
-/* The energies of the lowest n modes of m in its reference configuration. */
-static void energies(const tf_model *m, size_t n, tf_energy *e, double *buf)
+/* The energies of the lowest n modes of m in its reference configuration
+ * at crank speed rpm. */
+static void energies_at(const tf_model *m, double rpm, size_t n, tf_energy *e, double *buf)
 {
     tf_solver_opts o = { TF_METHOD_TMM, n, 0.0, 1e-14, 0 };
     tf_solver *s = tf_test_solver(m, &o);
+    tf_diag ds = { 0, "" };
+    if (tf_solver_set_speed(s, rpm, &ds) != TF_OK) fail_msg("speed: %s", ds.msg);
     tf_config *c = tf_config_alloc(m);
     assert_non_null(c);
     tf_config_reference(m, c);
-    size_t per = m->nlink * TF_ENERGY_NLINK + m->njoint * TF_ENERGY_NJOINT, nf = 0;
+    size_t per = m->nlink * TF_ENERGY_NLINK + m->njoint * TF_ENERGY_NJOINT, nf = 0, nz = 0;
     for (size_t k = 0; k < n; k++) {
         e[k].link = buf + k * per;
         e[k].joint = e[k].link + m->nlink * TF_ENERGY_NLINK;
     }
     tf_diag d = { 0, "" };
-    if (tf_solver_energy(s, c, n, e, &nf, &d) != TF_OK) fail_msg("energy: %s", d.msg);
+    if (tf_solver_energy(s, c, n, e, &nf, &nz, &d) != TF_OK) fail_msg("energy: %s", d.msg);
     assert_int_equal(nf, n);
+    assert_int_equal(nz, 0);
     for (size_t k = 0; k < n; k++) { /* exact modes: strain = kinetic */
         assert_int_equal(e[k].multiplicity, 1);
         assert_close(e[k].strain, e[k].kinetic, 1e-11, 0);
@@ -38,6 +42,8 @@ static void energies(const tf_model *m, size_t n, tf_energy *e, double *buf)
     tf_config_free(c);
     tf_solver_free(s);
 }
+
+static void energies(const tf_model *m, size_t n, tf_energy *e, double *buf) { energies_at(m, 0.0, n, e, buf); }
 
 static void test_energy_pinned_pinned_bending_is_all_ei_and_rhoa(void **state)
 {
@@ -165,12 +171,46 @@ static void test_energy_lumped_items_match_central_differences(void **state)
     tf_model_free(m);
 }
 
+/* With a preload the geometric strain energy int N0 w'^2/2 (Timoshenko:
+ * w' the slope of the deflected axis, psi + Q/kGA) closes the balance of
+ * strain and kinetic energy (energies_at checks it to 1e-11); without it
+ * the balance would be off by the preload's share, here above 1 %, and with
+ * the section rotation psi in place of the slope by 4e-3. */
+static void test_energy_preload_balances_timoshenko_fourbar(void **state)
+{
+    (void)state;
+    tf_model *m = tf_test_read_string("material, steel, 2.06e11, 7800, 7.92e10\n"
+                                      "section, rod, 1.0e-4, 8.33e-10\n"
+                                      "section, bar, 4.0e-4, 1.33e-8\n"
+                                      "joint, O2, 0.0, 0.0\njoint, A, 0.05, 0.0, 0.02\n"
+                                      "joint, B, 0.26, 0.10, 0.05\njoint, O4, 0.25, 0.0\n"
+                                      "ground, O2, O4\n"
+                                      "link, crank, O2, A, steel, rod, fixed, pin\n"
+                                      "link, coupler, A, B, steel, bar\n"
+                                      "link, rocker, B, O4, steel, rod\n"
+                                      "drive, crank, O2\n");
+    tf_energy e[3];
+    double *buf = calloc(3 * (3 * TF_ENERGY_NLINK + 4 * TF_ENERGY_NJOINT), sizeof *buf);
+    energies_at(m, 6000.0, 3, e, buf);
+    double most = 0;
+    for (size_t k = 0; k < 3; k++) {
+        assert_int_equal(e[k].preload, 1);
+        double pre = 0;
+        for (size_t l = 0; l < 3; l++) pre += e[k].link[TF_ENERGY_NLINK * l + TF_ENERGY_PRELOAD];
+        if (fabs(pre) / e[k].strain > most) most = fabs(pre) / e[k].strain;
+    }
+    assert_true(most > 0.01);
+    free(buf);
+    tf_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_energy_pinned_pinned_bending_is_all_ei_and_rhoa),
         cmocka_unit_test(test_energy_timoshenko_sine_modes_closed_form),
         cmocka_unit_test(test_energy_lumped_items_match_central_differences),
+        cmocka_unit_test(test_energy_preload_balances_timoshenko_fourbar),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -155,11 +155,13 @@ int tf_energy_drive_listed(const tf_model *m);
  * not with fmax_hz), each from the transfer matrix mode shape (the null
  * vector at the root), its energies integrated along every link by
  * Gauss-Legendre quadrature accurate to roundoff, into e[0 .. n-1].  *nout:
- * the modes found (fewer than n when the model has fewer).  With a preload
+ * the modes found (fewer than n when the model has fewer); *nzero: the
+ * zero-frequency modes (not listed).  With a preload
  * (tf_solver_set_speed) the one of c at the solver's speed.  Errors: those
  * of tf_solver_run; TF_ERR_USAGE for the FEM method or n out of range;
  * TF_ERR_NUMERIC when a mode shape is not found. */
-tf_status tf_solver_energy(tf_solver *s, const tf_config *c, size_t n, tf_energy *e, size_t *nout, tf_diag *d);
+tf_status tf_solver_energy(tf_solver *s, const tf_config *c, size_t n, tf_energy *e, size_t *nout, size_t *nzero,
+                           tf_diag *d);
 
 /* Evaluations of the frequency function in the last TMM run (0 for FEM). */
 size_t tf_solver_evals(const tf_solver *s);

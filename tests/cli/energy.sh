@@ -154,21 +154,28 @@ else bad "timo listing" "$(head -c 300 "$tmpd/energy.csv")"; fi
 # ---- a preload: the geometric stiffness is its own row; the inertia preload
 # grows like rpm^2, so d ln f / d ln rpm = 2 sum over the links of
 # d ln f / d ln (preload) (the sensitivities hold the preload field fixed)
-rpm=6000
-run "$TMFREQ" energy cases/fourbar.csv --rpm $rpm --modes 3
-cp "$out" "$tmpd/pre.csv"
-check_sums "four-bar at $rpm rpm" "$tmpd/pre.csv"
-"$TMFREQ" freq cases/fourbar.csv --modes 3 --tol 1e-14 --rpm "$(awk -v r=$rpm -v h=$h 'BEGIN { printf "%.17g", r * (1 + h) }')" > "$tmpd/fp" 2>/dev/null
-"$TMFREQ" freq cases/fourbar.csv --modes 3 --tol 1e-14 --rpm "$(awk -v r=$rpm -v h=$h 'BEGIN { printf "%.17g", r * (1 - h) }')" > "$tmpd/fm" 2>/dev/null
-r=$(paste -d, "$tmpd/fp" "$tmpd/fm" | awk -F, -v h=$h -v e="$tmpd/pre.csv" '
-    BEGIN { while ((getline line < e) > 0) { split(line, f, ","); if (f[4] == "preload") p[f[1]] += 2 * f[6] } }
-    NR > 1 { d = log($2 / $4) / log((1 + h) / (1 - h)) - p[$1]; if (d < 0) d = -d; if (d > w) w = d
-             if (p[$1] > big) big = p[$1]; n++ }
-    END { printf "%.3g %d %.3g", w, n, big }')
-set -- $r
-if [ "$rc" -eq 0 ] && [ "$2" -eq 3 ] && awk -v d="$1" -v b="$3" -v t=$tol 'BEGIN { exit !(d <= t && b > 1e-3) }'; then
-    ok "four-bar at $rpm rpm: d ln f / d ln rpm = 2 sum d ln f / d ln preload (worst $1, largest $3)"
-else bad "preload rpm" "rc $rc: $r"; fi
+# preload NAME CASE RPM: the check at crank speed RPM
+preload() {
+    run "$TMFREQ" energy "$2" --rpm "$3" --modes 3
+    cp "$out" "$tmpd/pre.csv"
+    check_sums "$1 at $3 rpm" "$tmpd/pre.csv"
+    "$TMFREQ" freq "$2" --modes 3 --tol 1e-14 --rpm "$(awk -v r="$3" -v h=$h 'BEGIN { printf "%.17g", r * (1 + h) }')" > "$tmpd/fp" 2>/dev/null
+    "$TMFREQ" freq "$2" --modes 3 --tol 1e-14 --rpm "$(awk -v r="$3" -v h=$h 'BEGIN { printf "%.17g", r * (1 - h) }')" > "$tmpd/fm" 2>/dev/null
+    r=$(paste -d, "$tmpd/fp" "$tmpd/fm" | awk -F, -v h=$h -v e="$tmpd/pre.csv" '
+        BEGIN { while ((getline line < e) > 0) { split(line, f, ","); if (f[4] == "preload") p[f[1]] += 2 * f[6] } }
+        NR > 1 { d = log($2 / $4) / log((1 + h) / (1 - h)) - p[$1]; if (d < 0) d = -d; if (d > w) w = d
+                 if (p[$1] > big) big = p[$1]; n++ }
+        END { printf "%.3g %d %.3g", w, n, big }')
+    set -- "$1" "$3" $r
+    if [ "$rc" -eq 0 ] && [ "$4" -eq 3 ] && awk -v d="$3" -v b="$5" -v t=$tol 'BEGIN { exit !(d <= t && b > 1e-3) }'; then
+        ok "$1 at $2 rpm: d ln f / d ln rpm = 2 sum d ln f / d ln preload (worst $3, largest $5)"
+    else bad "$1 preload rpm" "rc $rc: $r"; fi
+}
+preload "four-bar" cases/fourbar.csv 6000
+mk none 1 < "$tmpd/timo.tpl" > "$tmpd/timo.csv"
+preload "Timoshenko four-bar" "$tmpd/timo.csv" 3000
+if grep -q "note: crank angle 0 deg: the neglected rotating-frame terms" "$err"; then ok "energy at a speed: the neglected terms noted"
+else bad "neglected note" "$(e)"; fi
 
 # ---- a repeated frequency: two identical beams that do not interact
 cat > "$tmpd/twin.csv" <<'CASE'
