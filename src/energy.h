@@ -19,7 +19,8 @@
 #define TF_ENERGY_GAUSS 8
 
 /* The energies of the mode held by w (tf_tmm_mode at omega, rad/s) into e
- * (its link and joint arrays, the totals; not freq_hz nor multiplicity).
+ * (its link and joint arrays, the totals; not freq_hz, multiplicity nor
+ * preload).
  * npoly: the preload of every link (3 per link, SI, tf_tmm_set_preload),
  * NULL without one.  q: room for tf_tmm_joint_dofs(w) values.  The errors
  * of tf_tmm_mode_state. */

@@ -165,7 +165,8 @@ tf_status tf_tmm_mode_state(const tf_tmm *w, size_t link, double s, double state
 /* Segments of `link` under the plan in force (equal lengths; 0 for a link
  * out of range): inside each the state of tf_tmm_mode_state is an entire
  * function of s whose wave numbers times the segment length are at most
- * about 4 (the plan's sizing rules). */
+ * about 4 (the plan's sizing rules; not for a link held at
+ * TF_TMM_MAX_SEGMENTS). */
 size_t tf_tmm_mode_segments(const tf_tmm *w, size_t link);
 
 /* The joint unknowns of that mode (tf_tmm_joint_dofs of them, dofmap.h

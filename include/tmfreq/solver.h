@@ -133,12 +133,12 @@ enum { TF_ENERGY_EI, TF_ENERGY_EA, TF_ENERGY_KGA, TF_ENERGY_PRELOAD, TF_ENERGY_R
 enum { TF_ENERGY_MASS, TF_ENERGY_INERTIA, TF_ENERGY_KX, TF_ENERGY_KY, TF_ENERGY_KT, TF_ENERGY_NJOINT };
 
 typedef struct {
-    double freq_hz;
-    size_t multiplicity;
-    double *link, *joint;
-    double drive;
-    double strain, kinetic;
-    int preload;
+    double freq_hz;          /* the mode's frequency, Hz                      */
+    size_t multiplicity;     /* natural frequencies at freq_hz (1: simple)    */
+    double *link, *joint;    /* energies, J at the mode's arbitrary scale     */
+    double drive;            /* J, same scale                                 */
+    double strain, kinetic;  /* totals, J, same scale                         */
+    int preload;             /* 1: the PRELOAD terms are listed               */
 } tf_energy;
 
 /* Which parameters a listing of the energies shows: link l's parameter i
