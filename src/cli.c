@@ -157,14 +157,15 @@ static int cmd_help(const char *cmd)
                       "in the cycle, each speed with its own inertia preload (the frozen model\n"
                       "with --frozen); the bands stop at the lowest buckling speed.  Output:\n"
                       "mode,harmonic,rpm_low,rpm_high.\n" },
-        { "energy", "tmfreq energy CASE [--angle DEG] [--modes N] [--rpm N]\n"
+        { "energy", "tmfreq energy CASE [--angle DEG] [--modes N] [--rpm N] [--method tmm|fem]\n"
                     "Per mode, every link's (EI, EA, kGA, rhoA, rhoI; preload with one), joint's\n"
                     "(mass, inertia, kx, ky, kt) and elastic drive's (drive, k) share of the\n"
                     "mode's strain energy (stiffnesses) or kinetic energy (masses), and\n"
                     "d ln f / d ln p = +share/2 (stiffness), -share/2 (mass).  Output:\n"
                     "mode,freq_hz,item,parameter,share,dlnf_dlnp.  A repeated frequency is\n"
                     "flagged on stderr.  With a preload the sensitivities hold its axial force\n"
-                    "field fixed (docs/speed.md).  Transfer matrix method only.\n" },
+                    "field fixed (docs/speed.md).  --method fem: from the finite element\n"
+                    "eigenvectors, element by element.\n" },
         { "check", "tmfreq check CASE\n"
                    "Reads and validates the case; prints joints, links, loops, branches,\n"
                    "chains, unknowns and the reachable crank range (human readable).\n" },
@@ -1005,14 +1006,15 @@ static int energy_print(const opts *o, const tf_model *m, tf_solver *sol, const 
     if (st != TF_OK) {
         char b[64];
         if (st == TF_ERR_CASE || st == TF_ERR_USAGE) return report(o, st, &d, preload_line(m), "energy");
-        fprintf(stderr, "%s: %s: %smethod tmm: %s\n", prog, o->shown, at_angle(m, cfg->crank_deg, ": ", b, sizeof b),
-                diag_text(&d, st));
+        fprintf(stderr, "%s: %s: %smethod %s: %s\n", prog, o->shown, at_angle(m, cfg->crank_deg, ": ", b, sizeof b),
+                o->method == TF_METHOD_FEM ? "fem" : "tmm", diag_text(&d, st));
         return exit_of(st);
     }
     double g[3];
     tf_solver_neglected(sol, g);
     note_neglected_at(nt, cfg->crank_deg, g);
     note_zero(nt, nz);
+    if (o->method == TF_METHOD_FEM) note_roundoff(nt, tf_solver_fem_roundoff(sol), cfg->crank_deg);
     printf("mode,freq_hz,item,parameter,share,dlnf_dlnp\n");
     for (size_t k = 0; k < nf; k++) energy_mode(o, m, k + 1, e);
     return 0;
@@ -1408,7 +1410,6 @@ static int check_energy(const opts *o)
     if (o->has_fmax) return usage_error("energy takes --modes N, not --fmax");
     if (o->has_from || o->has_to || o->has_step || o->reachable)
         return usage_error("energy is computed at one crank angle (--angle DEG), not over a range");
-    if (o->method != TF_METHOD_TMM) return usage_error("energy is computed by the transfer matrix method only");
     return 0;
 }
 

@@ -53,9 +53,11 @@ static tf_status link_energy(const tf_model *m, const tf_tmm *w, size_t l, doubl
     return TF_OK;
 }
 
-/* The joints' and the drive's energies from the joint unknowns q. */
-static void point_energy(const tf_model *m, double om2, const double *q, tf_energy *e)
+void tf_energy_points(const tf_model *m, double omega, const double *q, tf_energy *e)
 {
+    double om2 = omega * omega;
+    memset(e->joint, 0, m->njoint * TF_ENERGY_NJOINT * sizeof *e->joint);
+    e->drive = 0;
     const tf_dofmap *map = m->topo->dofs;
     for (size_t j = 0; j < m->njoint; j++) {
         const tf_joint *jt = &m->joint[j];
@@ -90,15 +92,19 @@ tf_status tf_energy_tmm(const tf_model *m, const tf_tmm *w, double omega, const 
 {
     double om2 = omega * omega;
     memset(e->link, 0, m->nlink * TF_ENERGY_NLINK * sizeof *e->link);
-    memset(e->joint, 0, m->njoint * TF_ENERGY_NJOINT * sizeof *e->joint);
-    e->drive = 0;
     for (size_t l = 0; l < m->nlink; l++) {
         tf_status r = link_energy(m, w, l, om2, npoly, e->link + TF_ENERGY_NLINK * l);
         if (r != TF_OK) return r;
     }
     tf_status r = tf_tmm_mode_joints(w, q);
     if (r != TF_OK) return r;
-    point_energy(m, om2, q, e);
+    tf_energy_points(m, omega, q, e);
+    tf_energy_totals(m, e);
+    return TF_OK;
+}
+
+void tf_energy_totals(const tf_model *m, tf_energy *e)
+{
     e->strain = e->drive;
     e->kinetic = 0;
     for (size_t l = 0; l < m->nlink; l++) {
@@ -111,7 +117,6 @@ tf_status tf_energy_tmm(const tf_model *m, const tf_tmm *w, double omega, const 
         e->strain += a[TF_ENERGY_KX] + a[TF_ENERGY_KY] + a[TF_ENERGY_KT];
         e->kinetic += a[TF_ENERGY_MASS] + a[TF_ENERGY_INERTIA];
     }
-    return TF_OK;
 }
 
 int tf_energy_link_listed(const tf_model *m, size_t l, int i, int preload)

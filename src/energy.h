@@ -27,4 +27,12 @@
 tf_status tf_energy_tmm(const tf_model *m, const tf_tmm *w, double omega, const double *npoly, double *q,
                         tf_energy *e);
 
+/* The joints' and the drive's energies (e->joint, e->drive) of a mode at
+ * omega (rad/s) from its joint unknowns q (dofmap.h order, m and rad: the
+ * first tf_dofmap n entries of a TMM or FEM mode vector). */
+void tf_energy_points(const tf_model *m, double omega, const double *q, tf_energy *e);
+
+/* e->strain and e->kinetic from its link, joint and drive energies. */
+void tf_energy_totals(const tf_model *m, tf_energy *e);
+
 #endif

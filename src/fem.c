@@ -68,6 +68,7 @@
 #include "linalg.h"
 #include "dofmap.h"
 #include "rigid.h"
+#include "tmfreq/solver.h"
 
 /* Shift-invert steps per cluster of eigenpairs (each one LDL^T of K - sigma M). */
 #define FEM_REFINE_STEPS 2
@@ -1815,6 +1816,89 @@ tf_status tf_fem_link_displacement(const tf_model *m, const tf_config *c,
     double wv = N[0] * w1 + N[1] * g[2] + N[2] * w2 + N[3] * g[5];
     *dx = cs * u - sn * wv;
     *dy = sn * u + cs * wv;
+    return TF_OK;
+}
+
+/* Element e of link l's energies at omega into a (TF_ENERGY_NLINK), from
+ * its global element values g; lk set up in physical units (kref = 1),
+ * kab the element's bending block, ma and mr its local translational and
+ * rotary mass matrices, geo: with the preload's Gauss data. */
+static void elem_energy(const fem_link *lk, size_t e, const tf_beam *b, const double kab[3], const double ma[36],
+                        const double mr[36], int geo, double om2, const double g[6], double *a)
+{
+    double st[3], loc[6];
+    strains(lk, g, st);
+    for (int k = 0; k < 2; k++) {
+        loc[3 * k] = lk->cs * g[3 * k] + lk->sn * g[3 * k + 1];
+        loc[3 * k + 1] = -lk->sn * g[3 * k] + lk->cs * g[3 * k + 1];
+        loc[3 * k + 2] = g[3 * k + 2];
+    }
+    /* end moments and the constant shear force of the exact static element:
+     * its strain energy is int M^2/(2 EI) + Q^2 h/(2 kGA) */
+    double mA = kab[0] * st[1] + kab[1] * st[2], mB = kab[1] * st[1] + kab[2] * st[2];
+    double q = (mA + mB) / lk->h, shear = b->kGA > 0 ? 0.5 * q * q * lk->h / b->kGA : 0.0;
+    a[TF_ENERGY_EA] += 0.5 * b->EA / lk->h * st[0] * st[0];
+    a[TF_ENERGY_EI] += 0.5 * (st[1] * mA + st[2] * mB) - shear;
+    a[TF_ENERGY_KGA] += shear;
+    double ta = 0.0, tr = 0.0;
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) {
+            ta += loc[i] * ma[i + 6 * j] * loc[j];
+            tr += loc[i] * mr[i + 6 * j] * loc[j];
+        }
+    a[TF_ENERGY_RHOA] += 0.5 * om2 * ta;
+    a[TF_ENERGY_RHOI] += 0.5 * om2 * tr;
+    if (geo) {
+        double c[FEM_NGAUSS], sl[FEM_NGAUSS];
+        geo_weights(lk, e, c);
+        slopes(lk, g, sl);
+        for (int k = 0; k < FEM_NGAUSS; k++)
+            a[TF_ENERGY_PRELOAD] += 0.5 * c[k] * sl[k] * sl[k];
+    }
+}
+
+tf_status tf_fem_link_energies(const tf_model *m, const tf_config *c, const tf_fem_opts *o,
+                               const tf_fem_result *res, size_t mode, double omega, double *en)
+{
+    tf_status st;
+    if (!o || !res || !en)
+        return TF_ERR_INTERNAL;
+    if ((st = check_args(m, c, o->nel, NULL)) != TF_OK)
+        return st;
+    size_t ntr, n, nslot, nel = o->nel;
+    if ((st = count_dofs(m, nel, &ntr, &n, &nslot, NULL)) != TF_OK)
+        return st;
+    if (!res->vec || mode >= res->nfreq || n != res->ndof)
+        return TF_ERR_INTERNAL;
+    fem_sys s0;
+    memset(&s0, 0, sizeof s0);
+    s0.preload = o->preload;
+    s0.kref = 1.0; /* physical units */
+    for (size_t l = 0; l < m->nlink; l++) {
+        tf_beam b = tf_model_beam(m, l);
+        fem_link lk;
+        memset(&lk, 0, sizeof lk);
+        lk.h = c->len[l] / (double)nel;
+        lk.cs = cos(c->phi[l]);
+        lk.sn = sin(c->phi[l]);
+        lk.phi = shear_phi(&b, lk.h);
+        double kl[36], kab[3], ma[36], mr[36];
+        elem_local_k(lk.h, b.EA, lk.phi, b.EI, kl, kab);
+        elem_local_m(lk.h, b.mu, 0.0, lk.phi, ma);
+        elem_local_m(lk.h, 0.0, b.rhoI, lk.phi, mr);
+        if (o->preload)
+            link_geo(&s0, l, &lk);
+        double *a = en + TF_ENERGY_NLINK * l;
+        for (int i = 0; i < TF_ENERGY_NLINK; i++)
+            a[i] = 0.0;
+        for (size_t e = 0; e < nel; e++) {
+            size_t idx[6];
+            double coef[6], g[6];
+            elem_slots(m, nel, ntr, ntr + m->topo->nrot, l, e, 1.0, idx, coef);
+            gather(idx, coef, res->vec + n * mode, g);
+            elem_energy(&lk, e, &b, kab, ma, mr, o->preload != NULL, omega * omega, g, a);
+        }
+    }
     return TF_OK;
 }
 

@@ -167,6 +167,22 @@ tf_status tf_fem_link_displacement(const tf_model *m, const tf_config *c,
                                    size_t mode, size_t link, double s,
                                    double *dx, double *dy);
 
+/* The energies of mode `mode` (0-based) at omega (rad/s, its frequency)
+ * in every link (solver.h, tf_energy: TF_ENERGY_NLINK per link into en),
+ * in J at the eigenvector's scale (v^T M v = 1), element by element: axial
+ * EA/(2h) delta^2; bending and shear from the element's end moments, whose
+ * interpolation is the exact static solution (Euler-Bernoulli, and the
+ * interdependent Timoshenko element): int M^2/(2 EI) and Q^2 h/(2 kGA)
+ * (Q = (M_A + M_B)/h); kinetic omega^2/2 v^T M_e v with M_e split into its
+ * rho A (axial, translational) and rho I (rotary) parts; geometric 1/2 int
+ * N w'^2 as K_g (4-point Gauss).  Their sum with the lumped terms is
+ * v^T K v / 2 and omega^2 v^T M v / 2, so for an eigenpair the strain and
+ * kinetic totals agree to roundoff.  m, c and o must be those of the
+ * tf_fem_solve call that made res, with want_vectors set (o->preload
+ * included); otherwise TF_ERR_INTERNAL. */
+tf_status tf_fem_link_energies(const tf_model *m, const tf_config *c, const tf_fem_opts *o,
+                               const tf_fem_result *res, size_t mode, double omega, double *en);
+
 /* The assembled stiffness and mass matrices (n x n, column-major, full
  * symmetric storage) in the physical DOFs above: K in N/m, N and N*m/rad,
  * M in kg, kg*m and kg*m^2 by DOF kind.  On success *K and *M are new

@@ -703,15 +703,47 @@ static tf_status multiplicity(tf_tmm *w, double omega, size_t *mult)
     return st;
 }
 
-tf_status tf_solver_energy(tf_solver *s, const tf_config *c, size_t n, tf_energy *e, size_t *nout, size_t *nzero,
-                           tf_diag *d)
+/* FEM: the multiplicity of frequency i among the n found, those within
+ * TF_SOLVER_MULT_REL of it (no count to certify it). */
+static size_t fem_multiplicity(const double *f, size_t n, size_t i)
 {
-    *nout = 0;
-    *nzero = 0;
-    if (s->o.method != TF_METHOD_TMM)
-        return tf_diag_set(d, TF_ERR_USAGE, 0, "energies are computed by the transfer matrix method only");
-    if (n == 0 || n > s->ncap || s->o.fmax_hz > 0)
-        return tf_diag_set(d, TF_ERR_USAGE, 0, "energies of %zu modes asked, room for %zu", n, s->ncap);
+    size_t k = 0;
+    for (size_t j = 0; j < n; j++)
+        if (fabs(f[j] - f[i]) <= TF_SOLVER_MULT_REL * f[i]) k++;
+    return k;
+}
+
+/* The energies of the n lowest finite element modes (eigenvectors, v^T M v = 1). */
+static tf_status energy_fem(tf_solver *s, const tf_config *c, size_t n, size_t nz, tf_energy *e, size_t *nout,
+                            tf_diag *d)
+{
+    tf_fem_opts fo = { s->o.nel, n, 0.0, nz, 1, NULL };
+    tf_fem_result r = { 0 };
+    tf_status st = fem_run(s, c, nz, &fo, &r, d);
+    if (st != TF_OK) return st;
+    s->fem_roundoff = r.roundoff_rel;
+    for (size_t i = 0; st == TF_OK && i < r.nfreq; i++) {
+        double om = 2 * TF_PI * r.freq_hz[i];
+        e[i].freq_hz = r.freq_hz[i];
+        e[i].preload = s->pre;
+        e[i].multiplicity = fem_multiplicity(r.freq_hz, r.nfreq, i);
+        st = tf_fem_link_energies(s->m, c, &fo, &r, i, om, e[i].link);
+        if (st != TF_OK) {
+            tf_diag_set(d, st, 0, "fem mode %zu: energies failed (%s)", i + 1, tf_status_name(st));
+            break;
+        }
+        tf_energy_points(s->m, om, r.vec + r.ndof * i, &e[i]);
+        tf_energy_totals(s->m, &e[i]);
+        *nout = i + 1;
+    }
+    tf_fem_result_clear(&r);
+    return st;
+}
+
+/* The energies of the n lowest transfer matrix modes. */
+static tf_status energy_tmm(tf_solver *s, const tf_config *c, size_t n, tf_energy *e, size_t *nout, size_t *nzero,
+                            tf_diag *d)
+{
     double *f = malloc(n * sizeof *f), *q = malloc((s->m->topo->dofs->n + 1) * sizeof *q);
     size_t keep = s->o.nmodes, nf = 0;
     s->o.nmodes = n;
@@ -731,4 +763,16 @@ tf_status tf_solver_energy(tf_solver *s, const tf_config *c, size_t n, tf_energy
     free(f);
     free(q);
     return st;
+}
+
+tf_status tf_solver_energy(tf_solver *s, const tf_config *c, size_t n, tf_energy *e, size_t *nout, size_t *nzero,
+                           tf_diag *d)
+{
+    *nout = 0;
+    *nzero = 0;
+    if (n == 0 || n > s->ncap || s->o.fmax_hz > 0)
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "energies of %zu modes asked, room for %zu", n, s->ncap);
+    if (s->o.method == TF_METHOD_TMM) return energy_tmm(s, c, n, e, nout, nzero, d);
+    tf_status st = zero_count(s, c, nzero, d);
+    return st == TF_OK ? energy_fem(s, c, n, *nzero, e, nout, d) : st;
 }

@@ -204,6 +204,59 @@ static void test_energy_preload_balances_timoshenko_fourbar(void **state)
     tf_model_free(m);
 }
 
+/* The finite element energies: strain = kinetic to roundoff for every
+ * eigenpair (v^T K v = lambda v^T M v), and the shares converge onto the
+ * transfer matrix ones as the mesh is refined (Timoshenko elements like
+ * h^2: halving h divides the error by about 4). */
+static void test_energy_fem_converges_onto_tmm(void **state)
+{
+    (void)state;
+    tf_model *m = tf_test_read_string("material, steel, 2.06e11, 7800, 7.92e10\n"
+                                      "section, block, 1e-3, 2.0833333333333333e-7\n"
+                                      "joint, A, 0, 0\njoint, B, 0.6, 0.1, 0.3\nground, A\n"
+                                      "spring, B, 2e5, 5e4\n"
+                                      "link, beam, A, B, steel, block, fixed, pin\n");
+    size_t per = TF_ENERGY_NLINK + 2 * TF_ENERGY_NJOINT;
+    double *buf = calloc(3 * 3 * per, sizeof *buf);
+    tf_energy e[3][3];
+    energies(m, 3, e[0], buf);
+    tf_config *c = tf_config_alloc(m);
+    tf_config_reference(m, c);
+    double err[2] = { 0, 0 };
+    for (int k = 0; k < 2; k++) {
+        tf_solver_opts o = { TF_METHOD_FEM, 3, 0.0, 1e-14, k ? 32 : 16 };
+        tf_solver *s = tf_test_solver(m, &o);
+        tf_energy *f = e[k + 1];
+        for (size_t i = 0; i < 3; i++) {
+            f[i].link = buf + (size_t)(k + 1) * 3 * per + i * per;
+            f[i].joint = f[i].link + TF_ENERGY_NLINK;
+        }
+        size_t nf = 0, nz = 0;
+        tf_diag d = { 0, "" };
+        if (tf_solver_energy(s, c, 3, f, &nf, &nz, &d) != TF_OK) fail_msg("fem energy: %s", d.msg);
+        assert_int_equal(nf, 3);
+        for (size_t i = 0; i < 3; i++) {
+            assert_close(f[i].strain, f[i].kinetic, 1e-11, 0);
+            const tf_energy *t = &e[0][i];
+            for (int p = 0; p < TF_ENERGY_NLINK; p++) {
+                double tot = p >= TF_ENERGY_RHOA ? 1 : 0;
+                double a = f[i].link[p] / (tot ? f[i].kinetic : f[i].strain);
+                double b = t->link[p] / (tot ? t->kinetic : t->strain);
+                if (fabs(a - b) > err[k]) err[k] = fabs(a - b);
+            }
+            double a = f[i].joint[TF_ENERGY_NJOINT + TF_ENERGY_KX] / f[i].strain;
+            double b = t->joint[TF_ENERGY_NJOINT + TF_ENERGY_KX] / t->strain;
+            if (fabs(a - b) > err[k]) err[k] = fabs(a - b);
+        }
+        tf_solver_free(s);
+    }
+    assert_true(err[1] < 2e-4); /* measured 9.5e-5, and 4.0e-4 at 16 elements */
+    assert_true(err[1] < err[0] / 3);
+    tf_config_free(c);
+    free(buf);
+    tf_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -211,6 +264,7 @@ int main(void)
         cmocka_unit_test(test_energy_timoshenko_sine_modes_closed_form),
         cmocka_unit_test(test_energy_lumped_items_match_central_differences),
         cmocka_unit_test(test_energy_preload_balances_timoshenko_fourbar),
+        cmocka_unit_test(test_energy_fem_converges_onto_tmm),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

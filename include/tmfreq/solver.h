@@ -152,13 +152,16 @@ int tf_energy_joint_listed(const tf_model *m, size_t j, int i);
 int tf_energy_drive_listed(const tf_model *m);
 
 /* The lowest n modes of configuration c (n at most the solver's capacity;
- * not with fmax_hz), each from the transfer matrix mode shape (the null
- * vector at the root), its energies integrated along every link by
- * Gauss-Legendre quadrature accurate to roundoff, into e[0 .. n-1].  *nout:
+ * not with fmax_hz) into e[0 .. n-1].  TMM: each from the transfer matrix
+ * mode shape (the null vector at the root), its energies integrated along
+ * every link by Gauss-Legendre quadrature accurate to roundoff, the
+ * multiplicity from the count.  FEM: from the eigenvectors, element by
+ * element (fem.h, tf_fem_link_energies), the multiplicity the number of
+ * frequencies found within 1e-8 relative (not certified).  *nout:
  * the modes found (fewer than n when the model has fewer); *nzero: the
  * zero-frequency modes (not listed).  With a preload
  * (tf_solver_set_speed) the one of c at the solver's speed.  Errors: those
- * of tf_solver_run; TF_ERR_USAGE for the FEM method or n out of range;
+ * of tf_solver_run and tf_solver_shape; TF_ERR_USAGE for n out of range;
  * TF_ERR_NUMERIC when a mode shape is not found. */
 tf_status tf_solver_energy(tf_solver *s, const tf_config *c, size_t n, tf_energy *e, size_t *nout, size_t *nzero,
                            tf_diag *d);

@@ -198,8 +198,36 @@ check_sums "two identical beams" "$out"
 run "$TMFREQ" energy cases/fourbar.csv --modes 2
 if [ "$rc" -eq 0 ] && [ ! -s "$err" ]; then ok "simple modes: no note"; else bad "simple modes note" "$(e)"; fi
 
+# ---- the finite element energies (eigenvectors, element by element)
+# converge onto the transfer matrix ones: on the four-bar's five modes the
+# largest share difference falls from 6.5e-4 (8 elements) to 6.9e-6 (32;
+# the axial elements converge like h^2)
+run "$TMFREQ" energy cases/fourbar.csv
+cp "$out" "$tmpd/tmm.csv"
+maxdiff() {
+    paste -d, "$tmpd/tmm.csv" "$1" | awk -F, 'NR > 1 { if ($3 != $9 || $4 != $10) bad = 1; d = $5 - $11; if (d < 0) d = -d; if (d > w) w = d }
+                                           END { if (bad || NR < 2) print 1; else printf "%.3g", w }'
+}
+run "$TMFREQ" energy cases/fourbar.csv --method fem --elements 8
+cp "$out" "$tmpd/fem8.csv"
+check_sums "four-bar, fem" "$tmpd/fem8.csv"
+run "$TMFREQ" energy cases/fourbar.csv --method fem --elements 32
+d8=$(maxdiff "$tmpd/fem8.csv"); d32=$(maxdiff "$out")
+if [ "$rc" -eq 0 ] && awk -v a="$d8" -v b="$d32" 'BEGIN { exit !(b < 2e-5 && b < a / 16) }'; then
+    ok "four-bar: the finite element shares converge onto the transfer matrix ones ($d8 at 8 elements, $d32 at 32)"
+else bad "fem shares" "rc $rc: $d8 $d32 $(e)"; fi
+if [ ! -s "$err" ]; then ok "fem energies: strain and kinetic balance (no warning)"; else bad "fem balance" "$(e)"; fi
+# with a preload and Timoshenko elements (converging like h^2)
+run "$TMFREQ" energy "$tmpd/timo.csv" --rpm 3000
+cp "$out" "$tmpd/tmm.csv"
+run "$TMFREQ" energy "$tmpd/timo.csv" --rpm 3000 --method fem --elements 32
+d32=$(maxdiff "$out")
+if [ "$rc" -eq 0 ] && awk -v b="$d32" 'BEGIN { exit !(b < 2e-5) }' && ! grep -q "differ" "$err"; then
+    ok "Timoshenko four-bar at 3000 rpm: fem and tmm shares within $d32, preload rows included, energies balanced"
+else bad "fem timo preload" "rc $rc: $d32 $(e)"; fi
+
 # ---- bad usage: exit 1 with a message
-for a in "--mode 1" "--fmax 100" "--from 0 --to 10 --step 5" "--method fem" "--modes 0" "--bogus" "--reachable"; do
+for a in "--mode 1" "--fmax 100" "--from 0 --to 10 --step 5" "--modes 0" "--bogus" "--reachable"; do
     # shellcheck disable=SC2086
     run "$TMFREQ" energy cases/fourbar.csv $a
     if [ "$rc" -eq 1 ] && [ ! -s "$out" ] && grep -q "^tmfreq: " "$err"; then ok "energy $a: usage error"
