@@ -93,6 +93,8 @@ static const char *help_text =
     "                                          angle_deg,rpm_buckle\n"
     "  critical CASE --rpm FROM:TO [--harmonics K] [--frozen]\n"
     "                                          mode,harmonic,rpm_low,rpm_high\n"
+    "  energy CASE [--angle DEG] [--modes N]   mode,freq_hz,item,parameter,share,\n"
+    "                                          dlnf_dlnp\n"
     "  check CASE                              summary of the model\n"
     "  help COMMAND                            help on one command\n"
     "\n"
@@ -103,8 +105,8 @@ static const char *help_text =
     "  --elements N     finite elements per link for fem (default 8)\n"
     "  --tol REL        relative tolerance of the root search (default 1e-10)\n"
     "  --rpm N          crank speed (rev/min) of freq, sweep, compare, shape,\n"
-    "                   preload: the quasi-static preload of the running linkage\n"
-    "                   (overrides the case's speed; 0: none)\n"
+    "                   preload, energy: the quasi-static preload of the running\n"
+    "                   linkage (overrides the case's speed; 0: none)\n"
     "  --frozen         critical: the bands of the frozen model (no inertia preload)\n"
     "  --reachable      sweep, compare, critical: the whole reachable crank range\n"
     "                   (a full turn, or limit to limit) in steps of at most --step\n"
@@ -167,6 +169,15 @@ static int cmd_help(const char *cmd)
                       "mode,harmonic,rpm_low,rpm_high.  --track: mode i is the i-th tracked\n"
                       "mode (as sweep --track, at each speed), its band from its extremes over\n"
                       "the sampled angles.\n" },
+        { "energy", "tmfreq energy CASE [--angle DEG] [--modes N] [--rpm N] [--method tmm|fem]\n"
+                    "Per mode, every link's (EI, EA, kGA, rhoA, rhoI; preload with one), joint's\n"
+                    "(mass, inertia, kx, ky, kt) and elastic drive's (drive, k) share of the\n"
+                    "mode's strain energy (stiffnesses) or kinetic energy (masses), and\n"
+                    "d ln f / d ln p = +share/2 (stiffness), -share/2 (mass).  Output:\n"
+                    "mode,freq_hz,item,parameter,share,dlnf_dlnp.  A repeated frequency is\n"
+                    "flagged on stderr.  With a preload the sensitivities hold its axial force\n"
+                    "field fixed (docs/speed.md).  --method fem: from the finite element\n"
+                    "eigenvectors, element by element.\n" },
         { "check", "tmfreq check CASE\n"
                    "Reads and validates the case; prints joints, links, loops, branches,\n"
                    "chains, unknowns and the reachable crank range (human readable).\n" },
@@ -527,9 +538,8 @@ static void note_deadcentre(notes *nt, double cond, double angle)
  * the tangential term first exceeds 1e-3 (the Coriolis coupling shifts the
  * frequencies to second order, like them). */
 #define NEGLECT_NOTE 1e-3
-static void note_neglected(notes *nt, const tf_sweep_row *r)
+static void note_neglected_at(notes *nt, double angle_deg, const double g[3])
 {
-    const double *g = r->neglected;
     if (nt->neglect_noted || !(g[0] > NEGLECT_NOTE || g[2] > NEGLECT_NOTE)) return; /* Coriolis: second order */
     nt->neglect_noted = 1;
     char b[64];
@@ -537,8 +547,10 @@ static void note_neglected(notes *nt, const tf_sweep_row *r)
             "%s: note: %sthe neglected rotating-frame terms are of relative size %.2g (spin softening, "
             "(phi'/omega_1)^2), %.2g (Coriolis, phi'/omega_1), %.2g (tangential, phi''/omega_1^2) "
             "(docs/speed.md)\n",
-            nt->o->shown, at_angle(nt->m, r->angle_deg, ": ", b, sizeof b), g[0], g[1], g[2]);
+            nt->o->shown, at_angle(nt->m, angle_deg, ": ", b, sizeof b), g[0], g[1], g[2]);
 }
+
+static void note_neglected(notes *nt, const tf_sweep_row *r) { note_neglected_at(nt, r->angle_deg, r->neglected); }
 
 static void note_row(notes *nt, const tf_sweep_row *r)
 {
@@ -1089,6 +1101,97 @@ static int cmd_preload(const opts *o, const tf_model *m)
     return rc;
 }
 
+/* ---- energy ------------------------------------------------------------------ */
+/* Above this relative difference of a mode's strain and kinetic energies
+ * its shape is flagged (an exact mode has them equal to roundoff; the
+ * tests see at most about 1e-12). */
+#define ENERGY_BALANCE_WARN 1e-6
+
+static const char *const link_param[TF_ENERGY_NLINK] = { "EI", "EA", "kGA", "preload", "rhoA", "rhoI" };
+static const char *const joint_param[TF_ENERGY_NJOINT] = { "mass", "inertia", "kx", "ky", "kt" };
+
+/* One row: stiffness (kinetic 0) or mass parameter of energy v. */
+static void energy_row(size_t mode, const tf_energy *e, const char *item, const char *param, double v, int kinetic)
+{
+    double share = v / (kinetic ? e->kinetic : e->strain);
+    printf("%zu,", mode);
+    print_num(e->freq_hz);
+    printf(",%s,%s,%.10g,%.10g\n", item, param, share + 0.0, (kinetic ? -share : share) / 2 + 0.0);
+}
+
+/* Mode k (1-based) with energies e[k - 1]: its notes and rows. */
+static void energy_mode(const opts *o, const tf_model *m, size_t k, const tf_energy *all)
+{
+    const tf_energy *e = &all[k - 1], *prev = k > 1 ? &all[k - 2] : NULL;
+    double imb = fabs(e->strain - e->kinetic) / fmax(e->strain, e->kinetic);
+    int same = prev && prev->multiplicity > 1 && fabs(e->freq_hz - prev->freq_hz) <= 1e-8 * e->freq_hz;
+    if (e->multiplicity > 1 && !same) /* once per repeated frequency */
+        fprintf(stderr,
+                "%s: note: mode %zu (%.10g Hz) is a repeated frequency (multiplicity %zu): the shares of each of "
+                "its modes are those of one arbitrary vector of its eigenspace\n",
+                o->shown, k, e->freq_hz, e->multiplicity);
+    if (!(imb <= ENERGY_BALANCE_WARN))
+        fprintf(stderr,
+                "%s: warning: mode %zu (%.10g Hz): strain and kinetic energies differ by %.3g (relative): "
+                "the mode shape is inaccurate\n",
+                o->shown, k, e->freq_hz, imb);
+    for (size_t l = 0; l < m->nlink; l++)
+        for (int i = 0; i < TF_ENERGY_NLINK; i++)
+            if (tf_energy_link_listed(m, l, i, e->preload))
+                energy_row(k, e, m->link[l].name, link_param[i], e->link[TF_ENERGY_NLINK * l + i],
+                           i >= TF_ENERGY_RHOA);
+    for (size_t j = 0; j < m->njoint; j++)
+        for (int i = 0; i < TF_ENERGY_NJOINT; i++)
+            if (tf_energy_joint_listed(m, j, i))
+                energy_row(k, e, m->joint[j].name, joint_param[i], e->joint[TF_ENERGY_NJOINT * j + i],
+                           i <= TF_ENERGY_INERTIA);
+    if (tf_energy_drive_listed(m)) energy_row(k, e, "drive", "k", e->drive, 0);
+}
+
+static int energy_print(const opts *o, const tf_model *m, tf_solver *sol, const tf_config *cfg, tf_energy *e,
+                        size_t n, notes *nt)
+{
+    tf_diag d = { 0, "" };
+    size_t nf = 0, nz = 0;
+    tf_status st = tf_solver_energy(sol, cfg, n, e, &nf, &nz, &d);
+    if (st != TF_OK) {
+        char b[64];
+        if (st == TF_ERR_CASE || st == TF_ERR_USAGE) return report(o, st, &d, preload_line(m), "energy");
+        fprintf(stderr, "%s: %s: %smethod %s: %s\n", prog, o->shown, at_angle(m, cfg->crank_deg, ": ", b, sizeof b),
+                o->method == TF_METHOD_FEM ? "fem" : "tmm", diag_text(&d, st));
+        return exit_of(st);
+    }
+    double g[3];
+    tf_solver_neglected(sol, g);
+    note_neglected_at(nt, cfg->crank_deg, g);
+    note_zero(nt, nz);
+    if (o->method == TF_METHOD_FEM) note_roundoff(nt, tf_solver_fem_roundoff(sol), cfg->crank_deg);
+    printf("mode,freq_hz,item,parameter,share,dlnf_dlnp\n");
+    for (size_t k = 0; k < nf; k++) energy_mode(o, m, k + 1, e);
+    return 0;
+}
+
+static int cmd_energy(const opts *o, const tf_model *m)
+{
+    notes nt = { o, m, 0, 0, 0, 0, 0 };
+    size_t n = solver_opts(o, m).nmodes, nl = m->nlink * TF_ENERGY_NLINK, nj = m->njoint * TF_ENERGY_NJOINT;
+    tf_energy *e = calloc(n, sizeof *e);
+    double *buf = calloc(n * (nl + nj) + 1, sizeof *buf);
+    one_config c;
+    int rc = e && buf ? one_open(o, m, &c, &nt) : report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
+    if (e && buf) {
+        for (size_t k = 0; k < n; k++) {
+            e[k].link = buf + k * (nl + nj);
+            e[k].joint = e[k].link + nl;
+        }
+        if (!rc) rc = energy_print(o, m, c.sol, c.cfg, e, n, &nt);
+        one_free(&c);
+    }
+    free(e);
+    free(buf);
+    return rc;
+}
+
 /* ---- buckling ----------------------------------------------------------------- */
 typedef struct {
     const opts *o;
@@ -1463,10 +1566,21 @@ static int parse_opts(int argc, char **argv, opts *o, int *done)
     return 0;
 }
 
+/* The options energy does not take: 0 or the exit code. */
+static int check_energy(const opts *o)
+{
+    if (o->has_mode) return usage_error("energy takes --modes N (the lowest N modes), not --mode");
+    if (o->has_fmax) return usage_error("energy takes --modes N, not --fmax");
+    if (o->has_from || o->has_to || o->has_step || o->reachable)
+        return usage_error("energy is computed at one crank angle (--angle DEG), not over a range");
+    return 0;
+}
+
 /* The command and its arguments (after the options): 0 or exit code. */
 static int check_command(opts *o, int npos, char **pos)
 {
-    static const char *cmds[] = { "freq", "sweep", "compare", "shape", "critical", "check", "preload", "buckling" };
+    static const char *cmds[] = { "freq", "sweep", "compare", "shape", "critical", "check", "preload", "buckling",
+                                  "energy" };
     int known = 0;
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
         if (strcmp(o->cmd, cmds[i]) == 0) known = 1;
@@ -1491,6 +1605,7 @@ static int check_command(opts *o, int npos, char **pos)
         return usage_error("--track follows a number of modes: give --modes N, not --fmax");
     if (o->track && o->has_modes && o->modes > TF_TRACK_MAX)
         return usage_error("--track follows at most %d modes, not %zu", TF_TRACK_MAX, o->modes);
+    if (strcmp(o->cmd, "energy") == 0) return check_energy(o);
     return 0;
 }
 
@@ -1514,6 +1629,7 @@ static int run_command(const opts *o)
     else if (strcmp(o->cmd, "shape") == 0) rc = cmd_shape(o, m);
     else if (strcmp(o->cmd, "preload") == 0) rc = cmd_preload(o, m);
     else if (strcmp(o->cmd, "buckling") == 0) rc = cmd_buckling(o, m);
+    else if (strcmp(o->cmd, "energy") == 0) rc = cmd_energy(o, m);
     else rc = cmd_critical(o, m);
     tf_model_free(m);
     return rc;

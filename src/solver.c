@@ -13,6 +13,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "dofmap.h"
+#include "energy.h"
 #include "linalg.h"
 #include "fem.h"
 #include "preload.h"
@@ -725,4 +726,96 @@ tf_status tf_solver_shapes(tf_solver *s, const tf_config *c, size_t npts, tf_sha
         if (st != TF_OK) return tf_diag_set(d, st, 0, "tmm mode shape %zu failed (%s)", k + 1, tf_status_name(st));
     }
     return TF_OK;
+}
+
+/* ---- energies -------------------------------------------------------------- */
+/* Relative half-width of the interval around a root whose count jump is
+ * the root's multiplicity (far wider than the root search's tolerance,
+ * far narrower than any two distinct frequencies of a model). */
+#define TF_SOLVER_MULT_REL 1e-8
+
+/* The multiplicity of the root omega (rad/s): the count's jump across it;
+ * leaves the workspace planned above omega. */
+static tf_status multiplicity(tf_tmm *w, double omega, size_t *mult)
+{
+    size_t lo = 0, hi = 0;
+    tf_status st = tf_tmm_plan(w, omega * (1 + 2 * TF_SOLVER_MULT_REL));
+    if (st == TF_OK) st = tf_tmm_eval(w, omega * (1 - TF_SOLVER_MULT_REL), &lo, NULL, NULL);
+    if (st == TF_OK) st = tf_tmm_eval(w, omega * (1 + TF_SOLVER_MULT_REL), &hi, NULL, NULL);
+    *mult = hi > lo ? hi - lo : 1;
+    return st;
+}
+
+/* FEM: the multiplicity of frequency i among the n found, those within
+ * TF_SOLVER_MULT_REL of it (no count to certify it). */
+static size_t fem_multiplicity(const double *f, size_t n, size_t i)
+{
+    size_t k = 0;
+    for (size_t j = 0; j < n; j++)
+        if (fabs(f[j] - f[i]) <= TF_SOLVER_MULT_REL * f[i]) k++;
+    return k;
+}
+
+/* The energies of the n lowest finite element modes (eigenvectors, v^T M v = 1). */
+static tf_status energy_fem(tf_solver *s, const tf_config *c, size_t n, size_t nz, tf_energy *e, size_t *nout,
+                            tf_diag *d)
+{
+    tf_fem_opts fo = { s->o.nel, n, 0.0, nz, 1, NULL };
+    tf_fem_result r = { 0 };
+    tf_status st = fem_run(s, c, nz, &fo, &r, d);
+    if (st != TF_OK) return st;
+    s->fem_roundoff = r.roundoff_rel;
+    for (size_t i = 0; st == TF_OK && i < r.nfreq; i++) {
+        double om = 2 * TF_PI * r.freq_hz[i];
+        e[i].freq_hz = r.freq_hz[i];
+        e[i].preload = s->pre;
+        e[i].multiplicity = fem_multiplicity(r.freq_hz, r.nfreq, i);
+        st = tf_fem_link_energies(s->m, c, &fo, &r, i, om, e[i].link);
+        if (st != TF_OK) {
+            tf_diag_set(d, st, 0, "fem mode %zu: energies failed (%s)", i + 1, tf_status_name(st));
+            break;
+        }
+        tf_energy_points(s->m, om, r.vec + r.ndof * i, &e[i]);
+        tf_energy_totals(s->m, &e[i]);
+        *nout = i + 1;
+    }
+    tf_fem_result_clear(&r);
+    return st;
+}
+
+/* The energies of the n lowest transfer matrix modes. */
+static tf_status energy_tmm(tf_solver *s, const tf_config *c, size_t n, tf_energy *e, size_t *nout, size_t *nzero,
+                            tf_diag *d)
+{
+    double *f = malloc(n * sizeof *f), *q = malloc((s->m->topo->dofs->n + 1) * sizeof *q);
+    size_t keep = s->o.nmodes, nf = 0;
+    s->o.nmodes = n;
+    tf_status st = f && q ? TF_OK : tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory for %zu modes", n);
+    if (st == TF_OK) st = tf_solver_run(s, c, NULL, 0, f, n, &nf, nzero, d);
+    s->o.nmodes = keep;
+    for (size_t i = 0; st == TF_OK && i < nf; i++) {
+        double om = 2 * TF_PI * f[i];
+        e[i].freq_hz = f[i];
+        e[i].preload = s->pre;
+        st = multiplicity(s->tmm, om, &e[i].multiplicity);
+        if (st == TF_OK) st = tf_tmm_mode(s->tmm, om);
+        if (st == TF_OK) st = tf_energy_tmm(s->m, s->tmm, om, s->pre ? s->npoly : NULL, q, &e[i]);
+        if (st != TF_OK) tf_diag_set(d, st, 0, "tmm mode %zu: energies failed (%s)", i + 1, tf_status_name(st));
+        else *nout = i + 1;
+    }
+    free(f);
+    free(q);
+    return st;
+}
+
+tf_status tf_solver_energy(tf_solver *s, const tf_config *c, size_t n, tf_energy *e, size_t *nout, size_t *nzero,
+                           tf_diag *d)
+{
+    *nout = 0;
+    *nzero = 0;
+    if (n == 0 || n > s->ncap || s->o.fmax_hz > 0)
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "energies of %zu modes asked, room for %zu", n, s->ncap);
+    if (s->o.method == TF_METHOD_TMM) return energy_tmm(s, c, n, e, nout, nzero, d);
+    tf_status st = zero_count(s, c, nzero, d);
+    return st == TF_OK ? energy_fem(s, c, n, *nzero, e, nout, d) : st;
 }
