@@ -1116,7 +1116,7 @@ static void energy_row(size_t mode, const tf_energy *e, const char *item, const 
     double share = v / (kinetic ? e->kinetic : e->strain);
     printf("%zu,", mode);
     print_num(e->freq_hz);
-    printf(",%s,%s,%.10g,%.10g\n", item, param, share + 0.0, (kinetic ? -share : share) / 2 + 0.0);
+    printf(",%s,%s,%.15g,%.15g\n", item, param, share + 0.0, (kinetic ? -share : share) / 2 + 0.0);
 }
 
 /* Mode k (1-based) with energies e[k - 1]: its notes and rows. */
