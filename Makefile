@@ -115,7 +115,7 @@ lint:
 #   share/doc/tmfreq/*.md, share/doc/tmfreq/examples/freq.c
 # `make uninstall` (same PREFIX, DESTDIR) removes exactly those files and the
 # directories of tmfreq's own (include/tmfreq, share/doc/tmfreq).
-PUBLIC_HEADERS := status model case config kinematics solver sweep shape critical
+PUBLIC_HEADERS := status model case config kinematics solver sweep shape critical limits
 PLOT_SCRIPTS   := sweep shape campbell palette
 DOCS           := README.md docs/case-format.md docs/cli.md docs/method.md \
                   docs/performance.md docs/stability.md docs/speed.md

@@ -91,6 +91,13 @@
 /* Continuation step in crank angle: first and largest, smallest, deg. */
 #define KIN_H_MAX_DEG 2.0
 #define KIN_H_MIN_DEG 1e-7
+/* Steps (accepted and rejected) of one continuation, at most: a full turn
+ * takes 180 accepted steps of KIN_H_MAX_DEG, each dead-centre limit about
+ * 25 more halvings (the bundled cases use at most 214 for a range search);
+ * past this budget the continuation ends as a numerical failure at the
+ * angle reached (a linkage whose scales force steps far below
+ * KIN_H_MAX_DEG all the way round). */
+#define KIN_MAX_STEPS 5000
 /* Largest turn of any link in one accepted step, rad. */
 #define KIN_MAX_TURN 0.2
 /* Largest corrector distance, as a fraction of the step's joint displacement. */
@@ -168,6 +175,7 @@ struct tf_kin {
     double *Psvd;            /* 2 nj: where k->J, VT, S hold the SVD of the
                                 crank-driven Jacobian, when svd_ok           */
     int svd_ok;
+    int budget_out;          /* the last continuation ran out of KIN_MAX_STEPS */
     double *J;               /* nrow x nvar, column-major: the scaled Jacobian,
                                 U after kin_svd                              */
     double *VT, *S;          /* nvar x nvar: V^T; nvar singular values        */
@@ -550,15 +558,21 @@ static kin_outcome kin_continue(tf_kin *k, double *P, double *tan, double *cond,
     double theta = from_deg, h;
     size_t j, l, n2 = 2 * k->nj;
     *reached_deg = from_deg;
+    k->budget_out = 0;
     if (k->nvar == 0 || to_deg == from_deg) return KIN_REACHED;
     h = to_deg > from_deg ? KIN_H_MAX_DEG : -KIN_H_MAX_DEG;
-    while (theta != to_deg) {
+    for (size_t step = 0; theta != to_deg; step++) {
         double th, dt, c, s, move = 0.0, corr = 0.0, turn = 0.0, tt = 0.0, t0 = 0.0, t1 = 0.0;
         double cond_try = 0.0;
         int ok;
         if (fabs(h) < KIN_H_MIN_DEG) {
             *reached_deg = theta;
             return *cond < KIN_LIMIT_COND ? KIN_LIMIT : KIN_FAILED;
+        }
+        if (step >= KIN_MAX_STEPS) {
+            *reached_deg = theta;
+            k->budget_out = 1;
+            return KIN_FAILED;
         }
         th = theta + h;
         if ((h > 0 && th >= to_deg) || (h < 0 && th <= to_deg)) th = to_deg;
@@ -1018,8 +1032,14 @@ static void record_limit(tf_kin *k, double from_deg, double to_deg, double reach
     }
 }
 
-static tf_status kin_numeric(tf_diag *d, double angle_deg, double at_deg)
+static tf_status kin_numeric(tf_kin *k, tf_diag *d, double angle_deg, double at_deg)
 {
+    if (k->budget_out)
+        return tf_diag_set(d, TF_ERR_NUMERIC, 0,
+                           "position analysis gives up on the way to crank angle %.10g deg at %.10g deg: "
+                           "more than %d continuation steps (links from %.6g to %.6g m: steps far below "
+                           "%g deg are needed all the way)",
+                           angle_deg, at_deg, KIN_MAX_STEPS, k->Lmin, k->Lmax, KIN_H_MAX_DEG);
     return tf_diag_set(d, TF_ERR_NUMERIC, 0,
                        "position analysis does not converge on the way to crank angle %.10g deg "
                        "(Newton least squares with continuation, stuck at %.10g deg)",
@@ -1033,23 +1053,23 @@ static tf_status kin_find_range(tf_kin *k, tf_diag *d)
     kin_outcome o;
     if (k->full || (k->hi_known && k->lo_known)) return TF_OK;
     if (!k->hi_known) {
-        if (!kin_start_ref(k, k->Pw, k->tanw, &cond)) return kin_numeric(d, k->ref_deg, k->ref_deg);
+        if (!kin_start_ref(k, k->Pw, k->tanw, &cond)) return kin_numeric(k, d, k->ref_deg, k->ref_deg);
         o = kin_continue(k, k->Pw, k->tanw, &cond, k->ref_deg, k->ref_deg + 360.0, &reached);
         if (o == KIN_REACHED) {
             k->full = 1;
             return TF_OK;
         }
-        if (o == KIN_FAILED) return kin_numeric(d, k->ref_deg + 360.0, reached);
+        if (o == KIN_FAILED) return kin_numeric(k, d, k->ref_deg + 360.0, reached);
         record_limit(k, k->ref_deg, k->ref_deg + 360.0, reached);
     }
     if (!k->lo_known) {
-        if (!kin_start_ref(k, k->Pw, k->tanw, &cond)) return kin_numeric(d, k->ref_deg, k->ref_deg);
+        if (!kin_start_ref(k, k->Pw, k->tanw, &cond)) return kin_numeric(k, d, k->ref_deg, k->ref_deg);
         o = kin_continue(k, k->Pw, k->tanw, &cond, k->ref_deg, k->ref_deg - 360.0, &reached);
         if (o == KIN_REACHED) {
             k->full = 1; /* inconsistent with a limit the other way; trust the turn */
             return TF_OK;
         }
-        if (o == KIN_FAILED) return kin_numeric(d, k->ref_deg - 360.0, reached);
+        if (o == KIN_FAILED) return kin_numeric(k, d, k->ref_deg - 360.0, reached);
         record_limit(k, k->ref_deg, k->ref_deg - 360.0, reached);
     }
     return TF_OK;
@@ -1059,7 +1079,7 @@ static tf_status kin_unreachable(tf_kin *k, double angle_deg, tf_diag *d)
 {
     tf_status st = kin_find_range(k, d);
     if (st != TF_OK) return st;
-    if (k->full) return kin_numeric(d, angle_deg, angle_deg);
+    if (k->full) return kin_numeric(k, d, angle_deg, angle_deg);
     return tf_diag_set(d, TF_ERR_CASE, 0,
                        "cannot assemble at crank angle %.10g deg: the crank moves only between "
                        "%.4f and %.4f deg",
@@ -1137,13 +1157,13 @@ tf_status tf_kin_at(tf_kin *k, long double angle_e, tf_config *out, tf_diag *d)
         if ((delta > 0 && k->hi_known && target > k->hi + KIN_LIMIT_MARGIN_DEG)
             || (delta < 0 && k->lo_known && target < k->lo - KIN_LIMIT_MARGIN_DEG))
             continue;
-        if (!kin_start_ref(k, k->Pw, k->tanw, &cond)) return kin_numeric(d, angle_deg, k->ref_deg);
+        if (!kin_start_ref(k, k->Pw, k->tanw, &cond)) return kin_numeric(k, d, angle_deg, k->ref_deg);
         o = kin_continue(k, k->Pw, k->tanw, &cond, k->ref_deg, target, &reached);
         if (o == KIN_REACHED) {
             kin_commit(k, cond, angle_e, angle_deg, target, out);
             return TF_OK;
         }
-        if (o == KIN_FAILED) return kin_numeric(d, angle_deg, reached);
+        if (o == KIN_FAILED) return kin_numeric(k, d, angle_deg, reached);
         record_limit(k, k->ref_deg, target, reached);
         if (delta == 0.0) break;
     }
@@ -1177,7 +1197,7 @@ tf_status tf_kin_step(tf_kin *k, long double angle_e, tf_config *out, tf_diag *d
         kin_commit(k, cond, angle_e, angle_deg, target, out);
         return TF_OK;
     }
-    if (o == KIN_FAILED) return kin_numeric(d, angle_deg, reached);
+    if (o == KIN_FAILED) return kin_numeric(k, d, angle_deg, reached);
     return kin_unreachable(k, angle_deg, d);
 }
 

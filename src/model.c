@@ -5,6 +5,7 @@
  * rotation unknowns).  tf_model_topology summarises the graph for `check`.
  */
 #include "tmfreq/model.h"
+#include "tmfreq/limits.h"
 
 #include "dofmap.h"
 #include "topo.h"
@@ -203,6 +204,120 @@ static tf_status check_values(const tf_model *m, tf_diag *d)
     return TF_OK;
 }
 
+/* ---- scales and sizes (tmfreq/limits.h) ------------------------------------- */
+
+/* 1 when x lies within [1 / TF_LIMIT_MAGNITUDE, TF_LIMIT_MAGNITUDE]. */
+static int magnitude_ok(double x) { return x >= 1.0 / TF_LIMIT_MAGNITUDE && x <= TF_LIMIT_MAGNITUDE; }
+
+/* The products of each link's material and section (E A, E I, G A, rho A). */
+static tf_status check_products(const tf_model *m, tf_diag *d)
+{
+    for (size_t l = 0; l < m->nlink; l++) {
+        const tf_material *a = &m->mat[m->link[l].mat];
+        const tf_section *s = &m->sec[m->link[l].sec];
+        const char *what = NULL;
+        double v = 0;
+        if (!magnitude_ok(v = a->E * s->A)) what = "E*A";
+        else if (!magnitude_ok(v = a->E * s->I)) what = "E*I";
+        else if (!magnitude_ok(v = a->rho * s->A)) what = "rho*A";
+        else if (a->has_G && !magnitude_ok(v = a->G * s->A)) what = "G*A";
+        if (what)
+            return tf_diag_set(d, TF_ERR_CASE, s->line,
+                               "section '%s' with material '%s' (link '%s'): %s = %g is outside [1e-100, 1e100] "
+                               "(SI units): not a size a double-precision analysis can carry",
+                               nm(s->name), nm(a->name), nm(m->link[l].name), what, v);
+    }
+    return TF_OK;
+}
+
+/* Slenderness of each link, and its length against the others' and the
+ * coordinates. */
+static tf_status check_lengths(const tf_model *m, tf_diag *d)
+{
+    double lmin = HUGE_VAL, lmax = 0;
+    size_t imin = 0, imax = 0;
+    for (size_t l = 0; l < m->nlink; l++) {
+        const tf_link *k = &m->link[l];
+        const tf_section *s = &m->sec[k->sec];
+        double len = tf_model_link_length(m, l), r = sqrt(s->I / s->A), sl = len / r;
+        if (len < lmin) lmin = len, imin = l;
+        if (len > lmax) lmax = len, imax = l;
+        if (!(sl >= TF_LIMIT_SLENDER_MIN && sl <= TF_LIMIT_SLENDER_MAX))
+            return tf_diag_set(d, TF_ERR_CASE, k->line,
+                               "link '%s': slenderness L/r = %.3g (length %g m, radius of gyration sqrt(I/A) = %.3g m "
+                               "of section '%s') is outside [%g, %g]: %s",
+                               nm(k->name), sl, len, r, nm(s->name), TF_LIMIT_SLENDER_MIN, TF_LIMIT_SLENDER_MAX,
+                               sl < TF_LIMIT_SLENDER_MIN ? "not a beam (check A and I)"
+                                                         : "its bending is lost beside its axial stiffness "
+                                                           "in double precision (check A and I)");
+    }
+    if (lmax > TF_LIMIT_LENGTH_RATIO * lmin)
+        return tf_diag_set(d, TF_ERR_CASE, m->link[imax].line,
+                           "link '%s' (%g m) is more than %g times as long as link '%s' (%g m)",
+                           nm(m->link[imax].name), lmax, TF_LIMIT_LENGTH_RATIO, nm(m->link[imin].name), lmin);
+    for (size_t j = 0; j < m->njoint; j++) {
+        const tf_joint *jt = &m->joint[j];
+        double x = fmax(fabs(jt->x), fabs(jt->y));
+        if (x > TF_LIMIT_LENGTH_RATIO * lmin)
+            return tf_diag_set(d, TF_ERR_CASE, jt->line,
+                               "joint '%s': coordinate %g m is more than %g times the shortest link '%s' (%g m): "
+                               "the lengths would lose their digits (move the origin nearer)",
+                               nm(jt->name), x, TF_LIMIT_LENGTH_RATIO, nm(m->link[imin].name), lmin);
+    }
+    return TF_OK;
+}
+
+/* Joint masses and inertias against the links'. */
+static tf_status check_masses(const tf_model *m, tf_diag *d)
+{
+    double ml = 0, jl = 0;
+    for (size_t l = 0; l < m->nlink; l++) {
+        const tf_material *a = &m->mat[m->link[l].mat];
+        const tf_section *s = &m->sec[m->link[l].sec];
+        double len = tf_model_link_length(m, l), mass = a->rho * s->A * len;
+        ml += mass;
+        jl += mass * len * len;
+    }
+    for (size_t j = 0; j < m->njoint; j++) {
+        const tf_joint *jt = &m->joint[j];
+        if (jt->mass > TF_LIMIT_MASS_RATIO * ml)
+            return tf_diag_set(d, TF_ERR_CASE, jt->line,
+                               "joint '%s': mass %g kg is more than %g times the links' total mass %g kg (the "
+                               "links' dynamics would be lost in the round-off of the joint's)",
+                               nm(jt->name), jt->mass, TF_LIMIT_MASS_RATIO, ml);
+        if (jt->inertia > TF_LIMIT_MASS_RATIO * jl)
+            return tf_diag_set(d, TF_ERR_CASE, jt->line,
+                               "joint '%s': inertia %g kg*m^2 is more than %g times the links' total m*L^2, "
+                               "%g kg*m^2",
+                               nm(jt->name), jt->inertia, TF_LIMIT_MASS_RATIO, jl);
+    }
+    return TF_OK;
+}
+
+/* The number of links and joints. */
+static tf_status check_sizes(const tf_model *m, tf_diag *d)
+{
+    if (m->nlink > TF_LIMIT_LINKS)
+        return tf_diag_set(d, TF_ERR_CASE, m->link[TF_LIMIT_LINKS].line,
+                           "link '%s': the case has %zu links, more than the limit %d", nm(m->link[TF_LIMIT_LINKS].name),
+                           m->nlink, TF_LIMIT_LINKS);
+    if (m->njoint > TF_LIMIT_JOINTS)
+        return tf_diag_set(d, TF_ERR_CASE, m->joint[TF_LIMIT_JOINTS].line,
+                           "joint '%s': the case has %zu joints, more than the limit %d",
+                           nm(m->joint[TF_LIMIT_JOINTS].name), m->njoint, TF_LIMIT_JOINTS);
+    return TF_OK;
+}
+
+/* Sizes and scales of a model whose values and links are valid. */
+static tf_status check_scales(const tf_model *m, tf_diag *d)
+{
+    tf_status st = check_sizes(m, d);
+    if (st == TF_OK) st = check_products(m, d);
+    if (st == TF_OK) st = check_lengths(m, d);
+    if (st == TF_OK) st = check_masses(m, d);
+    return st;
+}
+
 static tf_status check_model(const tf_model *m, tf_diag *d)
 {
     tf_status st;
@@ -234,6 +349,9 @@ static tf_status check_model(const tf_model *m, tf_diag *d)
             return tf_diag_set(d, TF_ERR_CASE, k->line, "link '%s' has zero length (joints '%s' and '%s' coincide)",
                                nm(k->name), nm(m->joint[k->joint[0]].name), nm(m->joint[k->joint[1]].name));
     }
+    st = check_scales(m, d);
+    if (st != TF_OK)
+        return st;
 
     if (m->drive.present) {
         const tf_drive *dr = &m->drive;
@@ -472,6 +590,13 @@ tf_status tf_model_finalize(tf_model *m, tf_diag *d)
         st = collect_warnings(m);
     if (st != TF_OK) {
         tf_diag_set(d, st, 0, "out of memory while deriving the topology");
+        goto fail;
+    }
+    if (m->topo->dofs->n > TF_LIMIT_JOINT_UNKNOWNS) {
+        st = tf_diag_set(d, TF_ERR_CASE, m->link[m->nlink - 1].line,
+                         "the case has %zu joint unknowns (%zu translations, %zu rotations), more than the limit %d "
+                         "(the dense joint system's cost grows with its size cubed)",
+                         m->topo->dofs->n, m->topo->dofs->ntrans, m->topo->dofs->nrot, TF_LIMIT_JOINT_UNKNOWNS);
         goto fail;
     }
     m->finalized = 1;

@@ -1,0 +1,65 @@
+/* tmfreq: the documented limits of a case and of a run (docs/reliability.md,
+ * "Limits").  Each bounds what a request costs before it is paid: a case
+ * or a command line beyond one is refused up front (a case error naming
+ * the record, exit 2, or a usage error naming the option, exit 1), never
+ * attempted with a multi-gigabyte allocation or hours of work.
+ */
+#ifndef TMFREQ_LIMITS_H
+#define TMFREQ_LIMITS_H
+
+/* ---- size of a case ------------------------------------------------------ */
+/* Links and joints of one case, and its joint unknowns (2 translations per
+ * moving joint, 1 per slider, 1 rotation per welded group or pinned end:
+ * `check` lists them): the transfer matrix joint system is dense, and its
+ * factorisation costs its size cubed at every frequency evaluation: a
+ * continuous beam of 100 links (300 joint unknowns) takes 0.8 s for 6
+ * modes, of 200 links (600) 100 s. */
+enum { TF_LIMIT_LINKS = 200 };
+enum { TF_LIMIT_JOINTS = 400 };
+enum { TF_LIMIT_JOINT_UNKNOWNS = 300 };
+
+/* ---- scales a double-precision analysis can carry ------------------------- */
+/* Slenderness L / r of every link, r = sqrt(I / A) its radius of gyration:
+ * at least TF_LIMIT_SLENDER_MIN (a shorter link is no beam: its axial and
+ * shear waves need thousands of segments below its first bending mode)
+ * and at most TF_LIMIT_SLENDER_MAX (the axial stiffness EA/L is then
+ * (L/r)^2 = 1e12 times the bending one EI/L^3: a larger ratio leaves the
+ * bending modes fewer than four digits in double precision). */
+#define TF_LIMIT_SLENDER_MIN 0.1
+#define TF_LIMIT_SLENDER_MAX 1e6
+/* Longest link / shortest link, and the largest coordinate (|x|, |y|) /
+ * shortest link: lengths are differences of coordinates, so a larger
+ * ratio leaves them (and the position analysis) fewer than ten digits. */
+#define TF_LIMIT_LENGTH_RATIO 1e6
+/* A joint's lumped mass / the links' total mass, and a joint's rotary
+ * inertia / the links' total m L^2: beyond it the links' own dynamics sit
+ * below the round-off of the joint terms. */
+#define TF_LIMIT_MASS_RATIO 1e9
+/* The products E A, E I, G A, rho A of every link (SI units) lie within
+ * [1 / TF_LIMIT_MAGNITUDE, TF_LIMIT_MAGNITUDE]: their squares and their
+ * products with lengths and frequencies stay finite doubles. */
+#define TF_LIMIT_MAGNITUDE 1e100
+
+/* ---- size of a run --------------------------------------------------------- */
+/* Natural frequencies per configuration: the `modes` record, --modes, the
+ * number listed below --fmax, shape --mode K.  The root search's cost grows
+ * faster than the cube of the count (about 0.2 s for 100 modes of the
+ * bundled six-bars, 5 s for 200, minutes for 400). */
+enum { TF_LIMIT_MODES = 100 };
+/* Unknowns of a transfer matrix plan (joint unknowns and 3 per interior
+ * section of the links' segments): the system is stored dense, 8 n^2
+ * bytes (300 MB at the limit).  A frequency range whose plan needs more,
+ * for instance a link whose slenderness puts thousands of axial
+ * wavelengths below the modes asked, is refused (a case error naming the
+ * link), as is --fmax beyond it (a usage error). */
+enum { TF_LIMIT_PLAN_UNKNOWNS = 6000 };
+/* Finite element unknowns (3 per node of every link's mesh, --elements
+ * per link): the dense eigenproblem's matrices take 8 n^2 bytes each and
+ * its solution n^3 operations. */
+enum { TF_LIMIT_FEM_UNKNOWNS = 3000 };
+/* Crank angles of one sweep, compare, buckling or critical run. */
+enum { TF_LIMIT_ANGLES = 100000 };
+/* critical: modes x harmonics x angles of one run. */
+enum { TF_LIMIT_CRITICAL_WORK = 20000 };
+
+#endif

@@ -1,0 +1,77 @@
+#!/bin/sh
+# Hostile and absurd inputs (docs/reliability.md, "Limits"): every case file
+# tests/hostile/*.csv lists its runs in its header, one per line:
+#   # run: EXIT | ARGS | MESSAGE
+# ARGS are the tmfreq arguments with CASE standing for the file; MESSAGE a
+# substring stderr must hold (for exit 2 also "FILE:LINE: " with the line of
+# "# line: N" when given).  Each run has at most 20 s (timeout) and a 2 GiB
+# address space (ulimit -v 2097152; not under AddressSanitizer, whose shadow
+# memory needs more), and must end with its exit status, a non-empty
+# message on failure, and on stdout either nothing or only complete lines
+# (each ending with a newline, every CSV row with its header's fields).
+# Exit 4 is never expected here (out of memory or an internal error).
+# From any directory:  TMFREQ=build/tmfreq sh tests/cli/hostile.sh
+. "$(dirname "$0")/lib.sh"
+dir=tests/hostile
+LIMIT_S=20
+LIMIT_KB=2097152
+
+# the address-space limit, unless the binary cannot start under it (ASan)
+vlimit=$LIMIT_KB
+if ! (ulimit -v "$vlimit" && "$TMFREQ" --version) >/dev/null 2>&1; then
+    vlimit=unlimited
+    skip "address-space limit" "the binary does not start under ulimit -v $LIMIT_KB (a sanitizer build): runs without it"
+fi
+
+# complete OUT: stdout holds nothing, or lines each ending with a newline,
+# the CSV rows (when the first line is a CSV header) with its field count
+complete() {
+    [ -s "$1" ] || return 0
+    [ "$(tail -c 1 "$1" | od -An -c | tr -d ' ')" = '\n' ] || return 1
+    head -n 1 "$1" | grep -q '^[a-z_0-9]*,[a-z_0-9,]*$' || return 0
+    awk -F, 'NR == 1 { n = NF } NF != n { exit 1 }' "$1"
+}
+
+nruns=0
+for f in "$dir"/*.csv; do
+    [ -f "$f" ] || continue
+    name=$(basename "$f" .csv)
+    line=$(sed -n 's/^# line: *//p' "$f" | head -n 1)
+    sed -n 's/^# run: *//p' "$f" >"$tmpd/runs"
+    if [ ! -s "$tmpd/runs" ]; then
+        bad "hostile/$name" "no '# run:' line"
+        continue
+    fi
+    while IFS='|' read -r x args msg; do
+        x=$(echo "$x" | tr -d ' ')
+        msg=$(echo "$msg" | sed 's/^ *//; s/ *$//')
+        args=$(echo "$args" | sed "s|CASE|$f|g")
+        label="hostile/$name: $(echo "$args" | sed "s|$f|CASE|g; s/^ *//; s/ *$//")"
+        nruns=$((nruns + 1))
+        # shellcheck disable=SC2086
+        (ulimit -v "$vlimit"; exec timeout "$LIMIT_S" "$TMFREQ" $args) >"$tmpd/out" 2>"$tmpd/err" </dev/null
+        rc=$?
+        out=$tmpd/out; err=$tmpd/err
+        if [ "$rc" -eq 124 ]; then
+            bad "$label" "did not finish within $LIMIT_S s"
+        elif [ "$rc" -ne "$x" ]; then
+            bad "$label" "exit $rc, expected $x: $(e)"
+        elif [ "$rc" -ne 0 ] && [ ! -s "$err" ]; then
+            bad "$label" "exit $rc with no message"
+        elif [ "$rc" -ne 0 ] && grep -q ': *$' "$err"; then
+            bad "$label" "a message line ends without its text: $(e)"
+        elif [ -n "$msg" ] && ! grep -F -q -e "$msg" "$err"; then
+            bad "$label" "stderr lacks '$msg': $(e)"
+        elif [ "$x" -eq 2 ] && [ -n "$line" ] && ! grep -F -q -e "$f:$line: " "$err"; then
+            bad "$label" "stderr lacks '$f:$line: ': $(e)"
+        elif [ "$rc" -ne 0 ] && ! complete "$out"; then
+            bad "$label" "incomplete output on failure: $(tail -c 200 "$out" | tr '\n' ' ')"
+        elif grep -q 'DLASCL\|routine\|Parameter [0-9]* to' "$err"; then
+            bad "$label" "a LAPACK message on stderr: $(e)"
+        else
+            ok "$label"
+        fi
+    done <"$tmpd/runs"
+done
+if [ "$nruns" -ge 20 ]; then ok "hostile/ holds $nruns runs"; else bad "hostile/" "only $nruns runs"; fi
+summary
