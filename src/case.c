@@ -28,6 +28,7 @@
  *   - `modes` is at most TF_CASE_MAX_MODES.
  */
 #include "tmfreq/case.h"
+#include "tmfreq/limits.h"
 #include "const.h"
 
 #include <csv.h>
@@ -39,7 +40,7 @@
 #include <string.h>
 
 #define TF_CASE_MAX_LINE ((size_t)1 << 20) /* bytes per line, newline excluded */
-#define TF_CASE_MAX_MODES 100000
+#define TF_CASE_MAX_MODES TF_LIMIT_MODES
 
 /* ---- input source: a FILE or a string ------------------------------------- */
 

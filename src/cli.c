@@ -16,6 +16,7 @@
 #include "tmfreq/case.h"
 #include "tmfreq/critical.h"
 #include "tmfreq/kinematics.h"
+#include "tmfreq/limits.h"
 #include "tmfreq/model.h"
 #include "tmfreq/solver.h"
 #include "tmfreq/sweep.h"
@@ -29,7 +30,10 @@
 #define DEFAULT_MODES 6
 #define DEFAULT_ELEMENTS 8
 #define DEFAULT_TOL 1e-10
-#define MAX_FREQ 10000 /* --fmax: at most this many frequencies per angle */
+#define MAX_FREQ TF_LIMIT_MODES /* --fmax: at most this many frequencies per angle */
+/* --fmax above this is refused at once (the plan limit, tmfreq/limits.h,
+ * refuses lower ones a case cannot hold) */
+#define MAX_FMAX_HZ 1e12
 #define SHAPE_POINTS 41 /* points per link in `shape` output */
 #define CRITICAL_STEPS 72 /* angles sampled over the cycle by `critical` without a sweep */
 
@@ -1113,6 +1117,19 @@ static int critical_limit(const opts *o, const tf_model *m, tf_campbell *cb, dou
     return 0;
 }
 
+/* The work of critical (modes x harmonics x angles) against
+ * TF_LIMIT_CRITICAL_WORK: 0 or the exit code of a usage error. */
+static int critical_work(const opts *o, const tf_model *m, const tf_sweep *sw)
+{
+    double nm = (double)solver_opts(o, m).nmodes, na = (double)tf_sweep_count(sw), w = nm * (double)o->harmonics * na;
+    if (w <= TF_LIMIT_CRITICAL_WORK) return 0;
+    fprintf(stderr,
+            "%s: %s: critical: %.0f modes x %zu harmonics x %.0f angles = %.0f, more than the limit %d: "
+            "ask fewer --modes or --harmonics, or a larger --step\n",
+            prog, o->shown, nm, o->harmonics, na, w, TF_LIMIT_CRITICAL_WORK);
+    return EXIT_USAGE;
+}
+
 static int cmd_critical(const opts *o, const tf_model *m)
 {
     notes nt = { o, m, 0, 0, 0, 0, 0 };
@@ -1130,6 +1147,7 @@ static int cmd_critical(const opts *o, const tf_model *m)
         if (st == TF_OK) st = tf_sweep_check(sw, &f, &d);
         if (st != TF_OK) rc = sweep_failure(&nt, st, &f, &d, line);
     }
+    if (!rc) rc = critical_work(o, m, sw);
     if (!rc) {
         tf_campbell_opts co = { solver_opts(o, m), o->harmonics, o->rpm_lo, o->rpm_hi, o->frozen, critical_row, &nt };
         tf_status st = tf_campbell_alloc(m, &co, sw, &cb, &d);
@@ -1222,13 +1240,13 @@ static int set_option(opts *o, int c, const char *a)
         o->has_step = 1;
         break;
     case OPT_MODES:
-        if (!parse_size(a, &o->modes) || o->modes > 100000)
-            return usage_error("--modes needs a positive integer (at most 100000), not '%s'", a);
+        if (!parse_size(a, &o->modes) || o->modes > TF_LIMIT_MODES)
+            return usage_error("--modes needs a positive integer (at most %d), not '%s'", TF_LIMIT_MODES, a);
         o->has_modes = 1;
         break;
     case OPT_FMAX:
-        if (!parse_double(a, &o->fmax) || o->fmax <= 0)
-            return usage_error("--fmax needs a positive number of Hz, not '%s'", a);
+        if (!parse_double(a, &o->fmax) || o->fmax <= 0 || o->fmax > MAX_FMAX_HZ)
+            return usage_error("--fmax needs a positive number of Hz (at most %g), not '%s'", MAX_FMAX_HZ, a);
         o->has_fmax = 1;
         break;
     case OPT_METHOD:
@@ -1246,7 +1264,8 @@ static int set_option(opts *o, int c, const char *a)
         if (o->tol < 1e-15) o->tol = 1e-15;
         break;
     case OPT_MODE:
-        if (!parse_size(a, &o->mode)) return usage_error("--mode needs a positive integer, not '%s'", a);
+        if (!parse_size(a, &o->mode) || o->mode > TF_LIMIT_MODES)
+            return usage_error("--mode needs a positive integer (at most %d), not '%s'", TF_LIMIT_MODES, a);
         o->has_mode = 1;
         break;
     case OPT_RPM:
@@ -1325,6 +1344,25 @@ static int check_command(opts *o, int npos, char **pos)
     return 0;
 }
 
+/* --elements against TF_LIMIT_FEM_UNKNOWNS when the command solves by the
+ * finite element method: 0 or the exit code of a usage error. */
+static int check_elements(const opts *o, const tf_model *m)
+{
+    int fem = strcmp(o->cmd, "compare") == 0 || (o->method == TF_METHOD_FEM && strcmp(o->cmd, "check") != 0 &&
+                                                 strcmp(o->cmd, "buckling") != 0);
+    tf_topology t;
+    tf_diag d = { 0, "" };
+    if (!fem || tf_model_topology(m, &t, &d) != TF_OK) return 0; /* the command reports a failure itself */
+    size_t nj = t.ntrans + t.nrot, per = 3 * m->nlink;
+    size_t most = nj < TF_LIMIT_FEM_UNKNOWNS ? (TF_LIMIT_FEM_UNKNOWNS - nj) / per + 1 : 1;
+    if (o->elements <= most) return 0;
+    fprintf(stderr,
+            "%s: %s: --elements %zu: the finite element model would have more than %d unknowns (the limit of its "
+            "dense eigenproblem); this case takes at most %zu elements per link\n",
+            prog, o->shown, o->elements, TF_LIMIT_FEM_UNKNOWNS, most);
+    return EXIT_USAGE;
+}
+
 /* Read the case and run the command on it: 0 or exit code. */
 static int run_command(const opts *o)
 {
@@ -1337,7 +1375,11 @@ static int run_command(const opts *o)
         return exit_of(st);
     }
     print_warnings(m, o->shown);
-    int rc;
+    int rc = check_elements(o, m);
+    if (rc) {
+        tf_model_free(m);
+        return rc;
+    }
     if (strcmp(o->cmd, "check") == 0) rc = cmd_check(o, m);
     else if (strcmp(o->cmd, "freq") == 0) rc = cmd_freq(o, m);
     else if (strcmp(o->cmd, "sweep") == 0) rc = cmd_sweep_like(o, m, 0);

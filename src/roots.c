@@ -235,6 +235,10 @@ tf_status tf_roots_find(const tf_freqfun *f, const tf_roots_opts *o, double *ome
     if (o->omega_max > 0) {
         if (!eval_point(&s, o->omega_max, &ptop)) return s.err;
         have_top = 1;
+        if ((size_t)ptop.n > cap) { /* the count says so before any root is sought */
+            *nfound = (size_t)ptop.n;
+            return tf_diag_set(d, TF_ERR_USAGE, 0, "%zu frequencies found, room for %zu", *nfound, cap);
+        }
     }
     /* brackets around the predicted roots, both ends under the bracket's
      * plan so that Brent can use them as they are */

@@ -18,6 +18,7 @@
 #include "preload.h"
 #include "speed.h"
 #include "tmm.h"
+#include "tmfreq/limits.h"
 
 /* Singular value threshold of the rigid-motion count (rigid.h). */
 #define TF_SOLVER_ZERO_RTOL 1e-6
@@ -134,6 +135,31 @@ static tf_status zero_count(tf_solver *s, const tf_config *c, size_t *nz, tf_dia
     return TF_OK;
 }
 
+/* The message of a plan refused by its size (tf_tmm_plan_refusal): a case
+ * error at the link with the most segments, or with fmax (--fmax asked
+ * beyond what a plan holds) a usage error. */
+static tf_status plan_refused(const tf_solver *s, int fmax, tf_diag *d)
+{
+    tf_tmm_refusal r = tf_tmm_plan_refusal(s->tmm);
+    const tf_model *m = s->m;
+    const tf_link *k = &m->link[r.link];
+    const tf_material *a = &m->mat[k->mat];
+    const tf_section *q = &m->sec[k->sec];
+    double L = tf_model_link_length(m, r.link), om = r.omega;
+    double bl = sqrt(om * sqrt(a->rho * q->A / (a->E * q->I))) * L, kl = om * sqrt(a->rho / a->E) * L;
+    if (fmax)
+        return tf_diag_set(d, TF_ERR_USAGE, 0,
+                           "--fmax %.10g Hz: the transfer matrix plan up to it needs %zu unknowns (%zu segments "
+                           "on link '%s'), more than the limit %d: ask a lower --fmax or --modes",
+                           s->o.fmax_hz, r.n, r.nseg, k->name, TF_LIMIT_PLAN_UNKNOWNS);
+    return tf_diag_set(d, TF_ERR_CASE, k->line,
+                       "link '%s': the transfer matrix plan up to %.6g Hz needs %zu segments on it (%zu unknowns in "
+                       "all), more than the limit %d: at that frequency it holds bending waves of beta*L = %.3g "
+                       "and axial waves of k*L = %.3g (slenderness L/r = %.3g; check A and I, or ask fewer modes)",
+                       k->name, om / (2 * TF_PI), r.nseg, r.n, TF_LIMIT_PLAN_UNKNOWNS, bl, kl,
+                       L / sqrt(q->I / q->A));
+}
+
 tf_status tf_solver_alloc(const tf_model *m, const tf_solver_opts *o, tf_solver **out, tf_diag *d)
 {
     *out = NULL;
@@ -158,6 +184,17 @@ tf_status tf_solver_alloc(const tf_model *m, const tf_solver_opts *o, tf_solver 
         if (!ok) {
             tf_solver_free(s);
             return st != TF_OK ? st : tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory for %zu modes", ncap);
+        }
+        /* --fmax: the plan up to it must be within TF_LIMIT_PLAN_UNKNOWNS */
+        if (o->fmax_hz > 0 && (st = tf_tmm_plan(s->tmm, 2 * TF_PI * o->fmax_hz)) != TF_OK) {
+            st = st == TF_ERR_CASE ? plan_refused(s, 1, d)
+                                   : tf_diag_set(d, st, 0, "no transfer matrix plan up to --fmax (%s)", tf_status_name(st));
+            tf_solver_free(s);
+            return st;
+        }
+        if (o->fmax_hz > 0 && (st = tf_tmm_plan(s->tmm, 0.0)) != TF_OK) {
+            tf_solver_free(s);
+            return tf_diag_set(d, st, 0, "no transfer matrix plan at omega = 0 (%s)", tf_status_name(st));
         }
     }
     *out = s;
@@ -591,6 +628,7 @@ tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz
     ro.nguess = ng;
     ro.guess_rel = rel;
     st = tf_roots_find(&f, &ro, s->omega, room, n, &s->st, d);
+    if (st == TF_ERR_CASE) return plan_refused(s, 0, d); /* only a plan refused by its size */
     if (st != TF_OK) return st;
     neglected_terms(s, *n ? s->omega[0] : 0.0);
     for (size_t i = 0; i < *n; i++) freq_hz[i] = s->omega[i] / (2 * TF_PI);

@@ -11,13 +11,14 @@
 #endif
 
 #include "tmfreq/kinematics.h"
+#include "tmfreq/limits.h"
 #include "speed.h"
 
 #define SWEEP_CHUNK 16         /* angles that continue their roots from one another */
 #define SWEEP_BLOCK 256        /* angles in memory at once (a multiple of SWEEP_CHUNK) */
 #define SWEEP_MAX_THREADS (SWEEP_BLOCK / SWEEP_CHUNK)
 #define SWEEP_BLOCK_BYTES ((size_t)8 << 20) /* a block's rows: about this at most */
-#define SWEEP_MAX_ANGLES 1e7
+#define SWEEP_MAX_ANGLES ((double)TF_LIMIT_ANGLES)
 
 typedef enum { ANGLES_NONE = 0, ANGLES_RANGE, ANGLES_AT } angles_kind;
 
@@ -145,7 +146,8 @@ tf_status tf_sweep_set_range(tf_sweep *s, long double from_deg, long double to_d
                            "the sweep step must be non-zero and go from FROM towards TO");
     double span = (to - from) / step;
     if (span > SWEEP_MAX_ANGLES)
-        return tf_diag_set(d, TF_ERR_USAGE, 0, "a sweep of more than 1e7 angles");
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "a sweep of %.6g angles: more than the limit %d (a larger --step)",
+                           floor(span) + 1, TF_LIMIT_ANGLES);
     size_t k = (size_t)floor(span + 1e-9);
     s->n = k + 1;
     if (fabs(from + (double)k * step - to) > 1e-9 * (fabs(step) + fabs(to))) s->n++;
@@ -164,7 +166,8 @@ tf_status tf_sweep_set_cycle(tf_sweep *s, size_t nsteps, tf_diag *d)
         return tf_diag_set(d, TF_ERR_USAGE, 0,
                            "no cycle to sample: the crank angle does not determine the configuration");
     if (nsteps == 0 || (double)nsteps > SWEEP_MAX_ANGLES)
-        return tf_diag_set(d, TF_ERR_USAGE, 0, "a cycle of %zu steps", nsteps);
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "a cycle of %zu steps: more than the limit %d (a larger --step)",
+                           nsteps, TF_LIMIT_ANGLES);
     int full = 0;
     double lo = 0, hi = 0;
     tf_status st = tf_kin_range(s->kin, &full, &lo, &hi, d);

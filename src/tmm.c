@@ -11,6 +11,7 @@
 #include "beam.h"
 #include "linalg.h"
 #include "dofmap.h"
+#include "tmfreq/limits.h"
 
 /* Segment sizing at the planned maximum frequency.  A segment's first
  * clamped-clamped frequency is at beta*h = 4.730 (bending) and k*h = pi
@@ -75,6 +76,7 @@ struct tf_tmm {
     double *rinertia, *rkt;           /* per rotation entry (scaled)           */
     double L0, F0, M0, t0;            /* scales: m, N, kg, s                    */
     double plan_max;                  /* scaled omega                           */
+    tf_tmm_refusal over;              /* the last plan refused by its size      */
     size_t ntot, cap;                 /* unknowns under the plan, room for      */
     double *K; int *ipiv; double *work; size_t lwork;
     /* tf_tmm_mode: the mode (every unknown of the uncondensed system), the
@@ -605,7 +607,7 @@ static tf_status seg_room(tf_tmm *w, size_t n)
  * number into *npseg; the plan in force is not touched. */
 static tf_status plan_count(tf_tmm *w, double om, size_t *nout, size_t *npseg)
 {
-    size_t n = w->ndof, np = 0;
+    size_t n = w->ndof, np = 0, most = 0;
     for (size_t l = 0; l < w->nlink; l++) {
         tmm_link *k = &w->lk[l];
         size_t ns = link_segments(k, om);
@@ -615,13 +617,22 @@ static tf_status plan_count(tf_tmm *w, double om, size_t *nout, size_t *npseg)
             np += ns;
         }
         k->nnext = ns;
-        if (n > SIZE_MAX / 4 - 3 * ns) return TF_ERR_NOMEM;
-        n += 3 * (ns - 1);
+        if (ns > w->lk[most].nnext) most = l;
+        n += 3 * (ns - 1); /* ns <= TF_TMM_MAX_SEGMENTS: no overflow */
+    }
+    if (n > TF_LIMIT_PLAN_UNKNOWNS) {
+        w->over.link = most;
+        w->over.nseg = w->lk[most].nnext;
+        w->over.n = n;
+        w->over.omega = om / w->t0;
+        return TF_ERR_CASE;
     }
     *nout = n;
     *npseg = np;
     return TF_OK;
 }
+
+tf_tmm_refusal tf_tmm_plan_refusal(const tf_tmm *w) { return w->over; }
 
 tf_status tf_tmm_plan(tf_tmm *w, double omega_max)
 {

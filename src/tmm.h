@@ -81,6 +81,8 @@ void tf_tmm_set_config(tf_tmm *w, const tf_config *c);
 
 /* Fix the segmentation for every omega in [0, omega_max] (rad/s).  The sign
  * of Delta is consistent only between evaluations under one plan.  Returns
+ * TF_ERR_CASE when the plan's system would have more than
+ * TF_LIMIT_PLAN_UNKNOWNS unknowns (tf_tmm_plan_refusal says why),
  * TF_ERR_NOMEM when the system of that plan does not fit in memory,
  * TF_ERR_INTERNAL for a negative or non-finite omega_max, TF_ERR_NUMERIC
  * when a preloaded link would need more than TF_TMM_MAX_SEGMENTS (100000)
@@ -89,6 +91,16 @@ void tf_tmm_set_config(tf_tmm *w, const tf_config *c);
  * buckling loads, or a Timoshenko link's preload reaching -kGA/2); on
  * failure the previous plan stays in force. */
 tf_status tf_tmm_plan(tf_tmm *w, double omega_max);
+
+/* A plan whose system would have more than TF_LIMIT_PLAN_UNKNOWNS unknowns
+ * (tmfreq/limits.h: it is stored dense) is refused by tf_tmm_plan with
+ * TF_ERR_CASE; this says which: the link with the most segments, their
+ * number, the plan's unknowns and its omega_max (rad/s). */
+typedef struct {
+    size_t link, nseg, n;
+    double omega;
+} tf_tmm_refusal;
+tf_tmm_refusal tf_tmm_plan_refusal(const tf_tmm *w);
 double tf_tmm_plan_max(const tf_tmm *w);
 
 /* Axial preload of every link (beam-columns, beam.h: tf_beam_field_pre):

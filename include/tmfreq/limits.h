@@ -47,19 +47,22 @@ enum { TF_LIMIT_JOINT_UNKNOWNS = 300 };
  * bundled six-bars, 5 s for 200, minutes for 400). */
 enum { TF_LIMIT_MODES = 100 };
 /* Unknowns of a transfer matrix plan (joint unknowns and 3 per interior
- * section of the links' segments): the system is stored dense, 8 n^2
- * bytes (300 MB at the limit).  A frequency range whose plan needs more,
- * for instance a link whose slenderness puts thousands of axial
- * wavelengths below the modes asked, is refused (a case error naming the
- * link), as is --fmax beyond it (a usage error). */
-enum { TF_LIMIT_PLAN_UNKNOWNS = 6000 };
+ * section of the links' segments): the system is stored dense (8 n^2
+ * bytes, 32 MB at the limit) and, where a link's interior cannot be
+ * condensed, factored dense (n^3 / 3 operations per evaluation).  The
+ * bundled cases need at most 474 for 100 modes.  A frequency range whose
+ * plan needs more, for instance a link whose slenderness puts thousands
+ * of axial wavelengths below the modes asked, is refused (a case error
+ * naming the link), as is --fmax beyond it (a usage error). */
+enum { TF_LIMIT_PLAN_UNKNOWNS = 2000 };
 /* Finite element unknowns (3 per node of every link's mesh, --elements
  * per link): the dense eigenproblem's matrices take 8 n^2 bytes each and
  * its solution n^3 operations. */
-enum { TF_LIMIT_FEM_UNKNOWNS = 3000 };
+enum { TF_LIMIT_FEM_UNKNOWNS = 1600 };
 /* Crank angles of one sweep, compare, buckling or critical run. */
 enum { TF_LIMIT_ANGLES = 100000 };
-/* critical: modes x harmonics x angles of one run. */
-enum { TF_LIMIT_CRITICAL_WORK = 20000 };
+/* critical: modes x harmonics x angles of one run (the 5 modes of
+ * cases/fourbar.csv over its 73 sweep angles, 365, take about 4 s). */
+enum { TF_LIMIT_CRITICAL_WORK = 1500 };
 
 #endif
