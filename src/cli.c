@@ -228,9 +228,14 @@ static void print_warnings(const tf_model *m, const char *shown)
                 m->warn[i]);
 }
 
-/* A diagnostic's message, or the status' name when a callee left it empty. */
+/* A diagnostic's message, or the status' name when a callee left it empty
+ * (a bug: every failing status carries a message; a build with
+ * -DTF_DEBUG_DIAG aborts there so that the tests find it). */
 static const char *diag_text(const tf_diag *d, tf_status st)
 {
+#ifdef TF_DEBUG_DIAG
+    if (!d || !d->msg[0]) abort();
+#endif
     return d && d->msg[0] ? d->msg : tf_status_name(st);
 }
 
@@ -625,8 +630,13 @@ static int run_sweep(tf_sweep *sw, long line, void (*header)(void *), tf_sweep_r
     if (st != TF_OK) return sweep_failure(ctx, st, &f, &d, line);
     if (header) header(ctx);
     st = tf_sweep_run(sw, row, ctx, &f, &d);
-    if (st != TF_OK) return sweep_failure(ctx, st, &f, &d, line);
-    return 0;
+    if (st == TF_OK) return 0;
+    int rc = sweep_failure(ctx, st, &f, &d, line);
+    const opts *o = ctx->o;
+    if (tf_sweep_count(sw) > 1 && (strcmp(o->cmd, "compare") == 0 || !o->has_fmax))
+        fprintf(stderr, "%s: %s: stopped after %zu of %zu angles (the rows printed are complete)%s\n", prog, o->shown,
+                f.index, tf_sweep_count(sw), f.stage == TF_SWEEP_STAGE_CLIENT ? "" : "; the next one failed");
+    return rc;
 }
 
 /* ---- freq ---------------------------------------------------------------------- */
@@ -770,8 +780,11 @@ static tf_status sweep_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
         tf_status st = collect_row(c, r, d);
         if (st != TF_OK) return st;
     }
+    /* each row reaches the output whole, and a write error ends the run
+     * at the next row */
+    if (fflush(stdout) != 0 || ferror(stdout))
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "write error on standard output: %s", strerror(errno));
     if (r->block_end) {
-        fflush(stdout);
         if (c->tty && r->count > 1)
             fprintf(stderr, "\r%s: angle %.6g deg (%zu/%zu)", prog, r->angle_deg, r->index + 1, r->count);
     }
@@ -1402,24 +1415,23 @@ int tf_cli_main(int argc, char **argv)
     o.harmonics = 1;
     int done = 0;
     int rc = parse_opts(argc, argv, &o, &done);
-    if (rc || done) return rc;
+    if (rc) return rc;
     int npos = argc - optind;
     char **pos = argv + optind;
-    if (npos < 1) {
+    if (done) {
+        /* --help, --version: printed */
+    } else if (npos < 1) {
         fprintf(stderr, "%s: no command\n", prog);
         usage_line(stderr);
         return EXIT_USAGE;
+    } else if (strcmp(pos[0], "help") == 0) {
+        if (npos < 2) fputs(help_text, stdout);
+        else rc = cmd_help(pos[1]);
+    } else {
+        o.cmd = pos[0];
+        rc = check_command(&o, npos, pos);
+        if (!rc) rc = run_command(&o);
     }
-    o.cmd = pos[0];
-    if (strcmp(o.cmd, "help") == 0) {
-        if (npos < 2) {
-            fputs(help_text, stdout);
-            return 0;
-        }
-        return cmd_help(pos[1]);
-    }
-    rc = check_command(&o, npos, pos);
-    if (!rc) rc = run_command(&o);
     if ((fflush(stdout) != 0 || ferror(stdout)) && !rc) {
         fprintf(stderr, "%s: write error: %s\n", prog, strerror(errno));
         rc = EXIT_INTERNAL;

@@ -275,3 +275,29 @@ tf_status tf_la_lsq(size_t m, size_t n, double *A, size_t lda, double *b, double
     *rank = (size_t)rk;
     return TF_OK;
 }
+
+/* ---- LAPACK's error reporting ------------------------------------------------
+ * LAPACK's xerbla prints "Parameter N to routine X was incorrect" on stderr
+ * (and the reference one stops the program); LAPACKE's LAPACKE_xerbla prints
+ * "Wrong parameter N in X".  The program's own definitions take their place
+ * (the linker resolves the libraries' calls to them): they only count, and
+ * the caller sees the failing info < 0 as TF_ERR_INTERNAL.  Never a message
+ * of a library on stderr. */
+static volatile int tf_la_bad_args;
+
+void xerbla_(const char *srname, const int *info, int len);
+void xerbla_(const char *srname, const int *info, int len)
+{
+    (void)srname;
+    (void)info;
+    (void)len;
+    tf_la_bad_args++;
+}
+
+void LAPACKE_xerbla(const char *name, lapack_int info);
+void LAPACKE_xerbla(const char *name, lapack_int info)
+{
+    (void)name;
+    (void)info;
+    tf_la_bad_args++;
+}

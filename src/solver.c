@@ -470,7 +470,8 @@ tf_status tf_solver_buckling_rpm(tf_solver *s, const tf_config *c, double rtol, 
     tf_status st = pre_alloc(s, d);
     if (st == TF_OK) st = zero_count(s, c, &nz, d);
     if (st == TF_OK) st = pre_parts(s, c, nz, 1, d);
-    if (st == TF_OK) st = count_at(s, c, 0.0, &nb);
+    if (st != TF_OK) return st; /* d says why */
+    st = count_at(s, c, 0.0, &nb);
     if (st != TF_OK) return tf_diag_set(d, st, 0, "buckling count failed (%s)", tf_status_name(st));
     if (nb > 0) { /* buckled at rest by gravity and loads */
         *found = 1;

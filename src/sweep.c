@@ -439,6 +439,9 @@ static tf_status deliver(tf_sweep *s, size_t b0, size_t nb, tf_sweep_row_fn row,
         if (ar->st != TF_OK) {
             int fem = ar->fem || (s->o.solver.method == TF_METHOD_FEM && !s->o.compare);
             *d = ar->d;
+            if (!d->msg[0]) /* every failing status carries a message */
+                tf_diag_set(d, ar->st, 0, "the %s solver failed (%s)", fem ? "finite element" : "transfer matrix",
+                            tf_status_name(ar->st));
             fault_at(fault, fem ? TF_SWEEP_STAGE_FEM : TF_SWEEP_STAGE_TMM, b0 + i,
                      s->cfg[i]->crank_deg, TF_OK);
             if (fault) fault->kin_condition = s->cond[i];
