@@ -118,7 +118,8 @@ lint:
 PUBLIC_HEADERS := status model case config kinematics solver sweep shape critical limits
 PLOT_SCRIPTS   := sweep shape campbell palette
 DOCS           := README.md docs/case-format.md docs/cli.md docs/method.md \
-                  docs/performance.md docs/stability.md docs/speed.md
+                  docs/performance.md docs/stability.md docs/speed.md \
+                  docs/reliability.md
 MANPAGES       := man/tmfreq.1 man/tmfreq-case.5
 BINDIR     ?= $(PREFIX)/bin
 LIBDIR     ?= $(PREFIX)/lib

@@ -73,5 +73,35 @@ for f in "$dir"/*.csv; do
         fi
     done <"$tmpd/runs"
 done
+# a chain of 10^4 links (once 3.1 GB in check): refused at its 201st link
+{
+    echo "material, steel, 2.06e11, 7800"; echo "section, rod, 1.0e-4, 8.33e-10"
+    awk 'BEGIN { for (i = 0; i <= 10000; i++) printf "joint, J%d, %.4f, 0\n", i, i / 10000.0
+                 print "ground, J0"
+                 for (i = 0; i < 10000; i++) printf "link, L%d, J%d, J%d, steel, rod, fixed, fixed\n", i, i, i + 1 }'
+} >"$tmpd/chain.csv"
+(ulimit -v "$vlimit"; exec timeout "$LIMIT_S" "$TMFREQ" check "$tmpd/chain.csv") >"$tmpd/out" 2>"$tmpd/err" </dev/null
+rc=$?; out=$tmpd/out; err=$tmpd/err
+if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && grep -q "chain.csv:10205: link 'L200': the case has 10000 links" "$err"; then
+    ok "hostile: a chain of 10^4 links"
+else
+    bad "hostile: a chain of 10^4 links" "exit $rc: $(e)"
+fi
+
+# write errors: a full device, a closed pipe with SIGPIPE ignored
+for a in "--help" "sweep cases/fourbar.csv"; do
+    # shellcheck disable=SC2086
+    "$TMFREQ" $a >/dev/full 2>"$tmpd/err"; rc=$?; err=$tmpd/err
+    if [ "$rc" -ne 0 ] && grep -q "write error" "$err"; then ok "write error: $a > /dev/full"
+    else bad "write error: $a > /dev/full" "exit $rc: $(e)"; fi
+done
+(trap '' PIPE; "$TMFREQ" sweep cases/fourbar.csv 2>"$tmpd/err"; echo $? >"$tmpd/rc") | head -n 2 >/dev/null
+rc=$(cat "$tmpd/rc"); err=$tmpd/err
+if [ "$rc" -ne 0 ] && grep -q "write error" "$err" && grep -q "stopped after [0-9]* of 73 angles" "$err"; then
+    ok "write error: a closed pipe, SIGPIPE ignored"
+else
+    bad "write error: a closed pipe, SIGPIPE ignored" "exit $rc: $(e)"
+fi
+
 if [ "$nruns" -ge 20 ]; then ok "hostile/ holds $nruns runs"; else bad "hostile/" "only $nruns runs"; fi
 summary
