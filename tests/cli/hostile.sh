@@ -95,7 +95,8 @@ for a in "--help" "sweep cases/fourbar.csv"; do
     if [ "$rc" -ne 0 ] && grep -q "write error" "$err"; then ok "write error: $a > /dev/full"
     else bad "write error: $a > /dev/full" "exit $rc: $(e)"; fi
 done
-(trap '' PIPE; "$TMFREQ" sweep cases/fourbar.csv 2>"$tmpd/err"; echo $? >"$tmpd/rc") | head -n 2 >/dev/null
+# (the reader has gone before the first row: the pipe is closed at once)
+(trap '' PIPE; sleep 1; "$TMFREQ" sweep cases/fourbar.csv 2>"$tmpd/err"; echo $? >"$tmpd/rc") | true
 rc=$(cat "$tmpd/rc"); err=$tmpd/err
 if [ "$rc" -ne 0 ] && grep -q "write error" "$err" && grep -q "stopped after [0-9]* of 73 angles" "$err"; then
     ok "write error: a closed pipe, SIGPIPE ignored"
