@@ -862,7 +862,7 @@ static int shape_print(const opts *o, const tf_model *m, tf_solver *sol, const t
     tf_status st = tf_solver_shape(sol, cfg, o->mode, SHAPE_POINTS, pts, &f, &d);
     if (st != TF_OK) {
         char b[64];
-        if (st == TF_ERR_CASE) return report(o, st, &d, 0, "preload");
+        if (st == TF_ERR_CASE) return report(o, st, &d, preload_line(m), "preload");
         if (st != TF_ERR_USAGE && st != TF_ERR_NOMEM && st != TF_ERR_INTERNAL && st != TF_ERR_BUCKLED)
             st = TF_ERR_NUMERIC;
         fprintf(stderr, "%s: %s: %smethod %s: %s\n", prog, o->shown,
@@ -927,7 +927,7 @@ static int preload_print(const opts *o, const tf_model *m, tf_solver *sol, const
 {
     tf_diag d = { 0, "" };
     tf_status st = tf_solver_preload(sol, cfg, np, &d);
-    if (st != TF_OK) return report(o, st, &d, 0, "preload");
+    if (st != TF_OK) return report(o, st, &d, preload_line(m), "preload");
     printf("link,s,axial_n,euler_ratio\n");
     for (size_t l = 0; l < m->nlink; l++) {
         const tf_material *mt = &m->mat[m->link[l].mat];

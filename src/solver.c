@@ -377,6 +377,20 @@ static tf_status buckled_error(const tf_solver *s, const tf_config *c, size_t nb
                        c->crank_deg, s->rpm, nb, nb == 1 ? "" : "s");
 }
 
+/* TF_ERR_CASE when the combined preload s->npoly is not finite (a speed,
+ * gravity or load beyond what doubles carry). */
+static tf_status pre_finite(const tf_solver *s, const tf_config *c, tf_diag *d)
+{
+    for (size_t i = 0; i < 3 * s->m->nlink; i++)
+        if (!isfinite(s->npoly[i]))
+            return tf_diag_set(d, TF_ERR_CASE, 0,
+                               "at crank angle %.10g deg and %.10g rpm the preload of link '%s' is not a finite "
+                               "number: the speed, gravity or loads are beyond what a double-precision analysis "
+                               "can carry",
+                               c->crank_deg, s->rpm, s->m->link[i / 3].name);
+    return TF_OK;
+}
+
 /* Set the preload of configuration c in the TMM workspace and check that it
  * does not buckle. */
 static tf_status pre_tmm(tf_solver *s, const tf_config *c, size_t nz, tf_diag *d)
@@ -385,8 +399,11 @@ static tf_status pre_tmm(tf_solver *s, const tf_config *c, size_t nz, tf_diag *d
     tf_status st = pre_parts(s, c, nz, s->rpm > 0, d);
     if (st != TF_OK) return st;
     pre_combine(s, om * om);
+    if ((st = pre_finite(s, c, d)) != TF_OK) return st;
     st = tf_tmm_set_preload(s->tmm, s->npoly); /* the workspace is at c (pre_parts) */
-    if (st == TF_ERR_NUMERIC) /* more segments than TF_TMM_MAX_SEGMENTS to certify a link */
+    /* more segments than TF_TMM_MAX_SEGMENTS to certify a link, or more
+     * plan unknowns than TF_LIMIT_PLAN_UNKNOWNS */
+    if (st == TF_ERR_NUMERIC || st == TF_ERR_CASE)
         return tf_diag_set(d, TF_ERR_BUCKLED, 0,
                            "at crank angle %.10g deg and %.10g rpm the linkage buckles under its preload: a link's "
                            "compression is beyond any certified segmentation (billions of times its Euler load; "
@@ -428,6 +445,7 @@ tf_status tf_solver_preload(tf_solver *s, const tf_config *c, double *npoly, tf_
     if (st != TF_OK) return st;
     double om = rpm_omega(s->rpm);
     pre_combine(s, om * om);
+    if ((st = pre_finite(s, c, d)) != TF_OK) return st;
     memcpy(npoly, s->npoly, 3 * s->m->nlink * sizeof *npoly);
     return TF_OK;
 }
@@ -514,6 +532,7 @@ static tf_status fem_preload(tf_solver *s, const tf_config *c, size_t nz, tf_fem
     if (st != TF_OK) return st;
     double om = rpm_omega(s->rpm);
     pre_combine(s, om * om);
+    if ((st = pre_finite(s, c, d)) != TF_OK) return st;
     fo->preload = s->npoly;
     return TF_OK;
 }
