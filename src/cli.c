@@ -1130,16 +1130,18 @@ static int critical_limit(const opts *o, const tf_model *m, tf_campbell *cb, dou
     return 0;
 }
 
-/* The work of critical (modes x harmonics x angles) against
+/* The work of critical (modes x harmonics x angles, twice that without
+ * --frozen: the preload and the buckling scan) against
  * TF_LIMIT_CRITICAL_WORK: 0 or the exit code of a usage error. */
 static int critical_work(const opts *o, const tf_model *m, const tf_sweep *sw)
 {
-    double nm = (double)solver_opts(o, m).nmodes, na = (double)tf_sweep_count(sw), w = nm * (double)o->harmonics * na;
+    double nm = (double)solver_opts(o, m).nmodes, na = (double)tf_sweep_count(sw);
+    double w = nm * (double)o->harmonics * na * (o->frozen ? 1 : 2);
     if (w <= TF_LIMIT_CRITICAL_WORK) return 0;
     fprintf(stderr,
-            "%s: %s: critical: %.0f modes x %zu harmonics x %.0f angles = %.0f, more than the limit %d: "
+            "%s: %s: critical: %.0f modes x %zu harmonics x %.0f angles%s = %.0f, more than the limit %d: "
             "ask fewer --modes or --harmonics, or a larger --step\n",
-            prog, o->shown, nm, o->harmonics, na, w, TF_LIMIT_CRITICAL_WORK);
+            prog, o->shown, nm, o->harmonics, na, o->frozen ? "" : " x 2 (not --frozen)", w, TF_LIMIT_CRITICAL_WORK);
     return EXIT_USAGE;
 }
 

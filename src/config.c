@@ -83,7 +83,8 @@ static void upd(double *res, double v)
 
 /* The angle residuals of the fixed ends at joint j: at a ground joint each
  * end against its reference direction (the crank's end at the drive joint
- * excepted), elsewhere each end after the first against the first. */
+ * excepted), at a pivot (whose welded group turns) and elsewhere each end
+ * after the first against the first. */
 static void joint_angles(const tf_model *m, const tf_config *c, int has_drive, size_t j, double *res)
 {
     const tf_joint *jt = &m->joint[j];
@@ -100,7 +101,7 @@ static void joint_angles(const tf_model *m, const tf_config *c, int has_drive, s
             dy = c->y[jo] - c->y[j];
             rx = m->joint[jo].x - jt->x;
             ry = m->joint[jo].y - jt->y;
-            if (jt->ground) {
+            if (jt->ground && !jt->pivot) { /* a pivot group turns: relative angles */
                 if (tf_is_crank_drive_end(m, has_drive, l, e)) continue;
                 upd(res, tf_angle_from(rx, ry, dx, dy));
             } else if (first) {

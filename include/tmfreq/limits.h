@@ -61,8 +61,9 @@ enum { TF_LIMIT_PLAN_UNKNOWNS = 2000 };
 enum { TF_LIMIT_FEM_UNKNOWNS = 1600 };
 /* Crank angles of one sweep, compare, buckling or critical run. */
 enum { TF_LIMIT_ANGLES = 100000 };
-/* critical: modes x harmonics x angles of one run (the 5 modes of
- * cases/fourbar.csv over its 73 sweep angles, 365, take about 4 s). */
+/* critical: modes x harmonics x angles of one run, twice that without
+ * --frozen (the inertia preload and the buckling scan): the 5 modes of
+ * cases/fourbar.csv over its 73 sweep angles, 730, take about 4 s. */
 enum { TF_LIMIT_CRITICAL_WORK = 1500 };
 
 #endif
