@@ -1198,6 +1198,11 @@ tf_status tf_kin_step(tf_kin *k, long double angle_e, tf_config *out, tf_diag *d
         return TF_OK;
     }
     if (o == KIN_FAILED) return kin_numeric(k, d, angle_deg, reached);
+    /* From a limit position (a fold, where the assembly branches meet) the
+     * continuation may set off along the other branch and meet the fold
+     * again at once.  With a limited range each angle in it lies on the
+     * reference branch's one path from the reference: take that path. */
+    if (!k->full && fabs(reached - k->cur_deg) <= KIN_LIMIT_MARGIN_DEG) return tf_kin_at(k, angle_e, out, d);
     return kin_unreachable(k, angle_deg, d);
 }
 
