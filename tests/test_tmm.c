@@ -15,8 +15,10 @@
 #include "tmfreq/case.h"
 #include "tmfreq/kinematics.h"
 #include "tmfreq/shape.h"
+#include "tmfreq/limits.h"
 #include "tmfreq/solver.h"
 #include "tmm.h"
+#include "tmfreq/limits.h"
 
 /* Material and section of the single-beam tests (non-round on purpose). */
 #define E_ 2.385e11   /* Pa */
@@ -618,6 +620,40 @@ static void test_tmm_free_drive_spring_held_mechanism_mode(void **state)
  * per link from k = 3 on, interior sections and both pinned rotations
  * condensed) the shape is sin(k pi s / L), with no axial motion, at and
  * between the segment boundaries. */
+/* The plan's size limit (tmfreq/limits.h): a single pinned-pinned link
+ * whose axial wave sets its segments (k h <= 2.5, tmm.h: k L = omega L
+ * sqrt(rho/E) here is about 9 times beta L / 4 * 2.5), planned where the rule
+ * asks 601 segments (ndof + 3 * 600 unknowns, within 2000) and 701 (beyond):
+ * the second is refused as a case error naming the link, its segments, the
+ * plan's size and omega, and the first plan stays in force. */
+static void test_tmm_plan_beyond_the_size_limit_is_refused_and_named(void **state)
+{
+    (void)state;
+    char buf[1024];
+    tf_model *m = read_case(beam_case(buf, sizeof buf, 0.0, "pin", "pin", 1, 0.0));
+    tf_tmm *w = tmm_for(m);
+    size_t ndof = tf_tmm_joint_dofs(w);
+    double c = sqrt(E_ / RHO_), r = sqrt(I_ / A_);
+    double om_ok = 2.5 * 600.5 * c / L_, om_big = 2.5 * 700.5 * c / L_;
+    /* bending asks fewer: beta L / 4 = sqrt(k L * L / r) / 4 */
+    assert_true(sqrt(2.5 * 700.5 * L_ / r) / 4 < 600);
+    assert_true(ndof + 3 * 600 <= TF_LIMIT_PLAN_UNKNOWNS && ndof + 3 * 700 > TF_LIMIT_PLAN_UNKNOWNS);
+    assert_int_equal(tf_tmm_plan(w, om_ok), TF_OK);
+    assert_int_equal(tf_tmm_plan(w, om_big), TF_ERR_CASE);
+    tf_tmm_refusal rf = tf_tmm_plan_refusal(w);
+    assert_int_equal(rf.link, 0);
+    assert_int_equal(rf.nseg, 701);
+    assert_int_equal(rf.n, ndof + 3 * 700);
+    assert_true(fabs(rf.omega - om_big) <= 1e-12 * om_big);
+    /* the previous plan is in force: evaluations up to it, none beyond */
+    assert_true(fabs(tf_tmm_plan_max(w) - om_ok) <= 1e-12 * om_ok);
+    size_t cnt = 0;
+    assert_int_equal(tf_tmm_eval(w, 0.5 * om_ok, &cnt, NULL, NULL), TF_OK);
+    assert_int_equal(tf_tmm_eval(w, 0.5 * (om_ok + om_big), &cnt, NULL, NULL), TF_ERR_INTERNAL);
+    tf_tmm_free(w);
+    tf_model_free(m);
+}
+
 static void test_tmm_mode_of_condensed_pinned_beam_is_its_sine(void **state)
 {
     (void)state;
@@ -734,6 +770,7 @@ int main(void)
         cmocka_unit_test(test_tmm_agrees_with_fem_on_a_branched_linkage),
         cmocka_unit_test(test_tmm_result_does_not_depend_on_the_previous_solve),
         cmocka_unit_test(test_tmm_free_drive_spring_held_mechanism_mode),
+        cmocka_unit_test(test_tmm_plan_beyond_the_size_limit_is_refused_and_named),
         cmocka_unit_test(test_tmm_mode_of_condensed_pinned_beam_is_its_sine),
         cmocka_unit_test(test_tmm_mode_shapes_match_fine_fem_on_a_fourbar),
     };
