@@ -120,10 +120,11 @@ lint:
 #   share/doc/tmfreq/*.md, share/doc/tmfreq/examples/freq.c
 # `make uninstall` (same PREFIX, DESTDIR) removes exactly those files and the
 # directories of tmfreq's own (include/tmfreq, share/doc/tmfreq).
-PUBLIC_HEADERS := status model case config kinematics solver sweep shape critical track
+PUBLIC_HEADERS := status model case config kinematics solver sweep shape critical track limits
 PLOT_SCRIPTS   := sweep shape campbell palette
 DOCS           := README.md docs/case-format.md docs/cli.md docs/method.md \
-                  docs/performance.md docs/stability.md docs/speed.md
+                  docs/performance.md docs/stability.md docs/speed.md \
+                  docs/reliability.md
 MANPAGES       := man/tmfreq.1 man/tmfreq-case.5
 BINDIR     ?= $(PREFIX)/bin
 LIBDIR     ?= $(PREFIX)/lib

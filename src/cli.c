@@ -17,6 +17,7 @@
 #include "tmfreq/case.h"
 #include "tmfreq/critical.h"
 #include "tmfreq/kinematics.h"
+#include "tmfreq/limits.h"
 #include "tmfreq/model.h"
 #include "tmfreq/solver.h"
 #include "tmfreq/sweep.h"
@@ -31,7 +32,10 @@
 #define DEFAULT_MODES 6
 #define DEFAULT_ELEMENTS 8
 #define DEFAULT_TOL 1e-10
-#define MAX_FREQ 10000 /* --fmax: at most this many frequencies per angle */
+#define MAX_FREQ TF_LIMIT_MODES /* --fmax: at most this many frequencies per angle */
+/* --fmax above this is refused at once (the plan limit, tmfreq/limits.h,
+ * refuses lower ones a case cannot hold) */
+#define MAX_FMAX_HZ 1e12
 #define SHAPE_POINTS 41 /* points per link in `shape` output */
 #define CRITICAL_STEPS 72 /* angles sampled over the cycle by `critical` without a sweep */
 
@@ -247,9 +251,14 @@ static void print_warnings(const tf_model *m, const char *shown)
                 m->warn[i]);
 }
 
-/* A diagnostic's message, or the status' name when a callee left it empty. */
+/* A diagnostic's message, or the status' name when a callee left it empty
+ * (a bug: every failing status carries a message; a build with
+ * -DTF_DEBUG_DIAG aborts there so that the tests find it). */
 static const char *diag_text(const tf_diag *d, tf_status st)
 {
+#ifdef TF_DEBUG_DIAG
+    if (!d || !d->msg[0]) abort();
+#endif
     return d && d->msg[0] ? d->msg : tf_status_name(st);
 }
 
@@ -724,8 +733,13 @@ static int run_sweep(tf_sweep *sw, long line, void (*header)(void *), tf_sweep_r
     if (st != TF_OK) return sweep_failure(ctx, st, &f, &d, line);
     if (header) header(ctx);
     st = tf_sweep_run(sw, row, ctx, &f, &d);
-    if (st != TF_OK) return sweep_failure(ctx, st, &f, &d, line);
-    return 0;
+    if (st == TF_OK) return 0;
+    int rc = sweep_failure(ctx, st, &f, &d, line);
+    const opts *o = ctx->o;
+    if (tf_sweep_count(sw) > 1 && (strcmp(o->cmd, "compare") == 0 || !o->has_fmax))
+        fprintf(stderr, "%s: %s: stopped after %zu of %zu angles (the rows printed are complete)%s\n", prog, o->shown,
+                f.index, tf_sweep_count(sw), f.stage == TF_SWEEP_STAGE_CLIENT ? "" : "; the next one failed");
+    return rc;
 }
 
 /* ---- freq ---------------------------------------------------------------------- */
@@ -927,8 +941,11 @@ static tf_status sweep_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
         tf_status st = collect_row(c, r, d);
         if (st != TF_OK) return st;
     }
+    /* each row reaches the output whole, and a write error ends the run
+     * at the next row */
+    if (fflush(stdout) != 0 || ferror(stdout))
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "write error on standard output: %s", strerror(errno));
     if (r->block_end) {
-        fflush(stdout);
         if (c->tty && r->count > 1)
             fprintf(stderr, "\r%s: angle %.6g deg (%zu/%zu)", prog, r->angle_deg, r->index + 1, r->count);
     }
@@ -1008,7 +1025,7 @@ static int shape_print(const opts *o, const tf_model *m, tf_solver *sol, const t
     tf_status st = tf_solver_shape(sol, cfg, o->mode, SHAPE_POINTS, pts, &f, &d);
     if (st != TF_OK) {
         char b[64];
-        if (st == TF_ERR_CASE) return report(o, st, &d, 0, "preload");
+        if (st == TF_ERR_CASE) return report(o, st, &d, preload_line(m), "preload");
         if (st != TF_ERR_USAGE && st != TF_ERR_NOMEM && st != TF_ERR_INTERNAL && st != TF_ERR_BUCKLED)
             st = TF_ERR_NUMERIC;
         fprintf(stderr, "%s: %s: %smethod %s: %s\n", prog, o->shown,
@@ -1073,7 +1090,7 @@ static int preload_print(const opts *o, const tf_model *m, tf_solver *sol, const
 {
     tf_diag d = { 0, "" };
     tf_status st = tf_solver_preload(sol, cfg, np, &d);
-    if (st != TF_OK) return report(o, st, &d, 0, "preload");
+    if (st != TF_OK) return report(o, st, &d, preload_line(m), "preload");
     printf("link,s,axial_n,euler_ratio\n");
     for (size_t l = 0; l < m->nlink; l++) {
         const tf_material *mt = &m->mat[m->link[l].mat];
@@ -1374,6 +1391,21 @@ static void critical_track_note(void *ctx, const tf_track_event *ev, double from
     track_notes(nt->o->shown, ev, from, to);
 }
 
+/* The work of critical (modes x harmonics x angles, twice that without
+ * --frozen: the preload and the buckling scan) against
+ * TF_LIMIT_CRITICAL_WORK: 0 or the exit code of a usage error. */
+static int critical_work(const opts *o, const tf_model *m, const tf_sweep *sw)
+{
+    double nm = (double)solver_opts(o, m).nmodes, na = (double)tf_sweep_count(sw);
+    double w = nm * (double)o->harmonics * na * (o->frozen ? 1 : 2);
+    if (w <= TF_LIMIT_CRITICAL_WORK) return 0;
+    fprintf(stderr,
+            "%s: %s: critical: %.0f modes x %zu harmonics x %.0f angles%s = %.0f, more than the limit %d: "
+            "ask fewer --modes or --harmonics, or a larger --step\n",
+            prog, o->shown, nm, o->harmonics, na, o->frozen ? "" : " x 2 (not --frozen)", w, TF_LIMIT_CRITICAL_WORK);
+    return EXIT_USAGE;
+}
+
 static int cmd_critical(const opts *o, const tf_model *m)
 {
     notes nt = { o, m, 0, 0, 0, 0, 0 };
@@ -1391,6 +1423,7 @@ static int cmd_critical(const opts *o, const tf_model *m)
         if (st == TF_OK) st = tf_sweep_check(sw, &f, &d);
         if (st != TF_OK) rc = sweep_failure(&nt, st, &f, &d, line);
     }
+    if (!rc) rc = critical_work(o, m, sw);
     if (!rc) {
         tf_campbell_opts co = { solver_opts(o, m), o->harmonics, o->rpm_lo, o->rpm_hi, o->frozen, critical_row, &nt,
                                 o->track, critical_track_note };
@@ -1485,13 +1518,13 @@ static int set_option(opts *o, int c, const char *a)
         o->has_step = 1;
         break;
     case OPT_MODES:
-        if (!parse_size(a, &o->modes) || o->modes > 100000)
-            return usage_error("--modes needs a positive integer (at most 100000), not '%s'", a);
+        if (!parse_size(a, &o->modes) || o->modes > TF_LIMIT_MODES)
+            return usage_error("--modes needs a positive integer (at most %d), not '%s'", TF_LIMIT_MODES, a);
         o->has_modes = 1;
         break;
     case OPT_FMAX:
-        if (!parse_double(a, &o->fmax) || o->fmax <= 0)
-            return usage_error("--fmax needs a positive number of Hz, not '%s'", a);
+        if (!parse_double(a, &o->fmax) || o->fmax <= 0 || o->fmax > MAX_FMAX_HZ)
+            return usage_error("--fmax needs a positive number of Hz (at most %g), not '%s'", MAX_FMAX_HZ, a);
         o->has_fmax = 1;
         break;
     case OPT_METHOD:
@@ -1509,7 +1542,8 @@ static int set_option(opts *o, int c, const char *a)
         if (o->tol < 1e-15) o->tol = 1e-15;
         break;
     case OPT_MODE:
-        if (!parse_size(a, &o->mode)) return usage_error("--mode needs a positive integer, not '%s'", a);
+        if (!parse_size(a, &o->mode) || o->mode > TF_LIMIT_MODES)
+            return usage_error("--mode needs a positive integer (at most %d), not '%s'", TF_LIMIT_MODES, a);
         o->has_mode = 1;
         break;
     case OPT_RPM:
@@ -1609,6 +1643,25 @@ static int check_command(opts *o, int npos, char **pos)
     return 0;
 }
 
+/* --elements against TF_LIMIT_FEM_UNKNOWNS when the command solves by the
+ * finite element method: 0 or the exit code of a usage error. */
+static int check_elements(const opts *o, const tf_model *m)
+{
+    int fem = strcmp(o->cmd, "compare") == 0 || (o->method == TF_METHOD_FEM && strcmp(o->cmd, "check") != 0 &&
+                                                 strcmp(o->cmd, "buckling") != 0);
+    tf_topology t;
+    tf_diag d = { 0, "" };
+    if (!fem || tf_model_topology(m, &t, &d) != TF_OK) return 0; /* the command reports a failure itself */
+    size_t nj = t.ntrans + t.nrot, per = 3 * m->nlink;
+    size_t most = nj < TF_LIMIT_FEM_UNKNOWNS ? (TF_LIMIT_FEM_UNKNOWNS - nj) / per + 1 : 1;
+    if (o->elements <= most) return 0;
+    fprintf(stderr,
+            "%s: %s: --elements %zu: the finite element model would have more than %d unknowns (the limit of its "
+            "dense eigenproblem); this case takes at most %zu elements per link\n",
+            prog, o->shown, o->elements, TF_LIMIT_FEM_UNKNOWNS, most);
+    return EXIT_USAGE;
+}
+
 /* Read the case and run the command on it: 0 or exit code. */
 static int run_command(const opts *o)
 {
@@ -1621,7 +1674,11 @@ static int run_command(const opts *o)
         return exit_of(st);
     }
     print_warnings(m, o->shown);
-    int rc;
+    int rc = check_elements(o, m);
+    if (rc) {
+        tf_model_free(m);
+        return rc;
+    }
     if (strcmp(o->cmd, "check") == 0) rc = cmd_check(o, m);
     else if (strcmp(o->cmd, "freq") == 0) rc = cmd_freq(o, m);
     else if (strcmp(o->cmd, "sweep") == 0) rc = cmd_sweep_like(o, m, 0);
@@ -1645,24 +1702,23 @@ int tf_cli_main(int argc, char **argv)
     o.harmonics = 1;
     int done = 0;
     int rc = parse_opts(argc, argv, &o, &done);
-    if (rc || done) return rc;
+    if (rc) return rc;
     int npos = argc - optind;
     char **pos = argv + optind;
-    if (npos < 1) {
+    if (done) {
+        /* --help, --version: printed */
+    } else if (npos < 1) {
         fprintf(stderr, "%s: no command\n", prog);
         usage_line(stderr);
         return EXIT_USAGE;
+    } else if (strcmp(pos[0], "help") == 0) {
+        if (npos < 2) fputs(help_text, stdout);
+        else rc = cmd_help(pos[1]);
+    } else {
+        o.cmd = pos[0];
+        rc = check_command(&o, npos, pos);
+        if (!rc) rc = run_command(&o);
     }
-    o.cmd = pos[0];
-    if (strcmp(o.cmd, "help") == 0) {
-        if (npos < 2) {
-            fputs(help_text, stdout);
-            return 0;
-        }
-        return cmd_help(pos[1]);
-    }
-    rc = check_command(&o, npos, pos);
-    if (!rc) rc = run_command(&o);
     if ((fflush(stdout) != 0 || ferror(stdout)) && !rc) {
         fprintf(stderr, "%s: write error: %s\n", prog, strerror(errno));
         rc = EXIT_INTERNAL;

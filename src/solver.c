@@ -19,6 +19,7 @@
 #include "preload.h"
 #include "speed.h"
 #include "tmm.h"
+#include "tmfreq/limits.h"
 
 /* Singular value threshold of the rigid-motion count (rigid.h). */
 #define TF_SOLVER_ZERO_RTOL 1e-6
@@ -136,6 +137,31 @@ static tf_status zero_count(tf_solver *s, const tf_config *c, size_t *nz, tf_dia
     return TF_OK;
 }
 
+/* The message of a plan refused by its size (tf_tmm_plan_refusal): a case
+ * error at the link with the most segments, or with fmax (--fmax asked
+ * beyond what a plan holds) a usage error. */
+static tf_status plan_refused(const tf_solver *s, int fmax, tf_diag *d)
+{
+    tf_tmm_refusal r = tf_tmm_plan_refusal(s->tmm);
+    const tf_model *m = s->m;
+    const tf_link *k = &m->link[r.link];
+    const tf_material *a = &m->mat[k->mat];
+    const tf_section *q = &m->sec[k->sec];
+    double L = tf_model_link_length(m, r.link), om = r.omega;
+    double bl = sqrt(om * sqrt(a->rho * q->A / (a->E * q->I))) * L, kl = om * sqrt(a->rho / a->E) * L;
+    if (fmax)
+        return tf_diag_set(d, TF_ERR_USAGE, 0,
+                           "--fmax %.10g Hz: the transfer matrix plan up to it needs %zu unknowns (%zu segments "
+                           "on link '%s'), more than the limit %d: ask a lower --fmax or --modes",
+                           s->o.fmax_hz, r.n, r.nseg, k->name, TF_LIMIT_PLAN_UNKNOWNS);
+    return tf_diag_set(d, TF_ERR_CASE, k->line,
+                       "link '%s': the transfer matrix plan up to %.6g Hz needs %zu segments on it (%zu unknowns in "
+                       "all), more than the limit %d: at that frequency it holds bending waves of beta*L = %.3g "
+                       "and axial waves of k*L = %.3g (slenderness L/r = %.3g; check A and I, or ask fewer modes)",
+                       k->name, om / (2 * TF_PI), r.nseg, r.n, TF_LIMIT_PLAN_UNKNOWNS, bl, kl,
+                       L / sqrt(q->I / q->A));
+}
+
 tf_status tf_solver_alloc(const tf_model *m, const tf_solver_opts *o, tf_solver **out, tf_diag *d)
 {
     *out = NULL;
@@ -160,6 +186,17 @@ tf_status tf_solver_alloc(const tf_model *m, const tf_solver_opts *o, tf_solver 
         if (!ok) {
             tf_solver_free(s);
             return st != TF_OK ? st : tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory for %zu modes", ncap);
+        }
+        /* --fmax: the plan up to it must be within TF_LIMIT_PLAN_UNKNOWNS */
+        if (o->fmax_hz > 0 && (st = tf_tmm_plan(s->tmm, 2 * TF_PI * o->fmax_hz)) != TF_OK) {
+            st = st == TF_ERR_CASE ? plan_refused(s, 1, d)
+                                   : tf_diag_set(d, st, 0, "no transfer matrix plan up to --fmax (%s)", tf_status_name(st));
+            tf_solver_free(s);
+            return st;
+        }
+        if (o->fmax_hz > 0 && (st = tf_tmm_plan(s->tmm, 0.0)) != TF_OK) {
+            tf_solver_free(s);
+            return tf_diag_set(d, st, 0, "no transfer matrix plan at omega = 0 (%s)", tf_status_name(st));
         }
     }
     *out = s;
@@ -342,6 +379,20 @@ static tf_status buckled_error(const tf_solver *s, const tf_config *c, size_t nb
                        c->crank_deg, s->rpm, nb, nb == 1 ? "" : "s");
 }
 
+/* TF_ERR_CASE when the combined preload s->npoly is not finite (a speed,
+ * gravity or load beyond what doubles carry). */
+static tf_status pre_finite(const tf_solver *s, const tf_config *c, tf_diag *d)
+{
+    for (size_t i = 0; i < 3 * s->m->nlink; i++)
+        if (!isfinite(s->npoly[i]))
+            return tf_diag_set(d, TF_ERR_CASE, 0,
+                               "at crank angle %.10g deg and %.10g rpm the preload of link '%s' is not a finite "
+                               "number: the speed, gravity or loads are beyond what a double-precision analysis "
+                               "can carry",
+                               c->crank_deg, s->rpm, s->m->link[i / 3].name);
+    return TF_OK;
+}
+
 /* Set the preload of configuration c in the TMM workspace and check that it
  * does not buckle. */
 static tf_status pre_tmm(tf_solver *s, const tf_config *c, size_t nz, tf_diag *d)
@@ -350,8 +401,11 @@ static tf_status pre_tmm(tf_solver *s, const tf_config *c, size_t nz, tf_diag *d
     tf_status st = pre_parts(s, c, nz, s->rpm > 0, d);
     if (st != TF_OK) return st;
     pre_combine(s, om * om);
+    if ((st = pre_finite(s, c, d)) != TF_OK) return st;
     st = tf_tmm_set_preload(s->tmm, s->npoly); /* the workspace is at c (pre_parts) */
-    if (st == TF_ERR_NUMERIC) /* more segments than TF_TMM_MAX_SEGMENTS to certify a link */
+    /* more segments than TF_TMM_MAX_SEGMENTS to certify a link, or more
+     * plan unknowns than TF_LIMIT_PLAN_UNKNOWNS */
+    if (st == TF_ERR_NUMERIC || st == TF_ERR_CASE)
         return tf_diag_set(d, TF_ERR_BUCKLED, 0,
                            "at crank angle %.10g deg and %.10g rpm the linkage buckles under its preload: a link's "
                            "compression is beyond any certified segmentation (billions of times its Euler load; "
@@ -393,6 +447,7 @@ tf_status tf_solver_preload(tf_solver *s, const tf_config *c, double *npoly, tf_
     if (st != TF_OK) return st;
     double om = rpm_omega(s->rpm);
     pre_combine(s, om * om);
+    if ((st = pre_finite(s, c, d)) != TF_OK) return st;
     memcpy(npoly, s->npoly, 3 * s->m->nlink * sizeof *npoly);
     return TF_OK;
 }
@@ -435,7 +490,8 @@ tf_status tf_solver_buckling_rpm(tf_solver *s, const tf_config *c, double rtol, 
     tf_status st = pre_alloc(s, d);
     if (st == TF_OK) st = zero_count(s, c, &nz, d);
     if (st == TF_OK) st = pre_parts(s, c, nz, 1, d);
-    if (st == TF_OK) st = count_at(s, c, 0.0, &nb);
+    if (st != TF_OK) return st; /* d says why */
+    st = count_at(s, c, 0.0, &nb);
     if (st != TF_OK) return tf_diag_set(d, st, 0, "buckling count failed (%s)", tf_status_name(st));
     if (nb > 0) { /* buckled at rest by gravity and loads */
         *found = 1;
@@ -478,6 +534,7 @@ static tf_status fem_preload(tf_solver *s, const tf_config *c, size_t nz, tf_fem
     if (st != TF_OK) return st;
     double om = rpm_omega(s->rpm);
     pre_combine(s, om * om);
+    if ((st = pre_finite(s, c, d)) != TF_OK) return st;
     fo->preload = s->npoly;
     return TF_OK;
 }
@@ -595,6 +652,7 @@ tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz
     ro.nguess = ng;
     ro.guess_rel = rel;
     st = tf_roots_find(&f, &ro, s->omega, room, n, &s->st, d);
+    if (st == TF_ERR_CASE) return plan_refused(s, 0, d); /* only a plan refused by its size */
     if (st != TF_OK) return st;
     neglected_terms(s, *n ? s->omega[0] : 0.0);
     for (size_t i = 0; i < *n; i++) freq_hz[i] = s->omega[i] / (2 * TF_PI);

@@ -11,13 +11,14 @@
 #endif
 
 #include "tmfreq/kinematics.h"
+#include "tmfreq/limits.h"
 #include "speed.h"
 
 #define SWEEP_CHUNK 16         /* angles that continue their roots from one another */
 #define SWEEP_BLOCK 256        /* angles in memory at once (a multiple of SWEEP_CHUNK) */
 #define SWEEP_MAX_THREADS (SWEEP_BLOCK / SWEEP_CHUNK)
 #define SWEEP_BLOCK_BYTES ((size_t)8 << 20) /* a block's rows: about this at most */
-#define SWEEP_MAX_ANGLES 1e7
+#define SWEEP_MAX_ANGLES ((double)TF_LIMIT_ANGLES)
 
 typedef enum { ANGLES_NONE = 0, ANGLES_RANGE, ANGLES_AT } angles_kind;
 
@@ -154,7 +155,8 @@ tf_status tf_sweep_set_range(tf_sweep *s, long double from_deg, long double to_d
                            "the sweep step must be non-zero and go from FROM towards TO");
     double span = (to - from) / step;
     if (span > SWEEP_MAX_ANGLES)
-        return tf_diag_set(d, TF_ERR_USAGE, 0, "a sweep of more than 1e7 angles");
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "a sweep of %.6g angles: more than the limit %d (a larger --step)",
+                           floor(span) + 1, TF_LIMIT_ANGLES);
     size_t k = (size_t)floor(span + 1e-9);
     s->n = k + 1;
     if (fabs(from + (double)k * step - to) > 1e-9 * (fabs(step) + fabs(to))) s->n++;
@@ -173,7 +175,8 @@ tf_status tf_sweep_set_cycle(tf_sweep *s, size_t nsteps, tf_diag *d)
         return tf_diag_set(d, TF_ERR_USAGE, 0,
                            "no cycle to sample: the crank angle does not determine the configuration");
     if (nsteps == 0 || (double)nsteps > SWEEP_MAX_ANGLES)
-        return tf_diag_set(d, TF_ERR_USAGE, 0, "a cycle of %zu steps", nsteps);
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "a cycle of %zu steps: more than the limit %d (a larger --step)",
+                           nsteps, TF_LIMIT_ANGLES);
     int full = 0;
     double lo = 0, hi = 0;
     tf_status st = tf_kin_range(s->kin, &full, &lo, &hi, d);
@@ -453,6 +456,9 @@ static tf_status deliver(tf_sweep *s, size_t b0, size_t nb, tf_sweep_row_fn row,
         if (ar->st != TF_OK) {
             int fem = ar->fem || (s->o.solver.method == TF_METHOD_FEM && !s->o.compare);
             *d = ar->d;
+            if (!d->msg[0]) /* every failing status carries a message */
+                tf_diag_set(d, ar->st, 0, "the %s solver failed (%s)", fem ? "finite element" : "transfer matrix",
+                            tf_status_name(ar->st));
             fault_at(fault, fem ? TF_SWEEP_STAGE_FEM : TF_SWEEP_STAGE_TMM, b0 + i,
                      s->cfg[i]->crank_deg, TF_OK);
             if (fault) fault->kin_condition = s->cond[i];

@@ -90,7 +90,13 @@ part_check() { # $1 name, $2 expected message
 part_case 100 8.33e-10 0.731 0
 part_check "A in mm^2" "p.csv:2: warning: section 'r': A = 100 m^2 is larger than any machine part: given in mm^2 or cm^2?"
 part_case 1e-4 833 0.731 0
-part_check "I in mm^4" "p.csv:2: warning: section 'r': I = 833 m^4 is larger than any machine part: given in mm^4 or cm^4?"
+# (I in mm^4 on a link of ordinary length is beyond the case limits: an error)
+run "$TMFREQ" freq "$tmpd/p.csv"
+if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && grep -qF "p.csv:6: link 'l': slenderness L/r = 0.000253" "$err" && grep -q "not a beam (check A and I)" "$err"; then
+    ok "I in mm^4: a case error naming the link and A, I"
+else bad "I in mm^4" "rc $rc $(e)"; fi
+part_case 1e-2 833 500 0
+part_check "I in mm^4 on a long member" "p.csv:2: warning: section 'r': I = 833 m^4 is larger than any machine part: given in mm^4 or cm^4?"
 part_case 1e-4 8.33e-4 0.731 0
 part_check "I in cm^4 with A in m^2" "p.csv:2: warning: section 'r': I / A^2 = 83300 is outside what real sections have"
 part_case 1e-4 8.33e-10 731 0
