@@ -226,7 +226,7 @@ static int ht_put(htab *h, const char *key, size_t val)
 
 /* ---- reader state ------------------------------------------------------------ */
 
-typedef enum { DEF_LINK, DEF_DRIVE, DEF_GROUND, DEF_SLIDER, DEF_SPRING, DEF_LOAD, DEF_PIVOT } def_kind;
+typedef enum { DEF_LINK, DEF_DRIVE, DEF_GROUND, DEF_SLIDER, DEF_SPRING, DEF_LOAD, DEF_PIVOT, DEF_TILT } def_kind;
 
 /* A record whose references are resolved after the whole file is read. */
 typedef struct {
@@ -234,7 +234,7 @@ typedef struct {
     long line;
     size_t idx;      /* DEF_LINK: link index */
     char *name[4];   /* referenced names (owned) */
-    double v[3];     /* DEF_SLIDER: angle; DEF_SPRING: kx, ky, kt; DEF_LOAD: Fx, Fy, M */
+    double v[3];     /* DEF_SLIDER: angle; DEF_SPRING: kx, ky, kt; DEF_LOAD: Fx, Fy, M; DEF_TILT: k, k2 */
     long double ve;  /* DEF_SLIDER: the angle in long double */
     int has_kt;
 } deferred;
@@ -476,35 +476,127 @@ static tf_status rec_material(reader *r, char **f, size_t n, long line, tf_diag 
     return TF_OK;
 }
 
+/* Store section s (its name f0 checked and not yet defined) in the model. */
+static tf_status section_store(reader *r, tf_section *s, const char *name, long line, tf_diag *d)
+{
+    s->line = line;
+    if (grow((void **)&r->m->sec, &r->cap_sec, r->m->nsec, sizeof *s) != 0 || !(s->name = strdup(name)))
+        return nomem(d, line);
+    r->m->sec[r->m->nsec] = *s;
+    if (ht_put(&r->h_sec, s->name, r->m->nsec) != 0) {
+        free(s->name);
+        return nomem(d, line);
+    }
+    r->m->nsec++;
+    return TF_OK;
+}
+
+/* The name of a section record (section, rect, round, tube): valid, not a
+ * duplicate; its context for messages into ctx. */
+static tf_status section_name(reader *r, const char *f0, const char *rec, char *ctx, size_t ctxsz, long line,
+                              tf_diag *d)
+{
+    tf_status st;
+    size_t prev;
+    if ((st = check_name(f0, rec, "NAME", line, d)) != TF_OK)
+        return st;
+    ctx_of(ctx, ctxsz, rec, f0);
+    if ((prev = ht_find(&r->h_sec, f0)) != TF_NONE)
+        return tf_diag_set(d, TF_ERR_CASE, line, "duplicate section '%s' (first defined on line %ld)", f0,
+                           r->m->sec[prev].line);
+    return TF_OK;
+}
+
 static tf_status rec_section(reader *r, char **f, size_t n, long line, tf_diag *d)
 {
     char ctx[ESC_SZ + 16];
     tf_section s;
     tf_status st;
-    size_t prev;
+    int has_iy, has_j, has_ip;
 
     memset(&s, 0, sizeof s);
-    if ((st = check_name(f[0], "section", "NAME", line, d)) != TF_OK)
+    if ((st = section_name(r, f[0], "section", ctx, sizeof ctx, line, d)) != TF_OK)
         return st;
-    ctx_of(ctx, sizeof ctx, "section", f[0]);
-    if ((prev = ht_find(&r->h_sec, f[0])) != TF_NONE)
-        return tf_diag_set(d, TF_ERR_CASE, line, "duplicate section '%s' (first defined on line %ld)", f[0],
-                           r->m->sec[prev].line);
     s.k = TF_SHEAR_K_DEFAULT; /* the default shear coefficient (rectangle) */
     if ((st = get_pos(f[1], ctx, "A", line, d, &s.A)) != TF_OK ||
         (st = get_pos(f[2], ctx, "I", line, d, &s.I)) != TF_OK ||
+        (st = opt_num(f, n, 3, get_pos, ctx, "k", line, d, &s.k, &s.has_k)) != TF_OK ||
+        (st = opt_num(f, n, 4, get_pos, ctx, "Iy", line, d, &s.Iy, &has_iy)) != TF_OK ||
+        (st = opt_num(f, n, 5, get_pos, ctx, "J", line, d, &s.J, &has_j)) != TF_OK ||
+        (st = opt_num(f, n, 6, get_pos, ctx, "Ip", line, d, &s.Ip, &has_ip)) != TF_OK)
+        return st;
+    if (has_iy != has_j || (has_ip && !has_iy))
+        return tf_diag_set(d, TF_ERR_CASE, line,
+                           "%s: the out-of-plane data are Iy and J together (and optionally Ip): %s given without %s",
+                           ctx, has_iy ? "Iy" : has_j ? "J" : "Ip", has_iy ? "J" : has_j ? "Iy" : "Iy and J");
+    s.has_oop = has_iy;
+    if (has_iy && !has_ip)
+        s.Ip = s.I + s.Iy;
+    return section_store(r, &s, f[0], line, d);
+}
+
+/* rect, NAME, h, b [, k]: a solid h x b rectangle, h in the plane. */
+static tf_status rec_rect(reader *r, char **f, size_t n, long line, tf_diag *d)
+{
+    char ctx[ESC_SZ + 16];
+    tf_section s;
+    tf_status st;
+    double h, b;
+
+    memset(&s, 0, sizeof s);
+    if ((st = section_name(r, f[0], "rect", ctx, sizeof ctx, line, d)) != TF_OK)
+        return st;
+    s.k = TF_SHEAR_K_DEFAULT;
+    if ((st = get_pos(f[1], ctx, "h", line, d, &h)) != TF_OK || (st = get_pos(f[2], ctx, "b", line, d, &b)) != TF_OK ||
         (st = opt_num(f, n, 3, get_pos, ctx, "k", line, d, &s.k, &s.has_k)) != TF_OK)
         return st;
-    s.line = line;
-    if (grow((void **)&r->m->sec, &r->cap_sec, r->m->nsec, sizeof s) != 0 || !(s.name = strdup(f[0])))
-        return nomem(d, line);
-    r->m->sec[r->m->nsec] = s;
-    if (ht_put(&r->h_sec, s.name, r->m->nsec) != 0) {
-        free(s.name);
-        return nomem(d, line);
-    }
-    r->m->nsec++;
-    return TF_OK;
+    s.A = h * b;
+    s.I = b * h * h * h / 12.0;
+    s.Iy = h * b * b * b / 12.0;
+    s.J = tf_section_rect_J(h, b);
+    s.Ip = s.I + s.Iy;
+    s.has_oop = 1;
+    return section_store(r, &s, f[0], line, d);
+}
+
+/* round, NAME, d [, k] and tube, NAME, d, t [, k]: circular sections. */
+static tf_status circle(reader *r, char **f, size_t n, long line, int tube, tf_diag *d)
+{
+    char ctx[ESC_SZ + 16], e1[ESC_SZ];
+    tf_section s;
+    tf_status st;
+    double dia, t = 0, di = 0;
+    size_t ik = tube ? 3 : 2;
+
+    memset(&s, 0, sizeof s);
+    if ((st = section_name(r, f[0], tube ? "tube" : "round", ctx, sizeof ctx, line, d)) != TF_OK)
+        return st;
+    s.k = TF_SHEAR_K_DEFAULT;
+    if ((st = get_pos(f[1], ctx, "d", line, d, &dia)) != TF_OK ||
+        (tube && (st = get_pos(f[2], ctx, "t", line, d, &t)) != TF_OK) ||
+        (st = opt_num(f, n, ik, get_pos, ctx, "k", line, d, &s.k, &s.has_k)) != TF_OK)
+        return st;
+    if (tube && !(t <= dia / 2))
+        return tf_diag_set(d, TF_ERR_CASE, line, "%s: the wall t = %s is thicker than half the diameter", ctx,
+                           esc(e1, sizeof e1, f[2]));
+    if (tube)
+        di = dia - 2.0 * t;
+    s.A = TF_PI / 4.0 * (dia * dia - di * di);
+    s.I = TF_PI / 64.0 * (dia * dia * dia * dia - di * di * di * di);
+    s.Iy = s.I;
+    s.J = s.Ip = 2.0 * s.I;
+    s.has_oop = 1;
+    return section_store(r, &s, f[0], line, d);
+}
+
+static tf_status rec_round(reader *r, char **f, size_t n, long line, tf_diag *d)
+{
+    return circle(r, f, n, line, 0, d);
+}
+
+static tf_status rec_tube(reader *r, char **f, size_t n, long line, tf_diag *d)
+{
+    return circle(r, f, n, line, 1, d);
 }
 
 static tf_status rec_joint(reader *r, char **f, size_t n, long line, tf_diag *d)
@@ -694,6 +786,27 @@ static tf_status rec_spring(reader *r, char **f, size_t n, long line, tf_diag *d
     return TF_OK;
 }
 
+static tf_status rec_tilt(reader *r, char **f, size_t n, long line, tf_diag *d)
+{
+    char ctx[ESC_SZ + 16];
+    tf_status st;
+    deferred *x;
+    double k, k2 = 0;
+    int has;
+
+    if ((st = check_name(f[0], "tilt", "JOINT", line, d)) != TF_OK)
+        return st;
+    ctx_of(ctx, sizeof ctx, "tilt", f[0]);
+    if ((st = get_pos(f[1], ctx, "k", line, d, &k)) != TF_OK ||
+        (st = opt_num(f, n, 2, get_pos, ctx, "k2", line, d, &k2, &has)) != TF_OK)
+        return st;
+    if ((st = add_deferred(r, DEF_TILT, line, &x, d)) != TF_OK || (st = set_def_name(x, 0, f[0], line, d)) != TF_OK)
+        return st;
+    x->v[0] = k;
+    x->v[1] = has ? k2 : k;
+    return TF_OK;
+}
+
 static tf_status rec_angle(reader *r, char **f, size_t n, long line, tf_diag *d)
 {
     tf_status st;
@@ -836,7 +949,10 @@ static const struct {
 } records[] = {
     {"title", 1, SIZE_MAX, "TEXT ...", rec_title},
     {"material", 3, 4, "NAME, E, rho [, G]", rec_material},
-    {"section", 3, 4, "NAME, A, I [, k]", rec_section},
+    {"section", 3, 7, "NAME, A, I [, k [, Iy, J [, Ip]]]", rec_section},
+    {"rect", 3, 4, "NAME, h, b [, k]", rec_rect},
+    {"round", 2, 3, "NAME, d [, k]", rec_round},
+    {"tube", 3, 4, "NAME, d, t [, k]", rec_tube},
     {"joint", 3, 5, "NAME, x, y [, mass [, inertia]]", rec_joint},
     {"ground", 1, SIZE_MAX, "JOINT [, JOINT ...]", rec_ground},
     {"link", 5, 7, "NAME, JOINT_A, JOINT_B, MATERIAL, SECTION [, END_A [, END_B]]", rec_link},
@@ -850,6 +966,7 @@ static const struct {
     {"gravity", 2, 2, "gx, gy", rec_gravity},
     {"load", 3, 4, "JOINT, Fx, Fy [, M]", rec_load},
     {"pivot", 1, SIZE_MAX, "JOINT [, JOINT ...]", rec_pivot},
+    {"tilt", 2, 3, "JOINT, k [, k2]", rec_tilt},
 };
 
 static tf_status do_record(reader *r, row *w, long line, tf_diag *d)
@@ -877,7 +994,7 @@ static tf_status do_record(reader *r, row *w, long line, tf_diag *d)
                            strchr(w->f[0], ';') ? "semicolons" : "tabs");
     return tf_diag_set(d, TF_ERR_CASE, line,
                        "unknown record '%s' (expected title, material, section, joint, ground, link, drive, "
-                       "slider, spring, angle, sweep, modes, speed, gravity, load or pivot)",
+                       "slider, spring, angle, sweep, modes, speed, gravity, load, pivot, rect, round, tube or tilt)",
                        esc(e1, sizeof e1, w->f[0]));
 }
 
@@ -894,7 +1011,7 @@ static tf_status resolve(reader *r, tf_diag *d)
         size_t j = TF_NONE;
 
         if (x->kind != DEF_LINK && x->kind != DEF_DRIVE) {
-            static const char *const rec[] = {"", "", "ground", "slider", "spring", "load", "pivot"};
+            static const char *const rec[] = {"", "", "ground", "slider", "spring", "load", "pivot", "tilt"};
             j = ht_find(&r->h_joint, x->name[0]);
             if (j == TF_NONE)
                 return tf_diag_set(d, TF_ERR_CASE, x->line, "unknown joint '%s' in %s", esc(e1, sizeof e1, x->name[0]),
@@ -965,6 +1082,15 @@ static tf_status resolve(reader *r, tf_diag *d)
                                    m->joint[j].name, m->joint[j].pivot_line);
             m->joint[j].pivot = 1;
             m->joint[j].pivot_line = x->line;
+            break;
+        case DEF_TILT:
+            if (m->joint[j].has_tilt)
+                return tf_diag_set(d, TF_ERR_CASE, x->line, "second tilt record for joint '%s' (the first is on line %ld)",
+                                   m->joint[j].name, m->joint[j].tilt_line);
+            m->joint[j].has_tilt = 1;
+            m->joint[j].tilt[0] = x->v[0];
+            m->joint[j].tilt[1] = x->v[1];
+            m->joint[j].tilt_line = x->line;
             break;
         case DEF_LOAD:
             if (m->joint[j].has_load)

@@ -6,6 +6,7 @@
  */
 #include "tmfreq/model.h"
 
+#include "const.h"
 #include "dofmap.h"
 #include "topo.h"
 
@@ -145,6 +146,38 @@ size_t tf_model_find_section(const tf_model *m, const char *name)
     return TF_NONE;
 }
 
+/* ---- out-of-plane data ------------------------------------------------------ */
+
+double tf_section_rect_J(double h, double b)
+{
+    /* lambda(5) = sum over odd n of 1/n^5 = (31/32) zeta(5) */
+    const double lambda5 = 1.00452376279513962;
+    if (!(h > 0) || !(b > 0) || !isfinite(h) || !isfinite(b)) return NAN;
+    double a = h > b ? h : b, c = h > b ? b : h, rest = 0.0;
+    for (double n = 1.0;; n += 2.0) {
+        double e = exp(-n * TF_PI * a / c);       /* e^{-2x}, x = n pi a / (2 c) */
+        double t = 2.0 * e / (1.0 + e) / pow(n, 5.0); /* (1 - tanh x) / n^5 */
+        rest += t;
+        if (t <= 1e-18 * lambda5) break;
+    }
+    return a * c * c * c / 3.0 * (1.0 - 192.0 / pow(TF_PI, 5.0) * (c / a) * (lambda5 - rest));
+}
+
+int tf_model_has_oop(const tf_model *m)
+{
+    if (!m || m->nlink == 0) return 0;
+    for (size_t l = 0; l < m->nlink; l++)
+        if (m->link[l].sec >= m->nsec || !m->sec[m->link[l].sec].has_oop) return 0;
+    return 1;
+}
+
+double tf_model_torsion_G(const tf_model *m, size_t l, int *assumed)
+{
+    const tf_material *mt = &m->mat[m->link[l].mat];
+    if (assumed) *assumed = !mt->has_G;
+    return mt->has_G ? mt->G : mt->E / 2.6;
+}
+
 double tf_model_link_length(const tf_model *m, size_t l)
 {
     const tf_joint *a, *b;
@@ -183,6 +216,8 @@ static tf_status check_values(const tf_model *m, tf_diag *d)
             return tf_diag_set(d, TF_ERR_CASE, s->line, "section '%s': I must be positive, got %g", nm(s->name), s->I);
         if (s->has_k && !positive(s->k))
             return tf_diag_set(d, TF_ERR_CASE, s->line, "section '%s': k must be positive, got %g", nm(s->name), s->k);
+        if (s->has_oop && (!positive(s->Iy) || !positive(s->J) || !positive(s->Ip)))
+            return tf_diag_set(d, TF_ERR_CASE, s->line, "section '%s': Iy, J and Ip must be positive", nm(s->name));
     }
     for (size_t i = 0; i < m->njoint; i++) {
         const tf_joint *j = &m->joint[i];
@@ -195,6 +230,9 @@ static tf_status check_values(const tf_model *m, tf_diag *d)
                                j->inertia);
         if (j->has_spring && (!nonneg(j->kx) || !nonneg(j->ky) || !nonneg(j->kt)))
             return tf_diag_set(d, TF_ERR_CASE, j->spring_line, "spring at joint '%s': stiffness must not be negative",
+                               nm(j->name));
+        if (j->has_tilt && (!positive(j->tilt[0]) || !positive(j->tilt[1])))
+            return tf_diag_set(d, TF_ERR_CASE, j->tilt_line, "tilt at joint '%s': stiffness must be positive",
                                nm(j->name));
         if (j->slider && !isfinite(j->guide_deg))
             return tf_diag_set(d, TF_ERR_CASE, j->slider_line, "slider at joint '%s': guide angle is not finite",
@@ -275,6 +313,21 @@ static tf_status check_model(const tf_model *m, tf_diag *d)
 static int is_drive_end(const tf_model *m, size_t l, size_t e)
 {
     return m->drive.present && m->drive.link == l && m->drive.end == e;
+}
+
+size_t tf_model_tilt_groups(const tf_model *m, size_t j)
+{
+    size_t n = 0;
+    int welded = 0;
+    if (!m || !m->topo || j >= m->njoint) return 0;
+    for (size_t k = m->topo->jend_start[j]; k < m->topo->jend_start[j + 1]; k++) {
+        size_t l = m->topo->jend[k].link, e = m->topo->jend[k].end;
+        if (m->link[l].end[e] == TF_END_FIXED && !is_drive_end(m, l, e))
+            welded = 1;
+        else
+            n++;
+    }
+    return n + (size_t)welded;
 }
 
 static tf_status build_ends(tf_model *m)
@@ -467,6 +520,10 @@ static tf_status collect_warnings(tf_model *m)
             st = tf_model_warn(m, jt->line, "joint '%s' is on no link: ignored", nm(jt->name));
             continue;
         }
+        if (jt->has_tilt && !jt->ground && !jt->slider && tf_model_tilt_groups(m, j) == 1)
+            st = tf_model_warn(m, jt->tilt_line, "tilt at joint '%s' has no effect: its link ends form a single "
+                               "rotation group (welded out of plane)", nm(jt->name));
+        if (st != TF_OK) break;
         for (size_t k = m->topo->jend_start[j]; k < m->topo->jend_start[j + 1]; k++)
             if (m->link[m->topo->jend[k].link].end[m->topo->jend[k].end] == TF_END_FIXED &&
                 !is_drive_end(m, m->topo->jend[k].link, m->topo->jend[k].end))

@@ -7,6 +7,8 @@
 
 #include "tmfreq/case.h"
 
+#define TEST_PI 3.14159265358979323846
+
 /* A minimal valid model: a free beam, 5 lines. */
 #define MINI                                                                                       \
     "material, m, 2.1e11, 7850\n"                                                                  \
@@ -127,6 +129,28 @@ static const bad_case bad[] = {
     {"drive, l, A\n" MINI, TF_ERR_CASE, 1, "drive joint 'A' is not a ground joint"},
     /* the first error in the file wins over later reference errors */
     {"link, l2, A, Z, m, s\n" MINI "joint, C, x, 0\n", TF_ERR_CASE, 7, "x 'x' is not a"},
+    /* out-of-plane data */
+    {"section, s, 1e-4, 1e-9, , 2e-9\n" MINI, TF_ERR_CASE, 1, "section 's': the out-of-plane data are Iy and J "
+     "together (and optionally Ip): Iy given without J"},
+    {"section, s, 1e-4, 1e-9, , , 2e-9\n", TF_ERR_CASE, 1, "J given without Iy"},
+    {"section, s, 1e-4, 1e-9, , , , 2e-9\n", TF_ERR_CASE, 1, "Ip given without Iy and J"},
+    {"section, s, 1e-4, 1e-9, , 0, 1e-9\n", TF_ERR_CASE, 1, "section 's': Iy must be positive"},
+    {"section, s, 1e-4, 1e-9, , 1e-9, 1e-9, -1\n", TF_ERR_CASE, 1, "Ip must be positive"},
+    {"section, s, 1e-4, 1e-9, , 1e-9, 1e-9, 1, 2\n", TF_ERR_CASE, 1, "wrong number of fields"},
+    {"rect, r, 0.01\n", TF_ERR_CASE, 1, "wrong number of fields: rect record has 2"},
+    {"rect, r, 0.01, -1\n", TF_ERR_CASE, 1, "rect 'r': b must be positive"},
+    {"rect, r, 0.01, 0.02, 0\n", TF_ERR_CASE, 1, "rect 'r': k must be positive"},
+    {"round, r, 0\n", TF_ERR_CASE, 1, "round 'r': d must be positive"},
+    {"tube, t, 0.02, 0\n", TF_ERR_CASE, 1, "tube 't': t must be positive"},
+    {"tube, t, 0.02, 0.0101\n", TF_ERR_CASE, 1, "tube 't': the wall t = 0.0101 is thicker than half the diameter"},
+    {"tube, t, 0.02\n", TF_ERR_CASE, 1, "wrong number of fields"},
+    {MINI "rect, s, 0.01, 0.01\n", TF_ERR_CASE, 6, "duplicate section 's' (first defined on line 2)"},
+    {"round, s, 0.01\n" MINI, TF_ERR_CASE, 3, "duplicate section 's' (first defined on line 1)"},
+    {MINI "tilt, A, 0\n", TF_ERR_CASE, 6, "tilt 'A': k must be positive"},
+    {MINI "tilt, A, 1, -1\n", TF_ERR_CASE, 6, "tilt 'A': k2 must be positive"},
+    {MINI "tilt, X, 1\n", TF_ERR_CASE, 6, "unknown joint 'X' in tilt"},
+    {MINI "tilt, A, 1\ntilt, A, 2\n", TF_ERR_CASE, 7, "second tilt record for joint 'A' (the first is on line 6)"},
+    {MINI "tilt, A\n", TF_ERR_CASE, 6, "wrong number of fields"},
     /* binary garbage */
     {"\x01\x02\xff\xfe,\x80\n", TF_ERR_CASE, 1, "unknown record '\\x01\\x02\\xff\\xfe'"},
 };
@@ -425,6 +449,100 @@ static void test_case_resolves_forward_references(void **state)
     tf_model_free(m);
 }
 
+/* Sections from dimensions against closed forms, and the rectangle's torsion
+ * constant against 30-digit sums of its series (mpmath, scripts/refs/oop_ref.py
+ * rect): J / (a c^3) for a / c = 1, 2, 10, and the thin-strip limit
+ * J -> (a c^3 / 3) (1 - 0.630247 c / a). */
+static void test_case_derives_sections_from_dimensions(void **state)
+{
+    (void)state;
+    tf_model *m = NULL;
+    tf_diag d;
+    const char *text = "material, m, 2.1e11, 7850\n"
+                       "rect, sq, 0.01, 0.01\n"
+                       "rect, flat, 0.0254, 0.00254, 0.9\n"
+                       "round, rd, 0.02\n"
+                       "tube, tb, 0.02, 0.002\n"
+                       "section, s, 1e-4, 1e-9, , 2e-9, 3e-9\n"
+                       "section, p, 1e-4, 1e-9, , 2e-9, 3e-9, 4e-9\n"
+                       "section, plain, 1e-4, 1e-9\n"
+                       "joint, A, 0, 0\njoint, B, 1, 0\n"
+                       "link, l, A, B, m, plain\n";
+    memset(&d, 0, sizeof d);
+    assert_int_equal(tf_case_read_string(text, &m, &d), TF_OK);
+    const tf_section *sq = &m->sec[0], *fl = &m->sec[1], *rd = &m->sec[2], *tb = &m->sec[3];
+    assert_true(sq->has_oop && fl->has_oop && rd->has_oop && tb->has_oop);
+    assert_true(m->sec[4].has_oop && m->sec[5].has_oop && !m->sec[6].has_oop);
+    assert_close(sq->A, 1e-4, 1e-15, 0);
+    assert_close(sq->I, 1e-8 / 12, 1e-15, 0);
+    assert_close(sq->Iy, 1e-8 / 12, 1e-15, 0);
+    assert_close(sq->J, 0.140577014955153707784876793923e-8, 1e-14, 0);
+    assert_close(sq->Ip, 2e-8 / 12, 1e-15, 0);
+    assert_false(sq->has_k);
+    /* h = 25.4 mm in the plane, b = 2.54 mm out of it: a / c = 10 */
+    assert_close(fl->I, 0.00254 * pow(0.0254, 3) / 12, 1e-15, 0);
+    assert_close(fl->Iy, 0.0254 * pow(0.00254, 3) / 12, 1e-15, 0);
+    assert_close(fl->J, 3.12325037457205398247568252454 * 0.0254 * pow(0.00254, 3) / 10.0, 1e-14, 0);
+    assert_true(fl->has_k && fl->k == 0.9);
+    assert_close(tf_section_rect_J(2.0, 1.0), 0.457363354239141504662435594246, 1e-14, 0);
+    assert_close(tf_section_rect_J(1.0, 2.0), 0.457363354239141504662435594246, 1e-14, 0);
+    assert_close(tf_section_rect_J(1000.0, 1.0), 1000.0 / 3.0 * (1.0 - 0.630248876283867 / 1000.0), 1e-9, 0);
+    assert_true(isnan(tf_section_rect_J(0.0, 1.0)));
+    assert_close(rd->A, TEST_PI * 1e-4, 1e-15, 0);
+    assert_close(rd->I, TEST_PI * 1.6e-7 / 64, 1e-15, 0);
+    assert_true(rd->Iy == rd->I && rd->J == 2 * rd->I && rd->Ip == 2 * rd->I);
+    assert_close(tb->A, TEST_PI / 4 * (4e-4 - 2.56e-4), 1e-14, 0);
+    assert_close(tb->I, TEST_PI / 64 * (1.6e-7 - 0.65536e-7), 1e-14, 0);
+    assert_true(tb->J == 2 * tb->I && tb->Ip == 2 * tb->I);
+    assert_close(m->sec[4].Ip, 1e-9 + 2e-9, 1e-15, 0); /* default I + Iy */
+    assert_true(m->sec[5].Ip == 4e-9);
+    assert_false(tf_model_has_oop(m)); /* the link uses `plain` */
+    tf_model_free(m);
+    m = NULL;
+    assert_int_equal(tf_case_read_string("material, m, 2.1e11, 7850, 8e10\nround, rd, 0.02\n"
+                                         "section, plain, 1e-4, 1e-9\n"
+                                         "joint, A, 0, 0\njoint, B, 1, 0\nlink, l, A, B, m, rd\n",
+                                         &m, &d), TF_OK);
+    assert_true(tf_model_has_oop(m)); /* `plain` is used by no link */
+    int assumed = 1;
+    assert_true(tf_model_torsion_G(m, 0, &assumed) == 8e10 && assumed == 0);
+    m->mat[0].has_G = 0;
+    assert_close(tf_model_torsion_G(m, 0, &assumed), 2.1e11 / 2.6, 1e-15, 0);
+    assert_int_equal(assumed, 1);
+    tf_model_free(m);
+}
+
+/* tilt: stiffnesses read (k2 defaults to k); a joint whose ends form a
+ * single rotation group warns, ground and slider joints and joints with
+ * several groups do not. */
+static void test_case_reads_tilt_and_warns_where_it_has_no_effect(void **state)
+{
+    (void)state;
+    tf_model *m = NULL;
+    tf_diag d;
+    const char *text = "material, m, 2.1e11, 7850\nrect, s, 0.01, 0.01\n"
+                       "joint, O, 0, 0\njoint, A, 1, 0\njoint, B, 2, 0\njoint, C, 2, 1\n"
+                       "ground, O\n"
+                       "link, a, O, A, m, s, pin, fixed\n"
+                       "link, b, A, B, m, s, fixed, pin\n"
+                       "link, c, B, C, m, s\n"
+                       "tilt, O, 100\n"     /* line 11: ground */
+                       "tilt, A, 200, 300\n" /* line 12: A's ends are welded: warning */
+                       "tilt, B, 400\n"     /* line 13: two pin ends */
+                       "tilt, C, 500\n";    /* line 14: a tip, one pin end: warning */
+    memset(&d, 0, sizeof d);
+    assert_int_equal(tf_case_read_string(text, &m, &d), TF_OK);
+    assert_true(m->joint[0].has_tilt && m->joint[0].tilt[0] == 100 && m->joint[0].tilt[1] == 100);
+    assert_true(m->joint[1].tilt[0] == 200 && m->joint[1].tilt[1] == 300 && m->joint[1].tilt_line == 12);
+    assert_int_equal(tf_model_tilt_groups(m, 1), 1);
+    assert_int_equal(tf_model_tilt_groups(m, 2), 2);
+    assert_int_equal(m->nwarn, 2);
+    assert_int_equal(m->warn_line[0], 12);
+    assert_non_null(strstr(m->warn[0], "tilt at joint 'A' has no effect"));
+    assert_int_equal(m->warn_line[1], 14);
+    tf_model_free(m);
+}
+
 static void test_case_collects_warnings_with_their_lines_in_order(void **state)
 {
     static const char text[] =
@@ -642,6 +760,8 @@ int main(void)
         cmocka_unit_test(test_case_keeps_geometry_and_angles_in_long_double),
         cmocka_unit_test(test_case_ignores_comments_blanks_spaces_and_reads_quoted_fields),
         cmocka_unit_test(test_case_resolves_forward_references),
+        cmocka_unit_test(test_case_derives_sections_from_dimensions),
+        cmocka_unit_test(test_case_reads_tilt_and_warns_where_it_has_no_effect),
         cmocka_unit_test(test_case_collects_warnings_with_their_lines_in_order),
         cmocka_unit_test(test_case_warns_nothing_for_effective_inertia_and_springs),
         cmocka_unit_test(test_case_rejects_nul_bytes),

@@ -39,6 +39,12 @@ typedef struct {
     double k;  /* shear coefficient (default 5/6), dimensionless         */
     int has_k;
     long line;
+    /* out-of-plane data (docs/out-of-plane.md); has_oop 0: none given */
+    int has_oop;
+    double Iy; /* second moment for bending out of the plane (about the
+                  link's in-plane normal), m^4                          */
+    double J;  /* torsion constant, m^4 (torsional stiffness G J)        */
+    double Ip; /* polar moment for the torsional inertia rho Ip, m^4     */
 } tf_section;
 
 typedef enum { TF_END_PIN = 0, TF_END_FIXED = 1 } tf_end_kind;
@@ -67,6 +73,10 @@ typedef struct {
     double load[3];    /* static working load: Fx, Fy (N, global axes) and a
                           moment M (N*m, CCW) on the joint's welded group   */
     long ground_line, slider_line, spring_line, load_line; /* lines of those records, 0 if none */
+    int has_tilt;      /* out of plane: each rotation group tied to the
+                          joint's rotations (or the frame's) by springs    */
+    double tilt[2];    /* tilt stiffness about global x and y, N*m/rad    */
+    long tilt_line;    /* line of the tilt record, 0 if none              */
 } tf_joint;
 
 typedef struct {
@@ -177,6 +187,30 @@ typedef struct {
  * a beam from ground to ground too).  A slider tip ends a chain but is not a
  * free tip (no branch). */
 tf_status tf_model_topology(const tf_model *m, tf_topology *t, tf_diag *d);
+
+/* Sections from dimensions (m): the torsion constant of a solid h x b
+ * rectangle by the exact series of Saint-Venant torsion, with a >= c the
+ * longer and shorter sides,
+ *   J = (a c^3 / 3) [1 - (192 / pi^5) (c / a) sum_{n odd} tanh(n pi a / (2 c)) / n^5],
+ * the sum taken as lambda(5) = (31/32) zeta(5) less the exponentially
+ * small remainders sum_{n odd} (1 - tanh(n pi a / (2 c))) / n^5 (to
+ * roundoff).  NaN unless h, b > 0. */
+double tf_section_rect_J(double h, double b);
+
+/* 1 when every section that a link uses has out-of-plane data (Iy, J,
+ * Ip), so that the out-of-plane problem can be built; 0 otherwise (also
+ * for a model with no links). */
+int tf_model_has_oop(const tf_model *m);
+
+/* Shear modulus for the torsion of link l, Pa: its material's G, or
+ * E / 2.6 (nu = 0.3) without one (*assumed = 1 then, else 0; assumed may
+ * be NULL). */
+double tf_model_torsion_G(const tf_model *m, size_t l, int *assumed);
+
+/* Out-of-plane rotation groups at joint j of a finalized model: each pin
+ * end is its own group, all the fixed ends together one (the drive end
+ * counts as fixed).  0 for a joint on no link. */
+size_t tf_model_tilt_groups(const tf_model *m, size_t j);
 
 /* Find by name; TF_NONE when absent. */
 size_t tf_model_find_joint(const tf_model *m, const char *name);
