@@ -13,6 +13,8 @@ void tf_dofmap_free(tf_dofmap *map)
     free(map->tcount);
     free(map->dir);
     free(map->kt);
+    free(map->erot);
+    free(map->srot);
     free(map);
 }
 
@@ -59,6 +61,59 @@ tf_status tf_dofmap_build(const tf_model *m, tf_dofmap **out)
     return TF_OK;
 }
 
+/* Out of plane, a joint holds its rotations and w when it is ground or a
+ * slider (or on no link). */
+static int oop_free(const tf_model *m, size_t j)
+{
+    return m->topo->active[j] && !m->joint[j].ground && !m->joint[j].slider;
+}
+
+tf_status tf_dofmap_build_oop(const tf_model *m, tf_dofmap **out)
+{
+    *out = NULL;
+    tf_dofmap *p = calloc(1, sizeof *p);
+    if (!p) return TF_ERR_NOMEM;
+    size_t nj = m->njoint ? m->njoint : 1, ne = m->nlink ? 2 * m->nlink : 1;
+    p->njoint = m->njoint;
+    p->plane = 1;
+    p->tfirst = malloc(nj * sizeof *p->tfirst);
+    p->tcount = calloc(nj, sizeof *p->tcount);
+    p->dir = calloc(2 * nj, sizeof *p->dir);
+    p->kt = calloc(2 * nj, sizeof *p->kt);
+    p->erot = malloc(ne * sizeof *p->erot);
+    p->srot = calloc(nj, sizeof *p->srot);
+    if (!p->tfirst || !p->tcount || !p->dir || !p->kt || !p->erot || !p->srot) {
+        tf_dofmap_free(p);
+        return TF_ERR_NOMEM;
+    }
+    size_t nt = 0, nw = 0;
+    for (size_t j = 0; j < m->njoint; j++) {
+        p->tfirst[j] = TF_NONE;
+        p->dir[2 * j] = 1.0;
+        if (!oop_free(m, j)) continue;
+        p->tfirst[j] = nt;
+        p->tcount[j] = 2;
+        nt += 2;
+        tf_rot *r = &p->srot[nw++];
+        r->kind = TF_ROT_WELDED;
+        r->joint = j;
+        r->inertia = m->joint[j].mass;
+        r->kt = 0.0;
+        r->nends = m->topo->jend_start[j + 1] - m->topo->jend_start[j];
+    }
+    /* the w of joint j is the number of free joints before it */
+    for (size_t l = 0; l < m->nlink; l++)
+        for (int e = 0; e < 2; e++) {
+            size_t j = m->link[l].joint[e];
+            p->erot[2 * l + (size_t)e] = p->tfirst[j] == TF_NONE ? TF_NONE : p->tfirst[j] / 2;
+        }
+    p->ntrans = nt;
+    p->nrot = nw;
+    p->n = nt + nw;
+    *out = p;
+    return TF_OK;
+}
+
 void tf_dofmap_end(const tf_dofmap *map, const tf_model *m, size_t l, int e, size_t idx[3],
                    double C[4])
 {
@@ -76,7 +131,7 @@ void tf_dofmap_end(const tf_dofmap *map, const tf_model *m, size_t l, int e, siz
             C[3] = 1.0;
         }
     }
-    size_t r = m->topo->end_rot[2 * l + (size_t)e];
+    size_t r = (map->erot ? map->erot : m->topo->end_rot)[2 * l + (size_t)e];
     idx[2] = r == TF_NONE ? TF_NONE : tf_dofmap_rot(map, r);
 }
 
@@ -90,5 +145,20 @@ tf_beam tf_model_beam(const tf_model *m, size_t l)
     b.mu = mt->rho * sc->A;
     b.kGA = mt->has_G ? (sc->has_k ? sc->k : TF_SHEAR_K_DEFAULT) * mt->G * sc->A : 0.0;
     b.rhoI = mt->has_G ? mt->rho * sc->I : 0.0;
+    return b;
+}
+
+tf_beam tf_model_beam_oop(const tf_model *m, size_t l, double *tscale)
+{
+    const tf_material *mt = &m->mat[m->link[l].mat];
+    const tf_section *sc = &m->sec[m->link[l].sec];
+    tf_beam b;
+    double G = tf_model_torsion_G(m, l, NULL), it = mt->rho * sc->Ip;
+    b.mu = mt->rho * sc->A;
+    b.EI = mt->E * sc->Iy;
+    b.EA = G * sc->J * b.mu / it;
+    b.kGA = mt->has_G ? (sc->has_k ? sc->k : TF_SHEAR_K_DEFAULT) * mt->G * sc->A : 0.0;
+    b.rhoI = mt->has_G ? mt->rho * sc->Iy : 0.0;
+    *tscale = it / b.mu;
     return b;
 }

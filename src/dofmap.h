@@ -14,7 +14,8 @@
  *      welded group, pinned end, drive-spring end), in m->topo->rot order.
  * Ground translations and clamped ends (end_rot == TF_NONE) are not
  * unknowns.  A method adds its own unknowns after these (TMM segment
- * boundaries, FEM interior nodes).
+ * boundaries, FEM interior nodes).  The out-of-plane problem has a map of
+ * the same layout (tf_dofmap_build_oop).
  */
 #ifndef TMFREQ_DOFMAP_H
 #define TMFREQ_DOFMAP_H
@@ -38,12 +39,30 @@ struct tf_dofmap {
     double *kt;           /* 2 njoint: support spring stiffness on the joint's
                              translation unknowns, N/m (a slider: kx cos^2 g +
                              ky sin^2 g on q; 0 without a spring)               */
+    /* The out-of-plane problem (tf_dofmap_build_oop; plane = 1) on the same
+     * layout: the "translation" unknowns are the joint's rotation pair
+     * (rx, ry) about global x and y, rad (two per active joint that is not
+     * ground or a slider: welded out of plane; ground and slider joints
+     * hold them), and the "rotation" unknowns are one transverse
+     * displacement w, m (along global z = x cross y), per such joint, in
+     * joint order: erot maps each link end to its w (2 nlink, TF_NONE where
+     * held), srot describes each w (joint, nends; inertia: the joint's
+     * lumped mass, kg; kt = 0).  In plane: plane = 0, erot and srot NULL
+     * (the model's m->topo->end_rot and rot). */
+    int plane;
+    size_t *erot;
+    tf_rot *srot;
 };
 
 /* Build the map of a model whose topology is derived (end_rot, rot, active
  * set).  On success *out is a new map (tf_dofmap_free).  TF_ERR_NOMEM. */
 tf_status tf_dofmap_build(const tf_model *m, tf_dofmap **out);
 void tf_dofmap_free(tf_dofmap *map); /* NULL is harmless */
+
+/* The map of the out-of-plane problem of a finalized model (see plane
+ * above; the joints' `tilt` records are not modelled by it).  On success
+ * *out is a new map (tf_dofmap_free).  TF_ERR_NOMEM. */
+tf_status tf_dofmap_build_oop(const tf_model *m, tf_dofmap **out);
 
 /* The unknowns of link l's end e (0 = A, 1 = B): idx[0], idx[1] its
  * translation unknowns (TF_NONE where absent), idx[2] its rotation unknown
@@ -54,6 +73,17 @@ void tf_dofmap_end(const tf_dofmap *map, const tf_model *m, size_t l, int e, siz
 
 /* Index of rotation entry r among the joint unknowns. */
 static inline size_t tf_dofmap_rot(const tf_dofmap *map, size_t r) { return map->ntrans + r; }
+
+/* Out-of-plane beam properties of link l in SI units, in the layout of
+ * beam.h with the torsion in the axial place: bending EI = E Iy, mu =
+ * rho A, and when the material gives G the Timoshenko terms k G A and
+ * rho Iy (as tf_model_beam); torsion with stiffness G J (G: the material's,
+ * else E / 2.6) and inertia rho Ip per length, carried as EA = G J mu /
+ * (rho Ip), so that tf_beam_field's axial wave number is that of torsion,
+ * omega sqrt(rho Ip / (G J)): its axial impedance times *tscale = rho Ip /
+ * mu is the torsional one (N*m/rad on the twist).  Needs the section's
+ * out-of-plane data (has_oop). */
+tf_beam tf_model_beam_oop(const tf_model *m, size_t l, double *tscale);
 
 /* Beam properties of link l in SI units (beam.h): EA, EI, rho A; and, when
  * its material gives a shear modulus G, the Timoshenko terms k G A (k from

@@ -51,6 +51,9 @@ typedef struct {
     tf_beam b;          /* scaled properties                                  */
     double L;           /* scaled length                                      */
     double c, s;        /* direction cosines of the link in this configuration */
+    double ax;          /* out of plane: the factor turning the axial impedance
+                           of b into the torsional one (tf_model_beam_oop); 1 in plane */
+    int oop;            /* the link of an out-of-plane workspace               */
     long idx[6];        /* dof of (A: t0, t1, rot; B: t0, t1, rot), -1 = none  */
     double C[2][6];     /* end translation maps: global (ux, uy) of end e = C[e] applied to its dofs t0,t1 (2x2 row-major in C[e][0..3]) */
     size_t nseg;        /* segments under the plan                            */
@@ -67,6 +70,11 @@ typedef struct {
 
 struct tf_tmm {
     const tf_model *m;
+    int plane;          /* 0: in plane; 1: out of plane (tf_tmm_alloc_oop)   */
+    tf_dofmap *omap;    /* out of plane: its map (owned); NULL in plane      */
+    const tf_rot *rot;  /* the rotation-role entries of the map: the model's
+                           rotation entries, or out of plane its w unknowns  */
+    size_t nrot;
     size_t nlink, ndof, ntrans;
     tmm_link *lk;
     const tf_dofmap *map; /* the joint unknowns (the model's)                 */
@@ -138,6 +146,7 @@ void tf_tmm_free(tf_tmm *w)
     free(w->svA); free(w->lke);
     free(w->sfix); free(w->srhs); free(w->sx); free(w->srot);
     free(w->segN); free(w->segS);
+    tf_dofmap_free(w->omap);
     free(w->emap); free(w->klink); free(w->lcond); free(w->lpsi); free(w->rotslot); free(w->lbase); free(w->rotpin);
     free(w);
 }
@@ -150,7 +159,7 @@ static tf_status plan_room(tf_tmm *w, size_t n);
 static tf_status alloc_arrays(tf_tmm *w)
 {
     const tf_model *m = w->m;
-    size_t nl = m->nlink, nj = m->njoint ? m->njoint : 1, nr = m->topo->nrot ? m->topo->nrot : 1;
+    size_t nl = m->nlink, nj = m->njoint ? m->njoint : 1, nr = w->nrot ? w->nrot : 1;
     size_t nt = w->ntrans ? w->ntrans : 1;
     w->lk = calloc(nl, sizeof *w->lk);
     w->jmass = calloc(nj, sizeof(double));
@@ -217,14 +226,17 @@ static void set_points(tf_tmm *w)
     const tf_dofmap *map = w->map;
     for (size_t j = 0; j < m->njoint; j++) {
         if (map->tfirst[j] == TF_NONE) continue;
-        w->jmass[j] = m->joint[j].mass / w->M0;
+        w->jmass[j] = w->plane ? 0.0 : m->joint[j].mass / w->M0; /* out of plane: on w */
         for (int d = 0; d < 2; d++) w->jk[2 * j + d] = map->kt[2 * j + d] * w->L0 / w->F0;
         if (w->jmass[j] != 0) w->has_mass = 1;
     }
-    for (size_t r = 0; r < m->topo->nrot; r++) {
-        w->rinertia[r] = m->topo->rot[r].inertia / (w->M0 * w->L0 * w->L0);
-        w->rkt[r] = m->topo->rot[r].kt / (w->F0 * w->L0);
-        w->rotpin[r] = m->topo->rot[r].nends == 1 && m->topo->rot[r].inertia == 0 && m->topo->rot[r].kt == 0;
+    /* out of plane the rotation-role unknowns are displacements w: their
+     * "inertia" a joint mass, scaled as the translations' */
+    double isc = w->plane ? w->M0 : w->M0 * w->L0 * w->L0;
+    for (size_t r = 0; r < w->nrot; r++) {
+        w->rinertia[r] = w->rot[r].inertia / isc;
+        w->rkt[r] = w->rot[r].kt / (w->F0 * w->L0);
+        w->rotpin[r] = w->rot[r].nends == 1 && w->rot[r].inertia == 0 && w->rot[r].kt == 0;
     }
 }
 
@@ -236,7 +248,10 @@ static void set_links(tf_tmm *w)
     double L0 = w->L0;
     for (size_t l = 0; l < m->nlink; l++) {
         tmm_link *k = &w->lk[l];
-        tf_beam b = tf_model_beam(m, l);
+        double ts = 1.0;
+        tf_beam b = w->plane ? tf_model_beam_oop(m, l, &ts) : tf_model_beam(m, l);
+        k->oop = w->plane;
+        k->ax = w->plane ? ts / (L0 * L0) : 1.0; /* rho Ip / mu, scaled */
         k->b.EA = b.EA / w->F0;
         k->b.EI = b.EI / (w->F0 * L0 * L0);
         k->b.mu = b.mu * L0 / w->M0;
@@ -257,24 +272,39 @@ static void set_links(tf_tmm *w)
     }
 }
 
-tf_status tf_tmm_alloc(const tf_model *m, tf_tmm **out, tf_diag *d)
+/* The workspace of one problem (plane 0: in plane, 1: out of plane). */
+static tf_status alloc_plane(const tf_model *m, int plane, tf_tmm **out, tf_diag *d)
 {
     *out = NULL;
     if (!m || m->nlink == 0) return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tmm: a model with no links");
     if (!m->topo || !m->topo->dofs)
         return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tmm: the model has no map of its unknowns");
+    if (plane && !tf_model_has_oop(m))
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tmm: a section without out-of-plane data");
     tf_tmm *w = calloc(1, sizeof *w);
     if (!w) return tf_diag_set(d, TF_ERR_NOMEM, 0, "tmm: out of memory");
     w->m = m;
     w->nlink = m->nlink;
+    w->plane = plane;
     w->map = m->topo->dofs;
+    w->rot = m->topo->rot;
+    w->nrot = m->topo->nrot;
+    if (plane) {
+        if (tf_dofmap_build_oop(m, &w->omap) != TF_OK) {
+            free(w);
+            return tf_diag_set(d, TF_ERR_NOMEM, 0, "tmm: out of memory");
+        }
+        w->map = w->omap;
+        w->rot = w->omap->srot;
+        w->nrot = w->omap->nrot;
+    }
     w->ntrans = w->map->ntrans;
-    w->ndof = w->ntrans + m->topo->nrot;
+    w->ndof = w->ntrans + w->nrot;
     tf_status st = alloc_arrays(w);
     if (st != TF_OK) {
         tf_tmm_free(w);
         return tf_diag_set(d, st, 0, "tmm: out of memory (workspace of %zu joint unknowns)",
-                           m->topo->dofs->n);
+                           w->map->n);
     }
     set_scales(w);
     set_points(w);
@@ -288,6 +318,10 @@ tf_status tf_tmm_alloc(const tf_model *m, tf_tmm **out, tf_diag *d)
     *out = w;
     return TF_OK;
 }
+
+tf_status tf_tmm_alloc(const tf_model *m, tf_tmm **out, tf_diag *d) { return alloc_plane(m, 0, out, d); }
+
+tf_status tf_tmm_alloc_oop(const tf_model *m, tf_tmm **out, tf_diag *d) { return alloc_plane(m, 1, out, d); }
 
 void tf_tmm_set_config(tf_tmm *w, const tf_config *c)
 {
@@ -658,6 +692,7 @@ tf_status tf_tmm_plan(tf_tmm *w, double omega_max)
 tf_status tf_tmm_set_preload(tf_tmm *w, const double *npoly)
 {
     int any = 0;
+    if (w->plane) return TF_ERR_INTERNAL;
     for (size_t l = 0; npoly && l < w->nlink; l++)
         for (int i = 0; i < 3; i++) {
             if (!isfinite(npoly[3 * l + i])) return TF_ERR_INTERNAL;
@@ -729,6 +764,24 @@ static int segment_impedance(const tf_beam *bm, const double *n, double om, doub
 }
 
 
+/* Out of plane: segment impedance S of the beam of tf_model_beam_oop
+ * (local (u, w, psi) = (twist phi, w_z, psi_z = dw_z/ds)) into the torsion
+ * and the local order (phi, psi_z, w_z) at each end: the axial entries
+ * times ax (the torsional impedance), slots 1, 2 and 4, 5 swapped (a
+ * symmetric permutation).  The pair (phi, psi_z) then comes from the
+ * joint's rotation pair as (u, w) from its translations in plane, and w_z
+ * is the single unknown as the rotation is in plane (end_map_joint), so
+ * the assembly and the condensation run unchanged. */
+static void oop_local(double S[6][6], double ax)
+{
+    static const int p[6] = { 0, 2, 1, 3, 5, 4 };
+    double T[6][6];
+    S[0][0] *= ax; S[0][3] *= ax; S[3][0] *= ax; S[3][3] *= ax;
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) T[i][j] = S[p[i]][p[j]];
+    memcpy(S, T, sizeof T);
+}
+
 static void end_map_joint(const tmm_link *k, int e, endmap *em)
 {
     const double *C = k->C[e];
@@ -739,6 +792,10 @@ static void end_map_joint(const tmm_link *k, int e, endmap *em)
     em->B[0][1] = k->c * C[1] + k->s * C[3];
     em->B[1][0] = -k->s * C[0] + k->c * C[2];
     em->B[1][1] = -k->s * C[1] + k->c * C[3];
+    if (k->oop) { /* (phi, psi_z) = (e_l . r, -e_n . r) of the rotation pair r (oop_local) */
+        em->B[1][0] = k->s * C[0] - k->c * C[2];
+        em->B[1][1] = k->s * C[1] - k->c * C[3];
+    }
     em->B[2][2] = 1.0;
 }
 
@@ -883,7 +940,7 @@ static size_t m2neg(m2 x, double det)
 static void axial_split(const tmm_link *k, double om, double S[6][6], double *ke, double *r)
 {
     *ke = -S[0][3];
-    *r = -(k->b.mu * k->b.EA * om * om) / (*ke + S[0][0]);
+    *r = -(k->b.mu * k->b.EA * k->ax * k->ax * om * om) / (*ke + S[0][0]);
 }
 
 enum { LC_NONE = 0, LC_AXIAL = 1, LC_FULL = 2 }; /* what condense_interior did */
@@ -1120,7 +1177,9 @@ TMM_INLINE int link_impedances(tf_tmm *w, size_t l, double om, int fresh, double
     if (!k->pseg) {
         *S = S0;
         *sst = 0;
-        return segment_impedance(&k->b, NULL, om, h, S0[0]);
+        int ok = segment_impedance(&k->b, NULL, om, h, S0[0]);
+        if (k->oop) oop_local(S0[0], k->ax);
+        return ok;
     }
     double (*P)[6][6] = w->segS + k->soff;
     size_t ns = k->pre[1] == 0 && k->pre[2] == 0 ? 1 : k->nseg;
@@ -1167,7 +1226,7 @@ TMM_INLINE tf_status condense_link(tf_tmm *w, size_t l, double om, pivacc *acc, 
     /* pinned-pinned: its transverse block without cancellation, where the
      * stiffness scales are far apart (see TF_TMM_SPREAD; the closed form
      * is the unloaded member's) */
-    if (!w->tident && w->lpsi[l][0] && w->lpsi[l][1] && k->b.kGA == 0 && k->b.rhoI == 0 && !k->pseg) {
+    if (!w->tident && !k->oop && w->lpsi[l][0] && w->lpsi[l][1] && k->b.kGA == 0 && k->b.rhoI == 0 && !k->pseg) {
         double daa, dab;
         pinned_member(&k->b, om, k->L, &daa, &dab);
         w->klink[l][1][1] = w->klink[l][4][4] = daa;
@@ -1181,7 +1240,7 @@ TMM_INLINE tf_status condense_link(tf_tmm *w, size_t l, double om, pivacc *acc, 
  * that were not condensed (lbase).  Returns the system's size. */
 static size_t number_unknowns(tf_tmm *w)
 {
-    size_t n = w->ntrans, nrot = w->m->topo->nrot;
+    size_t n = w->ntrans, nrot = w->nrot;
     for (size_t r = 0; r < nrot; r++) w->rotslot[r] = -2; /* -2: not seen yet */
     for (size_t l = 0; l < w->nlink; l++)
         for (int e = 0; e < 2; e++) {
@@ -1313,7 +1372,7 @@ static void to_basis(tf_tmm *w, double om2, double *K, size_t n)
  * sum ke h_l h_l^T (h_l = T^T g_l), in the basis T. */
 static void add_points(tf_tmm *w, double om2, double *K, size_t n)
 {
-    for (size_t r = 0; r < w->m->topo->nrot; r++) {
+    for (size_t r = 0; r < w->nrot; r++) {
         if (w->rotslot[r] < 0) continue;
         size_t a = (size_t)w->rotslot[r];
         K[a + a * n] += w->rkt[r] - om2 * w->rinertia[r];
@@ -1595,7 +1654,7 @@ static tf_status mode_expand(tf_tmm *w, double om, const double *v, const tmm_tr
 tf_status tf_tmm_mode(tf_tmm *w, double omega)
 {
     double om = omega * w->t0;
-    if (!(om > 0) || om > w->plan_max * (1 + 1e-12)) return TF_ERR_INTERNAL;
+    if (w->plane || !(om > 0) || om > w->plan_max * (1 + 1e-12)) return TF_ERR_INTERNAL;
     basis_fresh(w);
     tf_status st = mode_buffers(w);
     if (st != TF_OK) return st;
@@ -1953,6 +2012,7 @@ tf_status tf_tmm_static_n(tf_tmm *w, const tf_config *c, size_t nzero, const tf_
                           tf_static_result *const *out, size_t nq, tf_diag *d)
 {
     tf_status st = TF_OK;
+    if (w->plane) return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tmm: the static solution is in plane only");
     for (size_t i = 0; st == TF_OK && i < nq; i++) st = static_check(w, q[i], out[i], d);
     if (st != TF_OK) return st;
     tf_tmm_set_config(w, c);

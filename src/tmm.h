@@ -76,6 +76,23 @@ typedef struct tf_tmm tf_tmm;
 tf_status tf_tmm_alloc(const tf_model *m, tf_tmm **out, tf_diag *d);
 void tf_tmm_free(tf_tmm *w); /* NULL is harmless */
 
+/* The same for the out-of-plane problem of m (docs/out-of-plane.md; every
+ * section a link uses has out-of-plane data, else TF_ERR_INTERNAL): on the
+ * map of tf_dofmap_build_oop (rotation pairs in the place of the
+ * translations, w in the place of the rotations), each link's segments
+ * with the beam of tf_model_beam_oop (bending E Iy, Euler-Bernoulli or
+ * Timoshenko as in plane; torsion G J, rho Ip in the axial place), each
+ * segment's impedance in the local order (twist, slope psi_z, w_z),
+ * psi_z = dw_z/ds = -e_n . r, so that the end maps, the condensation, the
+ * stiff/soft basis (twist in the place of elongation) and the factored
+ * count are those of the in-plane problem; joint masses act on w.  The
+ * Wittrick-Williams J0 is that of the segments' torsion (k h = n pi,
+ * k = omega sqrt(rho Ip / (G J))) and bending.  Joints are welded out of
+ * plane (tilt not modelled); ground and slider joints hold w and both
+ * rotations.  Frequency evaluations only: tf_tmm_set_preload,
+ * tf_tmm_mode and tf_tmm_static return TF_ERR_INTERNAL. */
+tf_status tf_tmm_alloc_oop(const tf_model *m, tf_tmm **out, tf_diag *d);
+
 /* Use configuration c (link directions); copies what it needs. */
 void tf_tmm_set_config(tf_tmm *w, const tf_config *c);
 

@@ -1,0 +1,160 @@
+/* The out-of-plane transfer matrix problem (tf_tmm_alloc_oop) with the
+ * certified root search: closed forms of single members (cantilever and
+ * clamped-clamped bending with E Iy, torsion with G J, rho Ip, interleaved),
+ * and an L-shaped welded grillage (the bending of one arm is the torsion of
+ * the other) against an independent 30-digit computation
+ * (scripts/refs/oop_ref.py lgrid). */
+#include "testutil.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "roots.h"
+#include "tmfreq/case.h"
+#include "tmfreq/config.h"
+#include "tmm.h"
+
+#define TPI 3.14159265358979323846
+
+static tf_model *read_case(const char *text)
+{
+    tf_model *m = NULL;
+    tf_diag d;
+    if (tf_case_read_string(text, &m, &d) != TF_OK) fail_msg("case: line %ld: %s", d.line, d.msg);
+    return m;
+}
+
+static tf_status plan_cb(void *ctx, double om) { return tf_tmm_plan(ctx, om); }
+static tf_status eval_cb(void *ctx, double om, size_t *c, int *s, double *l) { return tf_tmm_eval(ctx, om, c, s, l); }
+
+/* The n lowest out-of-plane frequencies (Hz) of m at its reference
+ * configuration, to relative tolerance 1e-13. */
+static void oop_freqs(const tf_model *m, size_t n, double *f)
+{
+    tf_tmm *w = NULL;
+    tf_diag d;
+    if (tf_tmm_alloc_oop(m, &w, &d) != TF_OK) fail_msg("tmm: %s", d.msg);
+    tf_config *c = tf_config_alloc(m);
+    assert_non_null(c);
+    tf_config_reference(m, c);
+    tf_tmm_set_config(w, c);
+    tf_freqfun fn = { w, plan_cb, eval_cb };
+    tf_roots_opts o;
+    memset(&o, 0, sizeof o);
+    o.nmodes = n;
+    o.tol = 1e-13;
+    size_t nf = 0;
+    double *om = malloc(n * sizeof *om);
+    assert_non_null(om);
+    if (tf_roots_find(&fn, &o, om, n, &nf, NULL, &d) != TF_OK) fail_msg("roots: %s", d.msg);
+    assert_int_equal(nf, n);
+    for (size_t i = 0; i < n; i++) f[i] = om[i] / (2 * TPI);
+    free(om);
+    tf_config_free(c);
+    tf_tmm_free(w);
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Member data: E, rho (no G: torsion with G = E / 2.6), A, I, Iy, J, Ip. */
+#define E_ 2.06e11
+#define RHO_ 7800.0
+#define A_ 2.0e-4
+#define IY_ 3.1e-9
+#define J_ 4.4e-9
+#define IP_ 9.7e-9
+#define L_ 0.7
+#define MEMBER(ends)                                                                               \
+    "material, steel, 2.06e11, 7800\n"                                                             \
+    "section, s, 2.0e-4, 1.7e-9, , 3.1e-9, 4.4e-9, 9.7e-9\n"                                       \
+    "joint, A, 0.1, 0.2\n"                                                                         \
+    "joint, B, 0.706217782649107, 0.55\n" /* L = 0.7 at 30 deg */                                  \
+    ends "link, l, A, B, steel, s\n"
+
+/* beta L roots of 1 + cos cosh = 0 and 1 - cos cosh = 0 */
+static const double cant[6] = { 1.8751040687119611, 4.6940911329741746, 7.8547574382376126,
+                                10.995540734875467, 14.137168391046470, 17.278759532088236 };
+static const double clamp[6] = { 4.7300407448627040, 7.8532046240958376, 10.995607838001671,
+                                 14.137165491257464, 17.278759657399481, 20.420352245626061 };
+
+/* Bending (from the beta L roots) and torsion (n-th root k L = t(n))
+ * frequencies of the member, the lowest nf of both sorted into f. */
+static void member_ref(const double lam[6], double t0, double dt, size_t nf, double *f)
+{
+    double all[12];
+    double cb = sqrt(E_ * IY_ / (RHO_ * A_)) / (2 * TPI * L_ * L_);
+    double ct = sqrt(E_ / 2.6 * J_ / (RHO_ * IP_)) / (2 * TPI * L_);
+    for (int i = 0; i < 6; i++) {
+        all[i] = lam[i] * lam[i] * cb;
+        all[6 + i] = (t0 + dt * i) * ct;
+    }
+    qsort(all, 12, sizeof all[0], cmp_double);
+    memcpy(f, all, nf * sizeof *f);
+}
+
+/* A link on a ground joint, free at the other end: out of the plane it is a
+ * cantilever (the ground holds w and both rotations whatever the end kind
+ * in the plane), its bending with E Iy interleaved with its torsion
+ * f = (2n - 1)/(4 L) sqrt(G J / (rho Ip)). */
+static void test_oop_cantilever_bending_and_torsion(void **state)
+{
+    (void)state;
+    tf_model *m = read_case(MEMBER("ground, A\n"));
+    double f[7], ref[7];
+    oop_freqs(m, 7, f);
+    member_ref(cant, TPI / 2, TPI, 7, ref);
+    for (int i = 0; i < 7; i++) assert_close(f[i], ref[i], 1e-11, 0);
+    tf_model_free(m);
+}
+
+/* Pinned to ground at both ends (in the plane a pinned-pinned link): out of
+ * the plane clamped-clamped, bending 4.7300^2 ..., torsion f = n/(2L) c_t. */
+static void test_oop_link_pinned_at_both_ends_is_clamped_clamped(void **state)
+{
+    (void)state;
+    tf_model *m = read_case(MEMBER("ground, A, B\n"));
+    double f[7], ref[7];
+    oop_freqs(m, 7, f);
+    member_ref(clamp, TPI, TPI, 7, ref);
+    for (int i = 0; i < 7; i++) assert_close(f[i], ref[i], 1e-11, 0);
+    tf_model_free(m);
+}
+
+/* The L-shaped grillage of scripts/refs/oop_ref.py (lgrid): two 10 x 10 mm
+ * steel arms at 90 degrees welded at a corner with a 0.1 kg mass, each
+ * clamped at its ground end; the corner's bending of one arm twists the
+ * other, and the corner mass acts on w only.  30-digit roots of the
+ * corner's exact 3 x 3 dynamic stiffness (oop_ref.py lgrid). */
+static void test_oop_l_grillage_against_an_independent_reference(void **state)
+{
+    (void)state;
+    static const double ref[6] = { 119.19061695515171219, 468.47394159727635286, 992.68090946750857566,
+                                   1387.8378059354859388, 2781.9647896627826943, 3016.0183275478420123 };
+    tf_model *m = read_case("material, steel, 2.06e11, 7800\n"
+                            "rect, bar, 0.01, 0.01\n"
+                            "joint, C, 0, 0, 0.1\n"
+                            "joint, Ga, 0.3, 0\n"
+                            "joint, Gb, 0, 0.2\n"
+                            "ground, Ga, Gb\n"
+                            "link, a, C, Ga, steel, bar, fixed, pin\n"
+                            "link, b, C, Gb, steel, bar, fixed, pin\n");
+    double f[6];
+    oop_freqs(m, 6, f);
+    for (int i = 0; i < 6; i++) assert_close(f[i], ref[i], 1e-11, 0);
+    tf_model_free(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_oop_cantilever_bending_and_torsion),
+        cmocka_unit_test(test_oop_link_pinned_at_both_ends_is_clamped_clamped),
+        cmocka_unit_test(test_oop_l_grillage_against_an_independent_reference),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
