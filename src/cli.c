@@ -21,6 +21,8 @@
 #include "tmfreq/solver.h"
 #include "tmfreq/sweep.h"
 
+#include "oop.h"
+
 #define EXIT_USAGE 1
 #define EXIT_CASE 2
 #define EXIT_NUMERIC 3
@@ -55,7 +57,10 @@ typedef struct {
     int reachable;                        /* --reachable (sweep, compare, critical) */
     size_t harmonics;
     size_t threads;        /* 0: all (OpenMP default)                     */
+    int plane;             /* --plane: 0 not given, else PLANE_IN | PLANE_OUT */
 } opts;
+
+enum { PLANE_IN = 1, PLANE_OUT = 2 };
 
 static int exit_of(tf_status st)
 {
@@ -108,6 +113,9 @@ static const char *help_text =
     "                   (a full turn, or limit to limit) in steps of at most --step\n"
     "  --threads N      sweep/compare: threads (default: all cores); the output\n"
     "                   does not depend on it\n"
+    "  --plane P        freq: in, out (out-of-plane modes) or both; default both\n"
+    "                   when every section has out-of-plane data, else in;\n"
+    "                   with out-of-plane modes freq prints mode,freq_hz,plane\n"
     "  --version        print the version\n"
     "\n"
     "exit status: 0 ok, 1 usage error, 2 bad case (FILE:LINE: message),\n"
@@ -718,8 +726,14 @@ static tf_status freq_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
     return TF_OK;
 }
 
+static int cmd_freq_planes(const opts *o, const tf_model *m, int plane);
+static int freq_plane(const opts *o, const tf_model *m);
+
 static int cmd_freq(const opts *o, const tf_model *m)
 {
+    int plane = freq_plane(o, m);
+    if (plane < 0) return EXIT_USAGE;
+    if (plane & PLANE_OUT) return cmd_freq_planes(o, m, plane);
     notes nt = { o, m, 0, 0, 0, 0, 0 };
     tf_sweep *sw = NULL;
     int rc = open_sweep(o, m, 0, &sw);
@@ -731,6 +745,161 @@ static int cmd_freq(const opts *o, const tf_model *m)
         rc = run_sweep(sw, line, NULL, freq_row, &nt);
     }
     tf_sweep_free(sw);
+    return rc;
+}
+
+/* ---- freq in and out of the plane (docs/out-of-plane.md) ---------------------------- */
+/* A section that a link uses and has out-of-plane data (some), else one
+ * that has none (the first of either); NULL for none. */
+static const tf_section *oop_section(const tf_model *m, int some)
+{
+    for (size_t l = 0; l < m->nlink; l++) {
+        const tf_section *sc = &m->sec[m->link[l].sec];
+        if (!sc->has_oop == !some) return sc;
+    }
+    return NULL;
+}
+
+/* A preload (speed, gravity, loads) is in force: the out-of-plane problem
+ * does not carry it yet. */
+static int preloaded(const opts *o, const tf_model *m)
+{
+    if (chosen_rpm(o, m) > 0 || m->has_gravity) return 1;
+    for (size_t j = 0; j < m->njoint; j++)
+        if (m->joint[j].has_load) return 1;
+    return 0;
+}
+
+/* The planes freq computes: --plane, else both when every section that a
+ * link uses has out-of-plane data (in plane only, with a note, under a
+ * preload or with --method fem), else in plane, with a note when some of
+ * them have the data (none: nothing said, the output of the in-plane tool).
+ * -1 after a usage error. */
+static int freq_plane(const opts *o, const tf_model *m)
+{
+    const tf_section *with = oop_section(m, 1), *without = oop_section(m, 0);
+    if (o->plane & PLANE_OUT) {
+        if (without) {
+            fprintf(stderr, "%s: --plane %s needs the out-of-plane data (Iy, J) of every section a link uses: "
+                    "section '%s' (line %ld) has none\n", prog, o->plane & PLANE_IN ? "both" : "out",
+                    without->name, without->line);
+            return -1;
+        }
+        if (preloaded(o, m)) {
+            fprintf(stderr, "%s: --plane %s: the out-of-plane problem does not carry the preload of a speed, "
+                    "gravity or loads\n", prog, o->plane & PLANE_IN ? "both" : "out");
+            return -1;
+        }
+        return o->plane;
+    }
+    if (o->plane || !with) return PLANE_IN;
+    if (without)
+        fprintf(stderr, "%s: note: out-of-plane modes not computed: section '%s' has no out-of-plane data\n",
+                o->shown, without->name);
+    else if (o->method == TF_METHOD_FEM)
+        fprintf(stderr, "%s: note: out-of-plane modes not computed: the finite element model is in plane only\n",
+                o->shown);
+    else if (preloaded(o, m))
+        fprintf(stderr, "%s: note: out-of-plane modes not computed: the out-of-plane problem does not carry "
+                "the preload\n", o->shown);
+    else
+        return PLANE_IN | PLANE_OUT;
+    return PLANE_IN;
+}
+
+/* The in-plane rows of freq collected (one angle). */
+typedef struct {
+    notes nt;                   /* first: run_sweep passes &nt as the context */
+    double *hz;
+    size_t n, cap;
+} freq_collect;
+
+static tf_status freq_collect_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
+{
+    freq_collect *c = ctx;
+    note_row(&c->nt, r);
+    if (r->n > c->cap) return tf_diag_set(d, TF_ERR_NOMEM, 0, "too many frequencies");
+    memcpy(c->hz, r->freq_hz, r->n * sizeof *c->hz);
+    c->n = r->n;
+    return TF_OK;
+}
+
+/* Each material without G, once: torsion uses G = E / 2.6. */
+static void note_torsion_g(const opts *o, const tf_model *m)
+{
+    for (size_t i = 0; i < m->nmat; i++) {
+        int used = 0;
+        for (size_t l = 0; l < m->nlink; l++) used |= m->link[l].mat == i;
+        if (used && !m->mat[i].has_G)
+            fprintf(stderr, "%s: note: material '%s' gives no G: its torsion uses G = E/2.6 (nu = 0.3)\n",
+                    o->shown, m->mat[i].name);
+    }
+}
+
+static int place(const opts *o, const tf_model *m, tf_kin *kin, tf_config *cfg, notes *nt);
+
+/* The out-of-plane frequencies at the chosen configuration into out. */
+static int freq_out(const opts *o, const tf_model *m, notes *nt, double *out, size_t cap, size_t *n)
+{
+    tf_diag d = { 0, "" };
+    tf_kin *kin = NULL;
+    tf_config *cfg = NULL;
+    tf_status st = tf_kin_alloc(m, &kin, &d);
+    if (st == TF_OK && !(cfg = tf_config_alloc(m))) st = tf_diag_set(&d, TF_ERR_NOMEM, 0, "out of memory");
+    int rc = st != TF_OK ? report(o, st, &d, 0, "set-up") : place(o, m, kin, cfg, nt);
+    if (!rc) {
+        tf_solver_opts so = solver_opts(o, m);
+        size_t nz = 0;
+        note_torsion_g(o, m);
+        st = tf_oop_freqs(m, cfg, so.nmodes, so.fmax_hz, o->tol, out, cap, n, &nz, &d);
+        if (st != TF_OK) rc = report(o, st, &d, 0, "out of plane");
+        else if (nz)
+            fprintf(stderr, "%s: note: %zu out-of-plane zero-frequency modes (free motion out of the plane) "
+                    "not listed\n", o->shown, nz);
+    }
+    tf_config_free(cfg);
+    tf_kin_free(kin);
+    return rc;
+}
+
+/* freq with out-of-plane modes: the lowest modes of the planes asked, or
+ * every one below --fmax, as mode,freq_hz,plane. */
+static int cmd_freq_planes(const opts *o, const tf_model *m, int plane)
+{
+    freq_collect c = { { o, m, 0, 0, 0, 0, 0 }, NULL, 0, MAX_FREQ };
+    double *hout = NULL;
+    size_t nout = 0, want = solver_opts(o, m).nmodes;
+    int rc = 0;
+    c.hz = malloc(MAX_FREQ * sizeof *c.hz);
+    hout = malloc(MAX_FREQ * sizeof *hout);
+    if (!c.hz || !hout) rc = report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
+    if (!rc && plane & PLANE_IN) {
+        tf_sweep *sw = NULL;
+        rc = open_sweep(o, m, 0, &sw);
+        if (!rc) {
+            long double a;
+            long line;
+            warn_angle_ignored(o, m);
+            tf_sweep_set_at(sw, chosen_angle(o, m, &a, &line));
+            rc = run_sweep(sw, line, NULL, freq_collect_row, &c.nt);
+        }
+        tf_sweep_free(sw);
+    }
+    if (!rc) rc = freq_out(o, m, &c.nt, hout, MAX_FREQ, &nout);
+    if (!rc) {
+        size_t i = 0, k = 0, mode = 0;
+        printf("mode,freq_hz,plane\n");
+        while ((i < c.n || k < nout) && (o->has_fmax || mode < want)) {
+            int in = k >= nout || (i < c.n && c.hz[i] <= hout[k]);
+            printf("%zu,", ++mode);
+            print_num(in ? c.hz[i++] : hout[k++]);
+            printf(",%s\n", in ? "in" : "out");
+        }
+        if (mode == 0 && o->has_fmax)
+            fprintf(stderr, "%s: note: no frequency below %.10g Hz\n", o->shown, o->fmax);
+    }
+    free(c.hz);
+    free(hout);
     return rc;
 }
 
@@ -1231,7 +1400,8 @@ static int cmd_critical(const opts *o, const tf_model *m)
 
 /* ---- options -------------------------------------------------------------- */
 enum { OPT_ANGLE = 256, OPT_FROM, OPT_TO, OPT_STEP, OPT_MODES, OPT_FMAX, OPT_METHOD,
-       OPT_ELEMENTS, OPT_TOL, OPT_MODE, OPT_RPM, OPT_HARMONICS, OPT_THREADS, OPT_FROZEN, OPT_REACHABLE, OPT_HELP, OPT_VERSION };
+       OPT_ELEMENTS, OPT_TOL, OPT_MODE, OPT_RPM, OPT_HARMONICS, OPT_THREADS, OPT_FROZEN, OPT_REACHABLE, OPT_HELP, OPT_VERSION,
+       OPT_PLANE };
 
 static const struct option longopts[] = {
     { "angle", required_argument, NULL, OPT_ANGLE },
@@ -1249,6 +1419,7 @@ static const struct option longopts[] = {
     { "frozen", no_argument, NULL, OPT_FROZEN },
     { "reachable", no_argument, NULL, OPT_REACHABLE },
     { "threads", required_argument, NULL, OPT_THREADS },
+    { "plane", required_argument, NULL, OPT_PLANE },
     { "help", no_argument, NULL, OPT_HELP },
     { "version", no_argument, NULL, OPT_VERSION },
     { NULL, 0, NULL, 0 },
@@ -1341,6 +1512,12 @@ static int set_option(opts *o, int c, const char *a)
         if (!parse_size(a, &o->threads) || o->threads > 1024)
             return usage_error("--threads needs a positive integer, not '%s'", a);
         break;
+    case OPT_PLANE:
+        if (strcmp(a, "in") == 0) o->plane = PLANE_IN;
+        else if (strcmp(a, "out") == 0) o->plane = PLANE_OUT;
+        else if (strcmp(a, "both") == 0) o->plane = PLANE_IN | PLANE_OUT;
+        else return usage_error("--plane is in, out or both, not '%s'", a);
+        break;
     }
     return 0;
 }
@@ -1366,7 +1543,7 @@ static int parse_opts(int argc, char **argv, opts *o, int *done)
         case ':':
             return usage_error("option '%s' needs an argument", argv[optind - 1]);
         default: {
-            if (c < OPT_ANGLE || c > OPT_REACHABLE)
+            if ((c < OPT_ANGLE || c > OPT_REACHABLE) && c != OPT_PLANE)
                 return usage_error("unknown option '%s'", argv[optind - 1]);
             int rc = set_option(o, c, optarg);
             if (rc) return rc;
@@ -1398,6 +1575,11 @@ static int check_command(opts *o, int npos, char **pos)
         return usage_error("critical takes a speed range --rpm FROM:TO, not one speed");
     if (strcmp(o->cmd, "buckling") == 0 && o->has_speed)
         return usage_error("buckling finds the speed itself: no --rpm");
+    if (o->plane & PLANE_OUT && strcmp(o->cmd, "freq") != 0)
+        return usage_error("--plane %s: only freq computes out-of-plane modes", o->plane & PLANE_IN ? "both" : "out");
+    if (o->plane & PLANE_OUT && o->method == TF_METHOD_FEM)
+        return usage_error("--plane %s: the finite element model is in plane only",
+                           o->plane & PLANE_IN ? "both" : "out");
     return 0;
 }
 

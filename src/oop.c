@@ -1,0 +1,61 @@
+/* tmfreq: out-of-plane frequencies of one configuration (oop.h). */
+#include "oop.h"
+
+#include <stdlib.h>
+
+#include "const.h"
+#include "roots.h"
+#include "tmm.h"
+
+static size_t find(size_t *p, size_t i)
+{
+    while (p[i] != i) i = p[i] = p[p[i]];
+    return i;
+}
+
+size_t tf_oop_zero_modes(const tf_model *m)
+{
+    size_t nj = m->njoint, nz = 0;
+    size_t *p = malloc((nj ? nj : 1) * sizeof *p);
+    unsigned char *held = calloc(nj ? nj : 1, 1), *used = calloc(nj ? nj : 1, 1);
+    if (!p || !held || !used) {
+        free(p); free(held); free(used);
+        return 0;
+    }
+    for (size_t j = 0; j < nj; j++) p[j] = j;
+    for (size_t l = 0; l < m->nlink; l++) p[find(p, m->link[l].joint[0])] = find(p, m->link[l].joint[1]);
+    for (size_t l = 0; l < m->nlink; l++)
+        for (int e = 0; e < 2; e++) {
+            size_t j = m->link[l].joint[e], r = find(p, j);
+            used[r] = 1;
+            if (m->joint[j].ground || m->joint[j].slider) held[r] = 1;
+        }
+    for (size_t j = 0; j < nj; j++)
+        if (used[j] && p[j] == j && !held[j]) nz += 3;
+    free(p); free(held); free(used);
+    return nz;
+}
+
+static tf_status plan_cb(void *ctx, double om) { return tf_tmm_plan(ctx, om); }
+static tf_status eval_cb(void *ctx, double om, size_t *c, int *s, double *l) { return tf_tmm_eval(ctx, om, c, s, l); }
+
+tf_status tf_oop_freqs(const tf_model *m, const tf_config *c, size_t nmodes, double fmax_hz, double tol,
+                       double *hz, size_t cap, size_t *n, size_t *nzero, tf_diag *d)
+{
+    tf_tmm *w = NULL;
+    *n = 0;
+    *nzero = tf_oop_zero_modes(m);
+    tf_status st = tf_tmm_alloc_oop(m, &w, d);
+    if (st != TF_OK) return st;
+    tf_tmm_set_config(w, c);
+    tf_freqfun f = { w, plan_cb, eval_cb };
+    tf_roots_opts o = { 0 };
+    o.nmodes = fmax_hz > 0 ? 0 : nmodes;
+    o.omega_max = fmax_hz > 0 ? 2 * TF_PI * fmax_hz : 0.0;
+    o.tol = tol;
+    o.nzero = *nzero;
+    st = tf_roots_find(&f, &o, hz, cap, n, NULL, d);
+    for (size_t i = 0; st == TF_OK && i < *n; i++) hz[i] /= 2 * TF_PI;
+    tf_tmm_free(w);
+    return st;
+}

@@ -1,0 +1,74 @@
+#!/bin/sh
+# Out-of-plane modes (docs/out-of-plane.md): freq --plane in|out|both, the
+# plane column, the notes, and the numbers against closed forms and the
+# 30-digit reference of scripts/refs/oop_ref.py (lgrid).
+. "$(dirname "$0")/lib.sh"
+# the L-shaped welded grillage of tests/test_oop.c
+cat > "$tmpd/L.csv" <<'CASE'
+material, steel, 2.06e11, 7800
+rect, bar, 0.01, 0.01
+joint, C, 0, 0, 0.1
+joint, Ga, 0.3, 0
+joint, Gb, 0, 0.2
+ground, Ga, Gb
+link, a, C, Ga, steel, bar, fixed, pin
+link, b, C, Gb, steel, bar, fixed, pin
+CASE
+run "$TMFREQ" freq "$tmpd/L.csv"
+if [ "$rc" -eq 0 ] && [ "$(head -n 1 "$out")" = "mode,freq_hz,plane" ] && [ "$(wc -l < "$out")" -eq 7 ]; then
+    ok "freq: both planes by default when every section has the data"
+else bad "freq both" "rc $rc, $(o) $(e)"; fi
+f1=$(awk -F, 'NR == 2 && $3 == "out" { print $2 }' "$out")
+if close "$f1" 119.19061695515171219 1e-10; then ok "L grillage: first mode out of plane, $f1 Hz (reference 119.190616955)"
+else bad "L grillage f1" "$(o)"; fi
+if [ "$(grep -c 'G = E/2.6' "$err")" -eq 1 ]; then ok "a material without G: one note on torsion"
+else bad "G note" "$(e)"; fi
+awk -F, 'NR > 1 && $3 == "in" { print $2 }' "$out" > "$tmpd/in_both"
+run "$TMFREQ" freq "$tmpd/L.csv" --plane in --modes 3
+if [ "$(head -n 1 "$out")" = "mode,freq_hz" ] && [ ! -s "$err" ] &&
+   awk -F, 'NR > 1 { print $2 }' "$out" | cmp -s - "$tmpd/in_both"; then
+    ok "--plane in: the in-plane modes of --plane both, no plane column, no note"
+else bad "--plane in" "$(o) $(e)"; fi
+run "$TMFREQ" freq "$tmpd/L.csv" --plane out --modes 4
+n_out=$(awk -F, 'NR > 1 && $3 == "out"' "$out" | wc -l)
+if [ "$n_out" -eq 4 ] && close "$(awk -F, 'NR == 5 { print $2 }' "$out")" 1387.8378059354859388 1e-10; then
+    ok "--plane out: four out-of-plane modes, the fourth at the reference"
+else bad "--plane out" "$(o)"; fi
+# a round cantilever with G: torsion (2n - 1)/(4L) sqrt(G/rho) and bending
+# with I (= Iy) interleaved; no note
+cat > "$tmpd/rod.csv" <<'CASE'
+material, steel, 2.06e11, 7800, 7.9e10
+round, rod, 0.01
+joint, O, 0, 0
+joint, T, 0.3, 0.4
+ground, O
+link, r, O, T, steel, rod
+CASE
+run "$TMFREQ" freq "$tmpd/rod.csv" --plane out --fmax 4000
+ft=$(awk 'BEGIN { printf "%.17g", 1 / (4 * 0.5) * sqrt(7.9e10 / 7800) }')
+if [ "$rc" -eq 0 ] && [ ! -s "$err" ] &&
+   awk -F, -v f="$ft" 'NR > 1 { d = ($2 - f) / f; if (d < 0) d = -d; if (d < 1e-9) n++ } END { exit !(n == 1) }' "$out"; then
+    ok "round cantilever: torsion at (2n-1)/(4L) sqrt(G/rho) = $ft Hz (Timoshenko bending beside it)"
+else bad "round torsion" "rc $rc, $(o) $(e)"; fi
+# without out-of-plane data nothing changes: no plane column, nothing said
+run "$TMFREQ" freq cases/fourbar.csv
+if [ "$rc" -eq 0 ] && [ "$(head -n 1 "$out")" = "mode,freq_hz" ] && [ ! -s "$err" ]; then
+    ok "no out-of-plane data: the in-plane output, no note"
+else bad "no data" "$(o) $(e)"; fi
+# some sections with the data, not all: in plane, with a note
+sed 's/^section, rod, 1.0e-4, 8.33e-10$/&\nrect, bar, 0.01, 0.01/; s/^link, coupler, A, B, steel, rod/link, coupler, A, B, steel, bar/' \
+    cases/fourbar.csv > "$tmpd/part.csv"
+run "$TMFREQ" freq "$tmpd/part.csv"
+if [ "$rc" -eq 0 ] && grep -q "note: out-of-plane modes not computed: section 'rod' has no out-of-plane data" "$err" &&
+   [ "$(head -n 1 "$out")" = "mode,freq_hz" ]; then
+    ok "partial data: in plane, a note names a section without the data"
+else bad "partial" "$(o) $(e)"; fi
+run "$TMFREQ" freq "$tmpd/part.csv" --plane out
+if [ "$rc" -eq 1 ] && grep -q "section 'rod' (line" "$err" && [ ! -s "$out" ]; then ok "--plane out without the data: usage error"
+else bad "--plane out without data" "rc $rc, $(e)"; fi
+for args in "sweep --plane out" "freq --plane sideways" "freq --plane both --method fem"; do
+    # shellcheck disable=SC2086
+    run "$TMFREQ" $args "$tmpd/L.csv"
+    if [ "$rc" -eq 1 ] && [ ! -s "$out" ]; then ok "usage error: $args"; else bad "usage $args" "rc $rc, $(e)"; fi
+done
+summary
