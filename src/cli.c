@@ -770,17 +770,9 @@ static int preloaded(const opts *o, const tf_model *m)
     return 0;
 }
 
-/* Some joint has a tilt record (not modelled by the out-of-plane problem yet). */
-static int tilted(const tf_model *m)
-{
-    for (size_t j = 0; j < m->njoint; j++)
-        if (m->joint[j].has_tilt) return 1;
-    return 0;
-}
-
 /* The planes freq computes: --plane, else both when every section that a
  * link uses has out-of-plane data (in plane only, with a note, under a
- * preload, with --method fem or tilt records), else in plane, with a note when some of
+ * preload or with --method fem), else in plane, with a note when some of
  * them have the data (none: nothing said, the output of the in-plane tool).
  * -1 after a usage error. */
 static int freq_plane(const opts *o, const tf_model *m)
@@ -798,11 +790,6 @@ static int freq_plane(const opts *o, const tf_model *m)
                     "gravity or loads\n", prog, o->plane & PLANE_IN ? "both" : "out");
             return -1;
         }
-        if (tilted(m)) {
-            fprintf(stderr, "%s: --plane %s: the out-of-plane problem does not model tilt records yet\n", prog,
-                    o->plane & PLANE_IN ? "both" : "out");
-            return -1;
-        }
         return o->plane;
     }
     if (o->plane || !with) return PLANE_IN;
@@ -815,9 +802,6 @@ static int freq_plane(const opts *o, const tf_model *m)
     else if (preloaded(o, m))
         fprintf(stderr, "%s: note: out-of-plane modes not computed: the out-of-plane problem does not carry "
                 "the preload\n", o->shown);
-    else if (tilted(m))
-        fprintf(stderr, "%s: note: out-of-plane modes not computed: the out-of-plane problem does not model "
-                "tilt records yet\n", o->shown);
     else
         return PLANE_IN | PLANE_OUT;
     return PLANE_IN;

@@ -15,6 +15,10 @@ void tf_dofmap_free(tf_dofmap *map)
     free(map->kt);
     free(map->erot);
     free(map->srot);
+    free(map->epair);
+    free(map->ktu);
+    free(map->cpl);
+    free(map->cpk);
     free(map);
 }
 
@@ -68,45 +72,95 @@ static int oop_free(const tf_model *m, size_t j)
     return m->topo->active[j] && !m->joint[j].ground && !m->joint[j].slider;
 }
 
-tf_status tf_dofmap_build_oop(const tf_model *m, tf_dofmap **out)
+static int oop_alloc(const tf_model *m, tf_dofmap *p)
 {
-    *out = NULL;
-    tf_dofmap *p = calloc(1, sizeof *p);
-    if (!p) return TF_ERR_NOMEM;
     size_t nj = m->njoint ? m->njoint : 1, ne = m->nlink ? 2 * m->nlink : 1;
-    p->njoint = m->njoint;
-    p->plane = 1;
+    size_t np = 2 * (m->njoint + 2 * m->nlink) + 1; /* unknowns: a pair per joint and per end at most */
     p->tfirst = malloc(nj * sizeof *p->tfirst);
     p->tcount = calloc(nj, sizeof *p->tcount);
     p->dir = calloc(2 * nj, sizeof *p->dir);
     p->kt = calloc(2 * nj, sizeof *p->kt);
     p->erot = malloc(ne * sizeof *p->erot);
+    p->epair = malloc(ne * sizeof *p->epair);
     p->srot = calloc(nj, sizeof *p->srot);
-    if (!p->tfirst || !p->tcount || !p->dir || !p->kt || !p->erot || !p->srot) {
+    p->ktu = calloc(np, sizeof *p->ktu);
+    p->cpl = malloc(np * sizeof *p->cpl);
+    p->cpk = malloc(np * sizeof *p->cpk);
+    return p->tfirst && p->tcount && p->dir && p->kt && p->erot && p->epair && p->srot && p->ktu && p->cpl &&
+           p->cpk;
+}
+
+/* The rotation pairs of joint j's link ends (epair) from unknown *nt on:
+ * one for the joint when it is free; with an effective tilt, one more per
+ * rotation group (each pin end and the drive end alone, the other fixed
+ * ends together), tied by diag(k, k2) to the joint's pair (cpl, cpk) or,
+ * at a ground or slider joint, to the frame (ktu). */
+static void oop_joint_pairs(const tf_model *m, tf_dofmap *p, size_t j, size_t *nt)
+{
+    const tf_joint *jt = &m->joint[j];
+    int free_j = oop_free(m, j);
+    int tilt = jt->has_tilt && (!free_j || tf_model_tilt_groups(m, j) >= 2);
+    size_t pj = TF_NONE, welded = TF_NONE;
+    if (free_j) {
+        pj = *nt;
+        *nt += 2;
+    }
+    for (size_t k = m->topo->jend_start[j]; k < m->topo->jend_start[j + 1]; k++) {
+        size_t l = m->topo->jend[k].link, e = m->topo->jend[k].end, g = pj;
+        int drive = m->drive.present && m->drive.link == l && m->drive.end == e;
+        if (tilt) {
+            int weld = m->link[l].end[e] == TF_END_FIXED && !drive;
+            g = weld ? welded : TF_NONE;
+            if (g == TF_NONE) {
+                g = *nt;
+                *nt += 2;
+                if (weld) welded = g;
+                for (size_t d = 0; d < 2; d++) {
+                    if (free_j) {
+                        p->cpl[2 * p->ncoup] = g + d;
+                        p->cpl[2 * p->ncoup + 1] = pj + d;
+                        p->cpk[p->ncoup++] = jt->tilt[d];
+                    } else {
+                        p->ktu[g + d] = jt->tilt[d];
+                    }
+                }
+            }
+        }
+        p->epair[2 * l + e] = g;
+    }
+}
+
+tf_status tf_dofmap_build_oop(const tf_model *m, tf_dofmap **out)
+{
+    *out = NULL;
+    tf_dofmap *p = calloc(1, sizeof *p);
+    if (!p) return TF_ERR_NOMEM;
+    p->njoint = m->njoint;
+    p->plane = 1;
+    if (!oop_alloc(m, p)) {
         tf_dofmap_free(p);
         return TF_ERR_NOMEM;
     }
+    for (size_t i = 0; i < 2 * m->nlink; i++) p->epair[i] = p->erot[i] = TF_NONE;
     size_t nt = 0, nw = 0;
     for (size_t j = 0; j < m->njoint; j++) {
         p->tfirst[j] = TF_NONE;
         p->dir[2 * j] = 1.0;
-        if (!oop_free(m, j)) continue;
+        if (!m->topo->active[j]) continue;
         p->tfirst[j] = nt;
-        p->tcount[j] = 2;
-        nt += 2;
-        tf_rot *r = &p->srot[nw++];
+        oop_joint_pairs(m, p, j, &nt);
+        if (nt == p->tfirst[j]) p->tfirst[j] = TF_NONE;
+        if (!oop_free(m, j)) continue;
+        tf_rot *r = &p->srot[nw];
         r->kind = TF_ROT_WELDED;
         r->joint = j;
         r->inertia = m->joint[j].mass;
         r->kt = 0.0;
         r->nends = m->topo->jend_start[j + 1] - m->topo->jend_start[j];
+        for (size_t k = m->topo->jend_start[j]; k < m->topo->jend_start[j + 1]; k++)
+            p->erot[2 * m->topo->jend[k].link + m->topo->jend[k].end] = nw;
+        nw++;
     }
-    /* the w of joint j is the number of free joints before it */
-    for (size_t l = 0; l < m->nlink; l++)
-        for (int e = 0; e < 2; e++) {
-            size_t j = m->link[l].joint[e];
-            p->erot[2 * l + (size_t)e] = p->tfirst[j] == TF_NONE ? TF_NONE : p->tfirst[j] / 2;
-        }
     p->ntrans = nt;
     p->nrot = nw;
     p->n = nt + nw;
@@ -120,7 +174,14 @@ void tf_dofmap_end(const tf_dofmap *map, const tf_model *m, size_t l, int e, siz
     size_t j = m->link[l].joint[e], t = map->tfirst[j];
     C[0] = C[1] = C[2] = C[3] = 0.0;
     idx[0] = idx[1] = TF_NONE;
-    if (t != TF_NONE) {
+    if (map->epair) {
+        t = map->epair[2 * l + (size_t)e];
+        if (t != TF_NONE) {
+            idx[0] = t;
+            idx[1] = t + 1;
+            C[0] = C[3] = 1.0;
+        }
+    } else if (t != TF_NONE) {
         idx[0] = t;
         if (map->tcount[j] == 1) {
             C[0] = map->dir[2 * j];     /* ux = cos g q */

@@ -52,6 +52,20 @@ struct tf_dofmap {
     int plane;
     size_t *erot;
     tf_rot *srot;
+    /* Out of plane with `tilt` (tf_dofmap_build_oop): a tilted joint's
+     * link ends are in rotation groups (each pin end and the drive end on
+     * its own, the other fixed ends together), each with its own pair,
+     * tied to the joint's pair (a free joint, whose w they share) by
+     * couplings: pair unknowns cpl[2 i], cpl[2 i + 1] through the spring
+     * cpk[i], N*m/rad (ncoup of them), or at a ground or slider joint to
+     * the frame by ktu[t] on unknown t (ntrans; 0 elsewhere).  epair
+     * (2 nlink) is each end's first pair unknown, TF_NONE where held;
+     * tfirst[j] the joint's first (tcount unused).  In plane all NULL. */
+    size_t *epair;
+    double *ktu;
+    size_t *cpl;
+    double *cpk;
+    size_t ncoup;
 };
 
 /* Build the map of a model whose topology is derived (end_rot, rot, active
@@ -60,7 +74,8 @@ tf_status tf_dofmap_build(const tf_model *m, tf_dofmap **out);
 void tf_dofmap_free(tf_dofmap *map); /* NULL is harmless */
 
 /* The map of the out-of-plane problem of a finalized model (see plane
- * above; the joints' `tilt` records are not modelled by it).  On success
+ * and epair above; a tilt at a free joint with a single rotation group has
+ * no effect).  On success
  * *out is a new map (tf_dofmap_free).  TF_ERR_NOMEM. */
 tf_status tf_dofmap_build_oop(const tf_model *m, tf_dofmap **out);
 

@@ -78,8 +78,9 @@ struct tf_tmm {
     size_t nlink, ndof, ntrans;
     tmm_link *lk;
     const tf_dofmap *map; /* the joint unknowns (the model's)                 */
-    double *jmass;      /* njoint: lumped mass on its translations (scaled)   */
-    double *jk;         /* 2 njoint: spring on each translation unknown (scaled, map->kt) */
+    double *jmass;      /* ntrans: lumped mass on each translation unknown (scaled) */
+    double *jk;         /* ntrans: spring to ground on each translation unknown (scaled,
+                           map->kt; out of plane map->ktu) */
     double *rinertia, *rkt;           /* per rotation entry (scaled)           */
     double L0, F0, M0, t0;            /* scales: m, N, kg, s                    */
     double plan_max;                  /* scaled omega                           */
@@ -159,11 +160,11 @@ static tf_status plan_room(tf_tmm *w, size_t n);
 static tf_status alloc_arrays(tf_tmm *w)
 {
     const tf_model *m = w->m;
-    size_t nl = m->nlink, nj = m->njoint ? m->njoint : 1, nr = w->nrot ? w->nrot : 1;
+    size_t nl = m->nlink, nr = w->nrot ? w->nrot : 1;
     size_t nt = w->ntrans ? w->ntrans : 1;
     w->lk = calloc(nl, sizeof *w->lk);
-    w->jmass = calloc(nj, sizeof(double));
-    w->jk = calloc(2 * nj, sizeof(double));
+    w->jmass = calloc(nt, sizeof(double));
+    w->jk = calloc(nt, sizeof(double));
     w->rinertia = calloc(nr, sizeof(double));
     w->rkt = calloc(nr, sizeof(double));
     w->emap = alloc_array(nl, 1, sizeof *w->emap);
@@ -226,10 +227,15 @@ static void set_points(tf_tmm *w)
     const tf_dofmap *map = w->map;
     for (size_t j = 0; j < m->njoint; j++) {
         if (map->tfirst[j] == TF_NONE) continue;
-        w->jmass[j] = w->plane ? 0.0 : m->joint[j].mass / w->M0; /* out of plane: on w */
-        for (int d = 0; d < 2; d++) w->jk[2 * j + d] = map->kt[2 * j + d] * w->L0 / w->F0;
-        if (w->jmass[j] != 0) w->has_mass = 1;
+        for (size_t d = 0; d < map->tcount[j]; d++) {
+            size_t t = map->tfirst[j] + d;
+            w->jmass[t] = m->joint[j].mass / w->M0;
+            w->jk[t] = map->kt[2 * j + d] * w->L0 / w->F0;
+        }
+        if (map->tcount[j] && m->joint[j].mass != 0) w->has_mass = 1;
     }
+    /* out of plane: tilt springs to the frame on the rotation pairs */
+    for (size_t t = 0; map->ktu && t < w->ntrans; t++) w->jk[t] = map->ktu[t] / (w->F0 * w->L0);
     /* out of plane the rotation-role unknowns are displacements w: their
      * "inertia" a joint mass, scaled as the translations' */
     double isc = w->plane ? w->M0 : w->M0 * w->L0 * w->L0;
@@ -411,13 +417,9 @@ static size_t basis_rows(tf_tmm *w)
         r = basis_link_row(w, l, 1, wg, A, ld, r);
     }
     double om2 = w->plan_max * w->plan_max;
-    for (size_t j = 0; j < w->m->njoint; j++) {
-        size_t t = w->map->tfirst[j];
-        if (t == TF_NONE) continue;
-        for (size_t d = 0; d < w->map->tcount[j]; d++) {
-            double kk = fabs(w->jk[2 * j + d]) + om2 * w->jmass[j];
-            if (kk != 0) A[r++ + ld * t + ld * d] = sqrt(kk);
-        }
+    for (size_t t = 0; t < nt; t++) {
+        double kk = fabs(w->jk[t]) + om2 * w->jmass[t];
+        if (kk != 0) A[r++ + ld * t] = sqrt(kk);
     }
     return r;
 }
@@ -471,20 +473,15 @@ static void basis_project(tf_tmm *w)
     }
     memset(w->KsT, 0, nt * nt * sizeof(double));
     memset(w->MT, 0, nt * nt * sizeof(double));
-    for (size_t j = 0; j < w->m->njoint; j++) {
-        size_t t = w->map->tfirst[j];
-        if (t == TF_NONE) continue;
-        for (size_t d = 0; d < w->map->tcount[j]; d++) {
-            size_t a = t + d;
-            double kk = w->jk[2 * j + d], ms = w->jmass[j];
-            if (kk == 0 && ms == 0) continue;
-            for (size_t q2 = 0; q2 < nt; q2++) {
-                double t2 = T[a + nt * q2];
-                if (t2 == 0) continue;
-                for (size_t q1 = 0; q1 < nt; q1++) {
-                    w->KsT[q1 + nt * q2] += kk * T[a + nt * q1] * t2;
-                    w->MT[q1 + nt * q2] += ms * T[a + nt * q1] * t2;
-                }
+    for (size_t a = 0; a < nt; a++) {
+        double kk = w->jk[a], ms = w->jmass[a];
+        if (kk == 0 && ms == 0) continue;
+        for (size_t q2 = 0; q2 < nt; q2++) {
+            double t2 = T[a + nt * q2];
+            if (t2 == 0) continue;
+            for (size_t q1 = 0; q1 < nt; q1++) {
+                w->KsT[q1 + nt * q2] += kk * T[a + nt * q1] * t2;
+                w->MT[q1 + nt * q2] += ms * T[a + nt * q1] * t2;
             }
         }
     }
@@ -1372,6 +1369,15 @@ static void to_basis(tf_tmm *w, double om2, double *K, size_t n)
  * sum ke h_l h_l^T (h_l = T^T g_l), in the basis T. */
 static void add_points(tf_tmm *w, double om2, double *K, size_t n)
 {
+    /* out of plane: the tilt springs between rotation pairs, Cartesian */
+    for (size_t i = 0; i < w->map->ncoup; i++) {
+        size_t a = w->map->cpl[2 * i], b = w->map->cpl[2 * i + 1];
+        double k = w->map->cpk[i] / (w->F0 * w->L0);
+        K[a + a * n] += k;
+        K[b + b * n] += k;
+        K[a + b * n] -= k;
+        K[b + a * n] -= k;
+    }
     for (size_t r = 0; r < w->nrot; r++) {
         if (w->rotslot[r] < 0) continue;
         size_t a = (size_t)w->rotslot[r];

@@ -88,8 +88,10 @@ void tf_tmm_free(tf_tmm *w); /* NULL is harmless */
  * count are those of the in-plane problem; joint masses act on w.  The
  * Wittrick-Williams J0 is that of the segments' torsion (k h = n pi,
  * k = omega sqrt(rho Ip / (G J))) and bending.  Joints are welded out of
- * plane (tilt not modelled); ground and slider joints hold w and both
- * rotations.  Frequency evaluations only: tf_tmm_set_preload,
+ * plane; ground and slider joints hold w and both rotations; a `tilt`
+ * gives each rotation group its own pair, tied by its springs to the
+ * joint's pair (assembled with the link terms, before the basis) or to
+ * the frame (with the support springs).  Frequency evaluations only: tf_tmm_set_preload,
  * tf_tmm_mode and tf_tmm_static return TF_ERR_INTERNAL. */
 tf_status tf_tmm_alloc_oop(const tf_model *m, tf_tmm **out, tf_diag *d);
 

@@ -149,12 +149,97 @@ static void test_oop_l_grillage_against_an_independent_reference(void **state)
     tf_model_free(m);
 }
 
+/* The root of g on (a, b) by bisection (g(a), g(b) of opposite signs). */
+static double bisect(double (*g)(double, const double *), const double *par, double a, double b)
+{
+    double ga = g(a, par);
+    for (int i = 0; i < 200; i++) {
+        double c = 0.5 * (a + b), gc = g(c, par);
+        if ((gc < 0) == (ga < 0)) { a = c; ga = gc; } else b = c;
+    }
+    return 0.5 * (a + b);
+}
+
+/* 1 when some of the n frequencies f is within rtol of x */
+static int has_freq(const double *f, size_t n, double x, double rtol)
+{
+    for (size_t i = 0; i < n; i++)
+        if (fabs(f[i] - x) <= rtol * x) return 1;
+    return 0;
+}
+
+/* par = (L, GJ, k): a shaft free at s = L, a torsion spring k to the frame
+ * at s = 0: kappa L tan(kappa L) = k L / GJ, as sin and cos */
+static double root_spring(double kap, const double *p)
+{
+    return kap * p[0] * sin(kap * p[0]) * p[1] - p[2] * p[0] * cos(kap * p[0]);
+}
+/* a shaft fixed at s = L, a spring k at s = 0: k sin(kappa L) + GJ kappa cos(kappa L) = 0 */
+static double near_spring(double kap, const double *p)
+{
+    return p[2] * sin(kap * p[0]) + p[1] * kap * cos(kap * p[0]);
+}
+
+#define GJ_ (E_ / 2.6 * J_)
+#define CT_ sqrt(GJ_ / (RHO_ * IP_))
+
+/* A tilt at the ground joint of a cantilever: its root is elastic out of
+ * the plane, the torsion on the tilt's k (about global x, the link along
+ * x) with kappa L tan(kappa L) = k L / (G J); without the tilt the
+ * cantilever's f = c_t / (4 L). */
+static void test_oop_tilt_at_ground_is_an_elastic_root(void **state)
+{
+    (void)state;
+    const double k = 350.0;
+    tf_model *m = read_case("material, steel, 2.06e11, 7800\n"
+                            "section, s, 2.0e-4, 1.7e-9, , 3.1e-9, 4.4e-9, 9.7e-9\n"
+                            "joint, A, 0, 0\njoint, B, 0.7, 0\nground, A\n"
+                            "link, l, A, B, steel, s\ntilt, A, 350, 2.5e4\n");
+    double f[8];
+    oop_freqs(m, 8, f);
+    const double par[3] = { L_, GJ_, k };
+    for (int n = 0; n < 2; n++) {
+        double kap = bisect(root_spring, par, (n * TPI + 1e-9) / L_, (n * TPI + TPI / 2 - 1e-9) / L_);
+        assert_true(has_freq(f, 8, kap * CT_ / (2 * TPI), 1e-10));
+    }
+    assert_false(has_freq(f, 8, CT_ / (4 * L_), 1e-3));
+    tf_model_free(m);
+}
+
+/* Two equal collinear links pinned at a free joint M with a tilt k (each
+ * pin end tied to M by k: k/2 from link to link), clamped at their ground
+ * ends.  Antisymmetric bending strains no spring (the half is clamped-
+ * pinned: beta L = 3.9266, whatever k); the twist antisymmetric about M
+ * strains it, each half a shaft fixed at its far end with k at M:
+ * k sin(kappa L) + G J kappa cos(kappa L) = 0; the symmetric twist leaves
+ * the springs unstrained (each half free at M: c_t / (4 L)). */
+static void test_oop_tilt_between_two_links(void **state)
+{
+    (void)state;
+    const double k = 420.0, cp = 3.9266023120479187;
+    tf_model *m = read_case("material, steel, 2.06e11, 7800\n"
+                            "section, s, 2.0e-4, 1.7e-9, , 3.1e-9, 4.4e-9, 9.7e-9\n"
+                            "joint, A, 0, 0\njoint, M, 0.7, 0\njoint, B, 1.4, 0\nground, A, B\n"
+                            "link, l1, A, M, steel, s, fixed, pin\nlink, l2, M, B, steel, s, pin, fixed\n"
+                            "tilt, M, 420\n");
+    double f[12];
+    oop_freqs(m, 12, f);
+    const double par[3] = { L_, GJ_, k };
+    double kap = bisect(near_spring, par, (TPI / 2 + 1e-9) / L_, (TPI - 1e-9) / L_);
+    assert_true(has_freq(f, 12, kap * CT_ / (2 * TPI), 1e-10));
+    assert_true(has_freq(f, 12, CT_ / (4 * L_), 1e-10)); /* symmetric twist: free at M */
+    assert_true(has_freq(f, 12, cp * cp / (2 * TPI * L_ * L_) * sqrt(E_ * IY_ / (RHO_ * A_)), 1e-10));
+    tf_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_oop_cantilever_bending_and_torsion),
         cmocka_unit_test(test_oop_link_pinned_at_both_ends_is_clamped_clamped),
         cmocka_unit_test(test_oop_l_grillage_against_an_independent_reference),
+        cmocka_unit_test(test_oop_tilt_at_ground_is_an_elastic_root),
+        cmocka_unit_test(test_oop_tilt_between_two_links),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -71,4 +71,25 @@ for args in "sweep --plane out" "freq --plane sideways" "freq --plane both --met
     run "$TMFREQ" $args "$tmpd/L.csv"
     if [ "$rc" -eq 1 ] && [ ! -s "$out" ]; then ok "usage error: $args"; else bad "usage $args" "rc $rc, $(e)"; fi
 done
+# tilt: the square-bar four-bar's first out-of-plane mode drops with
+# elastic pins (docs/out-of-plane.md), and a tilt at a joint with a single
+# rotation group warns and changes nothing
+sed 's/^section, rod, 1.0e-4, 8.33e-10$/section, rod, 1.0e-4, 8.33e-10, , 8.33e-10, 1.40577e-9/' cases/fourbar.csv > "$tmpd/sq.csv"
+run "$TMFREQ" freq "$tmpd/sq.csv" --plane out --modes 1
+w1=$(awk -F, 'NR == 2 { print $2 }' "$out")
+{ cat "$tmpd/sq.csv"; printf 'tilt, A, 2e3\ntilt, B, 2e3\ntilt, O4, 1e3\n'; } > "$tmpd/sqt.csv"
+run "$TMFREQ" freq "$tmpd/sqt.csv" --plane out --modes 1
+t1=$(awk -F, 'NR == 2 { print $2 }' "$out")
+if [ "$rc" -eq 0 ] && awk -v a="$t1" -v b="$w1" 'BEGIN { exit !(a < 0.5 * b) }'; then
+    ok "tilt: elastic pins halve the first out-of-plane mode ($w1 -> $t1 Hz)"
+else bad "tilt" "rc $rc, $w1 -> $t1, $(e)"; fi
+sed 's/^link, crank, O2, A, steel, rod, fixed, pin$/link, crank, O2, A, steel, rod, fixed, fixed/; s/^link, coupler, A, B, steel, rod$/link, coupler, A, B, steel, rod, fixed/' \
+    "$tmpd/sq.csv" > "$tmpd/sqw.csv"
+run "$TMFREQ" freq "$tmpd/sqw.csv" --plane out
+cp "$out" "$tmpd/welded"
+{ cat "$tmpd/sqw.csv"; printf 'tilt, A, 1e3\n'; } > "$tmpd/sqw1.csv"
+run "$TMFREQ" freq "$tmpd/sqw1.csv" --plane out
+if cmp -s "$out" "$tmpd/welded" && grep -q "tilt at joint 'A' has no effect" "$err"; then
+    ok "tilt at a single rotation group: a warning, the same numbers"
+else bad "tilt single group" "$(e)"; fi
 summary
