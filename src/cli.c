@@ -866,12 +866,12 @@ static int freq_out(const opts *o, const tf_model *m, notes *nt, double *out, si
  * every one below --fmax, as mode,freq_hz,plane. */
 static int cmd_freq_planes(const opts *o, const tf_model *m, int plane)
 {
-    freq_collect c = { { o, m, 0, 0, 0, 0, 0 }, NULL, 0, MAX_FREQ };
+    size_t nout = 0, want = solver_opts(o, m).nmodes, cap = want > MAX_FREQ ? want : MAX_FREQ;
+    freq_collect c = { { o, m, 0, 0, 0, 0, 0 }, NULL, 0, cap };
     double *hout = NULL;
-    size_t nout = 0, want = solver_opts(o, m).nmodes;
     int rc = 0;
-    c.hz = malloc(MAX_FREQ * sizeof *c.hz);
-    hout = malloc(MAX_FREQ * sizeof *hout);
+    c.hz = malloc(cap * sizeof *c.hz);
+    hout = malloc(cap * sizeof *hout);
     if (!c.hz || !hout) rc = report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
     if (!rc && plane & PLANE_IN) {
         tf_sweep *sw = NULL;
@@ -879,13 +879,12 @@ static int cmd_freq_planes(const opts *o, const tf_model *m, int plane)
         if (!rc) {
             long double a;
             long line;
-            warn_angle_ignored(o, m);
-            tf_sweep_set_at(sw, chosen_angle(o, m, &a, &line));
+            tf_sweep_set_at(sw, chosen_angle(o, m, &a, &line)); /* --angle on a structure: place() warns */
             rc = run_sweep(sw, line, NULL, freq_collect_row, &c.nt);
         }
         tf_sweep_free(sw);
     }
-    if (!rc) rc = freq_out(o, m, &c.nt, hout, MAX_FREQ, &nout);
+    if (!rc) rc = freq_out(o, m, &c.nt, hout, cap, &nout);
     if (!rc) {
         size_t i = 0, k = 0, mode = 0;
         printf("mode,freq_hz,plane\n");
