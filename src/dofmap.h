@@ -14,7 +14,8 @@
  *      welded group, pinned end, drive-spring end), in m->topo->rot order.
  * Ground translations and clamped ends (end_rot == TF_NONE) are not
  * unknowns.  A method adds its own unknowns after these (TMM segment
- * boundaries, FEM interior nodes).
+ * boundaries, FEM interior nodes).  The out-of-plane problem has a map of
+ * the same layout (tf_dofmap_build_oop).
  */
 #ifndef TMFREQ_DOFMAP_H
 #define TMFREQ_DOFMAP_H
@@ -38,12 +39,45 @@ struct tf_dofmap {
     double *kt;           /* 2 njoint: support spring stiffness on the joint's
                              translation unknowns, N/m (a slider: kx cos^2 g +
                              ky sin^2 g on q; 0 without a spring)               */
+    /* The out-of-plane problem (tf_dofmap_build_oop; plane = 1) on the same
+     * layout: the "translation" unknowns are the joint's rotation pair
+     * (rx, ry) about global x and y, rad (two per active joint that is not
+     * ground or a slider: welded out of plane; ground and slider joints
+     * hold them), and the "rotation" unknowns are one transverse
+     * displacement w, m (along global z = x cross y), per such joint, in
+     * joint order: erot maps each link end to its w (2 nlink, TF_NONE where
+     * held), srot describes each w (joint, nends; inertia: the joint's
+     * lumped mass, kg; kt = 0).  In plane: plane = 0, erot and srot NULL
+     * (the model's m->topo->end_rot and rot). */
+    int plane;
+    size_t *erot;
+    tf_rot *srot;
+    /* Out of plane with `tilt` (tf_dofmap_build_oop): a tilted joint's
+     * link ends are in rotation groups (each pin end and the drive end on
+     * its own, the other fixed ends together), each with its own pair,
+     * tied to the joint's pair (a free joint, whose w they share) by
+     * couplings: pair unknowns cpl[2 i], cpl[2 i + 1] through the spring
+     * cpk[i], N*m/rad (ncoup of them), or at a ground or slider joint to
+     * the frame by ktu[t] on unknown t (ntrans; 0 elsewhere).  epair
+     * (2 nlink) is each end's first pair unknown, TF_NONE where held;
+     * tfirst[j] the joint's first (tcount unused).  In plane all NULL. */
+    size_t *epair;
+    double *ktu;
+    size_t *cpl;
+    double *cpk;
+    size_t ncoup;
 };
 
 /* Build the map of a model whose topology is derived (end_rot, rot, active
  * set).  On success *out is a new map (tf_dofmap_free).  TF_ERR_NOMEM. */
 tf_status tf_dofmap_build(const tf_model *m, tf_dofmap **out);
 void tf_dofmap_free(tf_dofmap *map); /* NULL is harmless */
+
+/* The map of the out-of-plane problem of a finalized model (see plane
+ * and epair above; a tilt at a free joint with a single rotation group has
+ * no effect).  On success
+ * *out is a new map (tf_dofmap_free).  TF_ERR_NOMEM. */
+tf_status tf_dofmap_build_oop(const tf_model *m, tf_dofmap **out);
 
 /* The unknowns of link l's end e (0 = A, 1 = B): idx[0], idx[1] its
  * translation unknowns (TF_NONE where absent), idx[2] its rotation unknown
@@ -54,6 +88,17 @@ void tf_dofmap_end(const tf_dofmap *map, const tf_model *m, size_t l, int e, siz
 
 /* Index of rotation entry r among the joint unknowns. */
 static inline size_t tf_dofmap_rot(const tf_dofmap *map, size_t r) { return map->ntrans + r; }
+
+/* Out-of-plane beam properties of link l in SI units, in the layout of
+ * beam.h with the torsion in the axial place: bending EI = E Iy, mu =
+ * rho A, and when the material gives G the Timoshenko terms k G A and
+ * rho Iy (as tf_model_beam); torsion with stiffness G J (G: the material's,
+ * else E / 2.6) and inertia rho Ip per length, carried as EA = G J mu /
+ * (rho Ip), so that tf_beam_field's axial wave number is that of torsion,
+ * omega sqrt(rho Ip / (G J)): its axial impedance times *tscale = rho Ip /
+ * mu is the torsional one (N*m/rad on the twist).  Needs the section's
+ * out-of-plane data (has_oop). */
+tf_beam tf_model_beam_oop(const tf_model *m, size_t l, double *tscale);
 
 /* Beam properties of link l in SI units (beam.h): EA, EI, rho A; and, when
  * its material gives a shear modulus G, the Timoshenko terms k G A (k from
