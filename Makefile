@@ -6,6 +6,8 @@
 #   make demo       crank-angle sweep of the bundled four-bar, with a plot
 #   make bench      benchmarks (scripts/bench.sh)
 #   make lint       kernels include no stdio and never exit
+#   make fuzz       libFuzzer run over case files and commands (FUZZ_TIME=60 s)
+#   make failalloc  every allocation made to fail in turn (tests/failalloc.sh)
 #   make install PREFIX=/usr/local [DESTDIR=...]   (make uninstall: the same)
 #
 # User CFLAGS are added after the project's warnings, never replacing them.
@@ -86,6 +88,26 @@ valgrind: $(BIN) $(TESTBIN)
 # the input-handling and command tests with the binary under valgrind (~7 min)
 valgrind-cli: $(BIN)
 	@sh tests/valgrind-cli.sh $(BUILD)
+
+# ---- fuzzing (docs/reliability.md) -----------------------------------------
+# tests/fuzz/fuzz_case.c built with clang -fsanitize=fuzzer,address,undefined
+# in build-fuzz (no OpenMP: the target runs one thread); make fuzz runs it
+# for FUZZ_TIME seconds from a corpus seeded with cases/ and tests/bad/.
+FUZZ_BUILD := build-fuzz
+FUZZ_TIME  ?= 60
+FUZZ_BIN   := $(FUZZ_BUILD)/fuzz_case
+.PHONY: fuzz fuzz-build
+fuzz: deps
+	@sh scripts/install-deps.sh clang libclang-rt-dev
+	@$(MAKE) --no-print-directory fuzz-build
+	@FUZZ_TIME=$(FUZZ_TIME) sh tests/fuzz/run.sh $(FUZZ_BIN)
+
+fuzz-build:
+	@$(MAKE) --no-print-directory BUILD=$(FUZZ_BUILD) CC=clang OPENMP= \
+	    SANITIZER=fuzzer-no-link,address,undefined CFLAGS="$(CFLAGS) -Wno-unknown-pragmas" $(FUZZ_BIN)
+
+$(BUILD)/fuzz_case: tests/fuzz/fuzz_case.c $(LIB)
+	$(CC) $(ALLCFLAGS) -fsanitize=fuzzer -o $@ $< $(LIB) -fsanitize=fuzzer,address,undefined $(LDFLAGS) $(LIBS)
 
 demo: deps
 	@$(MAKE) --no-print-directory all

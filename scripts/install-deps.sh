@@ -1,9 +1,11 @@
 #!/bin/sh
 # Installs the Debian packages tmfreq needs to build, test and plot, when they
 # are missing.  As root it calls apt-get; otherwise it prints the command.
-# Usage: sh scripts/install-deps.sh
+# Usage: sh scripts/install-deps.sh [PACKAGE ...]
+# (with packages: those instead, e.g. clang libclang-rt-dev for make fuzz)
 set -u
 PKGS="build-essential pkg-config libgsl-dev liblapacke-dev libcmocka-dev libcsv-dev gnuplot-nox"
+if [ $# -gt 0 ]; then PKGS="$*"; fi
 missing=""
 for p in $PKGS; do
     if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
