@@ -76,7 +76,7 @@ test: deps
 quick: deps
 	@$(MAKE) --no-print-directory suite
 
-suite: $(BIN) $(TESTBIN)
+suite: $(BIN) $(TESTBIN) $(BUILD)/tmfreq-failalloc
 	@sh tests/run.sh $(BUILD)
 
 asan: deps
@@ -108,6 +108,23 @@ fuzz-build:
 
 $(BUILD)/fuzz_case: tests/fuzz/fuzz_case.c $(LIB)
 	$(CC) $(ALLCFLAGS) -fsanitize=fuzzer -o $@ $< $(LIB) -fsanitize=fuzzer,address,undefined $(LDFLAGS) $(LIBS)
+
+# ---- allocation failure injection (docs/reliability.md) ---------------------
+# tmfreq linked with tests/failalloc.c and --wrap: TF_FAIL_ALLOC=K makes the
+# K-th allocation of the project's own code fail.  make failalloc: every K
+# over the commands of tests/failalloc.sh, in the ASan build (leaks too);
+# make test runs its quick subset (tests/cli/failalloc.sh).
+FAILALLOC_WRAP := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=strdup
+.PHONY: failalloc
+$(BUILD)/obj/failalloc.o: tests/failalloc.c | $(BUILD)/obj
+	$(CC) $(ALLCFLAGS) -c $< -o $@
+
+$(BUILD)/tmfreq-failalloc: $(BUILD)/obj/main.o $(BUILD)/obj/failalloc.o $(LIB)
+	$(CC) $(LDSAN) $(LDFLAGS) $(FAILALLOC_WRAP) -o $@ $^ $(LIBS)
+
+failalloc: deps
+	@$(MAKE) --no-print-directory BUILD=build-asan SANITIZER=address,undefined build-asan/tmfreq-failalloc
+	@sh tests/failalloc.sh build-asan/tmfreq-failalloc
 
 demo: deps
 	@$(MAKE) --no-print-directory all

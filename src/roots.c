@@ -59,15 +59,16 @@ static int eval_at(search *s, double om, double plan_om, point *p)
     if (plan_om != s->cur_plan) {
         tf_status pst = s->f->plan(s->f->ctx, plan_om);
         if (pst != TF_OK) {
-            s->err = tf_diag_set(s->d, pst, 0, "frequency function: no plan up to omega = %.6g rad/s",
-                                 plan_om);
+            s->err = tf_diag_set(s->d, pst, 0, "frequency function: no plan up to omega = %.6g rad/s%s",
+                                 plan_om, pst == TF_ERR_NOMEM ? " (out of memory)" : "");
             return 0;
         }
         s->cur_plan = plan_om;
     }
     tf_status st = s->f->eval(s->f->ctx, om, &c, &sg, &lg);
     if (st != TF_OK) {
-        s->err = tf_diag_set(s->d, st, 0, "frequency function failed at omega = %.6g rad/s", om);
+        s->err = tf_diag_set(s->d, st, 0, "frequency function failed at omega = %.6g rad/s%s", om,
+                             st == TF_ERR_NOMEM ? " (out of memory)" : "");
         return 0;
     }
     if (c < s->o->nzero) {

@@ -450,7 +450,7 @@ tf_status tf_solver_buckling_rpm(tf_solver *s, const tf_config *c, double rtol, 
     if (!(cmax > 0)) return TF_OK; /* the inertia puts nothing in compression */
     double lo = 0, hi = 0.5 / cmax;
     for (;;) {
-        if ((st = count_at(s, c, hi, &nb)) != TF_OK) return tf_diag_set(d, st, 0, "buckling count failed");
+        if ((st = count_at(s, c, hi, &nb)) != TF_OK) return tf_diag_set(d, st, 0, "buckling count failed (%s)", tf_status_name(st));
         if (nb > 0) break;
         lo = hi;
         hi *= 2;
@@ -459,7 +459,7 @@ tf_status tf_solver_buckling_rpm(tf_solver *s, const tf_config *c, double rtol, 
     /* the count is monotone in Omega^2 (N0 unbuckled: docs/speed.md) */
     while (hi - lo > rtol * hi) {
         double mid = 0.5 * (lo + hi);
-        if ((st = count_at(s, c, mid, &nb)) != TF_OK) return tf_diag_set(d, st, 0, "buckling count failed");
+        if ((st = count_at(s, c, mid, &nb)) != TF_OK) return tf_diag_set(d, st, 0, "buckling count failed (%s)", tf_status_name(st));
         if (nb > 0) hi = mid;
         else lo = mid;
     }
