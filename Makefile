@@ -7,7 +7,7 @@
 #   make bench      benchmarks (scripts/bench.sh)
 #   make lint       kernels include no stdio and never exit
 #   make fuzz       libFuzzer run over case files and commands (FUZZ_TIME=60 s)
-#   make failalloc  every allocation made to fail in turn (tests/failalloc.sh)
+#   make failalloc  every allocation made to fail in turn (tests/cli/failalloc.sh)
 #   make install PREFIX=/usr/local [DESTDIR=...]   (make uninstall: the same)
 #
 # User CFLAGS are added after the project's warnings, never replacing them.
@@ -43,7 +43,7 @@ TESTBIN  := $(TESTSRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libtmfreq.a
 BIN      := $(BUILD)/tmfreq
 
-.PHONY: all test quick suite asan demo bench lint clean deps valgrind valgrind-cli
+.PHONY: all test quick suite asan demo bench lint clean deps valgrind valgrind-cli valgrind-cli-quick
 all: $(BIN)
 
 $(BUILD)/obj/%.o: src/%.c | $(BUILD)/obj
@@ -85,9 +85,13 @@ asan: deps
 valgrind: $(BIN) $(TESTBIN)
 	@VALGRIND="valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite --show-possibly-lost=no" sh tests/run.sh $(BUILD)
 
-# the input-handling and command tests with the binary under valgrind (~7 min)
+# the input-handling and command tests with the binary under valgrind (~7 min);
+# -quick: the first run of each command and every 8th run under valgrind (~1 min)
 valgrind-cli: $(BIN)
 	@sh tests/valgrind-cli.sh $(BUILD)
+
+valgrind-cli-quick: $(BIN)
+	@VALGRIND_EVERY=8 sh tests/valgrind-cli.sh $(BUILD)
 
 # ---- fuzzing (docs/reliability.md) -----------------------------------------
 # tests/fuzz/fuzz_case.c built with clang -fsanitize=fuzzer,address,undefined
@@ -96,11 +100,17 @@ valgrind-cli: $(BIN)
 FUZZ_BUILD := build-fuzz
 FUZZ_TIME  ?= 60
 FUZZ_BIN   := $(FUZZ_BUILD)/fuzz_case
-.PHONY: fuzz fuzz-build
+# make fuzz-ci (.ci/run): 60 s, seed 1, going on after timeouts and
+# running out of memory (listed at the end), stopping at a crash or a
+# sanitizer report.
+.PHONY: fuzz fuzz-build fuzz-ci
+fuzz-ci:
+	@$(MAKE) --no-print-directory fuzz FUZZ_TIME=60 FUZZ_FLAGS="-seed=1 -fork=1 -ignore_timeouts=1 -ignore_ooms=1"
+
 fuzz: deps
 	@sh scripts/install-deps.sh clang libclang-rt-dev
 	@$(MAKE) --no-print-directory fuzz-build
-	@FUZZ_TIME=$(FUZZ_TIME) sh tests/fuzz/run.sh $(FUZZ_BIN)
+	@FUZZ_TIME=$(FUZZ_TIME) FUZZ_FLAGS="$(FUZZ_FLAGS)" sh tests/fuzz/run.sh $(FUZZ_BIN)
 
 fuzz-build:
 	@$(MAKE) --no-print-directory BUILD=$(FUZZ_BUILD) CC=clang OPENMP= \
@@ -112,8 +122,8 @@ $(BUILD)/fuzz_case: tests/fuzz/fuzz_case.c $(LIB)
 # ---- allocation failure injection (docs/reliability.md) ---------------------
 # tmfreq linked with tests/failalloc.c and --wrap: TF_FAIL_ALLOC=K makes the
 # K-th allocation of the project's own code fail.  make failalloc: every K
-# over the commands of tests/failalloc.sh, in the ASan build (leaks too);
-# make test runs its quick subset (tests/cli/failalloc.sh).
+# over the commands of tests/cli/failalloc.sh, in the ASan build (leaks
+# too); make test runs its quick subset.
 FAILALLOC_WRAP := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=strdup
 .PHONY: failalloc
 $(BUILD)/obj/failalloc.o: tests/failalloc.c | $(BUILD)/obj
@@ -123,8 +133,9 @@ $(BUILD)/tmfreq-failalloc: $(BUILD)/obj/main.o $(BUILD)/obj/failalloc.o $(LIB)
 	$(CC) $(LDSAN) $(LDFLAGS) $(FAILALLOC_WRAP) -o $@ $^ $(LIBS)
 
 failalloc: deps
-	@$(MAKE) --no-print-directory BUILD=build-asan SANITIZER=address,undefined build-asan/tmfreq-failalloc
-	@sh tests/failalloc.sh build-asan/tmfreq-failalloc
+	@$(MAKE) --no-print-directory BUILD=build-asan SANITIZER=address,undefined build-asan/tmfreq \
+	    build-asan/tmfreq-failalloc
+	@FAILALLOC=full RUN_UNITS=0 RUN_CLI=tests/cli/failalloc.sh sh tests/run.sh build-asan
 
 demo: deps
 	@$(MAKE) --no-print-directory all
