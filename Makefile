@@ -88,9 +88,11 @@ valgrind: $(BIN) $(TESTBIN)
 # the input-handling and command tests with the binary under valgrind (~7 min);
 # -quick: the first run of each command and every 8th run under valgrind (~1 min)
 valgrind-cli: $(BIN)
+	@sh scripts/install-deps.sh valgrind
 	@sh tests/valgrind-cli.sh $(BUILD)
 
 valgrind-cli-quick: $(BIN)
+	@sh scripts/install-deps.sh valgrind
 	@VALGRIND_EVERY=8 sh tests/valgrind-cli.sh $(BUILD)
 
 # ---- fuzzing (docs/reliability.md) -----------------------------------------

@@ -5,7 +5,7 @@
 # build, whose shadow memory needs more, runs without it and with
 # allocator_may_return_null=1) with exit status 0, 1, 2, 3 or 5 and no
 # sanitizer report on stderr.  A run named in tests/fuzz/regress/XFAIL
-# (lines "FILE COMMAND reason": a known limitation) runs with a 3 s limit and
+# (lines "FILE COMMAND reason": a known limitation) runs with a 2 s limit and
 # counts as skipped while it fails; once it passes it is reported (XPASS),
 # so that its line is removed.
 . "$(dirname "$0")/lib.sh"
@@ -39,7 +39,7 @@ for f in "$dir"/*.csv; do
     for c in check freq freq-fem freq-rpm sweep compare shape preload buckling; do
         reason=$(awk -v f="$name" -v c="$c" '$1 == f && $2 == c { $1 = ""; $2 = ""; sub(/^ +/, ""); print; exit }' "$xf" 2>/dev/null)
         t=20
-        [ -n "$reason" ] && t=3
+        [ -n "$reason" ] && t=2
         # shellcheck disable=SC2046
         set -- $(args "$c" | sed "s|CASE|$f|")
         (if [ -n "$limit" ]; then ulimit -v $limit; fi; exec timeout "$t" "$TMFREQ" "$@") >"$tmpd/out" 2>"$tmpd/err" </dev/null
