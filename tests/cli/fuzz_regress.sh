@@ -28,6 +28,7 @@ args() {
     shape) echo "shape CASE --mode 1" ;;
     preload) echo "preload CASE" ;;
     buckling) echo "buckling CASE --from 0 --to 10 --step 10" ;;
+    critical) echo "critical CASE --rpm 0:600 --from 0 --to 10 --step 10 --modes 2 --frozen" ;;
     esac
 }
 
@@ -36,7 +37,7 @@ for f in "$dir"/*.csv; do
     [ -f "$f" ] || continue
     n=$((n + 1))
     name=$(basename "$f")
-    for c in check freq freq-fem freq-rpm sweep compare shape preload buckling; do
+    for c in check freq freq-fem freq-rpm sweep compare shape preload buckling critical; do
         reason=$(awk -v f="$name" -v c="$c" '$1 == f && $2 == c { $1 = ""; $2 = ""; sub(/^ +/, ""); print; exit }' "$xf" 2>/dev/null)
         t=20
         [ -n "$reason" ] && t=2

@@ -1,8 +1,8 @@
 /* libFuzzer target: one input is a case file, run through the command line
  * (tf_cli_main) as `check`, then, when the case reads, `freq` (tmm and fem),
- * `sweep` over three angles, `compare` at one angle, `shape`, `preload` and
- * `buckling`, each with small caps (--modes 3, --elements 2, --threads 1) so
- * that one input stays fast.  The case is written to a memory file
+ * `sweep` over three angles, `compare` at one angle, `shape`, `preload`,
+ * `buckling` and `critical --frozen` over two angles, each with small caps
+ * (--modes 3, --elements 2, --threads 1) so that one input stays fast.  The case is written to a memory file
  * (memfd_create) and named by its /proc/self/fd path; the commands' stdout
  * and stderr go to memory streams and are thrown away.
  *
@@ -117,6 +117,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         { "shape", "CASE", "--mode", "1", NULL },
         { "preload", "CASE", NULL },
         { "buckling", "CASE", "--from", "0", "--to", "10", "--step", "10", NULL },
+        { "critical", "CASE", "--rpm", "0:600", "--from", "0", "--to", "10", "--step", "10", "--modes", "2",
+          "--frozen", NULL },
     };
     int printed = 0;
     write_case(data, size);
