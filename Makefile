@@ -105,7 +105,10 @@ FUZZ_BIN   := $(FUZZ_BUILD)/fuzz_case
 # make fuzz-ci (.ci/run): 60 s, seed 1, going on after timeouts and
 # running out of memory (listed at the end), stopping at a crash or a
 # sanitizer report.
-.PHONY: fuzz fuzz-build fuzz-ci
+# make fuzz-coverage: llvm-cov's line and branch coverage of the corpus.
+.PHONY: fuzz fuzz-build fuzz-ci fuzz-coverage
+fuzz-coverage:
+	@sh tests/fuzz/coverage.sh
 fuzz-ci:
 	@$(MAKE) --no-print-directory fuzz FUZZ_TIME=60 FUZZ_FLAGS="-seed=1 -fork=1 -ignore_timeouts=1 -ignore_ooms=1"
 
