@@ -17,7 +17,16 @@
 #define CAMPBELL_THETA_TOL 1e-5 /* deg: refinement of an extreme's angle    */
 #define CAMPBELL_RPM_RTOL 1e-10 /* band ends, relative                      */
 #define CAMPBELL_BUCKLE_RTOL 1e-12
+#define CAMPBELL_BUCKLE_CAP 2.0 /* buckling speeds solved up to this x rpm_to */
 #define CAMPBELL_MAXIT 200
+
+/* The cycle sampled at one speed. */
+typedef struct {
+    double *f;              /* nang x nm: frequencies at speed rpm, Hz            */
+    size_t *nf;             /* nang: frequencies found per angle                 */
+    size_t next;            /* modes found at every angle                        */
+    double rpm;             /* speed of the samples (NAN: none)                  */
+} cycle;
 
 struct tf_campbell {
     const tf_model *m;
@@ -28,9 +37,9 @@ struct tf_campbell {
     tf_config *cfg;
     size_t nang, nm;        /* angles, modes                                     */
     double *ang;            /* nang: sample angles, deg                          */
-    double *f;              /* nang x nm: frequencies at the speed of `f_rpm`    */
-    size_t *nf;             /* nang: frequencies found per angle                 */
-    double f_rpm;           /* speed of the samples in f (NAN: none)             */
+    cycle cur;              /* the samples of extremes()                         */
+    cycle grid[2];          /* the samples of the last two grid speeds (bands)    */
+    cycle *dst;             /* where sample_row writes                           */
     double *fmin, *fmax;    /* nm: refined extremes at `ext_rpm`                 */
     double *amin, *amax;    /* nm: their angles, deg                             */
     double ext_rpm;
@@ -40,13 +49,32 @@ struct tf_campbell {
     tf_diag *d;
 };
 
+/* 1 on success (the arrays of na angles of nm modes), 0 out of memory. */
+static int cycle_alloc(cycle *y, size_t na, size_t nm)
+{
+    y->f = malloc(na * nm * sizeof *y->f);
+    y->nf = calloc(na, sizeof *y->nf);
+    y->next = 0;
+    y->rpm = NAN;
+    return y->f && y->nf;
+}
+
+static void cycle_free(cycle *y)
+{
+    free(y->f);
+    free(y->nf);
+}
+
 void tf_campbell_free(tf_campbell *c)
 {
     if (!c) return;
     tf_solver_free(c->sol);
     tf_kin_free(c->kin);
     tf_config_free(c->cfg);
-    free(c->ang); free(c->f); free(c->nf); free(c->fmin); free(c->fmax);
+    free(c->ang); free(c->fmin); free(c->fmax);
+    cycle_free(&c->cur);
+    cycle_free(&c->grid[0]);
+    cycle_free(&c->grid[1]);
     free(c->amin); free(c->amax); free(c->work);
     free(c);
 }
@@ -64,7 +92,7 @@ tf_status tf_campbell_alloc(const tf_model *m, const tf_campbell_opts *o, tf_swe
     c->sw = sw;
     c->nang = tf_sweep_count(sw);
     c->nm = o->solver.nmodes;
-    c->f_rpm = c->ext_rpm = NAN;
+    c->ext_rpm = NAN;
     size_t na = c->nang ? c->nang : 1, nm = c->nm ? c->nm : 1;
     tf_status st = TF_OK;
     if (na > SIZE_MAX / nm / sizeof(double)) st = tf_diag_set(d, TF_ERR_USAGE, 0, "critical: too many angles");
@@ -73,14 +101,14 @@ tf_status tf_campbell_alloc(const tf_model *m, const tf_campbell_opts *o, tf_swe
     if (st == TF_OK) {
         c->cfg = tf_config_alloc(m);
         c->ang = malloc(na * sizeof *c->ang);
-        c->f = malloc(na * nm * sizeof *c->f);
-        c->nf = calloc(na, sizeof *c->nf);
+        int ok = cycle_alloc(&c->cur, na, nm) & cycle_alloc(&c->grid[0], na, nm) & cycle_alloc(&c->grid[1], na, nm);
+        if (!ok) st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory for the critical speeds");
         c->fmin = malloc(nm * sizeof *c->fmin);
         c->fmax = malloc(nm * sizeof *c->fmax);
         c->amin = malloc(nm * sizeof *c->amin);
         c->amax = malloc(nm * sizeof *c->amax);
         c->work = malloc(nm * sizeof *c->work);
-        if (!c->cfg || !c->ang || !c->f || !c->nf || !c->fmin || !c->fmax || !c->amin || !c->amax || !c->work)
+        if (!c->cfg || !c->ang || !c->fmin || !c->fmax || !c->amin || !c->amax || !c->work)
             st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory for the critical speeds");
     }
     if (st != TF_OK) {
@@ -99,8 +127,8 @@ static tf_status sample_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
     tf_campbell *c = ctx;
     (void)d;
     size_t n = r->n < c->nm ? r->n : c->nm;
-    memcpy(c->f + r->index * c->nm, r->freq_hz, n * sizeof *r->freq_hz);
-    c->nf[r->index] = n;
+    memcpy(c->dst->f + r->index * c->nm, r->freq_hz, n * sizeof *r->freq_hz);
+    c->dst->nf[r->index] = n;
     if (c->o.row) return c->o.row(c->o.row_ctx, r, d);
     return TF_OK;
 }
@@ -163,18 +191,21 @@ static tf_status brent_extreme(tf_campbell *c, size_t k, double sgn, double lo, 
     return TF_OK;
 }
 
-/* Refine an extreme of mode k sampled at index j (sgn +1: minimum, -1:
- * maximum) between the neighbouring samples. */
-static tf_status refine_extreme(tf_campbell *c, size_t k, size_t j, double sgn, double *fx, double *ax)
+/* Refine an extreme of mode k sampled at index j of y (sgn +1: minimum,
+ * -1: maximum) between the neighbouring samples, at the solver's speed
+ * (y's). */
+static tf_status refine_extreme(tf_campbell *c, const cycle *y, size_t k, size_t j, double sgn, double *fx,
+                                double *ax)
 {
-    size_t n = c->nang;
-    *fx = c->f[j * c->nm + k];
+    size_t n = c->nang, nm = c->nm;
+    const double *f = y->f;
+    *fx = f[j * nm + k];
     *ax = c->ang[j];
-    if (n < 3 || j == 0 || j + 1 >= n || c->nf[j - 1] <= k || c->nf[j + 1] <= k) return TF_OK;
-    double flo = sgn * c->f[(j - 1) * c->nm + k], fhi = sgn * c->f[(j + 1) * c->nm + k], fm = sgn * *fx;
+    if (n < 3 || j == 0 || j + 1 >= n || y->nf[j - 1] <= k || y->nf[j + 1] <= k) return TF_OK;
+    double flo = sgn * f[(j - 1) * nm + k], fhi = sgn * f[(j + 1) * nm + k], fm = sgn * *fx;
     if (!(fm < flo && fm < fhi)) return TF_OK; /* flat: the sample is the extreme */
-    return brent_extreme(c, k, sgn, c->ang[j - 1], c->ang[j], c->ang[j + 1], flo, fm, fhi, c->f + j * c->nm,
-                         c->nf[j], fx, ax);
+    return brent_extreme(c, k, sgn, c->ang[j - 1], c->ang[j], c->ang[j + 1], flo, fm, fhi, f + j * nm, y->nf[j],
+                         fx, ax);
 }
 
 /* The extreme of mode k at speed rpm near angle a0 (where it was at a
@@ -208,12 +239,12 @@ static tf_status local_extreme(tf_campbell *c, size_t k, double sgn, double rpm,
 }
 
 /* A candidate for the extreme of mode k (sgn +1: minimum, -1: maximum):
- * sample i is a local extreme of the samples within CAMPBELL_NEAR of the
- * global one. */
+ * sample i of y is a local extreme of the samples within CAMPBELL_NEAR of
+ * the global one. */
 #define CAMPBELL_NEAR 0.05
-static int candidate(const tf_campbell *c, size_t k, size_t i, double sgn, double best)
+static int candidate(const tf_campbell *c, const cycle *y, size_t k, size_t i, double sgn, double best)
 {
-    const double *f = c->f;
+    const double *f = y->f;
     size_t nm = c->nm, n = c->nang;
     double v = sgn * f[i * nm + k];
     if (i > 0 && sgn * f[(i - 1) * nm + k] < v) return 0;
@@ -221,54 +252,64 @@ static int candidate(const tf_campbell *c, size_t k, size_t i, double sgn, doubl
     return v <= sgn * best + CAMPBELL_NEAR * fabs(best);
 }
 
-/* The refined minimum and maximum of mode k over the cycle: every sampled
- * local extreme near the global one refined between its neighbours, the
- * most extreme kept. */
-static tf_status mode_extremes(tf_campbell *c, size_t k)
+/* The sampled extreme of mode k in y (sgn +1: minimum, -1: maximum): *fx,
+ * its angle *ax (deg). */
+static void sampled_extreme(const tf_campbell *c, const cycle *y, size_t k, double sgn, double *fx, double *ax)
 {
-    size_t jmin = 0, jmax = 0, nm = c->nm;
-    for (size_t i = 1; i < c->nang; i++) {
-        if (c->f[i * nm + k] < c->f[jmin * nm + k]) jmin = i;
-        if (c->f[i * nm + k] > c->f[jmax * nm + k]) jmax = i;
-    }
-    c->fmin[k] = c->f[jmin * nm + k];
-    c->amin[k] = c->ang[jmin];
-    c->fmax[k] = c->f[jmax * nm + k];
-    c->amax[k] = c->ang[jmax];
-    double bmin = c->fmin[k], bmax = c->fmax[k];
+    size_t j = 0, nm = c->nm;
+    for (size_t i = 1; i < c->nang; i++)
+        if (sgn * y->f[i * nm + k] < sgn * y->f[j * nm + k]) j = i;
+    *fx = y->f[j * nm + k];
+    *ax = c->ang[j];
+}
+
+/* The refined extreme of mode k over the cycle y (sgn +1: minimum, -1:
+ * maximum) at y's speed: every sampled local extreme near the global one
+ * refined between its neighbours, the most extreme kept. */
+static tf_status refined_extreme(tf_campbell *c, const cycle *y, size_t k, double sgn, double *fx, double *ax)
+{
+    tf_status st = tf_solver_set_speed(c->sol, c->o.frozen ? 0.0 : y->rpm, c->d);
+    if (st != TF_OK) return st;
+    sampled_extreme(c, y, k, sgn, fx, ax);
+    double best = *fx;
     for (size_t i = 0; i < c->nang; i++) {
-        double fx, ax;
-        tf_status st;
-        if (candidate(c, k, i, 1.0, bmin)) {
-            if ((st = refine_extreme(c, k, i, 1.0, &fx, &ax)) != TF_OK) return st;
-            if (fx < c->fmin[k]) { c->fmin[k] = fx; c->amin[k] = ax; }
-        }
-        if (candidate(c, k, i, -1.0, bmax)) {
-            if ((st = refine_extreme(c, k, i, -1.0, &fx, &ax)) != TF_OK) return st;
-            if (fx > c->fmax[k]) { c->fmax[k] = fx; c->amax[k] = ax; }
+        double f, a;
+        if (!candidate(c, y, k, i, sgn, best)) continue;
+        if ((st = refine_extreme(c, y, k, i, sgn, &f, &a)) != TF_OK) return st;
+        if (sgn * f < sgn * *fx) {
+            *fx = f;
+            *ax = a;
         }
     }
     return TF_OK;
 }
 
-/* Extremes of every mode over the cycle at speed rpm (cached). */
+/* The cycle sampled at speed rpm into y (the sweep). */
+static tf_status sample_cycle(tf_campbell *c, cycle *y, double rpm)
+{
+    double speed = c->o.frozen ? 0.0 : rpm;
+    tf_sweep_fault fault;
+    tf_status st = tf_sweep_set_speed(c->sw, speed, c->d);
+    c->dst = y;
+    if (st == TF_OK) st = tf_sweep_run(c->sw, sample_row, c, &fault, c->d);
+    if (st != TF_OK) return st;
+    y->rpm = rpm;
+    y->next = c->nm;
+    for (size_t i = 0; i < c->nang; i++)
+        if (y->nf[i] < y->next) y->next = y->nf[i];
+    return TF_OK;
+}
+
+/* Refined extremes of every mode over the cycle at speed rpm (cached). */
 static tf_status extremes(tf_campbell *c, double rpm)
 {
     if (c->ext_rpm == rpm) return TF_OK;
-    tf_diag *d = c->d;
-    double speed = c->o.frozen ? 0.0 : rpm;
-    tf_status st = tf_sweep_set_speed(c->sw, speed, d);
-    if (st == TF_OK) st = tf_solver_set_speed(c->sol, speed, d);
-    tf_sweep_fault fault;
-    if (st == TF_OK) st = tf_sweep_run(c->sw, sample_row, c, &fault, d);
+    tf_status st = sample_cycle(c, &c->cur, rpm);
     if (st != TF_OK) return st;
-    c->f_rpm = rpm;
-    size_t nm = c->nm;
-    for (size_t i = 0; i < c->nang; i++)
-        if (c->nf[i] < nm) nm = c->nf[i];
-    c->next = nm;
-    for (size_t k = 0; k < nm; k++) {
-        st = mode_extremes(c, k);
+    c->next = c->cur.next;
+    for (size_t k = 0; k < c->next; k++) {
+        st = refined_extreme(c, &c->cur, k, 1.0, &c->fmin[k], &c->amin[k]);
+        if (st == TF_OK) st = refined_extreme(c, &c->cur, k, -1.0, &c->fmax[k], &c->amax[k]);
         if (st != TF_OK) return st;
     }
     c->ext_rpm = rpm;
@@ -291,6 +332,22 @@ static double buck_fn(double a, void *vp)
     return found ? rpm : HUGE_VAL;
 }
 
+/* The neighbours of the sampled minimum jbest that were above the cap,
+ * solved in full (the refinement brackets the minimum with their values). */
+static tf_status uncapped(tf_campbell *c, double *v, size_t jbest, tf_diag *d)
+{
+    for (size_t j = jbest - 1; j <= jbest + 1; j += 2) {
+        if (v[j] < HUGE_VAL) continue;
+        int f = 0;
+        double r = 0;
+        tf_status st = tf_kin_at(c->kin, c->ang[j], c->cfg, d);
+        if (st == TF_OK) st = tf_solver_buckling_rpm(c->sol, c->cfg, CAMPBELL_BUCKLE_RTOL, &r, &f, d);
+        if (st != TF_OK) return st;
+        v[j] = f ? r : HUGE_VAL;
+    }
+    return TF_OK;
+}
+
 tf_status tf_campbell_buckling(tf_campbell *c, tf_campbell_row_fn row, void *ctx, int *found, double *rpm,
                                double *angle_deg, tf_diag *d)
 {
@@ -299,19 +356,21 @@ tf_status tf_campbell_buckling(tf_campbell *c, tf_campbell_row_fn row, void *ctx
     *rpm = HUGE_VAL;
     *angle_deg = 0;
     size_t n = c->nang, jbest = 0;
-    double *v = malloc((n ? n : 1) * sizeof *v);
+    double *v = malloc((n ? n : 1) * sizeof *v), cap = CAMPBELL_BUCKLE_CAP * c->o.rpm_to;
     if (!v) return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
     tf_status st = TF_OK;
     for (size_t i = 0; i < n && st == TF_OK; i++) {
         int f = 0;
         double r = 0;
         st = i == 0 ? tf_kin_at(c->kin, c->ang[i], c->cfg, d) : tf_kin_step(c->kin, c->ang[i], c->cfg, d);
-        if (st == TF_OK) st = tf_solver_buckling_rpm(c->sol, c->cfg, CAMPBELL_BUCKLE_RTOL, &r, &f, d);
+        if (st == TF_OK) st = tf_solver_buckling_below(c->sol, c->cfg, CAMPBELL_BUCKLE_RTOL, cap, &r, &f, d);
         if (st != TF_OK) break;
         v[i] = f ? r : HUGE_VAL;
         if (row && (st = row(ctx, i, c->ang[i], f, r, d)) != TF_OK) break;
         if (v[i] < v[jbest]) jbest = i;
     }
+    if (st == TF_OK && n >= 3 && jbest > 0 && jbest + 1 < n && v[jbest] < HUGE_VAL)
+        st = uncapped(c, v, jbest, d);
     if (st == TF_OK && n > 0 && v[jbest] < HUGE_VAL) {
         *found = 1;
         *rpm = v[jbest];
@@ -479,6 +538,93 @@ static tf_status band_of(tf_campbell *c, size_t k, size_t h, const double *g, co
     return TF_OK;
 }
 
+/* The extremes over the cycle at the grid speeds: g (ng speeds), vmin,
+ * vmax, amin, amax (ng x nm: values, angles), *nmode the modes found at
+ * every grid speed.  The band search needs at a grid speed the edge
+ * functions' signs, and the extreme's angle at the lower end of each sign
+ * change (its root search starts there): an extreme is refined only where
+ * the refinement could change a sign (the sampled value within twice the
+ * mode's largest step between neighbouring samples of the edge, more than
+ * the refinement between neighbours moves it) or where a sign change
+ * starts; elsewhere the sampled extreme gives the same signs. */
+typedef struct { double *v[2], *a[2]; unsigned char *done[2]; } grid_ext;
+
+/* Mode k's largest step between neighbouring samples of y. */
+static double sample_step(const tf_campbell *c, const cycle *y, size_t k)
+{
+    double s = 0;
+    for (size_t i = 0; i + 1 < c->nang; i++) {
+        double e = fabs(y->f[(i + 1) * c->nm + k] - y->f[i * c->nm + k]);
+        if (e > s) s = e;
+    }
+    return s;
+}
+
+/* The edge function at speed n of harmonic h from the extreme f (side 0:
+ * the lower edge n - 60 min f / h, 1: the upper edge 60 max f / h - n). */
+static double edge_value(double n, double f, size_t h, int side)
+{
+    return side ? 60.0 * f / (double)h - n : n - 60.0 * f / (double)h;
+}
+
+/* 1 when the refined extreme of side `side` (0: minimum, 1: maximum) of a
+ * sampled value fs, within margin of it, could change the sign of an edge
+ * function at speed n for some harmonic up to nharm. */
+static int sign_may_change(double n, double fs, double margin, int side, size_t nharm)
+{
+    for (size_t h = 1; h <= nharm; h++)
+        if (edge_value(n, fs, h, side) < 0 && edge_value(n, side ? fs + margin : fs - margin, h, side) >= 0)
+            return 1;
+    return 0;
+}
+
+/* 1 when an edge function of mode k changes sign between grid speeds i
+ * and i + 1. */
+static int sign_changes(const tf_campbell *c, const double *g, const grid_ext *x, size_t i, size_t k, int side)
+{
+    const double *v = x->v[side];
+    for (size_t h = 1; h <= c->o.nharm; h++)
+        if ((edge_value(g[i], v[i * c->nm + k], h, side) < 0) != (edge_value(g[i + 1], v[(i + 1) * c->nm + k], h, side) < 0))
+            return 1;
+    return 0;
+}
+
+static tf_status grid_refine(tf_campbell *c, const cycle *y, grid_ext *x, size_t i, size_t k, int side)
+{
+    size_t at = i * c->nm + k;
+    if (x->done[side][at]) return TF_OK;
+    x->done[side][at] = 1;
+    return refined_extreme(c, y, k, side ? -1.0 : 1.0, &x->v[side][at], &x->a[side][at]);
+}
+
+static tf_status grid_extremes(tf_campbell *c, const double *g, size_t ng, grid_ext *x, size_t *nmode)
+{
+    size_t nm = c->nm;
+    *nmode = nm;
+    for (size_t i = 0; i < ng; i++) {
+        cycle *y = &c->grid[i & 1], *yp = &c->grid[(i + 1) & 1];
+        tf_status st = sample_cycle(c, y, g[i]);
+        if (st != TF_OK) return st;
+        if (y->next < *nmode) *nmode = y->next;
+        for (size_t k = 0; k < y->next; k++) {
+            double margin = 2.0 * sample_step(c, y, k);
+            for (int side = 0; side < 2; side++) {
+                size_t at = i * nm + k;
+                sampled_extreme(c, y, k, side ? -1.0 : 1.0, &x->v[side][at], &x->a[side][at]);
+                x->done[side][at] = 0;
+                if (sign_may_change(g[i], x->v[side][at], margin, side, c->o.nharm) &&
+                    (st = grid_refine(c, y, x, i, k, side)) != TF_OK)
+                    return st;
+            }
+        }
+        for (size_t k = 0; i > 0 && k < *nmode; k++)
+            for (int side = 0; side < 2; side++)
+                if (sign_changes(c, g, x, i - 1, k, side) && (st = grid_refine(c, yp, x, i - 1, k, side)) != TF_OK)
+                    return st;
+    }
+    return TF_OK;
+}
+
 tf_status tf_campbell_bands(tf_campbell *c, double rpm_limit, tf_band **bands, size_t *nband, tf_diag *d)
 {
     c->d = d;
@@ -493,12 +639,15 @@ tf_status tf_campbell_bands(tf_campbell *c, double rpm_limit, tf_band **bands, s
     double *g = malloc(ng * sizeof *g), *vmin = malloc(ng * nm * sizeof *vmin), *vmax = malloc(ng * nm * sizeof *vmax);
     double *vl = malloc(ng * sizeof *vl), *vu = malloc(ng * sizeof *vu);
     double *amin = malloc(ng * nm * sizeof *amin), *amax = malloc(ng * nm * sizeof *amax);
-    tf_status st = g && vmin && vmax && vl && vu && amin && amax ? TF_OK
-                                                                 : tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
+    grid_ext x = { { vmin, vmax }, { amin, amax }, { calloc(ng * nm, 1), calloc(ng * nm, 1) } };
+    tf_status st = g && vmin && vmax && vl && vu && amin && amax && x.done[0] && x.done[1]
+                       ? TF_OK
+                       : tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
     size_t nmode = nm;
-    for (size_t i = 0; st == TF_OK && i < ng; i++) {
-        g[i] = lo + (hi - lo) * (double)i / (double)(ng - 1);
-        st = extremes(c, speedless ? 0.0 : g[i]);
+    for (size_t i = 0; i < ng; i++) g[i] = lo + (hi - lo) * (double)i / (double)(ng - 1);
+    if (st == TF_OK && !speedless) st = grid_extremes(c, g, ng, &x, &nmode);
+    for (size_t i = 0; speedless && st == TF_OK && i < ng; i++) {
+        st = extremes(c, 0.0);
         if (st != TF_OK) break;
         if (c->next < nmode) nmode = c->next;
         memcpy(vmin + i * nm, c->fmin, c->next * sizeof *vmin);
@@ -520,7 +669,7 @@ tf_status tf_campbell_bands(tf_campbell *c, double rpm_limit, tf_band **bands, s
             st = band_of(c, k, h, g, vl, vu, amin, amax, ng, &L);
         }
     }
-    free(g); free(vmin); free(vmax); free(vl); free(vu); free(amin); free(amax);
+    free(g); free(vmin); free(vmax); free(vl); free(vu); free(amin); free(amax); free(x.done[0]); free(x.done[1]);
     if (st != TF_OK) {
         free(L.b);
         return st;

@@ -423,6 +423,12 @@ static tf_status count_at(tf_solver *s, const tf_config *c, double lambda, size_
 tf_status tf_solver_buckling_rpm(tf_solver *s, const tf_config *c, double rtol, double *rpm, int *found,
                                  tf_diag *d)
 {
+    return tf_solver_buckling_below(s, c, rtol, HUGE_VAL, rpm, found, d);
+}
+
+tf_status tf_solver_buckling_below(tf_solver *s, const tf_config *c, double rtol, double rpm_cap, double *rpm,
+                                   int *found, tf_diag *d)
+{
     const tf_model *m = s->m;
     *found = 0;
     *rpm = 0;
@@ -448,8 +454,13 @@ tf_status tf_solver_buckling_rpm(tf_solver *s, const tf_config *c, double rtol, 
         if (r > cmax) cmax = r;
     }
     if (!(cmax > 0)) return TF_OK; /* the inertia puts nothing in compression */
-    double lo = 0, hi = 0.5 / cmax;
-    for (;;) {
+    double lo = 0, hi = 0.5 / cmax, om_cap = rpm_omega(rpm_cap), lcap = om_cap * om_cap;
+    for (int capped = 0;;) {
+        if (hi > lcap && !capped) { /* one count says whether it buckles below the cap */
+            if ((st = count_at(s, c, lcap, &nb)) != TF_OK) return tf_diag_set(d, st, 0, "buckling count failed");
+            if (nb == 0) return TF_OK;
+            capped = 1;
+        }
         if ((st = count_at(s, c, hi, &nb)) != TF_OK) return tf_diag_set(d, st, 0, "buckling count failed");
         if (nb > 0) break;
         lo = hi;
@@ -595,6 +606,37 @@ tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz
     neglected_terms(s, *n ? s->omega[0] : 0.0);
     for (size_t i = 0; i < *n; i++) freq_hz[i] = s->omega[i] / (2 * TF_PI);
     remember(s, freq_hz, *n, cont);
+    return TF_OK;
+}
+
+tf_status tf_solver_count(tf_solver *s, const tf_config *c, const double *freq_hz, size_t n, size_t *count,
+                          tf_diag *d)
+{
+    if (s->o.method != TF_METHOD_TMM)
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "frequency counts are made by the transfer matrix method only");
+    size_t nz = 0;
+    tf_status st = zero_count(s, c, &nz, d);
+    if (st != TF_OK) return st;
+    if (s->pre && (st = pre_tmm(s, c, nz, d)) != TF_OK) return st;
+    if (!s->pre) tf_tmm_set_config(s->tmm, c);
+    double top = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (!(freq_hz[i] >= 0) || !isfinite(freq_hz[i]))
+            return tf_diag_set(d, TF_ERR_USAGE, 0, "frequency count at %g Hz", freq_hz[i]);
+        if (freq_hz[i] > top) top = freq_hz[i];
+    }
+    if ((st = tf_tmm_plan(s->tmm, 2 * TF_PI * top)) != TF_OK)
+        return tf_diag_set(d, st, 0, "no transfer matrix plan up to %.6g Hz (%s)", top, tf_status_name(st));
+    for (size_t i = 0; i < n; i++) {
+        size_t cnt = 0;
+        st = tf_tmm_eval(s->tmm, 2 * TF_PI * freq_hz[i], &cnt, NULL, NULL);
+        if (st != TF_OK)
+            return tf_diag_set(d, st, 0, "frequency count at %.6g Hz failed (%s)", freq_hz[i], tf_status_name(st));
+        if (cnt < nz)
+            return tf_diag_set(d, TF_ERR_NUMERIC, 0, "count %zu below the %zu zero-frequency modes at %.6g Hz", cnt,
+                               nz, freq_hz[i]);
+        count[i] = cnt - nz;
+    }
     return TF_OK;
 }
 

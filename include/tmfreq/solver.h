@@ -105,6 +105,22 @@ tf_status tf_solver_preload(tf_solver *s, const tf_config *c, double *npoly, tf_
 tf_status tf_solver_buckling_rpm(tf_solver *s, const tf_config *c, double rtol, double *rpm, int *found,
                                  tf_diag *d);
 
+/* tf_solver_buckling_rpm when the caller needs the buckling speed only
+ * below rpm_cap (rev/min): *found = 0 also when c does not buckle below it
+ * (one count at rpm_cap instead of the search beyond); a speed below the
+ * cap is the one tf_solver_buckling_rpm gives, bit for bit (the same
+ * bisection). */
+tf_status tf_solver_buckling_below(tf_solver *s, const tf_config *c, double rtol, double rpm_cap, double *rpm,
+                                   int *found, tf_diag *d);
+
+/* The number of non-zero natural frequencies of configuration c strictly
+ * below each of freq_hz[0..n-1] (Hz, >= 0) into count, at the solver's
+ * speed (the Wittrick-Williams count of the transfer matrix method, exact:
+ * no root is solved).  TF_ERR_USAGE for the FEM or a bad frequency; the
+ * errors of a run (a held model, buckling). */
+tf_status tf_solver_count(tf_solver *s, const tf_config *c, const double *freq_hz, size_t n, size_t *count,
+                          tf_diag *d);
+
 /* Evaluations of the frequency function in the last TMM run (0 for FEM). */
 size_t tf_solver_evals(const tf_solver *s);
 
