@@ -40,6 +40,7 @@ struct tf_campbell {
     cycle cur;              /* the samples of extremes()                         */
     cycle grid[2];          /* the samples of the last two grid speeds (bands)    */
     cycle *dst;             /* where sample_row writes                           */
+    int rows;               /* 1: sample_row hands the rows to o.row              */
     double *fmin, *fmax;    /* nm: refined extremes at `ext_rpm`                 */
     double *amin, *amax;    /* nm: their angles, deg                             */
     double ext_rpm;
@@ -93,6 +94,7 @@ tf_status tf_campbell_alloc(const tf_model *m, const tf_campbell_opts *o, tf_swe
     c->nang = tf_sweep_count(sw);
     c->nm = o->solver.nmodes;
     c->ext_rpm = NAN;
+    c->rows = 1;
     size_t na = c->nang ? c->nang : 1, nm = c->nm ? c->nm : 1;
     tf_status st = TF_OK;
     if (na > SIZE_MAX / nm / sizeof(double)) st = tf_diag_set(d, TF_ERR_USAGE, 0, "critical: too many angles");
@@ -129,7 +131,7 @@ static tf_status sample_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
     size_t n = r->n < c->nm ? r->n : c->nm;
     memcpy(c->dst->f + r->index * c->nm, r->freq_hz, n * sizeof *r->freq_hz);
     c->dst->nf[r->index] = n;
-    if (c->o.row) return c->o.row(c->o.row_ctx, r, d);
+    if (c->o.row && c->rows) return c->o.row(c->o.row_ctx, r, d);
     return TF_OK;
 }
 
@@ -538,16 +540,34 @@ static tf_status band_of(tf_campbell *c, size_t k, size_t h, const double *g, co
     return TF_OK;
 }
 
-/* The extremes over the cycle at the grid speeds: g (ng speeds), vmin,
- * vmax, amin, amax (ng x nm: values, angles), *nmode the modes found at
- * every grid speed.  The band search needs at a grid speed the edge
- * functions' signs, and the extreme's angle at the lower end of each sign
- * change (its root search starts there): an extreme is refined only where
- * the refinement could change a sign (the sampled value within twice the
- * mode's largest step between neighbouring samples of the edge, more than
- * the refinement between neighbours moves it) or where a sign change
- * starts; elsewhere the sampled extreme gives the same signs. */
-typedef struct { double *v[2], *a[2]; unsigned char *done[2]; } grid_ext;
+/* The band search needs at each grid speed the signs of the edge
+ * functions of every mode and harmonic, and the extreme's angle at the
+ * lower end of each sign change (its root search starts there).
+ *
+ * Transfer matrix solvers get the signs from the frequency counts at the
+ * harmonic lines w_h = h n / 60 (tf_solver_count, no root solved): mode k
+ * (0-based) is above w_h at every sampled angle when the largest count at
+ * w_h is <= k, below it when the smallest is > k.  Where a mode's sample
+ * lies within CAMPBELL_NEAR of a line (the counts at w_h (1 -+ that)
+ * differ) the refinement of its extreme could change the sign, and the
+ * cycle is sampled in full at that speed.  Full samples refine an extreme
+ * only where the refinement could change a sign (the sampled value within
+ * twice the mode's largest step between neighbouring samples of the
+ * line) or where a sign change starts. */
+typedef struct {
+    double *v[2], *a[2];    /* ng x nm: sampled or refined extremes (0: min, 1: max), angles */
+    unsigned char *done[2]; /* ng x nm: refined                                       */
+    signed char *sg;        /* ng x nm x nharm x 2: -1 where the edge function is < 0   */
+    unsigned char *full;    /* ng: the cycle sampled in full                           */
+    size_t *cnt;            /* 3 nharm: one angle's counts                            */
+    size_t *cmax, *cmin;    /* nharm: their extremes over the cycle at w_h               */
+    double *w;              /* 3 nharm: the frequencies counted, Hz                      */
+} grid_ext;
+
+static signed char *grid_sign(const tf_campbell *c, const grid_ext *x, size_t i, size_t k, size_t h, int side)
+{
+    return x->sg + ((i * c->nm + k) * c->o.nharm + (h - 1)) * 2 + side;
+}
 
 /* Mode k's largest step between neighbouring samples of y. */
 static double sample_step(const tf_campbell *c, const cycle *y, size_t k)
@@ -580,12 +600,10 @@ static int sign_may_change(double n, double fs, double margin, int side, size_t 
 
 /* 1 when an edge function of mode k changes sign between grid speeds i
  * and i + 1. */
-static int sign_changes(const tf_campbell *c, const double *g, const grid_ext *x, size_t i, size_t k, int side)
+static int sign_changes(const tf_campbell *c, const grid_ext *x, size_t i, size_t k, int side)
 {
-    const double *v = x->v[side];
     for (size_t h = 1; h <= c->o.nharm; h++)
-        if ((edge_value(g[i], v[i * c->nm + k], h, side) < 0) != (edge_value(g[i + 1], v[(i + 1) * c->nm + k], h, side) < 0))
-            return 1;
+        if (*grid_sign(c, x, i, k, h, side) != *grid_sign(c, x, i + 1, k, h, side)) return 1;
     return 0;
 }
 
@@ -597,30 +615,106 @@ static tf_status grid_refine(tf_campbell *c, const cycle *y, grid_ext *x, size_t
     return refined_extreme(c, y, k, side ? -1.0 : 1.0, &x->v[side][at], &x->a[side][at]);
 }
 
-static tf_status grid_extremes(tf_campbell *c, const double *g, size_t ng, grid_ext *x, size_t *nmode)
+/* Grid speed i sampled in full into y (signs: set = 1 to record them). */
+static tf_status grid_full(tf_campbell *c, cycle *y, const double *g, grid_ext *x, size_t i, int set)
 {
     size_t nm = c->nm;
-    *nmode = nm;
+    tf_status st = sample_cycle(c, y, g[i]);
+    if (st != TF_OK) return st;
+    x->full[i] = 1;
+    for (size_t k = 0; k < y->next; k++) {
+        double margin = 2.0 * sample_step(c, y, k);
+        for (int side = 0; side < 2; side++) {
+            size_t at = i * nm + k;
+            sampled_extreme(c, y, k, side ? -1.0 : 1.0, &x->v[side][at], &x->a[side][at]);
+            x->done[side][at] = 0;
+            if (sign_may_change(g[i], x->v[side][at], margin, side, c->o.nharm) &&
+                (st = grid_refine(c, y, x, i, k, side)) != TF_OK)
+                return st;
+            for (size_t h = 1; set && h <= c->o.nharm; h++)
+                *grid_sign(c, x, i, k, h, side) = edge_value(g[i], x->v[side][at], h, side) < 0 ? -1 : 1;
+        }
+    }
+    return TF_OK;
+}
+
+/* One angle of the counted cycle at speed n: its row (the lowest
+ * frequency, for the caller's notes) and its counts into x->cnt. */
+static tf_status count_angle(tf_campbell *c, size_t j, size_t nw, grid_ext *x, double *f1, int cont)
+{
+    tf_diag *d = c->d;
+    size_t nz = 0;
+    if (!cont) *f1 = 0;
+    tf_status st = j == 0 ? tf_kin_at(c->kin, c->ang[j], c->cfg, d) : tf_kin_step(c->kin, c->ang[j], c->cfg, d);
+    if (st == TF_OK) st = tf_solver_count(c->sol, c->cfg, x->w, nw, x->cnt, c->o.row ? f1 : NULL, &nz, d);
+    if (st == TF_OK && c->o.row) {
+        tf_sweep_row r = { j, c->nang, c->ang[j], f1, *f1 > 0, NULL, 0, nz, 0.0, tf_kin_condition(c->kin),
+                           tf_solver_evals(c->sol), j + 1 == c->nang, { 0, 0, 0 } };
+        tf_solver_neglected(c->sol, r.neglected);
+        st = c->o.row(c->o.row_ctx, &r, d);
+    }
+    return st;
+}
+
+/* The signs at grid speed i from the counts (*near = 1, signs not set,
+ * when a sample lies near a harmonic line). */
+static tf_status grid_counts(tf_campbell *c, const double *g, grid_ext *x, size_t i, int *near)
+{
+    size_t H = c->o.nharm, nm = c->nm;
+    double f1 = 0;
+    *near = 0;
+    for (size_t h = 1; h <= H; h++) {
+        double wh = g[i] * (double)h / 60.0;
+        x->w[3 * (h - 1)] = wh * (1 - CAMPBELL_NEAR);
+        x->w[3 * (h - 1) + 1] = wh;
+        x->w[3 * (h - 1) + 2] = wh * (1 + CAMPBELL_NEAR);
+        x->cmax[h - 1] = 0;
+        x->cmin[h - 1] = SIZE_MAX;
+    }
+    tf_status st = tf_solver_set_speed(c->sol, g[i], c->d);
+    for (size_t j = 0; st == TF_OK && j < c->nang; j++) {
+        if ((st = count_angle(c, j, 3 * H, x, &f1, j > 0)) != TF_OK) break;
+        for (size_t h = 0; h < H; h++) {
+            const size_t *q = x->cnt + 3 * h;
+            if (q[0] < nm && q[2] > q[0]) {
+                *near = 1;
+                return TF_OK;
+            }
+            if (q[1] > x->cmax[h]) x->cmax[h] = q[1];
+            if (q[1] < x->cmin[h]) x->cmin[h] = q[1];
+        }
+    }
+    for (size_t k = 0; st == TF_OK && k < nm; k++)
+        for (size_t h = 1; h <= H; h++) {
+            *grid_sign(c, x, i, k, h, 0) = x->cmax[h - 1] <= k ? -1 : 1; /* min f_k above w_h */
+            *grid_sign(c, x, i, k, h, 1) = x->cmin[h - 1] > k ? -1 : 1;  /* max f_k below w_h */
+        }
+    return st;
+}
+
+/* The signs at every grid speed g (ng), the extremes where they are
+ * needed; *nmode the modes found at every grid speed. */
+static tf_status grid_extremes(tf_campbell *c, const double *g, size_t ng, grid_ext *x, size_t *nmode)
+{
+    int counts = c->o.solver.method == TF_METHOD_TMM && !(c->o.solver.fmax_hz > 0);
+    *nmode = c->nm;
     for (size_t i = 0; i < ng; i++) {
         cycle *y = &c->grid[i & 1], *yp = &c->grid[(i + 1) & 1];
-        tf_status st = sample_cycle(c, y, g[i]);
+        int near = 1;
+        tf_status st = counts ? grid_counts(c, g, x, i, &near) : TF_OK;
+        x->full[i] = 0;
+        if (st == TF_OK && near) st = grid_full(c, y, g, x, i, 1);
         if (st != TF_OK) return st;
-        if (y->next < *nmode) *nmode = y->next;
-        for (size_t k = 0; k < y->next; k++) {
-            double margin = 2.0 * sample_step(c, y, k);
-            for (int side = 0; side < 2; side++) {
-                size_t at = i * nm + k;
-                sampled_extreme(c, y, k, side ? -1.0 : 1.0, &x->v[side][at], &x->a[side][at]);
-                x->done[side][at] = 0;
-                if (sign_may_change(g[i], x->v[side][at], margin, side, c->o.nharm) &&
-                    (st = grid_refine(c, y, x, i, k, side)) != TF_OK)
-                    return st;
-            }
-        }
+        if (x->full[i] && y->next < *nmode) *nmode = y->next;
         for (size_t k = 0; i > 0 && k < *nmode; k++)
-            for (int side = 0; side < 2; side++)
-                if (sign_changes(c, g, x, i - 1, k, side) && (st = grid_refine(c, yp, x, i - 1, k, side)) != TF_OK)
-                    return st;
+            for (int side = 0; side < 2; side++) {
+                if (!sign_changes(c, x, i - 1, k, side)) continue;
+                c->rows = 0; /* its rows were delivered */
+                if (!x->full[i - 1]) st = grid_full(c, yp, g, x, i - 1, 0);
+                c->rows = 1;
+                if (st == TF_OK) st = grid_refine(c, yp, x, i - 1, k, side);
+                if (st != TF_OK) return st;
+            }
     }
     return TF_OK;
 }
@@ -639,8 +733,12 @@ tf_status tf_campbell_bands(tf_campbell *c, double rpm_limit, tf_band **bands, s
     double *g = malloc(ng * sizeof *g), *vmin = malloc(ng * nm * sizeof *vmin), *vmax = malloc(ng * nm * sizeof *vmax);
     double *vl = malloc(ng * sizeof *vl), *vu = malloc(ng * sizeof *vu);
     double *amin = malloc(ng * nm * sizeof *amin), *amax = malloc(ng * nm * sizeof *amax);
-    grid_ext x = { { vmin, vmax }, { amin, amax }, { calloc(ng * nm, 1), calloc(ng * nm, 1) } };
-    tf_status st = g && vmin && vmax && vl && vu && amin && amax && x.done[0] && x.done[1]
+    size_t H = c->o.nharm;
+    grid_ext x = { { vmin, vmax }, { amin, amax }, { calloc(ng * nm, 1), calloc(ng * nm, 1) },
+                   calloc(ng * nm * H * 2, 1), calloc(ng, 1), malloc(3 * H * sizeof(size_t)),
+                   malloc(H * sizeof(size_t)), malloc(H * sizeof(size_t)), malloc(3 * H * sizeof(double)) };
+    tf_status st = g && vmin && vmax && vl && vu && amin && amax && x.done[0] && x.done[1] && x.sg && x.full &&
+                           x.cnt && x.cmax && x.cmin && x.w
                        ? TF_OK
                        : tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
     size_t nmode = nm;
@@ -657,9 +755,9 @@ tf_status tf_campbell_bands(tf_campbell *c, double rpm_limit, tf_band **bands, s
     }
     for (size_t k = 0; st == TF_OK && k < nmode; k++) {
         for (size_t h = 1; st == TF_OK && h <= c->o.nharm; h++) {
-            for (size_t i = 0; i < ng; i++) {
-                vl[i] = g[i] - 60.0 * vmin[i * nm + k] / (double)h;
-                vu[i] = 60.0 * vmax[i * nm + k] / (double)h - g[i];
+            for (size_t i = 0; !speedless && i < ng; i++) {
+                vl[i] = *grid_sign(c, &x, i, k, h, 0);
+                vu[i] = *grid_sign(c, &x, i, k, h, 1);
             }
             if (speedless) { /* the edges are 60 f / h themselves */
                 double a = 60.0 * vmin[k] / (double)h, b = 60.0 * vmax[k] / (double)h;
@@ -670,6 +768,7 @@ tf_status tf_campbell_bands(tf_campbell *c, double rpm_limit, tf_band **bands, s
         }
     }
     free(g); free(vmin); free(vmax); free(vl); free(vu); free(amin); free(amax); free(x.done[0]); free(x.done[1]);
+    free(x.sg); free(x.full); free(x.cnt); free(x.cmax); free(x.cmin); free(x.w);
     if (st != TF_OK) {
         free(L.b);
         return st;

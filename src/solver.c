@@ -576,17 +576,20 @@ static void remember(tf_solver *s, const double *freq_hz, size_t n, int cont)
     if (s->nhist < TF_SOLVER_HIST) s->nhist++;
 }
 
-tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz, size_t nguess,
-                        double *freq_hz, size_t cap, size_t *n, size_t *nzero, tf_diag *d)
+/* The transfer matrix engine set to configuration c with its preload (nz
+ * zero-frequency modes). */
+static tf_status tmm_prepare(tf_solver *s, const tf_config *c, size_t nz, tf_diag *d)
 {
-    size_t nz = 0;
-    tf_status st = zero_count(s, c, &nz, d);
-    if (st != TF_OK) return st;
-    *nzero = nz;
-    size_t room = cap < s->ncap ? cap : s->ncap;
-    if (s->o.method == TF_METHOD_FEM) return run_fem(s, c, nz, freq_hz, room, n, d);
-    if (s->pre && (st = pre_tmm(s, c, nz, d)) != TF_OK) return st;
-    if (!s->pre) tf_tmm_set_config(s->tmm, c);
+    if (s->pre) return pre_tmm(s, c, nz, d);
+    tf_tmm_set_config(s->tmm, c);
+    return TF_OK;
+}
+
+/* The root search of a run on the prepared engine (tmm_prepare). */
+static tf_status tmm_roots(tf_solver *s, size_t nz, const double *guess_hz, size_t nguess, double *freq_hz,
+                           size_t room, size_t *n, tf_diag *d)
+{
+    tf_status st;
     size_t ng = guess_hz ? (nguess < s->ncap ? nguess : s->ncap) : 0;
     int cont = ng > 0 && s->nhist > 0 && nguess == s->hn &&
                memcmp(guess_hz, s->hist[0], nguess * sizeof *guess_hz) == 0;
@@ -609,16 +612,38 @@ tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz
     return TF_OK;
 }
 
+tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz, size_t nguess,
+                        double *freq_hz, size_t cap, size_t *n, size_t *nzero, tf_diag *d)
+{
+    size_t nz = 0;
+    tf_status st = zero_count(s, c, &nz, d);
+    if (st != TF_OK) return st;
+    *nzero = nz;
+    size_t room = cap < s->ncap ? cap : s->ncap;
+    if (s->o.method == TF_METHOD_FEM) return run_fem(s, c, nz, freq_hz, room, n, d);
+    if ((st = tmm_prepare(s, c, nz, d)) != TF_OK) return st;
+    return tmm_roots(s, nz, guess_hz, nguess, freq_hz, room, n, d);
+}
+
 tf_status tf_solver_count(tf_solver *s, const tf_config *c, const double *freq_hz, size_t n, size_t *count,
-                          tf_diag *d)
+                          double *lowest_hz, size_t *nzero, tf_diag *d)
 {
     if (s->o.method != TF_METHOD_TMM)
         return tf_diag_set(d, TF_ERR_USAGE, 0, "frequency counts are made by the transfer matrix method only");
     size_t nz = 0;
     tf_status st = zero_count(s, c, &nz, d);
+    if (st == TF_OK) st = tmm_prepare(s, c, nz, d);
     if (st != TF_OK) return st;
-    if (s->pre && (st = pre_tmm(s, c, nz, d)) != TF_OK) return st;
-    if (!s->pre) tf_tmm_set_config(s->tmm, c);
+    *nzero = nz;
+    if (lowest_hz) {
+        size_t nm = s->o.nmodes, nf = 0, ng = *lowest_hz > 0 ? 1 : 0;
+        double g = *lowest_hz;
+        s->o.nmodes = 1;
+        st = tmm_roots(s, nz, ng ? &g : NULL, ng, lowest_hz, 1, &nf, d);
+        s->o.nmodes = nm;
+        if (st != TF_OK) return st;
+        if (nf == 0) *lowest_hz = 0;
+    }
     double top = 0;
     for (size_t i = 0; i < n; i++) {
         if (!(freq_hz[i] >= 0) || !isfinite(freq_hz[i]))

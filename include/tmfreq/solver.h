@@ -116,10 +116,13 @@ tf_status tf_solver_buckling_below(tf_solver *s, const tf_config *c, double rtol
 /* The number of non-zero natural frequencies of configuration c strictly
  * below each of freq_hz[0..n-1] (Hz, >= 0) into count, at the solver's
  * speed (the Wittrick-Williams count of the transfer matrix method, exact:
- * no root is solved).  TF_ERR_USAGE for the FEM or a bad frequency; the
- * errors of a run (a held model, buckling). */
+ * no root is solved); *nzero the zero-frequency modes.  lowest_hz (may be
+ * NULL): on entry a prediction of the lowest non-zero frequency (<= 0:
+ * none), on return that frequency (0: none), solved as by a run of one
+ * mode (tf_solver_neglected then holds its terms).  TF_ERR_USAGE for the
+ * FEM or a bad frequency; the errors of a run (a held model, buckling). */
 tf_status tf_solver_count(tf_solver *s, const tf_config *c, const double *freq_hz, size_t n, size_t *count,
-                          tf_diag *d);
+                          double *lowest_hz, size_t *nzero, tf_diag *d);
 
 /* Evaluations of the frequency function in the last TMM run (0 for FEM). */
 size_t tf_solver_evals(const tf_solver *s);
