@@ -41,9 +41,9 @@ struct tf_campbell {
     cycle grid[2];          /* the samples of the last two grid speeds (bands)    */
     cycle *dst;             /* where sample_row writes                           */
     int rows;               /* 1: sample_row hands the rows to o.row              */
-    double *fmin, *fmax;    /* nm: refined extremes at `ext_rpm`                 */
+    double *fmin, *fmax;    /* nm: refined extremes of cur (where `have`)          */
+    unsigned char *have;    /* 2 nm: fmin (0..nm-1), fmax (nm..) made for cur       */
     double *amin, *amax;    /* nm: their angles, deg                             */
-    double ext_rpm;
     size_t next;            /* modes with extremes                               */
     double *work;           /* nm: one solve's frequencies                       */
     tf_status err;          /* first failure inside a GSL callback                */
@@ -76,7 +76,7 @@ void tf_campbell_free(tf_campbell *c)
     cycle_free(&c->cur);
     cycle_free(&c->grid[0]);
     cycle_free(&c->grid[1]);
-    free(c->amin); free(c->amax); free(c->work);
+    free(c->amin); free(c->amax); free(c->work); free(c->have);
     free(c);
 }
 
@@ -93,7 +93,6 @@ tf_status tf_campbell_alloc(const tf_model *m, const tf_campbell_opts *o, tf_swe
     c->sw = sw;
     c->nang = tf_sweep_count(sw);
     c->nm = o->solver.nmodes;
-    c->ext_rpm = NAN;
     c->rows = 1;
     size_t na = c->nang ? c->nang : 1, nm = c->nm ? c->nm : 1;
     tf_status st = TF_OK;
@@ -109,8 +108,9 @@ tf_status tf_campbell_alloc(const tf_model *m, const tf_campbell_opts *o, tf_swe
         c->fmax = malloc(nm * sizeof *c->fmax);
         c->amin = malloc(nm * sizeof *c->amin);
         c->amax = malloc(nm * sizeof *c->amax);
+        c->have = calloc(2 * nm, 1);
         c->work = malloc(nm * sizeof *c->work);
-        if (!c->cfg || !c->ang || !c->fmin || !c->fmax || !c->amin || !c->amax || !c->work)
+        if (!c->cfg || !c->ang || !c->fmin || !c->fmax || !c->amin || !c->amax || !c->work || !c->have)
             st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory for the critical speeds");
     }
     if (st != TF_OK) {
@@ -293,6 +293,7 @@ static tf_status sample_cycle(tf_campbell *c, cycle *y, double rpm)
     tf_sweep_fault fault;
     tf_status st = tf_sweep_set_speed(c->sw, speed, c->d);
     c->dst = y;
+    y->rpm = NAN;
     if (st == TF_OK) st = tf_sweep_run(c->sw, sample_row, c, &fault, c->d);
     if (st != TF_OK) return st;
     y->rpm = rpm;
@@ -302,20 +303,35 @@ static tf_status sample_cycle(tf_campbell *c, cycle *y, double rpm)
     return TF_OK;
 }
 
-/* Refined extremes of every mode over the cycle at speed rpm (cached). */
-static tf_status extremes(tf_campbell *c, double rpm)
+/* The refined extreme of mode k over the cycle at speed rpm (side 0: the
+ * minimum into fmin[k], amin[k]; 1: the maximum into fmax[k], amax[k]),
+ * the cycle sampled into cur unless it is at rpm; c->next: the modes
+ * found at every angle (nothing refined for k >= c->next). */
+static tf_status extreme_at(tf_campbell *c, double rpm, size_t k, int side)
 {
-    if (c->ext_rpm == rpm) return TF_OK;
-    tf_status st = sample_cycle(c, &c->cur, rpm);
-    if (st != TF_OK) return st;
-    c->next = c->cur.next;
-    for (size_t k = 0; k < c->next; k++) {
-        st = refined_extreme(c, &c->cur, k, 1.0, &c->fmin[k], &c->amin[k]);
-        if (st == TF_OK) st = refined_extreme(c, &c->cur, k, -1.0, &c->fmax[k], &c->amax[k]);
+    if (!(c->cur.rpm == rpm)) {
+        memset(c->have, 0, 2 * c->nm);
+        tf_status st = sample_cycle(c, &c->cur, rpm);
         if (st != TF_OK) return st;
     }
-    c->ext_rpm = rpm;
-    return TF_OK;
+    c->next = c->cur.next;
+    unsigned char *h = c->have + (side ? c->nm : 0) + k;
+    if (k >= c->next || *h) return TF_OK;
+    tf_status st = refined_extreme(c, &c->cur, k, side ? -1.0 : 1.0, side ? &c->fmax[k] : &c->fmin[k],
+                                   side ? &c->amax[k] : &c->amin[k]);
+    *h = st == TF_OK;
+    return st;
+}
+
+/* Refined extremes of every mode over the cycle at speed rpm. */
+static tf_status extremes(tf_campbell *c, double rpm)
+{
+    tf_status st = extreme_at(c, rpm, 0, 0);
+    for (size_t k = 0; st == TF_OK && k < c->next; k++) {
+        st = extreme_at(c, rpm, k, 0);
+        if (st == TF_OK) st = extreme_at(c, rpm, k, 1);
+    }
+    return st;
 }
 
 /* ---- the lowest buckling speed over the cycle -------------------------------- */
@@ -413,7 +429,7 @@ tf_status tf_campbell_buckling(tf_campbell *c, tf_campbell_row_fn row, void *ctx
  * 60 max f_k / h - n; the band is where both are >= 0. */
 static tf_status edge_fn(tf_campbell *c, size_t k, size_t h, int lower, double n, double *v)
 {
-    tf_status st = extremes(c, n);
+    tf_status st = extreme_at(c, n, k, lower ? 0 : 1);
     if (st != TF_OK) return st;
     if (k >= c->next) return tf_diag_set(c->d, TF_ERR_NUMERIC, 0, "mode %zu not found at %.10g rpm", k + 1, n);
     *v = lower ? n - 60.0 * c->fmin[k] / (double)h : 60.0 * c->fmax[k] / (double)h - n;
@@ -558,7 +574,8 @@ typedef struct {
     double *v[2], *a[2];    /* ng x nm: sampled or refined extremes (0: min, 1: max), angles */
     unsigned char *done[2]; /* ng x nm: refined                                       */
     signed char *sg;        /* ng x nm x nharm x 2: -1 where the edge function is < 0   */
-    unsigned char *full;    /* ng: the cycle sampled in full                           */
+    size_t *kfull;          /* ng: the modes sampled in full                          */
+    int counts;             /* 1: signs from counts (transfer matrix, a number of modes) */
     size_t *cnt;            /* 3 nharm: one angle's counts                            */
     size_t *cmax, *cmin;    /* nharm: their extremes over the cycle at w_h               */
     double *w;              /* 3 nharm: the frequencies counted, Hz                      */
@@ -615,13 +632,41 @@ static tf_status grid_refine(tf_campbell *c, const cycle *y, grid_ext *x, size_t
     return refined_extreme(c, y, k, side ? -1.0 : 1.0, &x->v[side][at], &x->a[side][at]);
 }
 
-/* Grid speed i sampled in full into y (signs: set = 1 to record them). */
-static tf_status grid_full(tf_campbell *c, cycle *y, const double *g, grid_ext *x, size_t i, int set)
+/* The lowest K modes of the cycle at speed rpm into y, angle after angle
+ * on the workspace's own solver (the roots continued from the previous
+ * angle); no rows. */
+static tf_status sample_modes(tf_campbell *c, cycle *y, double rpm, size_t K)
+{
+    tf_diag *d = c->d;
+    size_t nm = c->nm, nz = 0;
+    tf_status st = tf_solver_set_speed(c->sol, rpm, d);
+    if (st == TF_OK) st = tf_solver_set_modes(c->sol, K);
+    y->rpm = NAN;
+    y->next = K;
+    for (size_t j = 0; st == TF_OK && j < c->nang; j++) {
+        st = j == 0 ? tf_kin_at(c->kin, c->ang[j], c->cfg, d) : tf_kin_step(c->kin, c->ang[j], c->cfg, d);
+        const double *prev = j > 0 ? y->f + (j - 1) * nm : NULL;
+        if (st == TF_OK)
+            st = tf_solver_run(c->sol, c->cfg, prev, j > 0 ? y->nf[j - 1] : 0, y->f + j * nm, K, &y->nf[j], &nz, d);
+        if (st == TF_OK && y->nf[j] < y->next) y->next = y->nf[j];
+    }
+    if (st == TF_OK) y->rpm = rpm;
+    return st;
+}
+
+/* Grid speed i sampled in full into y, its lowest K modes (counts: on the
+ * workspace's solver; else every mode, by the sweep): their sampled
+ * extremes, refined where a sign could change; set = 1: their signs
+ * recorded.  *nmode: lowered to the modes found at every angle when some
+ * are missing. */
+static tf_status grid_full(tf_campbell *c, cycle *y, const double *g, grid_ext *x, size_t i, size_t K, int set,
+                           size_t *nmode)
 {
     size_t nm = c->nm;
-    tf_status st = sample_cycle(c, y, g[i]);
+    tf_status st = x->counts ? sample_modes(c, y, g[i], K) : sample_cycle(c, y, g[i]);
     if (st != TF_OK) return st;
-    x->full[i] = 1;
+    if (y->next < K && y->next < *nmode) *nmode = y->next;
+    x->kfull[i] = y->next;
     for (size_t k = 0; k < y->next; k++) {
         double margin = 2.0 * sample_step(c, y, k);
         for (int side = 0; side < 2; side++) {
@@ -656,13 +701,14 @@ static tf_status count_angle(tf_campbell *c, size_t j, size_t nw, grid_ext *x, d
     return st;
 }
 
-/* The signs at grid speed i from the counts (*near = 1, signs not set,
- * when a sample lies near a harmonic line). */
-static tf_status grid_counts(tf_campbell *c, const double *g, grid_ext *x, size_t i, int *near)
+/* The signs at grid speed i from the counts; *K: 1 + the highest mode
+ * with a sample near a harmonic line (0: none), the modes to sample in
+ * full. */
+static tf_status grid_counts(tf_campbell *c, const double *g, grid_ext *x, size_t i, size_t *K)
 {
     size_t H = c->o.nharm, nm = c->nm;
     double f1 = 0;
-    *near = 0;
+    *K = 0;
     for (size_t h = 1; h <= H; h++) {
         double wh = g[i] * (double)h / 60.0;
         x->w[3 * (h - 1)] = wh * (1 - CAMPBELL_NEAR);
@@ -676,10 +722,8 @@ static tf_status grid_counts(tf_campbell *c, const double *g, grid_ext *x, size_
         if ((st = count_angle(c, j, 3 * H, x, &f1, j > 0)) != TF_OK) break;
         for (size_t h = 0; h < H; h++) {
             const size_t *q = x->cnt + 3 * h;
-            if (q[0] < nm && q[2] > q[0]) {
-                *near = 1;
-                return TF_OK;
-            }
+            size_t top = q[2] < nm ? q[2] : nm; /* modes q[0] .. q[2]-1 lie near the line */
+            if (top > q[0] && top > *K) *K = top;
             if (q[1] > x->cmax[h]) x->cmax[h] = q[1];
             if (q[1] < x->cmin[h]) x->cmin[h] = q[1];
         }
@@ -692,29 +736,40 @@ static tf_status grid_counts(tf_campbell *c, const double *g, grid_ext *x, size_
     return st;
 }
 
+/* Where a sign changes between grid speeds i - 1 and i: the extreme at
+ * i - 1 refined (the root search starts from its angle), the cycle there
+ * sampled in full first where it was not. */
+static tf_status grid_changes(tf_campbell *c, const double *g, grid_ext *x, size_t i, size_t *nmode)
+{
+    cycle *yp = &c->grid[(i + 1) & 1];
+    size_t need = 0;
+    for (size_t k = 0; k < *nmode; k++)
+        for (int side = 0; side < 2; side++)
+            if (sign_changes(c, x, i - 1, k, side)) need = k + 1;
+    tf_status st = TF_OK;
+    if (need > x->kfull[i - 1]) {
+        c->rows = 0; /* its rows were delivered */
+        st = grid_full(c, yp, g, x, i - 1, x->counts ? need : c->nm, 0, nmode);
+        c->rows = 1;
+    }
+    for (size_t k = 0; st == TF_OK && k < *nmode; k++)
+        for (int side = 0; st == TF_OK && side < 2; side++)
+            if (sign_changes(c, x, i - 1, k, side)) st = grid_refine(c, yp, x, i - 1, k, side);
+    return st;
+}
+
 /* The signs at every grid speed g (ng), the extremes where they are
  * needed; *nmode the modes found at every grid speed. */
 static tf_status grid_extremes(tf_campbell *c, const double *g, size_t ng, grid_ext *x, size_t *nmode)
 {
-    int counts = c->o.solver.method == TF_METHOD_TMM && !(c->o.solver.fmax_hz > 0);
     *nmode = c->nm;
     for (size_t i = 0; i < ng; i++) {
-        cycle *y = &c->grid[i & 1], *yp = &c->grid[(i + 1) & 1];
-        int near = 1;
-        tf_status st = counts ? grid_counts(c, g, x, i, &near) : TF_OK;
-        x->full[i] = 0;
-        if (st == TF_OK && near) st = grid_full(c, y, g, x, i, 1);
+        size_t K = c->nm;
+        tf_status st = x->counts ? grid_counts(c, g, x, i, &K) : TF_OK;
+        x->kfull[i] = 0;
+        if (st == TF_OK && K > 0) st = grid_full(c, &c->grid[i & 1], g, x, i, K, 1, nmode);
+        if (st == TF_OK && i > 0) st = grid_changes(c, g, x, i, nmode);
         if (st != TF_OK) return st;
-        if (x->full[i] && y->next < *nmode) *nmode = y->next;
-        for (size_t k = 0; i > 0 && k < *nmode; k++)
-            for (int side = 0; side < 2; side++) {
-                if (!sign_changes(c, x, i - 1, k, side)) continue;
-                c->rows = 0; /* its rows were delivered */
-                if (!x->full[i - 1]) st = grid_full(c, yp, g, x, i - 1, 0);
-                c->rows = 1;
-                if (st == TF_OK) st = grid_refine(c, yp, x, i - 1, k, side);
-                if (st != TF_OK) return st;
-            }
     }
     return TF_OK;
 }
@@ -735,9 +790,10 @@ tf_status tf_campbell_bands(tf_campbell *c, double rpm_limit, tf_band **bands, s
     double *amin = malloc(ng * nm * sizeof *amin), *amax = malloc(ng * nm * sizeof *amax);
     size_t H = c->o.nharm;
     grid_ext x = { { vmin, vmax }, { amin, amax }, { calloc(ng * nm, 1), calloc(ng * nm, 1) },
-                   calloc(ng * nm * H * 2, 1), calloc(ng, 1), malloc(3 * H * sizeof(size_t)),
+                   calloc(ng * nm * H * 2, 1), calloc(ng, sizeof(size_t)),
+                   c->o.solver.method == TF_METHOD_TMM && !(c->o.solver.fmax_hz > 0), malloc(3 * H * sizeof(size_t)),
                    malloc(H * sizeof(size_t)), malloc(H * sizeof(size_t)), malloc(3 * H * sizeof(double)) };
-    tf_status st = g && vmin && vmax && vl && vu && amin && amax && x.done[0] && x.done[1] && x.sg && x.full &&
+    tf_status st = g && vmin && vmax && vl && vu && amin && amax && x.done[0] && x.done[1] && x.sg && x.kfull &&
                            x.cnt && x.cmax && x.cmin && x.w
                        ? TF_OK
                        : tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
@@ -768,7 +824,7 @@ tf_status tf_campbell_bands(tf_campbell *c, double rpm_limit, tf_band **bands, s
         }
     }
     free(g); free(vmin); free(vmax); free(vl); free(vu); free(amin); free(amax); free(x.done[0]); free(x.done[1]);
-    free(x.sg); free(x.full); free(x.cnt); free(x.cmax); free(x.cmin); free(x.w);
+    free(x.sg); free(x.kfull); free(x.cnt); free(x.cmax); free(x.cmin); free(x.w);
     if (st != TF_OK) {
         free(L.b);
         return st;
