@@ -102,6 +102,11 @@ struct tf_tmm {
     int tforce;         /* tf_tmm_static: the basis T whatever the spread      */
     double *Tk, *Hk, *KsTk, *MTk; /* tf_tmm_static: the default basis kept while
                                      the forced one is in use                  */
+    double *Tsv;        /* the right singular vectors of the last SVD when T was
+                           set to the identity instead (tsv_ok)                */
+    int tsv_ok;
+    int sv_ok;          /* this configuration's last SVD: squared singular values */
+    double sv_lmin, sv_lmax, sv_om; /* extremes, the plan_max of its rows      */
     double *svA;        /* basis workspace: (2 nlink + ntrans) x ntrans rows     */
     size_t svld;
     double basis_om;    /* the plan_max T was made for (mass weights)            */
@@ -134,7 +139,7 @@ void tf_tmm_free(tf_tmm *w)
     free(w->K); free(w->ipiv); free(w->work);
     free(w->mode); free(w->cmode); free(w->kpre); free(w->ktrace);
     free(w->T); free(w->H); free(w->KsT); free(w->MT); free(w->tvec);
-    free(w->Tk); free(w->Hk); free(w->KsTk); free(w->MTk);
+    free(w->Tk); free(w->Hk); free(w->KsTk); free(w->MTk); free(w->Tsv);
     free(w->svA); free(w->lke);
     free(w->sfix); free(w->srhs); free(w->sx); free(w->srot);
     free(w->segN); free(w->segS);
@@ -174,6 +179,7 @@ static tf_status alloc_arrays(tf_tmm *w)
     w->Hk = alloc_array(nl, nt, sizeof(double));
     w->KsTk = alloc_array(nt, nt, sizeof(double));
     w->MTk = alloc_array(nt, nt, sizeof(double));
+    w->Tsv = alloc_array(nt, nt, sizeof(double));
     w->tvec = alloc_array(nt + 1, nt, sizeof(double)); /* a vector, then an nt x nt block */
     w->svA = alloc_array(w->svld, nt, sizeof(double));
     w->kpre = alloc_array(nl, 36, sizeof(double));
@@ -183,7 +189,7 @@ static tf_status alloc_arrays(tf_tmm *w)
     w->srot = alloc_array(nr, 1, sizeof(double));
     if (!w->lk || !w->jmass || !w->jk || !w->rinertia || !w->rkt || !w->emap || !w->klink ||
         !w->lcond || !w->lpsi || !w->lbase || !w->rotslot || !w->rotpin || !w->lke || !w->T ||
-        !w->H || !w->KsT || !w->MT || !w->Tk || !w->Hk || !w->KsTk || !w->MTk || !w->tvec || !w->svA || !w->kpre || !w->sfix || !w->srhs ||
+        !w->H || !w->KsT || !w->MT || !w->Tk || !w->Hk || !w->KsTk || !w->MTk || !w->Tsv || !w->tvec || !w->svA || !w->kpre || !w->sfix || !w->srhs ||
         !w->sx || !w->srot)
         return TF_ERR_NOMEM;
     return TF_OK;
@@ -297,6 +303,7 @@ void tf_tmm_set_config(tf_tmm *w, const tf_config *c)
         end_map_joint(&w->lk[l], 0, &w->emap[l][0]);
         end_map_joint(&w->lk[l], 1, &w->emap[l][1]);
     }
+    w->sv_ok = w->tsv_ok = 0; /* the rows are this configuration's */
     if (w->has_mass)
         w->basis_stale = 1; /* made at the next plan, from this configuration's own plan */
     else
@@ -397,6 +404,7 @@ static void basis_svd(tf_tmm *w, size_t r)
     size_t nt = w->ntrans;
     double *T = w->T;
     w->tident = 1;
+    w->sv_ok = w->tsv_ok = 0;
     if (r > 0) {
         size_t mr = r > nt ? r : nt;
         double *sv = w->tvec;
@@ -408,6 +416,12 @@ static void basis_svd(tf_tmm *w, size_t r)
                 if (a2 < smin) smin = a2;
             }
             w->tident = !w->tforce && smax <= TF_TMM_SPREAD * smin;
+            w->sv_ok = 1;
+            w->sv_lmin = smin;
+            w->sv_lmax = smax;
+            w->sv_om = w->plan_max;
+            if (w->tident) memcpy(w->Tsv, T, nt * nt * sizeof *T);
+            w->tsv_ok = w->tident;
         }
     }
     if (w->tident) {
@@ -456,12 +470,41 @@ static void basis_project(tf_tmm *w)
     }
 }
 
+/* Relative slack of identity_holds against TF_TMM_SPREAD (the computed
+ * singular values' rounding). */
+#define TF_TMM_SPREAD_SLACK 1e-2
+
+/* 1 when the basis rows at the plan in force are known to spread less than
+ * TF_TMM_SPREAD from this configuration's last SVD (at sv_om): the rows'
+ * Gram matrix moves by (om^2 - sv_om^2) diag(masses) from om to om' (only
+ * the mass weights depend on the plan), so by Weyl the smallest squared
+ * singular value falls and the largest rises by at most that change times
+ * the largest joint mass.  The basis is then the identity, as the SVD
+ * would decide. */
+static int identity_holds(const tf_tmm *w)
+{
+    if (!w->sv_ok || w->tforce || !(w->sv_lmin > 0)) return 0;
+    double mmax = 0;
+    for (size_t j = 0; j < w->m->njoint; j++)
+        if (w->map->tfirst[j] != TF_NONE && w->jmass[j] > mmax) mmax = w->jmass[j];
+    double dl = (w->plan_max * w->plan_max - w->sv_om * w->sv_om) * mmax;
+    double lmin = w->sv_lmin + (dl < 0 ? dl : 0), lmax = w->sv_lmax + (dl > 0 ? dl : 0);
+    return lmin > 0 && lmax <= TF_TMM_SPREAD * (1 - TF_TMM_SPREAD_SLACK) * lmin;
+}
+
 static void translation_basis(tf_tmm *w)
 {
     w->tident = 1;
     if (w->ntrans == 0) return;
-    size_t r = basis_rows(w);
     w->basis_om = w->plan_max;
+    if (identity_holds(w)) {
+        size_t nt = w->ntrans;
+        memset(w->T, 0, nt * nt * sizeof *w->T);
+        for (size_t p = 0; p < nt; p++) w->T[p + nt * p] = 1.0;
+        basis_project(w);
+        return;
+    }
+    size_t r = basis_rows(w);
     basis_svd(w, r);
     basis_project(w);
 }
@@ -1974,7 +2017,13 @@ tf_status tf_tmm_static_n(tf_tmm *w, const tf_config *c, size_t nzero, const tf_
         memcpy(w->KsTk, w->KsT, nt * nt * sizeof *w->KsT);
         memcpy(w->MTk, w->MT, nt * nt * sizeof *w->MT);
         w->tforce = 1;
-        translation_basis(w);
+        if (w->tsv_ok) { /* the SVD of the same rows, made for the default basis */
+            memcpy(w->T, w->Tsv, nt * nt * sizeof *w->T);
+            w->tident = 0;
+            basis_project(w);
+        } else {
+            translation_basis(w);
+        }
     }
     for (size_t i = 0; st == TF_OK && i < nq; i++) {
         st = static_moments(w, q[i], d); /* into w->srot: per load set */
