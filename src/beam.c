@@ -658,6 +658,74 @@ static double pre_wave2(const tf_beam *b, double nabs, double omega)
     return 0.5 * (B + sqrt(B * B + 4.0 * C));
 }
 
+/* The balanced coefficients of the series (field_bending_pre). */
+typedef struct {
+    double aw, aq, at, am, aj; /* w' = aw psi + aq Q, psi' = am M, T' = -at w, M' = -am Q - aj psi */
+    double mu0, mu1, mu2;      /* the preload's coefficients            */
+    double d1, d2, inv0;       /* shear: sg nu1, sg nu2, 1 / (1 + sg nu0) */
+} pre_coef;
+
+/* One order of the series for column c: the new terms from the last ones
+ * and the Q they need (q), added to S; returns their size. */
+#define PRE_ORDER(c, q, r)                                                                                     \
+    do {                                                                                                       \
+        double nw = (p->aw * ps[c] + p->aq * (q)) * (r), np = p->am * M[c] * (r);                              \
+        double nt = -p->at * w[c] * (r), nm = -(p->am * (q) + p->aj * ps[c]) * (r);                            \
+        ps2[c] = ps1[c];                                                                                       \
+        ps1[c] = ps[c];                                                                                        \
+        w[c] = nw;                                                                                             \
+        ps[c] = np;                                                                                            \
+        T[c] = nt;                                                                                             \
+        M[c] = nm;                                                                                             \
+        S[0][c] += nw;                                                                                         \
+        S[1][c] += np;                                                                                         \
+        S[2][c] += nt;                                                                                         \
+        S[3][c] += nm;                                                                                         \
+        mx += (fabs(nw) + fabs(np)) + (fabs(nt) + fabs(nm));                                                   \
+    } while (0)
+
+/* The series with shear (Timoshenko): orders added to S until four
+ * consecutive ones are below PRE_TOL times the largest one, at most
+ * PRE_TMAX. */
+static void pre_series(const pre_coef *p, double S[4][4])
+{
+    double w[4] = {1, 0, 0, 0}, ps[4] = {0, 1, 0, 0}, T[4] = {0, 0, 1, 0}, M[4] = {0, 0, 0, 1};
+    double ps1[4] = {0}, ps2[4] = {0}, q1[4] = {0}, q2[4] = {0};
+    double big = 1.0;
+    int quiet = 0;
+    for (int k = 0; k < PRE_TMAX && quiet < 4; k++) {
+        double r = 1.0 / (double)(k + 1), mx = 0.0;
+        for (int c = 0; c < 4; c++) {
+            double q = (T[c] - (p->mu0 * ps[c] + p->mu1 * ps1[c] + p->mu2 * ps2[c]) -
+                        (p->d1 * q1[c] + p->d2 * q2[c])) * p->inv0;
+            q2[c] = q1[c];
+            q1[c] = q;
+            PRE_ORDER(c, q, r);
+        }
+        big = big > mx ? big : mx;
+        quiet = mx <= PRE_TOL * big ? quiet + 1 : 0;
+    }
+}
+
+/* The same without shear (Euler-Bernoulli, aq = d1 = d2 = 0, inv0 = 1):
+ * the shear terms, zeros, left out. */
+static void pre_series_eb(const pre_coef *p, double S[4][4])
+{
+    double w[4] = {1, 0, 0, 0}, ps[4] = {0, 1, 0, 0}, T[4] = {0, 0, 1, 0}, M[4] = {0, 0, 0, 1};
+    double ps1[4] = {0}, ps2[4] = {0};
+    double big = 1.0;
+    int quiet = 0;
+    for (int k = 0; k < PRE_TMAX && quiet < 4; k++) {
+        double r = 1.0 / (double)(k + 1), mx = 0.0;
+        for (int c = 0; c < 4; c++) {
+            double q = T[c] - (p->mu0 * ps[c] + p->mu1 * ps1[c] + p->mu2 * ps2[c]);
+            PRE_ORDER(c, q, r);
+        }
+        big = big > mx ? big : mx;
+        quiet = mx <= PRE_TOL * big ? quiet + 1 : 0;
+    }
+}
+
 /* The 4x4 bending block of the beam-column field matrix by its Taylor series
  * in t = x/h in [0, 1], written into F's (w, psi, T, M) rows and columns.
  * Dimensionless state (w/h, psi, T h^2/EI, M h/EI), then balanced by the
@@ -693,38 +761,13 @@ static void field_bending_pre(const tf_beam *b, const double n[3], double omega,
     double kap = sqrt(fmax(1.0, 0.5 * (B + sqrt(B * B + 4.0 * C))));
     double k2 = kap * kap, k3 = k2 * kap;
     /* balanced coefficients */
-    double aw = kap, aq = sg * k3, at = lam4 / k3, am = kap, aj = jh / kap;
-    double mu0 = nu[0] / k2, mu1 = nu[1] / k2, mu2 = nu[2] / k2;
-    double d1 = sg * nu[1], d2 = sg * nu[2], inv0 = 1.0 / (1.0 + sg * nu[0]);
-    double w[4] = {1, 0, 0, 0}, ps[4] = {0, 1, 0, 0}, T[4] = {0, 0, 1, 0}, M[4] = {0, 0, 0, 1};
-    double ps1[4] = {0}, ps2[4] = {0}, q1[4] = {0}, q2[4] = {0};
+    pre_coef p = { kap, sg * k3, lam4 / k3, kap, jh / kap, nu[0] / k2, nu[1] / k2, nu[2] / k2,
+                   sg * nu[1], sg * nu[2], 1.0 / (1.0 + sg * nu[0]) };
     double S[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
-    double big = 1.0;
-    int quiet = 0;
-    for (int k = 0; k < PRE_TMAX && quiet < 4; k++) {
-        double r = 1.0 / (double)(k + 1), mx = 0.0;
-        for (int c = 0; c < 4; c++) {
-            double q = (T[c] - (mu0 * ps[c] + mu1 * ps1[c] + mu2 * ps2[c]) -
-                        (d1 * q1[c] + d2 * q2[c])) * inv0;
-            double nw = (aw * ps[c] + aq * q) * r, np = am * M[c] * r;
-            double nt = -at * w[c] * r, nm = -(am * q + aj * ps[c]) * r;
-            ps2[c] = ps1[c];
-            ps1[c] = ps[c];
-            q2[c] = q1[c];
-            q1[c] = q;
-            w[c] = nw;
-            ps[c] = np;
-            T[c] = nt;
-            M[c] = nm;
-            S[0][c] += nw;
-            S[1][c] += np;
-            S[2][c] += nt;
-            S[3][c] += nm;
-            mx += (fabs(nw) + fabs(np)) + (fabs(nt) + fabs(nm));
-        }
-        big = big > mx ? big : mx;
-        quiet = mx <= PRE_TOL * big ? quiet + 1 : 0;
-    }
+    if (sg == 0)
+        pre_series_eb(&p, S);
+    else
+        pre_series(&p, S);
     /* F = d S d^-1, d = (h, kap, EI kap^3/h^2, EI kap^2/h) */
     const int id[4] = {IW, IPSI, IT, IM};
     const double d[4] = {h, kap, EI * k3 / h2, EI * k2 / h};
