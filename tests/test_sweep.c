@@ -3,9 +3,12 @@
  * each angle on its own; any number of threads gives the same doubles; a
  * range the crank cannot reach fails before any row; the finite element
  * rows of compare mode lie above the transfer matrix ones (consistent mass:
- * Rayleigh-Ritz upper bounds). */
+ * Rayleigh-Ritz upper bounds).  The solver's frequency counts step at
+ * the roots it finds, and its capped buckling search is the uncapped one
+ * below the cap. */
 #include "testutil.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -214,6 +217,91 @@ static void test_sweep_bad_ranges_are_usage_errors(void **state)
     tf_model_free(m);
 }
 
+/* Configuration of m at crank angle a (deg) into a new *c. */
+static void place_at(const tf_model *m, double a, tf_config **c)
+{
+    tf_kin *k = NULL;
+    tf_diag d = { 0, "" };
+    *c = tf_config_alloc(m);
+    assert_non_null(*c);
+    assert_int_equal(tf_kin_alloc(m, &k, &d), TF_OK);
+    assert_int_equal(tf_kin_at(k, a, *c, &d), TF_OK);
+    tf_kin_free(k);
+}
+
+/* The Wittrick-Williams counts of tf_solver_count against the roots the
+ * root search finds (an independent use of the count: Brent's method on
+ * the determinant): none below the lowest root, i below the midpoint of
+ * roots i and i + 1, and the count steps at each root; with and without
+ * the speed's preload; the lowest frequency it solves is the run's. */
+static void test_solver_counts_step_at_the_roots(void **state)
+{
+    (void)state;
+    tf_model *m = read_model(fourbar);
+    tf_config *c = NULL;
+    place_at(m, 30.0, &c);
+    tf_solver_opts so = { TF_METHOD_TMM, NM, 0.0, 1e-12, 16 };
+    tf_solver *s = NULL;
+    tf_diag d = { 0, "" };
+    assert_int_equal(tf_solver_alloc(m, &so, &s, &d), TF_OK);
+    const double rpm[2] = { 0.0, 3000.0 };
+    double f1[2];
+    for (int r = 0; r < 2; r++) {
+        double f[NM], w[2 * NM + 1], lowest = 0;
+        size_t n = 0, nz = 0, cnt[2 * NM + 1];
+        assert_int_equal(tf_solver_set_speed(s, rpm[r], &d), TF_OK);
+        assert_int_equal(tf_solver_run(s, c, NULL, 0, f, NM, &n, &nz, &d), TF_OK);
+        assert_int_equal(n, NM);
+        w[0] = 0.5 * f[0];
+        for (size_t i = 0; i < NM; i++) {
+            w[2 * i + 1] = f[i] * (1 - 1e-9);
+            w[2 * i + 2] = i + 1 < NM ? 0.5 * (f[i] + f[i + 1]) : f[i] * (1 + 1e-9);
+        }
+        assert_int_equal(tf_solver_count(s, c, w, 2 * NM + 1, cnt, &lowest, &nz, &d), TF_OK);
+        assert_int_equal(nz, 0);
+        assert_int_equal(cnt[0], 0);
+        for (size_t i = 0; i < NM; i++) {
+            assert_int_equal(cnt[2 * i + 1], i);
+            assert_int_equal(cnt[2 * i + 2], i + 1);
+        }
+        assert_true(fabs(lowest - f[0]) <= 1e-10 * f[0]);
+        f1[r] = f[0];
+    }
+    assert_true(fabs(f1[1] - f1[0]) > 1e-5 * f1[0]); /* the preload acts */
+    double bad = -1.0;
+    size_t cnt1, nz1;
+    assert_int_equal(tf_solver_count(s, c, &bad, 1, &cnt1, NULL, &nz1, &d), TF_ERR_USAGE);
+    tf_solver_free(s);
+    tf_config_free(c);
+    tf_model_free(m);
+}
+
+/* tf_solver_buckling_below: the speed of the uncapped search, bit for bit,
+ * when it is below the cap; not found when the cap is below it. */
+static void test_solver_buckling_below_a_cap(void **state)
+{
+    (void)state;
+    tf_model *m = read_model(fourbar);
+    tf_config *c = NULL;
+    place_at(m, 0.0, &c);
+    tf_solver_opts so = { TF_METHOD_TMM, 1, 0.0, 1e-10, 16 };
+    tf_solver *s = NULL;
+    tf_diag d = { 0, "" };
+    assert_int_equal(tf_solver_alloc(m, &so, &s, &d), TF_OK);
+    double r0 = 0, r1 = 0, r2 = 0;
+    int f0 = 0, f1 = 0, f2 = 1;
+    assert_int_equal(tf_solver_buckling_rpm(s, c, 1e-12, &r0, &f0, &d), TF_OK);
+    assert_true(f0 && r0 > 1e4 && r0 < 1e6);
+    assert_int_equal(tf_solver_buckling_below(s, c, 1e-12, 1.5 * r0, &r1, &f1, &d), TF_OK);
+    assert_true(f1);
+    assert_true(r1 == r0);
+    assert_int_equal(tf_solver_buckling_below(s, c, 1e-12, 0.9 * r0, &r2, &f2, &d), TF_OK);
+    assert_false(f2);
+    tf_solver_free(s);
+    tf_config_free(c);
+    tf_model_free(m);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -223,6 +311,8 @@ int main(void)
         cmocka_unit_test(test_sweep_unreachable_range_fails_before_any_row),
         cmocka_unit_test(test_sweep_compare_fem_above_tmm),
         cmocka_unit_test(test_sweep_bad_ranges_are_usage_errors),
+        cmocka_unit_test(test_solver_counts_step_at_the_roots),
+        cmocka_unit_test(test_solver_buckling_below_a_cap),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
