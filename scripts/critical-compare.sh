@@ -10,7 +10,8 @@
 # relative (default 1e-9: the band ends are solved to 1e-10), and their
 # stderr agrees line by line, its numbers within RTOL too (the notes print
 # 2 to 10 digits).  OLD_OUT=DIR keeps the old binary's outputs in DIR and
-# reuses them when there (the old binary may be slow).  Prints one line per
+# reuses them when there (the old binary may be slow); CASES="a.csv b.csv"
+# limits the cases, ARGS="--harmonics 6" adds options to every run.  Prints one line per
 # run with both CPU times, then a summary; exits 1 when any run disagrees.
 set -u
 old=${1:?usage: critical-compare.sh OLD NEW [RTOL] [RANGE ...]}
@@ -27,7 +28,7 @@ cd "$here" || exit 2
 
 # run BIN CASE RANGE OUT: stdout and stderr of the run, its status, its CPU time
 run() {
-    /usr/bin/time -f "%U %S" -o "$4.time" "$1" critical "$2" --rpm "$3" --threads 1 >"$4.out" 2>"$4.err"
+    /usr/bin/time -f "%U %S" -o "$4.time" "$1" critical "$2" --rpm "$3" --threads 1 ${ARGS:-} >"$4.out" 2>"$4.err"
     echo $? >"$4.rc"
     grep -v '^Command exited' "$4.time" | awk '{ printf "%.2f", $1 + $2 }' >"$4.cpu"
 }
@@ -56,7 +57,7 @@ same() {
 }
 
 nrun=0 nbad=0
-for c in cases/*.csv cases/extreme/*.csv; do
+for c in ${CASES:-cases/*.csv cases/extreme/*.csv}; do
     b=$(echo "$c" | tr '/' '_')
     for r in $ranges; do
         o=$keep/$b.$r n=$tmp/new

@@ -34,13 +34,19 @@ size_t tf_critical_bands(size_t nmodes, const double *fmin_hz, const double *fma
  * where k n / 60 lies between min and max over the cycle of f_i(theta, n):
  * where both edge functions n - 60 min f_i / k and 60 max f_i / k - n are
  * >= 0.  The extremes over the cycle are refined between the sampled
- * angles (Brent's minimiser on the crank angle, to 1e-9 deg), the edge
- * functions are sampled at 41 speeds across the range and each sign change
+ * angles (Brent's minimiser on the crank angle, to 1e-5 deg), the edge
+ * functions are sampled at 25 speeds across the range and each sign change
  * is solved by Brent's method to 1e-10 relative; a band may split into
  * several intervals (each a row; two roots of one edge function between
- * neighbouring samples would be missed).  No band goes beyond the lowest
- * buckling speed over the cycle (tf_campbell_buckling).  frozen: the
- * frozen model (no inertia preload; gravity and loads still act), the
+ * neighbouring samples would be missed).  At the 25 speeds only the signs
+ * matter: transfer matrix solvers take them from the Wittrick-Williams
+ * counts at the harmonic lines k n / 60 over the sampled angles
+ * (tf_solver_count), and solve and refine a mode's frequencies only where
+ * one of its samples lies within 5 % of a line (a refined extreme moves
+ * less than that from its sample: the bound the choice of the extremes to
+ * refine assumes) or where a sign change starts.  No band goes beyond the
+ * lowest buckling speed over the cycle (tf_campbell_buckling).  frozen:
+ * the frozen model (no inertia preload; gravity and loads still act), the
  * extremes refined the same way.  Kernel: no stdio. */
 #include "tmfreq/sweep.h"
 
