@@ -384,6 +384,7 @@ tf_status tf_campbell_buckling(tf_campbell *c, tf_campbell_row_fn row, void *ctx
         if (st == TF_OK) st = tf_solver_buckling_below(c->sol, c->cfg, CAMPBELL_BUCKLE_RTOL, cap, &r, &f, d);
         if (st != TF_OK) break;
         v[i] = f ? r : HUGE_VAL;
+        if (v[i] < cap) cap = v[i]; /* only a lower one matters now */
         if (row && (st = row(ctx, i, c->ang[i], f, r, d)) != TF_OK) break;
         if (v[i] < v[jbest]) jbest = i;
     }

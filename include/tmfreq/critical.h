@@ -69,12 +69,13 @@ tf_status tf_campbell_alloc(const tf_model *m, const tf_campbell_opts *o, tf_swe
 void tf_campbell_free(tf_campbell *c);
 
 /* Per sampled angle its buckling speed (row, optional: found = 0 when it
- * does not buckle below twice rpm_to, the only speeds the bands need),
- * then the lowest over the cycle, refined between the sampled angles:
- * *found, *rpm, *angle_deg (transfer matrix solvers).  *found = 0 when no
- * sampled angle buckles below twice rpm_to; a lowest speed below that is
- * the one of the search without the cap (the sampled minimum's neighbours
- * are solved in full for the refinement). */
+ * does not buckle below twice rpm_to, the only speeds the bands need, or
+ * below the lowest one of the angles before it), then the lowest over the
+ * cycle, refined between the sampled angles: *found, *rpm, *angle_deg
+ * (transfer matrix solvers).  *found = 0 when no sampled angle buckles
+ * below twice rpm_to; a lowest speed below that is the one of the search
+ * without the cap (the sampled minimum's neighbours are solved in full for
+ * the refinement). */
 typedef tf_status (*tf_campbell_row_fn)(void *ctx, size_t index, double angle_deg, int found, double rpm,
                                         tf_diag *d);
 tf_status tf_campbell_buckling(tf_campbell *c, tf_campbell_row_fn row, void *ctx, int *found, double *rpm,
