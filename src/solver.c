@@ -480,6 +480,12 @@ static tf_status count_at(tf_solver *s, const tf_config *c, double lambda, size_
 tf_status tf_solver_buckling_rpm(tf_solver *s, const tf_config *c, double rtol, double *rpm, int *found,
                                  tf_diag *d)
 {
+    return tf_solver_buckling_below(s, c, rtol, HUGE_VAL, rpm, found, d);
+}
+
+tf_status tf_solver_buckling_below(tf_solver *s, const tf_config *c, double rtol, double rpm_cap, double *rpm,
+                                   int *found, tf_diag *d)
+{
     const tf_model *m = s->m;
     *found = 0;
     *rpm = 0;
@@ -506,8 +512,13 @@ tf_status tf_solver_buckling_rpm(tf_solver *s, const tf_config *c, double rtol, 
         if (r > cmax) cmax = r;
     }
     if (!(cmax > 0)) return TF_OK; /* the inertia puts nothing in compression */
-    double lo = 0, hi = 0.5 / cmax;
-    for (;;) {
+    double lo = 0, hi = 0.5 / cmax, om_cap = rpm_omega(rpm_cap), lcap = om_cap * om_cap;
+    for (int capped = 0;;) {
+        if (hi > lcap && !capped) { /* one count says whether it buckles below the cap */
+            if ((st = count_at(s, c, lcap, &nb)) != TF_OK) return tf_diag_set(d, st, 0, "buckling count failed (%s)", tf_status_name(st));
+            if (nb == 0) return TF_OK;
+            capped = 1;
+        }
         if ((st = count_at(s, c, hi, &nb)) != TF_OK) return tf_diag_set(d, st, 0, "buckling count failed (%s)", tf_status_name(st));
         if (nb > 0) break;
         lo = hi;
@@ -625,18 +636,20 @@ static void remember(tf_solver *s, const double *freq_hz, size_t n, int cont)
     if (s->nhist < TF_SOLVER_HIST) s->nhist++;
 }
 
-tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz, size_t nguess,
-                        double *freq_hz, size_t cap, size_t *n, size_t *nzero, tf_diag *d)
+/* The transfer matrix engine set to configuration c with its preload (nz
+ * zero-frequency modes). */
+static tf_status tmm_prepare(tf_solver *s, const tf_config *c, size_t nz, tf_diag *d)
 {
-    size_t nz = 0;
-    s->nlast = 0;
-    tf_status st = zero_count(s, c, &nz, d);
-    if (st != TF_OK) return st;
-    *nzero = nz;
-    size_t room = cap < s->ncap ? cap : s->ncap;
-    if (s->o.method == TF_METHOD_FEM) return run_fem(s, c, nz, freq_hz, room, n, d);
-    if (s->pre && (st = pre_tmm(s, c, nz, d)) != TF_OK) return st;
-    if (!s->pre) tf_tmm_set_config(s->tmm, c);
+    if (s->pre) return pre_tmm(s, c, nz, d);
+    tf_tmm_set_config(s->tmm, c);
+    return TF_OK;
+}
+
+/* The root search of a run on the prepared engine (tmm_prepare). */
+static tf_status tmm_roots(tf_solver *s, size_t nz, const double *guess_hz, size_t nguess, double *freq_hz,
+                           size_t room, size_t *n, tf_diag *d)
+{
+    tf_status st;
     size_t ng = guess_hz ? (nguess < s->ncap ? nguess : s->ncap) : 0;
     int cont = ng > 0 && s->nhist > 0 && nguess == s->hn &&
                memcmp(guess_hz, s->hist[0], nguess * sizeof *guess_hz) == 0;
@@ -658,6 +671,60 @@ tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz
     for (size_t i = 0; i < *n; i++) freq_hz[i] = s->omega[i] / (2 * TF_PI);
     s->nlast = *n;
     remember(s, freq_hz, *n, cont);
+    return TF_OK;
+}
+
+tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz, size_t nguess,
+                        double *freq_hz, size_t cap, size_t *n, size_t *nzero, tf_diag *d)
+{
+    size_t nz = 0;
+    s->nlast = 0;
+    tf_status st = zero_count(s, c, &nz, d);
+    if (st != TF_OK) return st;
+    *nzero = nz;
+    size_t room = cap < s->ncap ? cap : s->ncap;
+    if (s->o.method == TF_METHOD_FEM) return run_fem(s, c, nz, freq_hz, room, n, d);
+    if ((st = tmm_prepare(s, c, nz, d)) != TF_OK) return st;
+    return tmm_roots(s, nz, guess_hz, nguess, freq_hz, room, n, d);
+}
+
+tf_status tf_solver_count(tf_solver *s, const tf_config *c, const double *freq_hz, size_t n, size_t *count,
+                          double *lowest_hz, size_t *nzero, tf_diag *d)
+{
+    if (s->o.method != TF_METHOD_TMM)
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "frequency counts are made by the transfer matrix method only");
+    size_t nz = 0;
+    tf_status st = zero_count(s, c, &nz, d);
+    if (st == TF_OK) st = tmm_prepare(s, c, nz, d);
+    if (st != TF_OK) return st;
+    *nzero = nz;
+    if (lowest_hz) {
+        size_t nm = s->o.nmodes, nf = 0, ng = *lowest_hz > 0 ? 1 : 0;
+        double g = *lowest_hz;
+        s->o.nmodes = 1;
+        st = tmm_roots(s, nz, ng ? &g : NULL, ng, lowest_hz, 1, &nf, d);
+        s->o.nmodes = nm;
+        if (st != TF_OK) return st;
+        if (nf == 0) *lowest_hz = 0;
+    }
+    double top = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (!(freq_hz[i] >= 0) || !isfinite(freq_hz[i]))
+            return tf_diag_set(d, TF_ERR_USAGE, 0, "frequency count at %g Hz", freq_hz[i]);
+        if (freq_hz[i] > top) top = freq_hz[i];
+    }
+    if ((st = tf_tmm_plan(s->tmm, 2 * TF_PI * top)) != TF_OK)
+        return tf_diag_set(d, st, 0, "no transfer matrix plan up to %.6g Hz (%s)", top, tf_status_name(st));
+    for (size_t i = 0; i < n; i++) {
+        size_t cnt = 0;
+        st = tf_tmm_eval(s->tmm, 2 * TF_PI * freq_hz[i], &cnt, NULL, NULL);
+        if (st != TF_OK)
+            return tf_diag_set(d, st, 0, "frequency count at %.6g Hz failed (%s)", freq_hz[i], tf_status_name(st));
+        if (cnt < nz)
+            return tf_diag_set(d, TF_ERR_NUMERIC, 0, "count %zu below the %zu zero-frequency modes at %.6g Hz", cnt,
+                               nz, freq_hz[i]);
+        count[i] = cnt - nz;
+    }
     return TF_OK;
 }
 

@@ -34,13 +34,19 @@ size_t tf_critical_bands(size_t nmodes, const double *fmin_hz, const double *fma
  * where k n / 60 lies between min and max over the cycle of f_i(theta, n):
  * where both edge functions n - 60 min f_i / k and 60 max f_i / k - n are
  * >= 0.  The extremes over the cycle are refined between the sampled
- * angles (Brent's minimiser on the crank angle, to 1e-9 deg), the edge
- * functions are sampled at 41 speeds across the range and each sign change
+ * angles (Brent's minimiser on the crank angle, to 1e-5 deg), the edge
+ * functions are sampled at 25 speeds across the range and each sign change
  * is solved by Brent's method to 1e-10 relative; a band may split into
  * several intervals (each a row; two roots of one edge function between
- * neighbouring samples would be missed).  No band goes beyond the lowest
- * buckling speed over the cycle (tf_campbell_buckling).  frozen: the
- * frozen model (no inertia preload; gravity and loads still act), the
+ * neighbouring samples would be missed).  At the 25 speeds only the signs
+ * matter: transfer matrix solvers take them from the Wittrick-Williams
+ * counts at the harmonic lines k n / 60 over the sampled angles
+ * (tf_solver_count), and solve and refine a mode's frequencies only where
+ * one of its samples lies within 5 % of a line (a refined extreme moves
+ * less than that from its sample: the bound the choice of the extremes to
+ * refine assumes) or where a sign change starts.  No band goes beyond the
+ * lowest buckling speed over the cycle (tf_campbell_buckling).  frozen:
+ * the frozen model (no inertia preload; gravity and loads still act), the
  * extremes refined the same way.
  * track: mode i is the mode that was the i-th lowest at the first sampled
  * angle (at each speed: the ranking there may change with the speed),
@@ -48,7 +54,8 @@ size_t tf_critical_bands(size_t nmodes, const double *fmin_hz, const double *fma
  * nmodes + TF_TRACK_EXTRA modes with TF_TRACK_POINTS shape points, and
  * solver.nmodes is the number of tracked modes); its extremes are those
  * of the sampled angles (not refined between them), and each evaluation of
- * an edge function is a tracked sweep of the cycle.  Kernel: no stdio. */
+ * an edge function is a tracked sweep of the cycle (no counts: they
+ * cannot say which tracked mode is where).  Kernel: no stdio. */
 #include "tmfreq/sweep.h"
 #include "tmfreq/track.h"
 
@@ -77,8 +84,13 @@ tf_status tf_campbell_alloc(const tf_model *m, const tf_campbell_opts *o, tf_swe
 void tf_campbell_free(tf_campbell *c);
 
 /* Per sampled angle its buckling speed (row, optional: found = 0 when it
- * does not buckle), then the lowest over the cycle, refined between the
- * sampled angles: *found, *rpm, *angle_deg (transfer matrix solvers). */
+ * does not buckle below twice rpm_to, the only speeds the bands need, or
+ * below the lowest one of the angles before it), then the lowest over the
+ * cycle, refined between the sampled angles: *found, *rpm, *angle_deg
+ * (transfer matrix solvers).  *found = 0 when no sampled angle buckles
+ * below twice rpm_to; a lowest speed below that is the one of the search
+ * without the cap (the sampled minimum's neighbours are solved in full for
+ * the refinement). */
 typedef tf_status (*tf_campbell_row_fn)(void *ctx, size_t index, double angle_deg, int found, double rpm,
                                         tf_diag *d);
 tf_status tf_campbell_buckling(tf_campbell *c, tf_campbell_row_fn row, void *ctx, int *found, double *rpm,
