@@ -467,6 +467,30 @@ static double max_compression(const double n[3], double L)
     return worst > 0 ? worst : 0.0;
 }
 
+/* The message of a failed buckling count at lambda = Omega^2 (rad/s)^2: a
+ * plan refused by its size (TF_ERR_CASE) names the link whose preload needs
+ * the segments; the speeds below the last count that succeeded did not
+ * buckle (lo, rad^2/s^2). */
+static tf_status buckle_failed(const tf_solver *s, tf_status st, double lambda, double lo, tf_diag *d)
+{
+    double rpm = sqrt(lambda) * 60 / (2 * TF_PI), rlo = sqrt(lo) * 60 / (2 * TF_PI);
+    if (st != TF_ERR_CASE)
+        return tf_diag_set(d, st, 0, "buckling count at %.6g rpm failed (%s)", rpm, tf_status_name(st));
+    tf_tmm_refusal r = tf_tmm_plan_refusal(s->tmm);
+    const tf_link *k = &s->m->link[r.link];
+    if (!(lo > 0))
+        return tf_diag_set(d, TF_ERR_CASE, k->line,
+                           "link '%s': at %.6g rpm, the buckling search's first trial speed, its preload needs %zu "
+                           "segments for a certified count (%zu unknowns in all, more than the limit %d): the "
+                           "buckling speed cannot be searched",
+                           k->name, rpm, r.nseg, r.n, TF_LIMIT_PLAN_UNKNOWNS);
+    return tf_diag_set(d, TF_ERR_CASE, k->line,
+                       "link '%s': at %.6g rpm its preload needs %zu segments for a certified count (%zu unknowns "
+                       "in all, more than the limit %d): the linkage does not buckle below %.6g rpm, and the "
+                       "buckling speed above it cannot be searched",
+                       k->name, rpm, r.nseg, r.n, TF_LIMIT_PLAN_UNKNOWNS, rlo);
+}
+
 /* Buckled modes with N = npart[0] + lambda npart[1] (lambda = Omega^2). */
 static tf_status count_at(tf_solver *s, const tf_config *c, double lambda, size_t *nb)
 {
@@ -498,7 +522,7 @@ tf_status tf_solver_buckling_below(tf_solver *s, const tf_config *c, double rtol
     if (st == TF_OK) st = pre_parts(s, c, nz, 1, d);
     if (st != TF_OK) return st; /* d says why */
     st = count_at(s, c, 0.0, &nb);
-    if (st != TF_OK) return tf_diag_set(d, st, 0, "buckling count failed (%s)", tf_status_name(st));
+    if (st != TF_OK) return buckle_failed(s, st, 0.0, 0.0, d);
     if (nb > 0) { /* buckled at rest by gravity and loads */
         *found = 1;
         return TF_OK;
@@ -515,11 +539,11 @@ tf_status tf_solver_buckling_below(tf_solver *s, const tf_config *c, double rtol
     double lo = 0, hi = 0.5 / cmax, om_cap = rpm_omega(rpm_cap), lcap = om_cap * om_cap;
     for (int capped = 0;;) {
         if (hi > lcap && !capped) { /* one count says whether it buckles below the cap */
-            if ((st = count_at(s, c, lcap, &nb)) != TF_OK) return tf_diag_set(d, st, 0, "buckling count failed (%s)", tf_status_name(st));
+            if ((st = count_at(s, c, lcap, &nb)) != TF_OK) return buckle_failed(s, st, lcap, lo, d);
             if (nb == 0) return TF_OK;
             capped = 1;
         }
-        if ((st = count_at(s, c, hi, &nb)) != TF_OK) return tf_diag_set(d, st, 0, "buckling count failed (%s)", tf_status_name(st));
+        if ((st = count_at(s, c, hi, &nb)) != TF_OK) return buckle_failed(s, st, hi, lo, d);
         if (nb > 0) break;
         lo = hi;
         hi *= 2;
@@ -528,7 +552,7 @@ tf_status tf_solver_buckling_below(tf_solver *s, const tf_config *c, double rtol
     /* the count is monotone in Omega^2 (N0 unbuckled: docs/speed.md) */
     while (hi - lo > rtol * hi) {
         double mid = 0.5 * (lo + hi);
-        if ((st = count_at(s, c, mid, &nb)) != TF_OK) return tf_diag_set(d, st, 0, "buckling count failed (%s)", tf_status_name(st));
+        if ((st = count_at(s, c, mid, &nb)) != TF_OK) return buckle_failed(s, st, mid, lo, d);
         if (nb > 0) hi = mid;
         else lo = mid;
     }

@@ -105,4 +105,10 @@ else
 fi
 
 if [ "$nruns" -ge 20 ]; then ok "hostile/ holds $nruns runs"; else bad "hostile/" "only $nruns runs"; fi
+# a buckling search whose certified count needs more than the plan limit:
+# a case error naming the link and the speed, at once
+run timeout 20 "$TMFREQ" buckling cases/extreme/long_coupler_30.csv --from 0 --to 0 --step 1
+if [ "$rc" -eq 2 ] && grep -q "long_coupler_30.csv:20: link 'coupler': at [0-9.]* rpm, the buckling search's first trial speed, its preload needs [0-9]* segments" "$err"; then
+    ok "buckling beyond the plan limit: a case error naming the link"
+else bad "buckling beyond the plan limit" "exit $rc: $(e)"; fi
 summary
