@@ -294,6 +294,25 @@ static int report(const opts *o, tf_status st, const tf_diag *d, long line, cons
 }
 
 /* ---- check ---------------------------------------------------------------- */
+/* The Grashof class of a four-bar of lengths len: input (crank), coupler,
+ * output (rocker), ground. */
+static const char *grashof_text(const double len[4])
+{
+    size_t is = 0, il = 0;
+    for (size_t i = 1; i < 4; i++) {
+        if (len[i] < len[is]) is = i;
+        if (len[i] > len[il]) il = i;
+    }
+    double sl = len[is] + len[il], pq = len[0] + len[1] + len[2] + len[3] - sl;
+    if (fabs(sl - pq) <= 1e-12 * pq) return "change point (s + l = p + q: the linkage can fold)";
+    if (sl > pq) return "non-Grashof (s + l > p + q: a triple rocker, the crank does not turn fully)";
+    static const char *const cls[4] = { "Grashof crank-rocker (s + l < p + q, the crank shortest)",
+                                        "Grashof double-rocker (s + l < p + q, the coupler shortest)",
+                                        "Grashof rocker-crank (s + l < p + q, the rocker shortest)",
+                                        "Grashof double-crank (s + l < p + q, the ground shortest)" };
+    return cls[is];
+}
+
 /* The link other than `not1`, `not2` with an end at joint j whose other end
  * satisfies want_ground (1: a ground joint other than `skip`, 0: a moving
  * joint), pinned to its neighbour `prev` at j (not both ends fixed); TF_NONE
@@ -339,19 +358,7 @@ static const char *grashof_class(const tf_model *m, size_t nloop, double len[4],
     len[2] = tf_model_link_length(m, rocker);
     len[3] = hypot(m->joint[other].x - m->joint[m->drive.joint].x, m->joint[other].y - m->joint[m->drive.joint].y);
     *gdir = atan2(m->joint[other].y - m->joint[m->drive.joint].y, m->joint[other].x - m->joint[m->drive.joint].x);
-    size_t is = 0, il = 0;
-    for (size_t i = 1; i < 4; i++) {
-        if (len[i] < len[is]) is = i;
-        if (len[i] > len[il]) il = i;
-    }
-    double sl = len[is] + len[il], pq = len[0] + len[1] + len[2] + len[3] - sl;
-    if (fabs(sl - pq) <= 1e-12 * pq) return "change point (s + l = p + q: the linkage can fold)";
-    if (sl > pq) return "non-Grashof (s + l > p + q: a triple rocker, the crank does not turn fully)";
-    static const char *const cls[4] = { "Grashof crank-rocker (s + l < p + q, the crank shortest)",
-                                        "Grashof double-rocker (s + l < p + q, the coupler shortest)",
-                                        "Grashof rocker-crank (s + l < p + q, the rocker shortest)",
-                                        "Grashof double-crank (s + l < p + q, the ground shortest)" };
-    return cls[is];
+    return grashof_text(len);
 }
 
 /* Transmission angle of a four-bar (len: crank a, coupler b, rocker c,
@@ -389,9 +396,197 @@ static void check_transmission(const double len[4], double gdir, int full, doubl
            mu_lo, mu_hi, mu_lo, full ? fmod(at_lo + 720, 360) : at_lo, mu_hi, full ? fmod(at_hi + 720, 360) : at_hi);
 }
 
+/* ---- check: the four-bar loops of a multi-loop linkage ---------------------- */
+/* Union-find root of link l's body. */
+static size_t body_root(size_t *p, size_t l)
+{
+    while (p[l] != l) l = p[l] = p[p[l]];
+    return l;
+}
+
+/* Bodies: links welded at a moving joint or at a pivot are one body
+ * (p: union-find parents); frame[l] = 1 for a link clamped to the frame by
+ * a fixed end at a ground joint without pivot (not the crank at its drive). */
+static void body_map(const tf_model *m, size_t *p, unsigned char *frame)
+{
+    for (size_t l = 0; l < m->nlink; l++) {
+        p[l] = l;
+        frame[l] = 0;
+    }
+    for (size_t j = 0; j < m->njoint; j++) {
+        const tf_joint *jt = &m->joint[j];
+        size_t first = TF_NONE;
+        for (size_t l = 0; l < m->nlink; l++)
+            for (int e = 0; e < 2; e++) {
+                if (m->link[l].joint[e] != j || m->link[l].end[e] != TF_END_FIXED) continue;
+                int crank_end = m->drive.present && m->drive.link == l && m->drive.joint == j;
+                if (jt->ground && !jt->pivot) {
+                    if (!crank_end) frame[l] = 1;
+                    continue;
+                }
+                if (first == TF_NONE) first = l;
+                else p[body_root(p, l)] = body_root(p, first);
+            }
+    }
+}
+
+/* 1 when body b (a root) has a link end at joint j. */
+static int body_at(const tf_model *m, size_t *p, size_t b, size_t j)
+{
+    for (size_t l = 0; l < m->nlink; l++)
+        if (body_root(p, l) == b && (m->link[l].joint[0] == j || m->link[l].joint[1] == j)) return 1;
+    return 0;
+}
+
+/* Body b's joints (unique) into js; returns their number. */
+static size_t body_joints(const tf_model *m, size_t *p, size_t b, size_t *js)
+{
+    size_t n = 0;
+    for (size_t l = 0; l < m->nlink; l++) {
+        if (body_root(p, l) != b) continue;
+        for (int e = 0; e < 2; e++) {
+            size_t j = m->link[l].joint[e], i = 0;
+            while (i < n && js[i] != j) i++;
+            if (i == n) js[n++] = j;
+        }
+    }
+    return n;
+}
+
+/* The first link of body b (its name names the body). */
+static size_t body_link(size_t *p, size_t nl, size_t b)
+{
+    for (size_t l = 0; l < nl; l++)
+        if (body_root(p, l) == b) return l;
+    return b;
+}
+
+#define CHECK_MAX_LOOPS 16
+
+typedef struct {
+    size_t g1, a, b, g2;     /* joints: input pivot, input-coupler, coupler-output, output pivot */
+    size_t b1, b2, b3;       /* bodies: input, coupler, output                                   */
+    double mu_lo, mu_hi, at_lo, at_hi; /* transmission extremes, deg, and their crank angles      */
+} fb_loop;
+
+/* Every four-bar loop: a body pinned to ground at g1, one pinned to it at a
+ * moving joint a, one pinned to that at b and to ground at g2 != g1 (no
+ * slider at a, b); each found once.  Returns the number (at most cap). */
+static size_t find_loops(const tf_model *m, size_t *p, const unsigned char *frame, size_t *js, size_t *js2,
+                         fb_loop *out, size_t cap)
+{
+    size_t n = 0, nl = m->nlink;
+    for (size_t l1 = 0; l1 < nl && n < cap; l1++) {
+        size_t b1 = body_root(p, l1);
+        if (frame[l1] || body_link(p, nl, b1) != l1) continue;
+        size_t n1 = body_joints(m, p, b1, js);
+        for (size_t i = 0; i < n1; i++) {
+            size_t g1 = js[i];
+            if (!m->joint[g1].ground) continue;
+            for (size_t ia = 0; ia < n1; ia++) {
+                size_t a = js[ia];
+                if (m->joint[a].ground || m->joint[a].slider) continue;
+                for (size_t l2 = 0; l2 < nl && n < cap; l2++) {
+                    size_t b2 = body_root(p, l2);
+                    if (frame[l2] || b2 == b1 || body_link(p, nl, b2) != l2 || !body_at(m, p, b2, a)) continue;
+                    size_t n2 = body_joints(m, p, b2, js2);
+                    for (size_t ib = 0; ib < n2 && n < cap; ib++) {
+                        size_t bj = js2[ib];
+                        if (bj == a || m->joint[bj].ground || m->joint[bj].slider) continue;
+                        for (size_t l3 = 0; l3 < nl && n < cap; l3++) {
+                            size_t b3 = body_root(p, l3);
+                            if (frame[l3] || b3 == b1 || b3 == b2 || b3 < b1 || body_link(p, nl, b3) != l3 ||
+                                !body_at(m, p, b3, bj))
+                                continue;
+                            for (size_t g2 = 0; g2 < m->njoint && n < cap; g2++)
+                                if (g2 != g1 && m->joint[g2].ground && body_at(m, p, b3, g2))
+                                    out[n++] = (fb_loop){ g1, a, bj, g2, b1, b2, b3, 181, -1, 0, 0 };
+                        }
+                    }
+                }
+            }
+        }
+    }
+    return n;
+}
+
+static double dist(const tf_config *c, size_t i, size_t j) { return hypot(c->x[i] - c->x[j], c->y[i] - c->y[j]); }
+
+/* The transmission angle of loop q in configuration c (deg): at b, between
+ * b->a and b->g2. */
+static double loop_mu(const fb_loop *q, const tf_config *c)
+{
+    double ux = c->x[q->a] - c->x[q->b], uy = c->y[q->a] - c->y[q->b];
+    double vx = c->x[q->g2] - c->x[q->b], vy = c->y[q->g2] - c->y[q->b];
+    return atan2(fabs(ux * vy - uy * vx), ux * vx + uy * vy) / TF_RAD_PER_DEG;
+}
+
+/* The loops' transmission angles sampled every 1 deg of the crank over
+ * its range (full, or lo to hi deg). 0 on success. */
+static int sample_loops(const tf_model *m, tf_kin *k, int full, double lo, double hi, fb_loop *q, size_t n)
+{
+    tf_config *c = tf_config_alloc(m);
+    if (!c) return -1;
+    double a0 = full ? 0 : lo, a1 = full ? 360 : hi;
+    size_t ns = (size_t)ceil(a1 - a0);
+    tf_diag d = { 0, "" };
+    int rc = 0;
+    for (size_t i = 0; i <= ns && !rc; i++) {
+        double a = i == ns ? a1 : a0 + (double)i;
+        tf_status st = i == 0 ? tf_kin_at(k, a, c, &d) : tf_kin_step(k, a, c, &d);
+        if (st != TF_OK) {
+            rc = -1;
+            break;
+        }
+        for (size_t r = 0; r < n; r++) {
+            double mu = loop_mu(&q[r], c);
+            if (mu < q[r].mu_lo) { q[r].mu_lo = mu; q[r].at_lo = a; }
+            if (mu > q[r].mu_hi) { q[r].mu_hi = mu; q[r].at_hi = a; }
+        }
+    }
+    tf_config_free(c);
+    return rc;
+}
+
+/* check: the Grashof class and the transmission angle range (sampled) of
+ * every four-bar loop of a linkage with more than one loop. */
+static void check_loops(const tf_model *m, tf_kin *k, int full, double lo, double hi)
+{
+    size_t nl = m->nlink, nj = m->njoint;
+    size_t *p = malloc(nl * sizeof *p), *js = malloc(2 * nl * sizeof *js), *js2 = malloc(2 * nl * sizeof *js2);
+    unsigned char *frame = malloc(nl);
+    fb_loop q[CHECK_MAX_LOOPS];
+    tf_config *ref = tf_config_alloc(m);
+    tf_diag d = { 0, "" };
+    if (!p || !js || !js2 || !frame || !ref || nj == 0) goto done;
+    body_map(m, p, frame);
+    size_t n = find_loops(m, p, frame, js, js2, q, CHECK_MAX_LOOPS);
+    if (n == 0 || tf_kin_at(k, tf_kin_reference_angle(k), ref, &d) != TF_OK) goto done;
+    int sampled = sample_loops(m, k, full, lo, hi, q, n) == 0;
+    for (size_t r = 0; r < n; r++) {
+        const fb_loop *f = &q[r];
+        double len[4] = { dist(ref, f->g1, f->a), dist(ref, f->a, f->b), dist(ref, f->b, f->g2),
+                          dist(ref, f->g1, f->g2) };
+        printf("four-bar:  loop %s-%s-%s-%s (%s, %s, %s): %s; input %.6g, coupler %.6g, output %.6g, ground %.6g m\n",
+               m->joint[f->g1].name, m->joint[f->a].name, m->joint[f->b].name, m->joint[f->g2].name,
+               m->link[body_link(p, nl, f->b1)].name, m->link[body_link(p, nl, f->b2)].name,
+               m->link[body_link(p, nl, f->b3)].name, grashof_text(len), len[0], len[1], len[2], len[3]);
+        if (sampled)
+            printf("transmission: %.6g to %.6g deg at '%s' (%.6g at crank %.6g deg, %.6g at %.6g deg; sampled every "
+                   "1 deg of the crank)\n",
+                   f->mu_lo, f->mu_hi, m->joint[f->b].name, f->mu_lo, f->at_lo, f->mu_hi, f->at_hi);
+    }
+done:
+    tf_config_free(ref);
+    free(p);
+    free(js);
+    free(js2);
+    free(frame);
+}
+
 /* Every link's length, mass and EI, the moving mass, a four-bar's Grashof
  * class and (range known: full, or lo to hi deg) its transmission angle range. */
-static void check_links(const tf_model *m, size_t nloop, int ranged, int full, double lo, double hi)
+static void check_links(const tf_model *m, tf_kin *k, size_t nloop, int ranged, int full, double lo, double hi)
 {
     double mass = 0;
     printf("link lengths, masses and bending stiffnesses:\n");
@@ -411,6 +606,8 @@ static void check_links(const tf_model *m, size_t nloop, int ranged, int full, d
         printf("four-bar:  %s; crank %.6g, coupler %.6g, rocker %.6g, ground %.6g m\n", g, len[0], len[1], len[2],
                len[3]);
         if (ranged) check_transmission(len, gdir, full, lo, hi);
+    } else if (nloop > 1 && ranged) {
+        check_loops(m, k, full, lo, hi);
     }
 }
 
@@ -477,7 +674,7 @@ static int cmd_check(const opts *o, const tf_model *m)
     } else if (m->drive.present) {
         printf("range:     the crank angle does not determine the configuration: reference only\n");
     }
-    check_links(m, t.nloop, ranged, full, lo, hi);
+    check_links(m, k, t.nloop, ranged, full, lo, hi);
     tf_kin_free(k);
     return 0;
 }

@@ -38,8 +38,24 @@ if [ "$rc" -eq 0 ] && close "$got" "$want" 1e-5 && grep -q "four-bar:  Grashof c
 else bad "check table" "rc $rc, mass $got want $want"; fi
 run "$TMFREQ" check cases/nongrashof_fourbar.csv
 if grep -q "four-bar:  non-Grashof" "$out"; then ok "check: a non-Grashof four-bar"; else bad "check non-Grashof" "$(o)"; fi
+# a six-bar: each of its four-bar loops (Watt: two, in series through the
+# ternary rocker; Stephenson: one, the other loop runs through its ternary
+# coupler), the first one's sampled transmission angle against the closed
+# form from its lengths (its extremes fall on the sampled crank angles 0, 180;
+# printed to 6 digits)
 run "$TMFREQ" check cases/watt_sixbar.csv
-if ! grep -q "four-bar:" "$out"; then ok "check: no four-bar class for a six-bar"; else bad "check six-bar" "$(o)"; fi
+n4=$(grep -c "^four-bar:  loop" "$out")
+l1=$(grep "^four-bar:  loop O2-A-B-O4 (crank, coupler1, tern_b): Grashof crank-rocker" "$out")
+mu=$(grep -A1 "loop O2-A-B-O4" "$out" | awk '/^transmission/ { print $2, $4 }')
+want=$(echo "$l1" | sed 's/.*input \([0-9.e-]*\), coupler \([0-9.e-]*\), output \([0-9.e-]*\), ground \([0-9.e-]*\) m/\1 \2 \3 \4/' |
+       awk '{ a = $1; b = $2; c = $3; d = $4
+              for (s = 1; s >= -1; s -= 2) { q = (b * b + c * c - a * a - d * d + 2 * a * d * s) / (2 * b * c)
+                                              printf "%.9g ", atan2(sqrt(1 - q * q), q) * 180 / 3.14159265358979324 } }')
+if [ "$n4" -eq 2 ] && [ -n "$l1" ] && close "${mu% *}" "$(echo $want | cut -d' ' -f1)" 5e-6 && close "${mu#* }" "$(echo $want | cut -d' ' -f2)" 5e-6; then
+    ok "check: the Watt six-bar's two four-bar loops, transmission $mu against $want"
+else bad "check six-bar loops" "$n4 loops, '$mu' against '$want': $(o)"; fi
+run "$TMFREQ" check cases/stephenson_sixbar.csv
+if [ "$(grep -c '^four-bar:  loop' "$out")" -eq 1 ]; then ok "check: the Stephenson six-bar has one four-bar loop"; else bad "Stephenson loops" "$(o)"; fi
 # --reachable: a non-Grashof linkage swept limit to limit without computing the range by hand
 run "$TMFREQ" check cases/nongrashof_fourbar.csv
 lo=$(sed -n 's/^range: *the crank moves between \([-0-9.e+]*\) and .*/\1/p' "$out")
