@@ -36,7 +36,11 @@ WRAP
 fi
 chmod +x "$wrap"
 cd "$top" || exit 1
-RUN_UNITS=0 RUN_CLI="tests/cli/bad_cases.sh tests/cli/commands.sh tests/cli/critical.sh" RUN_BIN="$wrap" \
+# runs compared with each other may be one under valgrind, one not: numbers
+# then within 1e-12 (tests/cli/lib.sh, same_output)
+mixed=0
+[ "$every" -ne 1 ] && mixed=1
+TF_MIXED_RUNS=$mixed RUN_UNITS=0 RUN_CLI="tests/cli/bad_cases.sh tests/cli/commands.sh tests/cli/critical.sh" RUN_BIN="$wrap" \
     sh tests/run.sh "$build"
 rc=$?
 if [ "$every" -ne 1 ]; then

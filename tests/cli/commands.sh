@@ -162,7 +162,7 @@ if [ "$rc" -eq 0 ] && [ -z "$why" ]; then ok "freq without a modes record lists 
 # the first N of --modes 12 are the --modes N list
 head -n 4 "$tmpd/fb12" >"$tmpd/fb12-3"
 run "$TMFREQ" freq "$fb" --modes 3
-if cmp -s "$out" "$tmpd/fb12-3"; then ok "--modes 3 is the start of --modes 12"; else bad "--modes 3 vs 12" "$(o)"; fi
+if same_output "$out" "$tmpd/fb12-3"; then ok "--modes 3 is the start of --modes 12"; else bad "--modes 3 vs 12" "$(o)"; fi
 
 # --method fem runs and gives a frequency table close to the TMM one
 run "$TMFREQ" freq "$fb" --method fem
@@ -238,10 +238,10 @@ fi
 run "$TMFREQ" freq "$fb"
 cp "$out" "$tmpd/fb-file"
 "$TMFREQ" freq - <"$fb" >"$tmpd/out" 2>"$tmpd/err"; rc=$?
-if [ "$rc" -eq 0 ] && cmp -s "$tmpd/out" "$tmpd/fb-file"; then ok "freq - (stdin) = freq FILE"; else bad "freq -" "exit $rc: $(o)"; fi
+if [ "$rc" -eq 0 ] && same_output "$tmpd/out" "$tmpd/fb-file"; then ok "freq - (stdin) = freq FILE"; else bad "freq -" "exit $rc: $(o)"; fi
 "$TMFREQ" sweep - --modes 2 --from 0 --to 20 --step 5 <"$fb" >"$tmpd/sw-stdin" 2>"$tmpd/err"; rc=$?
 run "$TMFREQ" sweep "$fb" --modes 2 --from 0 --to 20 --step 5
-if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/sw-stdin"; then ok "sweep - (stdin) = sweep FILE"; else bad "sweep -" "exit $rc"; fi
+if [ "$rc" -eq 0 ] && same_output "$out" "$tmpd/sw-stdin"; then ok "sweep - (stdin) = sweep FILE"; else bad "sweep -" "exit $rc"; fi
 "$TMFREQ" check - <"$fb" >"$tmpd/out" 2>"$tmpd/err"; rc=$?
 if [ "$rc" -eq 0 ] && grep -q '^case: *<stdin>' "$tmpd/out"; then ok "check - names <stdin>"; else bad "check -" "exit $rc: $(o)"; fi
 "$TMFREQ" freq - --angle 170 <"$cases/nongrashof_fourbar.csv" >"$tmpd/out" 2>"$tmpd/err"; rc=$?
@@ -257,7 +257,7 @@ pf="$cases/portal_frame.csv"
 run "$TMFREQ" freq "$pf"
 cp "$out" "$tmpd/pf"
 run "$TMFREQ" freq "$pf" --angle 33
-if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/pf" && grep -q 'warning' "$err" && grep -q 'angle' "$err"; then
+if [ "$rc" -eq 0 ] && same_output "$out" "$tmpd/pf" && grep -q 'warning' "$err" && grep -q 'angle' "$err"; then
     ok "structure: --angle warns and is ignored"
 else
     bad "structure --angle" "exit $rc, stderr: $(e)"

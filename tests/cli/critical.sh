@@ -66,7 +66,7 @@ fi
 run "$TMFREQ" critical cases/watt_sixbar.csv --rpm 0:1000000 --harmonics 2 --threads 1 --frozen
 cp "$out" "$tmpd/c1"
 run "$TMFREQ" critical cases/watt_sixbar.csv --rpm 0:1000000 --harmonics 2 --threads 2 --frozen
-if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/c1" && [ "$(wc -l < "$out")" -gt 1 ]; then
+if [ "$rc" -eq 0 ] && same_output "$out" "$tmpd/c1" && [ "$(wc -l < "$out")" -gt 1 ]; then
     ok "critical: --threads 2 output byte-identical to --threads 1"
 else
     bad "critical threads" "rc $rc, or threaded output differs"

@@ -60,6 +60,22 @@ close() {
         'BEGIN { d = a - b; if (d < 0) d = -d; if (b < 0) b = -b; exit !(d <= r * b) }'
 }
 
+# same_output FILE1 FILE2: two runs printed the same: byte for byte; with
+# TF_MIXED_RUNS=1 (make valgrind-cli-quick, where one run may be under
+# valgrind, which does long double arithmetic in double precision, and the
+# other not) the same lines with every numeric field within 1e-12 relative.
+same_output() {
+    if [ "${TF_MIXED_RUNS:-0}" != 1 ]; then cmp -s "$1" "$2"; return; fi
+    awk -F, 'NR == FNR { a[FNR] = $0; n = FNR; next }
+             { m = FNR; if (!(FNR in a)) exit 1; k = split(a[FNR], f, ","); if (k != NF) exit 1
+               for (i = 1; i <= NF; i++) {
+                   if (f[i] == $i) continue
+                   if ($i !~ /^-?[0-9.]+(e[-+]?[0-9]+)?$/) exit 1
+                   d = f[i] - $i; if (d < 0) d = -d; s = $i < 0 ? -$i : $i
+                   if (d > 1e-12 * s) exit 1 } }
+             END { if (m != n) exit 1 }' "$1" "$2"
+}
+
 if [ ! -x "$TMFREQ" ]; then
     bad "setup" "no executable $TMFREQ"
     summary
