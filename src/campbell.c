@@ -715,7 +715,7 @@ static tf_status count_angle(tf_campbell *c, size_t j, size_t nw, grid_ext *x, d
     if (st == TF_OK) st = tf_solver_count(c->sol, c->cfg, x->w, nw, x->cnt, c->o.row ? f1 : NULL, &nz, d);
     if (st == TF_OK && c->o.row) {
         tf_sweep_row r = { j, c->nang, c->ang[j], f1, *f1 > 0, NULL, 0, nz, 0.0, tf_kin_condition(c->kin),
-                           tf_solver_evals(c->sol), j + 1 == c->nang, { 0, 0, 0 }, NULL };
+                           tf_solver_evals(c->sol), j + 1 == c->nang, { 0, 0, 0 }, NULL, NULL, 0 };
         tf_solver_neglected(c->sol, r.neglected);
         st = c->o.row(c->o.row_ctx, &r, d);
     }

@@ -124,9 +124,10 @@ static const char *help_text =
     "                   crossings and veers, which stderr names\n"
     "  --threads N      sweep/compare: threads (default: all cores); the output\n"
     "                   does not depend on it\n"
-    "  --plane P        freq: in, out (out-of-plane modes) or both; default both\n"
-    "                   when every section has out-of-plane data, else in;\n"
-    "                   with out-of-plane modes freq prints mode,freq_hz,plane\n"
+    "  --plane P        freq, sweep: in, out (out-of-plane modes) or both; default\n"
+    "                   both when every section has out-of-plane data, else in;\n"
+    "                   with out-of-plane modes freq prints mode,freq_hz,plane,\n"
+    "                   sweep the lowest N of the planes selected (not --track)\n"
     "  --version        print the version\n"
     "\n"
     "exit status: 0 ok, 1 usage error, 2 bad case (FILE:LINE: message),\n"
@@ -622,9 +623,10 @@ static tf_solver_opts solver_opts(const opts *o, const tf_model *m)
     return so;
 }
 
-static int open_sweep(const opts *o, const tf_model *m, int compare, tf_sweep **sw)
+/* The sweep of a command on sw; planes: TF_SWEEP_IN | TF_SWEEP_OUT (0: in plane). */
+static int open_sweep_planes(const opts *o, const tf_model *m, int compare, unsigned planes, tf_sweep **sw)
 {
-    tf_sweep_opts so = { solver_opts(o, m), compare, o->threads, 0 };
+    tf_sweep_opts so = { solver_opts(o, m), compare, o->threads, 0, planes };
     if (o->track && !compare) { /* the candidates and shapes of the tracker (track.h) */
         so.solver.nmodes += TF_TRACK_EXTRA;
         so.shape_points = TF_TRACK_POINTS;
@@ -638,6 +640,11 @@ static int open_sweep(const opts *o, const tf_model *m, int compare, tf_sweep **
     st = tf_sweep_set_speed(*sw, chosen_rpm(o, m), &d);
     if (st != TF_OK) return report(o, st, &d, o->has_speed ? 0 : m->speed_line, "speed");
     return 0;
+}
+
+static int open_sweep(const opts *o, const tf_model *m, int compare, tf_sweep **sw)
+{
+    return open_sweep_planes(o, m, compare, 0, sw);
 }
 
 /* The range of a sweep from --from/--to/--step or the case's sweep record,
@@ -954,6 +961,7 @@ typedef struct {
     tf_track *trk;              /* --track: the tracker and its row */
     double *tf;
     double tlast;               /* the last row's angle, deg */
+    int oop_zero_noted;         /* the out-of-plane zero-frequency modes said */
 } sweep_client;
 
 static void sweep_header(void *ctx)
@@ -1087,6 +1095,11 @@ static tf_status sweep_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
 {
     sweep_client *c = ctx;
     note_row(&c->nt, r);
+    if (r->nzero_out && !c->oop_zero_noted) {
+        c->oop_zero_noted = 1;
+        fprintf(stderr, "%s: note: %zu out-of-plane zero-frequency modes (free motion out of the plane) "
+                "not listed\n", c->nt.o->shown, r->nzero_out);
+    }
     if (c->trk) {
         tf_status st = track_row(c, r, d);
         if (st != TF_OK) return st;
@@ -1133,6 +1146,21 @@ static int sweep_angles(const opts *o, const tf_model *m, int compare, tf_sweep 
     return 0;
 }
 
+/* The planes of sweep (TF_SWEEP_IN | TF_SWEEP_OUT) as freq chooses them,
+ * in plane only with --track (a note when freq would add the out-of-plane
+ * modes); -1 after a usage error. */
+static int sweep_planes(const opts *o, const tf_model *m)
+{
+    int plane = freq_plane(o, m);
+    if (plane < 0) return -1;
+    if (o->track && plane & PLANE_OUT) {
+        fprintf(stderr, "%s: note: out-of-plane modes not computed: --track follows in-plane modes only\n",
+                o->shown);
+        plane = PLANE_IN;
+    }
+    return (plane & PLANE_IN ? TF_SWEEP_IN : 0) | (plane & PLANE_OUT ? TF_SWEEP_OUT : 0);
+}
+
 static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
 {
     if (!m->drive.present && !compare) {
@@ -1147,9 +1175,12 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
     c.collect = o->has_fmax && !compare;
     c.tty = isatty(STDERR_FILENO);
     c.cap = solver_opts(o, m).nmodes;
+    int planes = compare ? TF_SWEEP_IN : sweep_planes(o, m);
+    if (planes < 0) return EXIT_USAGE;
+    if (planes & TF_SWEEP_OUT) note_torsion_g(o, m);
     tf_sweep *sw = NULL;
     long line = 0;
-    int rc = open_sweep(o, m, compare, &sw);
+    int rc = open_sweep_planes(o, m, compare, (unsigned)planes, &sw);
     if (!rc) rc = sweep_angles(o, m, compare, sw, &line);
     if (!rc && o->track) rc = track_open(o, m, chosen_rpm(o, m), &c);
     size_t nang = sw ? tf_sweep_count(sw) : 0;
@@ -1815,8 +1846,11 @@ static int check_command(opts *o, int npos, char **pos)
         return usage_error("--track follows a number of modes: give --modes N, not --fmax");
     if (o->track && o->has_modes && o->modes > TF_TRACK_MAX)
         return usage_error("--track follows at most %d modes, not %zu", TF_TRACK_MAX, o->modes);
-    if (o->plane & PLANE_OUT && strcmp(o->cmd, "freq") != 0)
-        return usage_error("--plane %s: only freq computes out-of-plane modes", o->plane & PLANE_IN ? "both" : "out");
+    if (o->plane & PLANE_OUT && strcmp(o->cmd, "freq") != 0 && strcmp(o->cmd, "sweep") != 0)
+        return usage_error("--plane %s: only freq and sweep compute out-of-plane modes",
+                           o->plane & PLANE_IN ? "both" : "out");
+    if (o->plane & PLANE_OUT && o->track)
+        return usage_error("--plane %s: --track follows in-plane modes only", o->plane & PLANE_IN ? "both" : "out");
     if (o->plane & PLANE_OUT && o->method == TF_METHOD_FEM)
         return usage_error("--plane %s: the finite element model is in plane only",
                            o->plane & PLANE_IN ? "both" : "out");

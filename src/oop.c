@@ -2,6 +2,7 @@
 #include "oop.h"
 
 #include <stdlib.h>
+#include <string.h>
 
 #include "const.h"
 #include "roots.h"
@@ -39,23 +40,74 @@ size_t tf_oop_zero_modes(const tf_model *m)
 static tf_status plan_cb(void *ctx, double om) { return tf_tmm_plan(ctx, om); }
 static tf_status eval_cb(void *ctx, double om, size_t *c, int *s, double *l) { return tf_tmm_eval(ctx, om, c, s, l); }
 
-tf_status tf_oop_freqs(const tf_model *m, const tf_config *c, size_t nmodes, double fmax_hz, double tol,
-                       double *hz, size_t cap, size_t *n, size_t *nzero, tf_diag *d)
+struct tf_oop {
+    tf_tmm *tmm;
+    size_t nzero, cap;
+    double *guess;         /* cap predicted roots, rad/s */
+    tf_roots_stats st;     /* of the last run */
+};
+
+tf_status tf_oop_alloc(const tf_model *m, size_t cap, tf_oop **out, tf_diag *d)
 {
-    tf_tmm *w = NULL;
+    *out = NULL;
+    tf_oop *w = calloc(1, sizeof *w);
+    if (!w || !(w->guess = malloc((cap ? cap : 1) * sizeof *w->guess))) {
+        free(w);
+        return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
+    }
+    w->cap = cap;
+    w->nzero = tf_oop_zero_modes(m);
+    tf_status st = tf_tmm_alloc_oop(m, &w->tmm, d);
+    if (st != TF_OK) {
+        tf_oop_free(w);
+        return st;
+    }
+    *out = w;
+    return TF_OK;
+}
+
+void tf_oop_free(tf_oop *w)
+{
+    if (!w) return;
+    tf_tmm_free(w->tmm);
+    free(w->guess);
+    free(w);
+}
+
+size_t tf_oop_evals(const tf_oop *w) { return w->st.nevals; }
+
+tf_status tf_oop_run(tf_oop *w, const tf_config *c, size_t nmodes, double fmax_hz, double tol,
+                     const double *guess_hz, size_t nguess, double *hz, size_t cap, size_t *n, size_t *nzero,
+                     tf_diag *d)
+{
     *n = 0;
-    *nzero = tf_oop_zero_modes(m);
-    tf_status st = tf_tmm_alloc_oop(m, &w, d);
-    if (st != TF_OK) return st;
-    tf_tmm_set_config(w, c);
-    tf_freqfun f = { w, plan_cb, eval_cb };
+    *nzero = w->nzero;
+    memset(&w->st, 0, sizeof w->st);
+    tf_tmm_set_config(w->tmm, c);
+    size_t ng = guess_hz ? (nguess < w->cap ? nguess : w->cap) : 0;
+    for (size_t i = 0; i < ng; i++) w->guess[i] = 2 * TF_PI * guess_hz[i];
+    tf_freqfun f = { w->tmm, plan_cb, eval_cb };
     tf_roots_opts o = { 0 };
     o.nmodes = fmax_hz > 0 ? 0 : nmodes;
     o.omega_max = fmax_hz > 0 ? 2 * TF_PI * fmax_hz : 0.0;
     o.tol = tol;
-    o.nzero = *nzero;
-    st = tf_roots_find(&f, &o, hz, cap, n, NULL, d);
+    o.nzero = w->nzero;
+    o.guess = ng ? w->guess : NULL;
+    o.nguess = ng;
+    o.guess_rel = TF_OOP_GUESS_REL;
+    tf_status st = tf_roots_find(&f, &o, hz, cap, n, &w->st, d);
     for (size_t i = 0; st == TF_OK && i < *n; i++) hz[i] /= 2 * TF_PI;
-    tf_tmm_free(w);
+    return st;
+}
+
+tf_status tf_oop_freqs(const tf_model *m, const tf_config *c, size_t nmodes, double fmax_hz, double tol,
+                       double *hz, size_t cap, size_t *n, size_t *nzero, tf_diag *d)
+{
+    tf_oop *w = NULL;
+    *n = 0;
+    *nzero = tf_oop_zero_modes(m);
+    tf_status st = tf_oop_alloc(m, 0, &w, d);
+    if (st == TF_OK) st = tf_oop_run(w, c, nmodes, fmax_hz, tol, NULL, 0, hz, cap, n, nzero, d);
+    tf_oop_free(w);
     return st;
 }

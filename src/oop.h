@@ -28,4 +28,23 @@ size_t tf_oop_zero_modes(const tf_model *m);
 tf_status tf_oop_freqs(const tf_model *m, const tf_config *c, size_t nmodes, double fmax_hz, double tol,
                        double *hz, size_t cap, size_t *n, size_t *nzero, tf_diag *d);
 
+/* A workspace for repeated out-of-plane solves of m (a sweep: one per
+ * thread), with room for cap guesses.  TF_ERR_NOMEM; TF_ERR_INTERNAL as
+ * tf_oop_freqs; *out = NULL on failure. */
+typedef struct tf_oop tf_oop;
+tf_status tf_oop_alloc(const tf_model *m, size_t cap, tf_oop **out, tf_diag *d);
+void tf_oop_free(tf_oop *w); /* NULL: nothing */
+
+/* tf_oop_freqs on the workspace; guess_hz: NULL, or nguess predicted
+ * frequencies (Hz, ascending: the previous configuration's), bracketed by
+ * a relative half-width of TF_OOP_GUESS_REL (the root search's count keeps
+ * them certified: a guess only places the brackets). */
+#define TF_OOP_GUESS_REL 2e-3
+tf_status tf_oop_run(tf_oop *w, const tf_config *c, size_t nmodes, double fmax_hz, double tol,
+                     const double *guess_hz, size_t nguess, double *hz, size_t cap, size_t *n, size_t *nzero,
+                     tf_diag *d);
+
+/* Evaluations of the frequency function by the last tf_oop_run. */
+size_t tf_oop_evals(const tf_oop *w);
+
 #endif

@@ -12,6 +12,7 @@
 
 #include "tmfreq/kinematics.h"
 #include "tmfreq/limits.h"
+#include "oop.h"
 #include "speed.h"
 
 #define SWEEP_CHUNK 16         /* angles that continue their roots from one another */
@@ -28,6 +29,7 @@ typedef struct {
     tf_diag d;
     int fem;            /* the failure was the finite element solver's */
     size_t n, n2, nzero, nevals;
+    size_t nin, nout, nzero_out; /* TF_SWEEP_OUT: the frequencies of each plane */
     double roundoff;    /* finite element solves: fem.h roundoff_rel */
     double neglected[3];/* tf_solver_neglected */
 } angle_result;
@@ -51,12 +53,15 @@ struct tf_sweep {
     /* per thread */
     size_t nth_max, nth;     /* threads allowed, solvers allocated */
     tf_solver **sol, **fem;
+    tf_oop **oop;            /* TF_SWEEP_OUT: the out-of-plane workspaces      */
     /* one block */
     size_t nblk, ncfg;       /* angles per block; configurations allocated */
     tf_config *cfg[SWEEP_BLOCK];
     double angle[SWEEP_BLOCK], cond[SWEEP_BLOCK];
     angle_result res[SWEEP_BLOCK];
     double *f, *f2;          /* ncfg x cap (f2: compare only) */
+    double *fo, *fm;         /* TF_SWEEP_OUT: ncfg x cap out of plane; ncfg x 2 cap merged */
+    unsigned char *pl;       /* TF_SWEEP_OUT: ncfg x 2 cap, 1 for out of plane  */
     size_t per;              /* shape points per mode: nlink x shape_points (0: none) */
     tf_shape_point *shp;     /* ncfg x cap x per (shape_points > 0 only) */
 };
@@ -92,6 +97,13 @@ tf_status tf_sweep_alloc(const tf_model *m, const tf_sweep_opts *o, tf_sweep **o
         free(s);
         return tf_diag_set(d, TF_ERR_USAGE, 0, "sweep: mode shapes need nmodes, 2 points or more and no compare");
     }
+    if (!s->o.planes) s->o.planes = TF_SWEEP_IN;
+    if (s->o.planes & ~(unsigned)(TF_SWEEP_IN | TF_SWEEP_OUT) ||
+        (s->o.planes & TF_SWEEP_OUT && (o->compare || o->shape_points > 0 || o->solver.method != TF_METHOD_TMM))) {
+        free(s);
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "sweep: out-of-plane frequencies by the transfer matrix only, "
+                           "without compare or mode shapes");
+    }
     s->per = o->shape_points * m->nlink;
     s->nth_max = thread_count(o->threads);
     tf_status kst = tf_kin_alloc(m, &s->kin, d);
@@ -102,7 +114,8 @@ tf_status tf_sweep_alloc(const tf_model *m, const tf_sweep_opts *o, tf_sweep **o
     s->at = tf_config_alloc(m);
     s->sol = calloc(s->nth_max, sizeof *s->sol);
     s->fem = o->compare ? calloc(s->nth_max, sizeof *s->fem) : NULL;
-    if (!s->at || !s->sol || (o->compare && !s->fem)) {
+    s->oop = s->o.planes & TF_SWEEP_OUT ? calloc(s->nth_max, sizeof *s->oop) : NULL;
+    if (!s->at || !s->sol || (o->compare && !s->fem) || (s->o.planes & TF_SWEEP_OUT && !s->oop)) {
         tf_sweep_free(s);
         return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
     }
@@ -110,6 +123,7 @@ tf_status tf_sweep_alloc(const tf_model *m, const tf_sweep_opts *o, tf_sweep **o
      * that a block's rows stay within SWEEP_BLOCK_BYTES */
     s->nblk = SWEEP_BLOCK;
     size_t row_bytes = s->cap * (sizeof(double) + s->per * sizeof(tf_shape_point));
+    if (s->oop) row_bytes = s->cap * (4 * sizeof(double) + 2);
     while (s->nblk > SWEEP_CHUNK * s->nth_max && s->nblk * row_bytes > SWEEP_BLOCK_BYTES)
         s->nblk -= SWEEP_CHUNK;
     *out = s;
@@ -122,9 +136,14 @@ void tf_sweep_free(tf_sweep *s)
     for (size_t t = 0; t < s->nth; t++) {
         tf_solver_free(s->sol[t]);
         if (s->fem) tf_solver_free(s->fem[t]);
+        if (s->oop) tf_oop_free(s->oop[t]);
     }
     free(s->sol);
     free(s->fem);
+    free(s->oop);
+    free(s->fo);
+    free(s->fm);
+    free(s->pl);
     for (size_t i = 0; i < s->ncfg; i++) tf_config_free(s->cfg[i]);
     free(s->f);
     free(s->f2);
@@ -232,6 +251,8 @@ tf_status tf_sweep_set_speed(tf_sweep *s, double rpm, tf_diag *d)
 {
     tf_status cs = tf_speed_check(s->m, rpm, d);
     if (cs != TF_OK) return cs;
+    if (s->oop && (rpm > 0 || tf_speed_has_static(s->m)))
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "sweep: the out-of-plane problem does not carry a preload");
     s->rpm = rpm;
     s->pre = rpm > 0 || tf_speed_has_static(s->m);
     s->checked = 0;
@@ -346,6 +367,7 @@ static tf_status grow(tf_sweep *s, size_t nth, size_t nb, tf_diag *d)
         if (st == TF_OK && s->o.compare) st = tf_solver_alloc(s->m, &sf, &s->fem[s->nth], d);
         if (st == TF_OK && s->pre) st = tf_solver_set_speed(s->sol[s->nth], s->rpm, d);
         if (st == TF_OK && s->pre && s->o.compare) st = tf_solver_set_speed(s->fem[s->nth], s->rpm, d);
+        if (st == TF_OK && s->oop) st = tf_oop_alloc(s->m, s->cap, &s->oop[s->nth], d);
         if (st != TF_OK) {
             s->nth++; /* freed by tf_sweep_free */
             return st;
@@ -357,6 +379,15 @@ static tf_status grow(tf_sweep *s, size_t nth, size_t nb, tf_diag *d)
     double *f2 = s->o.compare ? realloc(s->f2, nb * s->cap * sizeof *f2) : NULL;
     if (f2) s->f2 = f2;
     if (!f || (s->o.compare && !f2)) return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
+    if (s->oop) {
+        double *fo = realloc(s->fo, nb * s->cap * sizeof *fo);
+        if (fo) s->fo = fo;
+        double *fm = realloc(s->fm, 2 * nb * s->cap * sizeof *fm);
+        if (fm) s->fm = fm;
+        unsigned char *pl = realloc(s->pl, 2 * nb * s->cap);
+        if (pl) s->pl = pl;
+        if (!fo || !fm || !pl) return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
+    }
     if (s->per > 0) {
         tf_shape_point *p = nb * s->cap <= SIZE_MAX / s->per / sizeof *p
                                 ? realloc(s->shp, nb * s->cap * s->per * sizeof *p) : NULL;
@@ -391,6 +422,8 @@ static tf_status configure(tf_sweep *s, size_t b0, size_t nb, tf_sweep_fault *fa
 
 /* Frequencies of angle i of the block on thread t; cont: continue the roots
  * from angle i-1 (same chunk). */
+static void solve_oop(tf_sweep *s, size_t t, size_t i, int cont);
+
 static void solve_one(tf_sweep *s, size_t t, size_t i, int cont)
 {
     angle_result *ar = &s->res[i];
@@ -399,6 +432,10 @@ static void solve_one(tf_sweep *s, size_t t, size_t i, int cont)
     const double *prev = cont ? s->f + (i - 1) * cap : NULL;
     size_t nprev = cont ? s->res[i - 1].n : 0;
     memset(ar, 0, sizeof *ar);
+    if (s->oop) {
+        solve_oop(s, t, i, cont);
+        return;
+    }
     ar->st = tf_solver_run(s->sol[t], s->cfg[i], prev, nprev, f, cap, &ar->n, &ar->nzero, &ar->d);
     ar->roundoff = tf_solver_fem_roundoff(s->sol[t]);
     tf_solver_neglected(s->sol[t], ar->neglected);
@@ -411,6 +448,51 @@ static void solve_one(tf_sweep *s, size_t t, size_t i, int cont)
     ar->st = tf_solver_run(s->fem[t], s->cfg[i], NULL, 0, s->f2 + i * cap, cap, &ar->n2, &nz2, &ar->d);
     ar->fem = ar->st != TF_OK;
     ar->roundoff = tf_solver_fem_roundoff(s->fem[t]);
+}
+
+/* The merged row of angle i: the lowest cap of both planes (fmax: all). */
+static void merge_planes(tf_sweep *s, size_t i)
+{
+    angle_result *ar = &s->res[i];
+    const double *fi = s->f + i * s->cap, *fo = s->fo + i * s->cap;
+    double *fm = s->fm + 2 * i * s->cap;
+    unsigned char *pl = s->pl + 2 * i * s->cap;
+    size_t a = 0, b = 0, k = 0;
+    while ((a < ar->nin || b < ar->nout) && (s->o.solver.fmax_hz > 0 || k < s->cap)) {
+        int in = b >= ar->nout || (a < ar->nin && fi[a] <= fo[b]);
+        fm[k] = in ? fi[a++] : fo[b++];
+        pl[k++] = (unsigned char)!in;
+    }
+    ar->n = k;
+}
+
+/* TF_SWEEP_OUT: the selected planes of angle i on thread t, merged; cont:
+ * each plane continues its roots from angle i-1. */
+static void solve_oop(tf_sweep *s, size_t t, size_t i, int cont)
+{
+    angle_result *ar = &s->res[i];
+    size_t cap = s->cap;
+    const tf_solver_opts *so = &s->o.solver;
+    if (s->o.planes & TF_SWEEP_IN) {
+        const double *prev = cont ? s->f + (i - 1) * cap : NULL;
+        ar->st = tf_solver_run(s->sol[t], s->cfg[i], prev, cont ? s->res[i - 1].nin : 0, s->f + i * cap, cap,
+                               &ar->nin, &ar->nzero, &ar->d);
+        if (ar->st != TF_OK) {
+            ar->n = ar->nin;
+            return;
+        }
+        tf_solver_neglected(s->sol[t], ar->neglected);
+        ar->nevals = tf_solver_evals(s->sol[t]);
+    }
+    const double *prev = cont ? s->fo + (i - 1) * cap : NULL;
+    ar->st = tf_oop_run(s->oop[t], s->cfg[i], so->nmodes, so->fmax_hz, so->tol, prev,
+                        cont ? s->res[i - 1].nout : 0, s->fo + i * cap, cap, &ar->nout, &ar->nzero_out, &ar->d);
+    ar->nevals += tf_oop_evals(s->oop[t]);
+    if (ar->st != TF_OK) {
+        ar->n = ar->nout;
+        return;
+    }
+    merge_planes(s, i);
 }
 
 /* The block's frequencies, in parallel by chunks of SWEEP_CHUNK angles;
@@ -464,11 +546,12 @@ static tf_status deliver(tf_sweep *s, size_t b0, size_t nb, tf_sweep_row_fn row,
             if (fault) fault->kin_condition = s->cond[i];
             return solve_failure(s, ar);
         }
-        tf_sweep_row r = { b0 + i, s->n, s->angle[i], s->f + i * s->cap, ar->n,
+        tf_sweep_row r = { b0 + i, s->n, s->angle[i], s->oop ? s->fm + 2 * i * s->cap : s->f + i * s->cap, ar->n,
                            s->o.compare ? s->f2 + i * s->cap : NULL, ar->n2, ar->nzero,
                            ar->roundoff, s->cond[i], ar->nevals, i + 1 == nb,
                            { ar->neglected[0], ar->neglected[1], ar->neglected[2] },
-                           s->per > 0 ? s->shp + i * s->cap * s->per : NULL };
+                           s->per > 0 ? s->shp + i * s->cap * s->per : NULL,
+                           s->oop ? s->pl + 2 * i * s->cap : NULL, ar->nzero_out };
         tf_status st = row(ctx, &r, d);
         if (st != TF_OK) return fault_at(fault, TF_SWEEP_STAGE_CLIENT, b0 + i, s->angle[i], st);
     }

@@ -85,7 +85,7 @@ static tf_model *read_model(const char *text)
 static tf_status sweep(const tf_model *m, double from, double to, double step, size_t threads,
                        int compare, rows *rs, tf_sweep_fault *f, tf_diag *d)
 {
-    tf_sweep_opts o = { { TF_METHOD_TMM, NM, 0.0, 1e-10, 16 }, compare, threads, 0 };
+    tf_sweep_opts o = { { TF_METHOD_TMM, NM, 0.0, 1e-10, 16 }, compare, threads, 0, 0 };
     tf_sweep *s = NULL;
     memset(rs, 0, sizeof *rs);
     assert_int_equal(tf_sweep_alloc(m, &o, &s, d), TF_OK);
@@ -156,7 +156,7 @@ static void test_sweep_unreachable_range_fails_before_any_row(void **state)
 {
     (void)state;
     tf_model *m = read_model(rocker);
-    tf_sweep_opts o = { { TF_METHOD_TMM, NM, 0.0, 1e-10, 16 }, 0, 2, 0 };
+    tf_sweep_opts o = { { TF_METHOD_TMM, NM, 0.0, 1e-10, 16 }, 0, 2, 0, 0 };
     tf_sweep *s = NULL;
     tf_sweep_fault f;
     tf_diag d = { 0, "" };
@@ -202,7 +202,7 @@ static void test_sweep_bad_ranges_are_usage_errors(void **state)
 {
     (void)state;
     tf_model *m = read_model(fourbar);
-    tf_sweep_opts o = { { TF_METHOD_TMM, NM, 0.0, 1e-10, 16 }, 0, 1, 0 };
+    tf_sweep_opts o = { { TF_METHOD_TMM, NM, 0.0, 1e-10, 16 }, 0, 1, 0, 0 };
     tf_sweep *s = NULL;
     tf_diag d = { 0, "" };
     assert_int_equal(tf_sweep_alloc(m, &o, &s, &d), TF_OK);

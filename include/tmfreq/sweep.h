@@ -18,7 +18,14 @@
  *    not depend on the number of threads: the rows are bit-identical for any
  *    thread count;
  *  - compare mode: at each angle the transfer matrix frequencies and the
- *    finite element ones (solver.method is then ignored).
+ *    finite element ones (solver.method is then ignored);
+ *  - planes with TF_SWEEP_OUT: at each angle also (or, without
+ *    TF_SWEEP_IN, only) the out-of-plane frequencies of the same
+ *    configuration (docs/out-of-plane.md), their roots continued from the
+ *    previous angle's out-of-plane roots in the same chunk; the row then
+ *    holds the lowest nmodes of the planes selected (with fmax_hz, every
+ *    one below it of each plane), merged in ascending order (an in-plane
+ *    value first where two are equal).
  *
  * Angles in degrees (crank angle, unwrapped as in kinematics.h), frequencies
  * in Hz, ascending, repeated roots repeated.
@@ -48,27 +55,39 @@ typedef struct {
     size_t shape_points;   /* > 0 (not with compare): each row also carries the
                               mode shapes of its frequencies, this many points
                               per link (solver.h tf_solver_shapes)             */
+    unsigned planes;       /* TF_SWEEP_IN | TF_SWEEP_OUT; 0: TF_SWEEP_IN.  With
+                              TF_SWEEP_OUT: transfer matrix only, no compare,
+                              no shapes, no preload (TF_ERR_USAGE)             */
 } tf_sweep_opts;
+
+enum { TF_SWEEP_IN = 1, TF_SWEEP_OUT = 2 };
 
 /* One angle's results, handed to the row callback. */
 typedef struct {
     size_t index;          /* 0-based position of the angle in the sweep        */
     size_t count;          /* angles in the sweep                               */
     double angle_deg;      /* crank angle, deg (0 for a model without a drive)  */
-    const double *freq_hz; /* n frequencies, Hz (compare: the transfer matrix)  */
+    const double *freq_hz; /* n frequencies, Hz (compare: the transfer matrix;
+                              TF_SWEEP_OUT: both planes merged)                */
     size_t n;
     const double *fem_hz;  /* compare: nfem finite element frequencies; else NULL */
     size_t nfem;
-    size_t nzero;          /* zero-frequency modes, not listed (kinematics.h)   */
+    size_t nzero;          /* zero-frequency modes, not listed (kinematics.h;
+                              in plane: 0 without TF_SWEEP_IN)                 */
     double fem_roundoff;   /* finite element solves: tf_solver_fem_roundoff; else 0 */
     double kin_condition;  /* tf_kin_condition of this configuration (1 without a drive) */
     size_t nevals;         /* transfer matrix solves: evaluations of the frequency
-                              function (tf_solver_evals); else 0               */
+                              function (tf_solver_evals; TF_SWEEP_OUT: of both
+                              problems); else 0                                */
     int block_end;         /* 1 on the last row of a block solved together: the
                               rows so far are final (a streaming client flushes) */
     double neglected[3];   /* at a speed: tf_solver_neglected of this angle's solve */
     const tf_shape_point *shapes; /* shape_points > 0: n shapes of nlink *
                               shape_points points each, mode after mode; else NULL */
+    const unsigned char *out; /* TF_SWEEP_OUT: n flags, 1 where freq_hz[i] is an
+                              out-of-plane frequency; else NULL                */
+    size_t nzero_out;      /* TF_SWEEP_OUT: out-of-plane zero-frequency modes
+                              (oop.h tf_oop_zero_modes), not listed; else 0    */
 } tf_sweep_row;
 
 /* Row callback: a status other than TF_OK stops the run, which returns it

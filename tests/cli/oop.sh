@@ -66,7 +66,7 @@ else bad "partial" "$(o) $(e)"; fi
 run "$TMFREQ" freq "$tmpd/part.csv" --plane out
 if [ "$rc" -eq 1 ] && grep -q "section 'rod' (line" "$err" && [ ! -s "$out" ]; then ok "--plane out without the data: usage error"
 else bad "--plane out without data" "rc $rc, $(e)"; fi
-for args in "sweep --plane out" "freq --plane sideways" "freq --plane both --method fem"; do
+for args in "compare --plane out" "sweep --plane out --track" "sweep --plane both --rpm 100" "freq --plane sideways" "freq --plane both --method fem"; do
     # shellcheck disable=SC2086
     run "$TMFREQ" $args "$tmpd/L.csv"
     if [ "$rc" -eq 1 ] && [ ! -s "$out" ]; then ok "usage error: $args"; else bad "usage $args" "rc $rc, $(e)"; fi
@@ -92,4 +92,52 @@ run "$TMFREQ" freq "$tmpd/sqw1.csv" --plane out
 if cmp -s "$out" "$tmpd/welded" && grep -q "tilt at joint 'A' has no effect" "$err"; then
     ok "tilt at a single rotation group: a warning, the same numbers"
 else bad "tilt single group" "$(e)"; fi
+# sweep --plane: the lowest N of the planes selected at each angle
+run "$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 90 --step 30 --modes 5
+cp "$out" "$tmpd/sw_both"
+if [ "$rc" -eq 0 ] && [ "$(head -n 1 "$out")" = "angle_deg,f1_hz,f2_hz,f3_hz,f4_hz,f5_hz" ] &&
+   [ "$(grep -c 'G = E/2.6' "$err")" -eq 1 ]; then ok "sweep: both planes by default, one note on torsion"
+else bad "sweep both" "rc $rc, $(o) $(e)"; fi
+nbad=0
+for a in 0 30 60 90; do
+    run "$TMFREQ" freq "$tmpd/sq.csv" --plane both --angle $a --modes 5
+    cp "$out" "$out.freq"
+    awk -F, 'NR > 1 { print $2 }' "$out" > "$tmpd/fq"
+    awk -F, -v a=$a 'NR > 1 && $1 == a { for (j = 2; j <= NF; j++) print $j }' "$tmpd/sw_both" > "$tmpd/sq_row"
+    # the sweep's positions and roots continue from the previous angle: the
+    # same numbers to the root tolerance
+    paste -d, "$tmpd/fq" "$tmpd/sq_row" | awk -F, '{ d = ($1 - $2) / $1; if (d < 0) d = -d; if (d > 1e-10) b++; n++ }
+        END { exit !(n == 5 && b == 0) }' || nbad=$((nbad + 1))
+    # a sweep of one angle: positions from the reference angle and fresh
+    # root searches, as freq: the same numbers, digit for digit
+    run "$TMFREQ" sweep "$tmpd/sq.csv" --from $a --to $a --step 1 --modes 5
+    awk -F, 'NR == 2 { for (j = 2; j <= NF; j++) print $j }' "$out" | cmp -s - "$tmpd/fq" || nbad=$((nbad + 1))
+done
+if [ "$nbad" -eq 0 ] && [ "$(awk -F, '$3 == "in"' "$out.freq" | wc -l)" -eq 2 ]; then
+    ok "sweep --plane both matches freq --plane both at every angle (a one-angle sweep digit for digit)"
+else bad "sweep vs freq" "$nbad angles differ"; fi
+run "$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 90 --step 30 --modes 5 --plane in
+cp "$out" "$tmpd/sw_in"
+run "$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 90 --step 30 --modes 5 --plane out
+cp "$out" "$tmpd/sw_out"
+merged=$(tail -n +2 "$tmpd/sw_in" | while IFS= read -r li; do
+    a=${li%%,*}
+    lo=$(awk -F, -v a="$a" '$1 == a' "$tmpd/sw_out")
+    printf '%s\n' "$a,$( { echo "${li#*,}"; echo "${lo#*,}"; } | tr ',' '\n' | sort -g | head -n 5 | paste -sd, -)"
+done)
+if [ "$merged" = "$(tail -n +2 "$tmpd/sw_both")" ] && [ "$(wc -l < "$tmpd/sw_out")" -eq 5 ]; then
+    ok "sweep --plane both: at each angle the lowest 5 of the --plane in and --plane out columns, digit for digit"
+else bad "sweep merge" "$merged"; fi
+run "$TMFREQ" sweep cases/fourbar.csv --from 0 --to 90 --step 30 --modes 5
+if cmp -s "$out" "$tmpd/sw_in"; then ok "sweep --plane in: the sweep of the case without out-of-plane data, bit for bit"
+else bad "sweep --plane in" "$(o)"; fi
+run "$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 90 --step 3 --modes 4 --threads 1
+cp "$out" "$tmpd/sw_t1"
+run "$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 90 --step 3 --modes 4 --threads 2
+if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/sw_t1"; then ok "sweep with out-of-plane modes: the same rows on 1 and 2 threads"
+else bad "sweep threads" "$(e)"; fi
+run "$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 30 --step 30 --modes 3 --track
+if [ "$rc" -eq 0 ] && grep -q 'note: out-of-plane modes not computed: --track follows in-plane modes only' "$err"; then
+    ok "sweep --track: in plane, with a note"
+else bad "sweep --track" "rc $rc, $(e)"; fi
 summary
