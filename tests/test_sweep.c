@@ -18,6 +18,7 @@
 #include "tmfreq/kinematics.h"
 #include "tmfreq/solver.h"
 #include "tmfreq/sweep.h"
+#include "oop.h"
 
 #define NM 4
 #define MAXROWS 128
@@ -56,6 +57,7 @@ typedef struct {
     double angle[MAXROWS];
     size_t n[MAXROWS], nfem[MAXROWS];
     double f[MAXROWS][NM], fem[MAXROWS][NM];
+    unsigned char out[MAXROWS][NM]; /* TF_SWEEP_OUT: the plane flags */
 } rows;
 
 static tf_status keep_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
@@ -70,6 +72,7 @@ static tf_status keep_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
     rs->nfem[k] = r->nfem;
     memcpy(rs->f[k], r->freq_hz, r->n * sizeof *r->freq_hz);
     if (r->fem_hz) memcpy(rs->fem[k], r->fem_hz, r->nfem * sizeof *r->fem_hz);
+    if (r->out) memcpy(rs->out[k], r->out, r->n);
     return TF_OK;
 }
 
@@ -229,6 +232,70 @@ static void place_at(const tf_model *m, double a, tf_config **c)
     tf_kin_free(k);
 }
 
+/* Both planes: each row is the lowest NM of the in-plane frequencies of
+ * tf_solver_run and the out-of-plane ones of tf_oop_freqs at that angle
+ * (the first angle, solved from scratch, to the last bit; the continued
+ * ones to the tolerance), each flagged with its plane; the options the
+ * out-of-plane problem does not take are usage errors. */
+static void test_sweep_both_planes_are_the_single_angle_solves_merged(void **state)
+{
+    (void)state;
+    char text[1024];
+    snprintf(text, sizeof text, "%srect, sq, 0.01, 0.01\n", fourbar);
+    for (char *p = strstr(text, "steel, rod"); p; p = strstr(p, "steel, rod")) memcpy(p, "steel, sq ", 10);
+    tf_model *m = read_model(text);
+    rows *rs = malloc(sizeof *rs);
+    tf_diag d = { 0, "" };
+    tf_sweep_opts o = { { TF_METHOD_TMM, NM, 0.0, 1e-10, 16 }, 0, 1, 0, TF_SWEEP_IN | TF_SWEEP_OUT };
+    tf_sweep *s = NULL;
+    memset(rs, 0, sizeof *rs);
+    assert_int_equal(tf_sweep_alloc(m, &o, &s, &d), TF_OK);
+    assert_int_equal(tf_sweep_set_speed(s, 100.0, &d), TF_ERR_USAGE);
+    assert_int_equal(tf_sweep_set_range(s, 0.0L, 60.0L, 20.0L, &d), TF_OK);
+    assert_int_equal(tf_sweep_run(s, keep_row, rs, NULL, &d), TF_OK);
+    tf_sweep_free(s);
+    assert_int_equal(rs->nrow, 4);
+    tf_solver_opts so = { TF_METHOD_TMM, NM, 0.0, 1e-10, 0 };
+    tf_solver *sol = tf_test_solver(m, &so);
+    assert_non_null(sol);
+    size_t nout_total = 0;
+    for (size_t i = 0; i < rs->nrow; i++) {
+        tf_config *c = NULL;
+        place_at(m, 20.0 * (double)i, &c);
+        double g[NM], h[NM];
+        size_t n = 0, nz = 0, no = 0, nzo = 0, a = 0, b = 0;
+        assert_int_equal(tf_solver_run(sol, c, NULL, 0, g, NM, &n, &nz, &d), TF_OK);
+        assert_int_equal(tf_oop_freqs(m, c, NM, 0.0, 1e-10, h, NM, &no, &nzo, &d), TF_OK);
+        assert_int_equal(rs->n[i], NM);
+        for (size_t j = 0; j < NM; j++) {
+            double want = rs->out[i][j] ? h[b++] : g[a++];
+            if (i == 0) assert_true(rs->f[i][j] == want);
+            else assert_close(rs->f[i][j], want, 1e-9, 0);
+            if (j > 0) assert_true(rs->f[i][j] >= rs->f[i][j - 1]);
+        }
+        /* the lowest NM: what was left of each plane is not below the last taken */
+        if (a < n) assert_true(g[a] >= rs->f[i][NM - 1] * (1 - 1e-9));
+        if (b < no) assert_true(h[b] >= rs->f[i][NM - 1] * (1 - 1e-9));
+        nout_total += b;
+        tf_config_free(c);
+    }
+    assert_true(nout_total > 0 && nout_total < NM * rs->nrow); /* both planes in the rows */
+    tf_solver_free(sol);
+    free(rs);
+    tf_sweep_opts bad = o;
+    bad.compare = 1;
+    assert_int_equal(tf_sweep_alloc(m, &bad, &s, &d), TF_ERR_USAGE);
+    bad = o;
+    bad.shape_points = 4;
+    assert_int_equal(tf_sweep_alloc(m, &bad, &s, &d), TF_ERR_USAGE);
+    bad = o;
+    bad.solver.method = TF_METHOD_FEM;
+    assert_int_equal(tf_sweep_alloc(m, &bad, &s, &d), TF_ERR_USAGE);
+    assert_null(s);
+    tf_model_free(m);
+}
+
+
 /* The Wittrick-Williams counts of tf_solver_count against the roots the
  * root search finds (an independent use of the count: Brent's method on
  * the determinant): none below the lowest root, i below the midpoint of
@@ -311,6 +378,7 @@ int main(void)
         cmocka_unit_test(test_sweep_unreachable_range_fails_before_any_row),
         cmocka_unit_test(test_sweep_compare_fem_above_tmm),
         cmocka_unit_test(test_sweep_bad_ranges_are_usage_errors),
+        cmocka_unit_test(test_sweep_both_planes_are_the_single_angle_solves_merged),
         cmocka_unit_test(test_solver_counts_step_at_the_roots),
         cmocka_unit_test(test_solver_buckling_below_a_cap),
     };
