@@ -316,9 +316,9 @@ static tf_status alloc_plane(const tf_model *m, int plane, tf_tmm **out, tf_diag
     w->ndof = w->ntrans + w->nrot;
     tf_status st = alloc_arrays(w);
     if (st != TF_OK) {
+        size_t nunk = w->map->n;
         tf_tmm_free(w);
-        return tf_diag_set(d, st, 0, "tmm: out of memory (workspace of %zu joint unknowns)",
-                           w->map->n);
+        return tf_diag_set(d, st, 0, "tmm: out of memory (workspace of %zu joint unknowns)", nunk);
     }
     set_scales(w);
     set_points(w);
