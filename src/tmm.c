@@ -518,8 +518,8 @@ static int identity_holds(const tf_tmm *w)
 {
     if (!w->sv_ok || w->tforce || !(w->sv_lmin > 0)) return 0;
     double mmax = 0;
-    for (size_t j = 0; j < w->m->njoint; j++)
-        if (w->map->tfirst[j] != TF_NONE && w->jmass[j] > mmax) mmax = w->jmass[j];
+    for (size_t a = 0; a < w->ntrans; a++)
+        if (w->jmass[a] > mmax) mmax = w->jmass[a];
     double dl = (w->plan_max * w->plan_max - w->sv_om * w->sv_om) * mmax;
     double lmin = w->sv_lmin + (dl < 0 ? dl : 0), lmax = w->sv_lmax + (dl > 0 ? dl : 0);
     return lmin > 0 && lmax <= TF_TMM_SPREAD * (1 - TF_TMM_SPREAD_SLACK) * lmin;
