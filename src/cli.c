@@ -314,54 +314,6 @@ static const char *grashof_text(const double len[4])
     return cls[is];
 }
 
-/* The link other than `not1`, `not2` with an end at joint j whose other end
- * satisfies want_ground (1: a ground joint other than `skip`, 0: a moving
- * joint), pinned to its neighbour `prev` at j (not both ends fixed); TF_NONE
- * if there is none or more than one.  *far: its other joint. */
-static size_t next_link(const tf_model *m, size_t j, size_t prev, size_t not2, int want_ground, size_t skip,
-                        size_t *far)
-{
-    size_t found = TF_NONE;
-    for (size_t l = 0; l < m->nlink; l++) {
-        if (l == prev || l == not2) continue;
-        for (size_t e = 0; e < 2; e++) {
-            size_t o = m->link[l].joint[1 - e];
-            if (m->link[l].joint[e] != j || m->joint[o].ground != want_ground || (want_ground && o == skip)) continue;
-            size_t pe = m->link[prev].joint[0] == j ? 0 : 1;
-            if (m->link[l].end[e] == TF_END_FIXED && m->link[prev].end[pe] == TF_END_FIXED) continue;
-            if (found != TF_NONE) return TF_NONE;
-            found = l;
-            *far = o;
-        }
-    }
-    return found;
-}
-
-/* The Grashof class of a four-bar loop (crank, coupler, rocker pinned in
- * turn between the drive joint and a second ground joint, the linkage's only
- * loop; branches such as a bell crank's arm allowed), or NULL for another
- * linkage; len: crank, coupler, rocker, ground (m); *gdir: direction of the
- * ground line from the drive joint to the rocker's pivot (rad). */
-static const char *grashof_class(const tf_model *m, size_t nloop, double len[4], double *gdir)
-{
-    if (!m->drive.present || nloop != 1) return NULL;
-    for (size_t j = 0; j < m->njoint; j++)
-        if (m->joint[j].slider) return NULL;
-    size_t crank = m->drive.link, b = TF_NONE, other = TF_NONE;
-    size_t a = m->link[crank].joint[m->link[crank].joint[0] == m->drive.joint ? 1 : 0];
-    if (m->joint[a].ground) return NULL;
-    size_t coupler = next_link(m, a, crank, TF_NONE, 0, TF_NONE, &b);
-    if (coupler == TF_NONE) return NULL;
-    size_t rocker = next_link(m, b, coupler, crank, 1, m->drive.joint, &other);
-    if (rocker == TF_NONE) return NULL;
-    len[0] = tf_model_link_length(m, crank);
-    len[1] = tf_model_link_length(m, coupler);
-    len[2] = tf_model_link_length(m, rocker);
-    len[3] = hypot(m->joint[other].x - m->joint[m->drive.joint].x, m->joint[other].y - m->joint[m->drive.joint].y);
-    *gdir = atan2(m->joint[other].y - m->joint[m->drive.joint].y, m->joint[other].x - m->joint[m->drive.joint].x);
-    return grashof_text(len);
-}
-
 /* Transmission angle of a four-bar (len: crank a, coupler b, rocker c,
  * ground d) at crank angle theta2 from the ground line: the angle mu at the
  * coupler-rocker joint, 0..pi, from cos mu = (b^2 + c^2 - a^2 - d^2 +
@@ -397,7 +349,7 @@ static void check_transmission(const double len[4], double gdir, int full, doubl
            mu_lo, mu_hi, mu_lo, full ? fmod(at_lo + 720, 360) : at_lo, mu_hi, full ? fmod(at_hi + 720, 360) : at_hi);
 }
 
-/* ---- check: the four-bar loops of a multi-loop linkage ---------------------- */
+/* ---- check: the four-bar loops ------------------------------------------------ */
 /* Union-find root of link l's body. */
 static size_t body_root(size_t *p, size_t l)
 {
@@ -470,9 +422,19 @@ typedef struct {
     double mu_lo, mu_hi, at_lo, at_hi; /* transmission extremes, deg, and their crank angles      */
 } fb_loop;
 
+/* Of a loop's two orientations, the one taken: from the drive joint when
+ * the loop has it, else from the body of lower index. */
+static int loop_forward(const tf_model *m, size_t g1, size_t g2, size_t b1, size_t b3)
+{
+    size_t dj = m->drive.present ? m->drive.joint : TF_NONE;
+    if (g1 == dj || g2 == dj) return g1 == dj;
+    return b1 < b3;
+}
+
 /* Every four-bar loop: a body pinned to ground at g1, one pinned to it at a
  * moving joint a, one pinned to that at b and to ground at g2 != g1 (no
- * slider at a, b); each found once.  Returns the number (at most cap). */
+ * slider at a, b); each found once (loop_forward).  Returns the number (at
+ * most cap). */
 static size_t find_loops(const tf_model *m, size_t *p, const unsigned char *frame, size_t *js, size_t *js2,
                          fb_loop *out, size_t cap)
 {
@@ -496,11 +458,12 @@ static size_t find_loops(const tf_model *m, size_t *p, const unsigned char *fram
                         if (bj == a || m->joint[bj].ground || m->joint[bj].slider) continue;
                         for (size_t l3 = 0; l3 < nl && n < cap; l3++) {
                             size_t b3 = body_root(p, l3);
-                            if (frame[l3] || b3 == b1 || b3 == b2 || b3 < b1 || body_link(p, nl, b3) != l3 ||
+                            if (frame[l3] || b3 == b1 || b3 == b2 || body_link(p, nl, b3) != l3 ||
                                 !body_at(m, p, b3, bj))
                                 continue;
                             for (size_t g2 = 0; g2 < m->njoint && n < cap; g2++)
-                                if (g2 != g1 && m->joint[g2].ground && body_at(m, p, b3, g2))
+                                if (g2 != g1 && m->joint[g2].ground && body_at(m, p, b3, g2) &&
+                                    loop_forward(m, g1, g2, b1, b3))
                                     out[n++] = (fb_loop){ g1, a, bj, g2, b1, b2, b3, 181, -1, 0, 0 };
                         }
                     }
@@ -511,7 +474,11 @@ static size_t find_loops(const tf_model *m, size_t *p, const unsigned char *fram
     return n;
 }
 
-static double dist(const tf_config *c, size_t i, size_t j) { return hypot(c->x[i] - c->x[j], c->y[i] - c->y[j]); }
+/* Distance of joints i and j in the reference configuration, m. */
+static double ref_dist(const tf_model *m, size_t i, size_t j)
+{
+    return hypot(m->joint[i].x - m->joint[j].x, m->joint[i].y - m->joint[j].y);
+}
 
 /* The transmission angle of loop q in configuration c (deg): at b, between
  * b->a and b->g2. */
@@ -549,25 +516,39 @@ static int sample_loops(const tf_model *m, tf_kin *k, int full, double lo, doubl
     return rc;
 }
 
-/* check: the Grashof class and the transmission angle range (sampled) of
- * every four-bar loop of a linkage with more than one loop. */
-static void check_loops(const tf_model *m, tf_kin *k, int full, double lo, double hi)
+/* check: the four-bar loops of a driven linkage.  The linkage's only loop,
+ * from the drive joint through the crank, without a slider: its Grashof
+ * class and (range known: full, or lo to hi deg) the closed-form
+ * transmission angle range; with more loops, each four-bar loop's class and
+ * (range known) its transmission angle sampled every crank degree. */
+static void check_fourbars(const tf_model *m, tf_kin *k, size_t nloop, int ranged, int full, double lo, double hi)
 {
-    size_t nl = m->nlink, nj = m->njoint;
+    size_t nl = m->nlink, n = 0;
+    if (!m->drive.present || nloop == 0 || (nloop > 1 && !ranged)) return;
+    int slider = 0;
+    for (size_t j = 0; j < m->njoint; j++) slider |= m->joint[j].slider;
     size_t *p = malloc(nl * sizeof *p), *js = malloc(2 * nl * sizeof *js), *js2 = malloc(2 * nl * sizeof *js2);
     unsigned char *frame = malloc(nl);
     fb_loop q[CHECK_MAX_LOOPS];
-    tf_config *ref = tf_config_alloc(m);
-    tf_diag d = { 0, "" };
-    if (!p || !js || !js2 || !frame || !ref || nj == 0) goto done;
+    if (!p || !js || !js2 || !frame) goto done;
     body_map(m, p, frame);
-    size_t n = find_loops(m, p, frame, js, js2, q, CHECK_MAX_LOOPS);
-    if (n == 0 || tf_kin_at(k, tf_kin_reference_angle(k), ref, &d) != TF_OK) goto done;
-    int sampled = sample_loops(m, k, full, lo, hi, q, n) == 0;
+    n = find_loops(m, p, frame, js, js2, q, CHECK_MAX_LOOPS);
+    if (nloop == 1) {
+        const fb_loop *f = q;
+        if (n != 1 || slider || f->g1 != m->drive.joint || f->b1 != body_root(p, m->drive.link)) goto done;
+        double len[4] = { ref_dist(m, f->g1, f->a), ref_dist(m, f->a, f->b), ref_dist(m, f->b, f->g2),
+                          ref_dist(m, f->g1, f->g2) };
+        printf("four-bar:  %s; crank %.6g, coupler %.6g, rocker %.6g, ground %.6g m\n", grashof_text(len), len[0],
+               len[1], len[2], len[3]);
+        double gdir = atan2(m->joint[f->g2].y - m->joint[f->g1].y, m->joint[f->g2].x - m->joint[f->g1].x);
+        if (ranged) check_transmission(len, gdir, full, lo, hi);
+        goto done;
+    }
+    int sampled = n > 0 && sample_loops(m, k, full, lo, hi, q, n) == 0;
     for (size_t r = 0; r < n; r++) {
         const fb_loop *f = &q[r];
-        double len[4] = { dist(ref, f->g1, f->a), dist(ref, f->a, f->b), dist(ref, f->b, f->g2),
-                          dist(ref, f->g1, f->g2) };
+        double len[4] = { ref_dist(m, f->g1, f->a), ref_dist(m, f->a, f->b), ref_dist(m, f->b, f->g2),
+                          ref_dist(m, f->g1, f->g2) };
         printf("four-bar:  loop %s-%s-%s-%s (%s, %s, %s): %s; input %.6g, coupler %.6g, output %.6g, ground %.6g m\n",
                m->joint[f->g1].name, m->joint[f->a].name, m->joint[f->b].name, m->joint[f->g2].name,
                m->link[body_link(p, nl, f->b1)].name, m->link[body_link(p, nl, f->b2)].name,
@@ -578,7 +559,6 @@ static void check_loops(const tf_model *m, tf_kin *k, int full, double lo, doubl
                    f->mu_lo, f->mu_hi, m->joint[f->b].name, f->mu_lo, f->at_lo, f->mu_hi, f->at_hi);
     }
 done:
-    tf_config_free(ref);
     free(p);
     free(js);
     free(js2);
@@ -601,15 +581,7 @@ static void check_links(const tf_model *m, tf_kin *k, size_t nloop, int ranged, 
     for (size_t j = 0; j < m->njoint; j++)
         if (!m->joint[j].ground) mass += m->joint[j].mass;
     printf("mass:      %.6g kg (the links and the joint masses off the ground)\n", mass);
-    double len[4], gdir = 0;
-    const char *g = grashof_class(m, nloop, len, &gdir);
-    if (g) {
-        printf("four-bar:  %s; crank %.6g, coupler %.6g, rocker %.6g, ground %.6g m\n", g, len[0], len[1], len[2],
-               len[3]);
-        if (ranged) check_transmission(len, gdir, full, lo, hi);
-    } else if (nloop > 1 && ranged) {
-        check_loops(m, k, full, lo, hi);
-    }
+    check_fourbars(m, k, nloop, ranged, full, lo, hi);
 }
 
 /* check: the joints that their support springs hold in the position analysis. */

@@ -305,8 +305,8 @@ static tf_status check_lengths(const tf_model *m, tf_diag *d)
     return TF_OK;
 }
 
-/* Joint masses and inertias against the links'. */
-static tf_status check_masses(const tf_model *m, tf_diag *d)
+/* The links' total mass, kg, and (mL2 not NULL) their total m L^2, kg*m^2. */
+static double links_mass(const tf_model *m, double *mL2)
 {
     double ml = 0, jl = 0;
     for (size_t l = 0; l < m->nlink; l++) {
@@ -316,6 +316,14 @@ static tf_status check_masses(const tf_model *m, tf_diag *d)
         ml += mass;
         jl += mass * len * len;
     }
+    if (mL2) *mL2 = jl;
+    return ml;
+}
+
+/* Joint masses and inertias against the links'. */
+static tf_status check_masses(const tf_model *m, tf_diag *d)
+{
+    double jl = 0, ml = links_mass(m, &jl);
     for (size_t j = 0; j < m->njoint; j++) {
         const tf_joint *jt = &m->joint[j];
         if (jt->mass > TF_LIMIT_MASS_RATIO * ml)
@@ -592,12 +600,11 @@ static tf_status part_warnings(tf_model *m)
                                "square: 0.083, a thin tube with d/t = 100: 0.4): A and I in different units?",
                                nm(c->name), q);
     }
-    double lmass = 0, rmax = 0, rmin = HUGE_VAL;
+    double lmass = links_mass(m, NULL), rmax = 0, rmin = HUGE_VAL;
     size_t lmax = 0, lmin = 0, nhi = 0, nlo = 0;
     for (size_t l = 0; l < m->nlink; l++) {
         const tf_section *c = &m->sec[m->link[l].sec];
         double L = tf_model_link_length(m, l), sr = L / sqrt(c->I / c->A);
-        lmass += m->mat[m->link[l].mat].rho * c->A * L;
         /* a link welded at both ends may be a piece of a longer member */
         int piece = m->link[l].end[0] == TF_END_FIXED && m->link[l].end[1] == TF_END_FIXED;
         nhi += sr > 3000;
