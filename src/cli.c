@@ -74,7 +74,8 @@ static int exit_of(tf_status st)
     case TF_OK: return 0;
     case TF_ERR_USAGE: return EXIT_USAGE;
     case TF_ERR_CASE: return EXIT_CASE;
-    case TF_ERR_NUMERIC: return EXIT_NUMERIC;
+    case TF_ERR_NUMERIC:
+    case TF_ERR_LIMIT: return EXIT_NUMERIC;
     case TF_ERR_BUCKLED: return EXIT_BUCKLED;
     default: return EXIT_INTERNAL;
     }

@@ -1,6 +1,8 @@
 /* tmfreq: certified root search (see roots.h). */
 #include "roots.h"
 
+#include "tmfreq/limits.h"
+
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -66,6 +68,10 @@ static int eval_at(search *s, double om, double plan_om, point *p)
         s->cur_plan = plan_om;
     }
     tf_status st = s->f->eval(s->f->ctx, om, &c, &sg, &lg);
+    if (st == TF_ERR_LIMIT) {
+        s->err = tf_diag_set(s->d, st, 0, "root search stopped at omega = %.6g rad/s: %s", om, TF_LIMIT_WORK_TEXT);
+        return 0;
+    }
     if (st != TF_OK) {
         s->err = tf_diag_set(s->d, st, 0, "frequency function failed at omega = %.6g rad/s%s", om,
                              st == TF_ERR_NOMEM ? " (out of memory)" : "");

@@ -474,6 +474,7 @@ static double max_compression(const double n[3], double L)
 static tf_status buckle_failed(const tf_solver *s, tf_status st, double lambda, double lo, tf_diag *d)
 {
     double rpm = sqrt(lambda) * 60 / (2 * TF_PI), rlo = sqrt(lo) * 60 / (2 * TF_PI);
+    if (st == TF_ERR_LIMIT) return tf_diag_set(d, st, 0, "buckling search stopped at %.6g rpm: %s", rpm, TF_LIMIT_WORK_TEXT);
     if (st != TF_ERR_CASE)
         return tf_diag_set(d, st, 0, "buckling count at %.6g rpm failed (%s)", rpm, tf_status_name(st));
     tf_tmm_refusal r = tf_tmm_plan_refusal(s->tmm);

@@ -25,6 +25,7 @@ const char *tf_status_name(tf_status st)
     case TF_ERR_NOMEM: return "out of memory";
     case TF_ERR_INTERNAL: return "internal error";
     case TF_ERR_BUCKLED: return "buckled under its preload";
+    case TF_ERR_LIMIT: return "work limit reached";
     }
     return "unknown status";
 }

@@ -139,6 +139,9 @@ struct tf_tmm {
     double (*segN)[3];
     double (*segS)[6][6];
     size_t segcap;
+    /* work of the dense factorisations since the allocation (n^3 / 3
+     * floating-point operations each) and its limit (tf_tmm_set_work_limit) */
+    double flops, flops_max;
 };
 
 void tf_tmm_free(tf_tmm *w)
@@ -300,6 +303,7 @@ static tf_status alloc_plane(const tf_model *m, int plane, tf_tmm **out, tf_diag
     w->m = m;
     w->nlink = m->nlink;
     w->plane = plane;
+    w->flops_max = TF_LIMIT_WORK;
     w->map = m->topo->dofs;
     w->rot = m->topo->rot;
     w->nrot = m->topo->nrot;
@@ -543,6 +547,8 @@ static void translation_basis(tf_tmm *w)
 }
 
 double tf_tmm_time_scale(const tf_tmm *w) { return w->t0; }
+void tf_tmm_set_work_limit(tf_tmm *w, double flops) { w->flops_max = flops; }
+double tf_tmm_work(const tf_tmm *w) { return w->flops; }
 size_t tf_tmm_joint_dofs(const tf_tmm *w) { return w->ndof; }
 /* An evaluation with no plan since tf_tmm_set_config: the basis for the
  * plan in force. */
@@ -962,6 +968,21 @@ static double m2norm(m2 x)
     if (fabs(x.d) > n) n = fabs(x.d);
     return n;
 }
+/* The largest entry of a bending stiffness block over (w, psi) with the
+ * rotation measured as h psi (h: the segment length), where a segment's
+ * entries are all of one order (12, 6, 4 times EI / h^3 statically): m2norm
+ * of diag(1, 1/h) x diag(1, 1/h).  m2norm_hinv: of the inverse of such a
+ * block, diag(1, h) x diag(1, h). */
+static double m2norm_h(m2 x, double h)
+{
+    m2 y = { x.a, x.b / h, x.c / h, x.d / (h * h) };
+    return m2norm(y);
+}
+static double m2norm_hinv(m2 x, double h)
+{
+    m2 y = { x.a, x.b * h, x.c * h, x.d * h * h };
+    return m2norm(y);
+}
 
 typedef struct { size_t neg; int sign; double mant; long ex; } pivacc;
 
@@ -1017,7 +1038,7 @@ static void pivacc_merge(pivacc *acc, const pivacc *loc)
 
 /* The bending blocks of a segment impedance S over (A, B): X = S_AA,
  * Y = S_AB, Z = S_BB; *scale raised to the largest of their norms. */
-TMM_INLINE void seg_blocks(double S[6][6], m2 *X, m2 *Y, m2 *Z, double *scale)
+TMM_INLINE void seg_blocks(double S[6][6], double h, m2 *X, m2 *Y, m2 *Z, double *scale)
 {
     m2 x = { S[1][1], S[1][2], S[2][1], S[2][2] };
     m2 y = { S[1][4], S[1][5], S[2][4], S[2][5] };
@@ -1025,9 +1046,9 @@ TMM_INLINE void seg_blocks(double S[6][6], m2 *X, m2 *Y, m2 *Z, double *scale)
     *X = x;
     *Y = y;
     *Z = z;
-    if (m2norm(x) > *scale) *scale = m2norm(x);
-    if (m2norm(y) > *scale) *scale = m2norm(y);
-    if (m2norm(z) > *scale) *scale = m2norm(z);
+    if (m2norm_h(x, h) > *scale) *scale = m2norm_h(x, h);
+    if (m2norm_h(y, h) > *scale) *scale = m2norm_h(y, h);
+    if (m2norm_h(z, h) > *scale) *scale = m2norm_h(z, h);
 }
 
 /* Condense the interior sections of link k (nseg segments, segment i of
@@ -1073,18 +1094,18 @@ static int condense_interior(const tmm_link *k, double (*S)[6][6], size_t sst, d
      * segment being added, the growth test's scale the largest of the
      * segments' entries so far */
     m2 X, Y, Z;
-    double scale_b = 0;
-    seg_blocks(S[0], &X, &Y, &Z, &scale_b);
+    double scale_b = 0, h = k->L / (double)k->nseg;
+    seg_blocks(S[0], h, &X, &Y, &Z, &scale_b);
     m2 BX = X, BY = Y, BZ = Z; /* current (A, node k) blocks */
     int bok = 1;
     for (size_t i = 1; i < k->nseg && bok; i++) {
-        if (sst) seg_blocks(S[i], &X, &Y, &Z, &scale_b);
+        if (sst) seg_blocks(S[i], h, &X, &Y, &Z, &scale_b);
         m2 P = { BZ.a + X.a, BZ.b + X.b, BZ.c + X.c, BZ.d + X.d };
         double dp = P.a * P.d - P.b * P.c;
         if (!(dp != 0)) { bok = 0; break; }
         m2 Pi = { P.d / dp, -P.b / dp, -P.c / dp, P.a / dp };
-        double by = m2norm(BY) > m2norm(Y) ? m2norm(BY) : m2norm(Y);
-        if (by * by * m2norm(Pi) > TF_TMM_GROWTH * scale_b) { bok = 0; break; }
+        double by = m2norm_h(BY, h) > m2norm_h(Y, h) ? m2norm_h(BY, h) : m2norm_h(Y, h);
+        if (by * by * m2norm_hinv(Pi, h) > TF_TMM_GROWTH * scale_b) { bok = 0; break; }
         m2 BYPi = m2mul(BY, Pi), YtPi = m2mul(m2t(Y), Pi);
         m2 t1 = m2mul(BYPi, m2t(BY)), t2 = m2mul(BYPi, Y), t3 = m2mul(YtPi, Y);
         m2 nX = { BX.a - t1.a, BX.b - 0.5 * (t1.b + t1.c), BX.c - 0.5 * (t1.b + t1.c), BX.d - t1.d };
@@ -1482,6 +1503,17 @@ static tf_status assemble_condensed(tf_tmm *w, double om, size_t *j0out, size_t 
     return TF_OK;
 }
 
+/* tf_la_ldlt_inertia of the assembled n x n joint system, its cost counted
+ * against the work limit first (TF_ERR_LIMIT, nothing done, once it would
+ * pass it). */
+static tf_status factor(tf_tmm *w, size_t n, size_t *neg, int *sign, double *logabs)
+{
+    double cost = (double)n * (double)n * (double)n / 3.0;
+    if (w->flops + cost > w->flops_max) return TF_ERR_LIMIT;
+    w->flops += cost;
+    return tf_la_ldlt_inertia(n, w->K, n, w->ipiv, w->work, w->lwork, neg, sign, logabs);
+}
+
 tf_status tf_tmm_eval(tf_tmm *w, double omega, size_t *count, int *sign, double *logabs)
 {
     double om = omega * w->t0;
@@ -1499,7 +1531,7 @@ tf_status tf_tmm_eval(tf_tmm *w, double omega, size_t *count, int *sign, double 
         size_t c2;
         int s2;
         double l2;
-        tf_status st = tf_la_ldlt_inertia(n, w->K, n, w->ipiv, w->work, w->lwork, &c2, &s2, &l2);
+        tf_status st = factor(w, n, &c2, &s2, &l2);
         if (st != TF_OK) return st;
         cnt += c2;
         sg *= s2;
@@ -1737,7 +1769,7 @@ tf_status tf_tmm_mode(tf_tmm *w, double omega)
         st = assemble_condensed(w, omt, &j0, &n, &acc, &tr);
         if (st != TF_OK) return st;
         if (n == 0) return TF_ERR_NUMERIC; /* no joint system left: no null vector */
-        st = tf_la_ldlt_inertia(n, w->K, n, w->ipiv, w->work, w->lwork, &cnt, &sg, &lg);
+        st = factor(w, n, &cnt, &sg, &lg);
         if (st != TF_OK) return st;
         if (sg == 0 && !regularise_zero_pivots(w->K, n, w->ipiv)) continue;
         if (inverse_iteration(w, n, w->cmode) == TF_OK) return mode_expand(w, omt, w->cmode, &tr);
@@ -2076,7 +2108,8 @@ static tf_status static_solve(tf_tmm *w, size_t nzero, const tf_loadset *q, tf_s
     if (st != TF_OK) return tf_diag_set(d, st, 0, "tmm: static solve: assembly failed");
     if (nzero == 0 && n > 0) {
         double lg;
-        st = tf_la_ldlt_inertia(n, w->K, n, w->ipiv, w->work, w->lwork, &neg, &sg, &lg);
+        st = factor(w, n, &neg, &sg, &lg);
+        if (st == TF_ERR_LIMIT) return tf_diag_set(d, st, 0, "static solve: %s", TF_LIMIT_WORK_TEXT);
         if (st != TF_OK) return tf_diag_set(d, st, 0, "tmm: static solve: factorisation failed");
     }
     neg += acc.neg + j0;

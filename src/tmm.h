@@ -98,6 +98,15 @@ tf_status tf_tmm_alloc_oop(const tf_model *m, tf_tmm **out, tf_diag *d);
 /* Use configuration c (link directions); copies what it needs. */
 void tf_tmm_set_config(tf_tmm *w, const tf_config *c);
 
+/* The work limit (tmfreq/limits.h TF_LIMIT_WORK, the default): the dense
+ * factorisations of the joint system (tf_tmm_eval, tf_tmm_buckled,
+ * tf_tmm_mode, tf_tmm_static), n^3 / 3 floating-point operations each for
+ * n unknowns, summed over the workspace's life; one that would take the
+ * sum past flops is not made, and its function returns TF_ERR_LIMIT.
+ * tf_tmm_work: the sum so far. */
+void tf_tmm_set_work_limit(tf_tmm *w, double flops);
+double tf_tmm_work(const tf_tmm *w);
+
 /* Fix the segmentation for every omega in [0, omega_max] (rad/s).  The sign
  * of Delta is consistent only between evaluations under one plan.  Returns
  * TF_ERR_CASE when the plan's system would have more than

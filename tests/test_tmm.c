@@ -17,6 +17,7 @@
 #include "tmfreq/shape.h"
 #include "tmfreq/limits.h"
 #include "tmfreq/solver.h"
+#include "roots.h"
 #include "tmm.h"
 #include "tmfreq/limits.h"
 
@@ -436,6 +437,55 @@ static void test_tmm_count_is_monotone_and_matches_the_roots(void **state)
     tf_model_free(m);
 }
 
+static tf_status plan_cb(void *ctx, double om) { return tf_tmm_plan(ctx, om); }
+static tf_status eval_cb(void *ctx, double om, size_t *c, int *s, double *l) { return tf_tmm_eval(ctx, om, c, s, l); }
+
+/* The work limit: the dense factorisations' n^3 / 3 summed, each counted
+ * before it is made; one that would pass the limit is refused
+ * (TF_ERR_LIMIT) and not counted, and the root search says so. */
+static void test_tmm_work_limit_refuses_the_factorisation_that_would_pass_it(void **state)
+{
+    (void)state;
+    char buf[4096];
+    tf_model *m = read_case(fourbar_case(buf, sizeof buf, 1, 1, 1, 0));
+    tf_tmm *w = tmm_for(m);
+    tf_config *c = tf_config_alloc(m);
+    tf_config_reference(m, c);
+    tf_tmm_set_config(w, c);
+    double om = 2 * TF_PI * 2000.0; /* rad/s, a few modes of this four-bar */
+    size_t cnt, ref;
+    assert_int_equal(tf_tmm_plan(w, om), TF_OK);
+    assert_true(tf_tmm_work(w) == 0.0);
+    assert_int_equal(tf_tmm_eval(w, 0.5 * om, &ref, NULL, NULL), TF_OK);
+    double w1 = tf_tmm_work(w);
+    assert_true(w1 >= 1.0 / 3.0); /* at least one unknown left to factor */
+    double n1 = cbrt(3 * w1);
+    assert_close(n1, round(n1), 1e-12, 0); /* the cost of one n x n system */
+    tf_tmm_set_work_limit(w, w1 + 1e-3);
+    cnt = 12345;
+    assert_int_equal(tf_tmm_eval(w, 0.5 * om, &cnt, NULL, NULL), TF_ERR_LIMIT);
+    assert_int_equal(cnt, 12345); /* nothing written */
+    assert_true(tf_tmm_work(w) == w1);
+    assert_int_equal(tf_tmm_buckled(w, &cnt), TF_ERR_LIMIT);
+    tf_tmm_set_work_limit(w, 2 * w1);
+    assert_int_equal(tf_tmm_eval(w, 0.5 * om, &cnt, NULL, NULL), TF_OK);
+    assert_int_equal(cnt, ref);
+    assert_true(tf_tmm_work(w) == 2 * w1);
+
+    /* through the root search: a few evaluations' worth */
+    tf_tmm_set_work_limit(w, 8 * w1);
+    tf_freqfun f = { w, plan_cb, eval_cb };
+    tf_roots_opts o = { 6, 0.0, 1e-10, 0, 0.0, NULL, 0, 0.0, 0 };
+    double r[6];
+    size_t nf = 0;
+    tf_diag d;
+    assert_int_equal(tf_roots_find(&f, &o, r, 6, &nf, NULL, &d), TF_ERR_LIMIT);
+    assert_non_null(strstr(d.msg, "work limit"));
+    tf_config_free(c);
+    tf_tmm_free(w);
+    tf_model_free(m);
+}
+
 /* The determinant's sign changes at each simple root under one plan. */
 static void test_tmm_determinant_changes_sign_at_simple_roots(void **state)
 {
@@ -765,6 +815,7 @@ int main(void)
         cmocka_unit_test(test_tmm_invariants_mirror_rotation_scaling_similarity),
         cmocka_unit_test(test_tmm_symmetric_star_gives_double_roots_with_multiplicity),
         cmocka_unit_test(test_tmm_count_is_monotone_and_matches_the_roots),
+        cmocka_unit_test(test_tmm_work_limit_refuses_the_factorisation_that_would_pass_it),
         cmocka_unit_test(test_tmm_determinant_changes_sign_at_simple_roots),
         cmocka_unit_test(test_tmm_free_free_beam_has_three_zero_modes_and_closed_form),
         cmocka_unit_test(test_tmm_agrees_with_fem_on_a_branched_linkage),

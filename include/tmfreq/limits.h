@@ -65,5 +65,15 @@ enum { TF_LIMIT_ANGLES = 100000 };
  * --frozen (the inertia preload and the buckling scan): the 5 modes of
  * cases/fourbar.csv over its 73 sweep angles, 730, take about 4 s. */
 enum { TF_LIMIT_CRITICAL_WORK = 1500 };
+/* Work of one run's dense factorisations of the transfer matrix system
+ * (n^3 / 3 floating-point operations each for n unknowns, summed per solver
+ * workspace: one per thread of a sweep).  The sizes above bound one
+ * factorisation; this bounds how many a run may make where its systems
+ * are large: a run that reaches it stops with exit status 3 and says so
+ * (TF_ERR_LIMIT), instead of running for hours.  About 10 s on a 2-core
+ * machine with the reference BLAS; the bundled cases need at most 1.8e9
+ * for any command (100 modes of cases/extreme/stubby_cantilever.csv). */
+#define TF_LIMIT_WORK 1e10
+#define TF_LIMIT_WORK_TEXT "the run reached its work limit, 1e10 floating-point operations of dense factorisation (docs/reliability.md, Limits)"
 
 #endif

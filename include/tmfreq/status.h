@@ -4,8 +4,8 @@
  * caller-owned tf_diag (no global "last error").  Only case.c knows file
  * names and lines; kernels leave `line` at 0 and only write `msg`.
  * Only cli.c prints and turns a status into an exit code:
- *   TF_ERR_USAGE -> 1, TF_ERR_CASE -> 2, TF_ERR_NUMERIC -> 3,
- *   TF_ERR_NOMEM and TF_ERR_INTERNAL -> 4, TF_ERR_BUCKLED -> 5.
+ *   TF_ERR_USAGE -> 1, TF_ERR_CASE -> 2, TF_ERR_NUMERIC and TF_ERR_LIMIT
+ *   -> 3, TF_ERR_NOMEM and TF_ERR_INTERNAL -> 4, TF_ERR_BUCKLED -> 5.
  */
 #ifndef TMFREQ_STATUS_H
 #define TMFREQ_STATUS_H
@@ -19,8 +19,10 @@ typedef enum {
     TF_ERR_NUMERIC, /* no convergence, numerical failure (exit 3)           */
     TF_ERR_NOMEM,   /* allocation failed (exit 4)                           */
     TF_ERR_INTERNAL, /* a bug of ours: bad argument to a kernel (exit 4)    */
-    TF_ERR_BUCKLED  /* the configuration buckles under its preload: a
+    TF_ERR_BUCKLED, /* the configuration buckles under its preload: a
                        physical result, not a failure (exit 5)              */
+    TF_ERR_LIMIT    /* a run's work limit was reached before it finished
+                       (tmfreq/limits.h TF_LIMIT_WORK; exit 3)              */
 } tf_status;
 
 #define TF_DIAG_MSG 512
