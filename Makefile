@@ -40,6 +40,7 @@ SRC      := $(filter-out src/main.c,$(wildcard src/*.c))
 OBJ      := $(SRC:src/%.c=$(BUILD)/obj/%.o)
 TESTSRC  := $(wildcard tests/test_*.c)
 TESTBIN  := $(TESTSRC:tests/%.c=$(BUILD)/tests/%)
+BENCHBIN := $(BUILD)/bench/bench_sweep $(BUILD)/bench/bench_accuracy
 LIB      := $(BUILD)/libtmfreq.a
 BIN      := $(BUILD)/tmfreq
 
@@ -76,7 +77,8 @@ test: deps
 quick: deps
 	@$(MAKE) --no-print-directory suite
 
-suite: $(BIN) $(TESTBIN) $(BUILD)/tmfreq-failalloc
+# the benchmark programs are built too, so that a change that breaks them fails here
+suite: $(BIN) $(TESTBIN) $(BENCHBIN) $(BUILD)/tmfreq-failalloc
 	@sh tests/run.sh $(BUILD)
 
 asan: deps
@@ -145,8 +147,6 @@ failalloc: deps
 demo: deps
 	@$(MAKE) --no-print-directory all
 	@sh scripts/demo.sh $(BIN)
-
-BENCHBIN := $(BUILD)/bench/bench_sweep $(BUILD)/bench/bench_accuracy
 
 $(BUILD)/bench/%: bench/%.c $(LIB)
 	@mkdir -p $(BUILD)/bench
