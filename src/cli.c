@@ -1293,9 +1293,10 @@ static tf_status sweep_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
         if (st != TF_OK) return st;
     }
     /* each row reaches the output whole, and a write error ends the run
-     * at the next row */
+     * at the next row (exit 1, as for a request that cannot be carried
+     * out: exit 4 is kept for out of memory and internal errors) */
     if (fflush(stdout) != 0 || ferror(stdout))
-        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "write error on standard output: %s", strerror(errno));
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "write error on standard output: %s", strerror(errno));
     if (r->block_end) {
         if (c->tty && r->count > 1)
             fprintf(stderr, "\r%s: angle %.6g deg (%zu/%zu)", prog, r->angle_deg, r->index + 1, r->count);
@@ -2106,7 +2107,7 @@ int tf_cli_main(int argc, char **argv)
     }
     if ((fflush(stdout) != 0 || ferror(stdout)) && !rc) {
         fprintf(stderr, "%s: write error: %s\n", prog, strerror(errno));
-        rc = EXIT_INTERNAL;
+        rc = EXIT_USAGE;
     }
     return rc;
 }

@@ -453,7 +453,7 @@ fi
 if [ -w /dev/full ]; then
     for c in freq sweep; do
         "$TMFREQ" "$c" "$fb" >/dev/full 2>"$tmpd/err"; rc=$?
-        if [ "$rc" -ne 0 ] && grep -q 'write error' "$tmpd/err"; then
+        if [ "$rc" -eq 1 ] && grep -q 'write error' "$tmpd/err"; then
             ok "$c > /dev/full: a write error"
         else
             bad "$c > /dev/full" "exit $rc, stderr '$(head -c 200 "$tmpd/err")': the lost output is not reported"

@@ -92,13 +92,13 @@ fi
 for a in "--help" "sweep cases/fourbar.csv"; do
     # shellcheck disable=SC2086
     "$TMFREQ" $a >/dev/full 2>"$tmpd/err"; rc=$?; err=$tmpd/err
-    if [ "$rc" -ne 0 ] && grep -q "write error" "$err"; then ok "write error: $a > /dev/full"
+    if [ "$rc" -eq 1 ] && grep -q "write error" "$err"; then ok "write error: $a > /dev/full (exit 1)"
     else bad "write error: $a > /dev/full" "exit $rc: $(e)"; fi
 done
 # (the reader has gone before the first row: the pipe is closed at once)
 (trap '' PIPE; sleep 1; "$TMFREQ" sweep cases/fourbar.csv 2>"$tmpd/err"; echo $? >"$tmpd/rc") | true
 rc=$(cat "$tmpd/rc"); err=$tmpd/err
-if [ "$rc" -ne 0 ] && grep -q "write error" "$err" && grep -q "stopped after [0-9]* of 73 angles" "$err"; then
+if [ "$rc" -eq 1 ] && grep -q "write error" "$err" && grep -q "stopped after [0-9]* of 73 angles" "$err"; then
     ok "write error: a closed pipe, SIGPIPE ignored"
 else
     bad "write error: a closed pipe, SIGPIPE ignored" "exit $rc: $(e)"
