@@ -340,6 +340,38 @@ static tf_status check_masses(const tf_model *m, tf_diag *d)
     return TF_OK;
 }
 
+/* Tilt springs between the rotation groups of a moving joint, against the
+ * out-of-plane stiffnesses of its links (the largest E Iy / L, G J / L):
+ * two-sided springs that stiff leave the soft motions in the round-off
+ * (about 1e-16 times the ratio, relative).  A tilt to the frame (ground,
+ * slider) is one-sided and any stiffness is carried. */
+static tf_status check_tilts(const tf_model *m, tf_diag *d)
+{
+    if (!tf_model_has_oop(m)) return TF_OK;
+    for (size_t j = 0; j < m->njoint; j++) {
+        const tf_joint *jt = &m->joint[j];
+        if (!jt->has_tilt || jt->ground || jt->slider) continue;
+        double kl = 0;
+        for (size_t l = 0; l < m->nlink; l++) {
+            if (m->link[l].joint[0] != j && m->link[l].joint[1] != j) continue;
+            const tf_material *a = &m->mat[m->link[l].mat];
+            const tf_section *sc = &m->sec[m->link[l].sec];
+            double len = tf_model_link_length(m, l), eiy = a->E * sc->Iy / len;
+            double gj = tf_model_torsion_G(m, l, NULL) * sc->J / len;
+            if (eiy > kl) kl = eiy;
+            if (gj > kl) kl = gj;
+        }
+        double k = jt->tilt[0] > jt->tilt[1] ? jt->tilt[0] : jt->tilt[1];
+        if (kl > 0 && k > TF_LIMIT_TILT_RATIO * kl)
+            return tf_diag_set(d, TF_ERR_CASE, jt->tilt_line,
+                               "joint '%s': tilt stiffness %g N*m/rad is more than %g times the out-of-plane "
+                               "stiffness of its links (E Iy / L, G J / L: %g N*m/rad): the joint is welded out of "
+                               "plane to double precision; leave its tilt out",
+                               nm(jt->name), k, TF_LIMIT_TILT_RATIO, kl);
+    }
+    return TF_OK;
+}
+
 /* The number of links and joints. */
 static tf_status check_sizes(const tf_model *m, tf_diag *d)
 {
@@ -361,6 +393,7 @@ static tf_status check_scales(const tf_model *m, tf_diag *d)
     if (st == TF_OK) st = check_products(m, d);
     if (st == TF_OK) st = check_lengths(m, d);
     if (st == TF_OK) st = check_masses(m, d);
+    if (st == TF_OK) st = check_tilts(m, d);
     return st;
 }
 

@@ -35,6 +35,11 @@ enum { TF_LIMIT_JOINT_UNKNOWNS = 300 };
  * inertia / the links' total m L^2: beyond it the links' own dynamics sit
  * below the round-off of the joint terms. */
 #define TF_LIMIT_MASS_RATIO 1e9
+/* A `tilt` at a moving joint (a two-sided spring between its rotation
+ * groups) / the largest out-of-plane stiffness E Iy / L, G J / L of the
+ * links there: the soft motions keep about 1e-16 times the ratio of
+ * relative error (6e-11 at the limit); a stiffer tilt is a welded joint. */
+#define TF_LIMIT_TILT_RATIO 1e6
 /* The products E A, E I, G A, rho A of every link (SI units) lie within
  * [1 / TF_LIMIT_MAGNITUDE, TF_LIMIT_MAGNITUDE]: their squares and their
  * products with lengths and frequencies stay finite doubles. */

@@ -136,6 +136,28 @@ cp "$out" "$tmpd/sw_t1"
 run "$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 90 --step 3 --modes 4 --threads 2
 if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/sw_t1"; then ok "sweep with out-of-plane modes: the same rows on 1 and 2 threads"
 else bad "sweep threads" "$(e)"; fi
+# a stiff tilt at the moving pin B converges onto the welded joint like 1/k
+# (f_welded - f(k) ~ c/k: the differences at k and 10 k have ratio 10) up to
+# the limit of 1e6 times the links' out-of-plane stiffness; beyond it a case
+# error; a tilt to the frame (one-sided) of 1e300 is the rigid support
+run "$TMFREQ" freq "$tmpd/sq.csv" --plane out --modes 1
+fw=$(awk -F, 'NR == 2 { print $2 }' "$out")
+for k in 1e7 1e8; do
+    { cat "$tmpd/sq.csv"; printf 'tilt, B, %s\n' "$k"; } > "$tmpd/sqk.csv"
+    run "$TMFREQ" freq "$tmpd/sqk.csv" --plane out --modes 1
+    eval "fk_$(echo $k | tr -d e)=$(awk -F, 'NR == 2 { print $2 }' "$out")"
+done
+rat=$(awk -v w="$fw" -v a="$fk_17" -v b="$fk_18" 'BEGIN { printf "%.6f", (w - a) / (w - b) }')
+if close "$rat" 10 1e-3; then ok "tilt at a moving pin: onto the welded joint like 1/k (ratio $rat of the gaps at 1e7, 1e8)"
+else bad "tilt convergence" "welded $fw, 1e7 $fk_17, 1e8 $fk_18, ratio $rat"; fi
+{ cat "$tmpd/sq.csv"; printf 'tilt, B, 1e15\n'; } > "$tmpd/sqk.csv"
+run "$TMFREQ" freq "$tmpd/sqk.csv" --plane out
+if [ "$rc" -eq 2 ] && grep -q "more than 1e+06 times the out-of-plane stiffness" "$err"; then ok "tilt beyond the limit: a case error"
+else bad "tilt limit" "rc $rc, $(e)"; fi
+{ cat "$tmpd/sq.csv"; printf 'tilt, O4, 1e300\n'; } > "$tmpd/sqk.csv"
+run "$TMFREQ" freq "$tmpd/sqk.csv" --plane out --modes 1
+if [ "$rc" -eq 0 ] && close "$(awk -F, 'NR == 2 { print $2 }' "$out")" "$fw" 1e-12; then ok "tilt of 1e300 to the frame: the rigid support"
+else bad "ground tilt" "rc $rc, $(o) vs $fw"; fi
 run "$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 30 --step 30 --modes 3 --track
 if [ "$rc" -eq 0 ] && grep -q 'note: out-of-plane modes not computed: --track follows in-plane modes only' "$err"; then
     ok "sweep --track: in plane, with a note"
