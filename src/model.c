@@ -259,6 +259,9 @@ static tf_status check_products(const tf_model *m, tf_diag *d)
         else if (!magnitude_ok(v = a->E * s->I)) what = "E*I";
         else if (!magnitude_ok(v = a->rho * s->A)) what = "rho*A";
         else if (a->has_G && !magnitude_ok(v = a->G * s->A)) what = "G*A";
+        else if (s->has_oop && !magnitude_ok(v = a->E * s->Iy)) what = "E*Iy";
+        else if (s->has_oop && !magnitude_ok(v = tf_model_torsion_G(m, l, NULL) * s->J)) what = "G*J";
+        else if (s->has_oop && !magnitude_ok(v = a->rho * s->Ip)) what = "rho*Ip";
         if (what)
             return tf_diag_set(d, TF_ERR_CASE, s->line,
                                "section '%s' with material '%s' (link '%s'): %s = %g is outside [1e-100, 1e100] "

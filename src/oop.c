@@ -1,10 +1,12 @@
 /* tmfreq: out-of-plane frequencies of one configuration (oop.h). */
 #include "oop.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "const.h"
+#include "tmfreq/limits.h"
 #include "roots.h"
 #include "tmm.h"
 
@@ -41,6 +43,7 @@ static tf_status plan_cb(void *ctx, double om) { return tf_tmm_plan(ctx, om); }
 static tf_status eval_cb(void *ctx, double om, size_t *c, int *s, double *l) { return tf_tmm_eval(ctx, om, c, s, l); }
 
 struct tf_oop {
+    const tf_model *m;
     tf_tmm *tmm;
     size_t nzero, cap;
     double *guess;         /* cap predicted roots, rad/s */
@@ -56,6 +59,7 @@ tf_status tf_oop_alloc(const tf_model *m, size_t cap, tf_oop **out, tf_diag *d)
         return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
     }
     w->cap = cap;
+    w->m = m;
     w->nzero = tf_oop_zero_modes(m);
     tf_status st = tf_tmm_alloc_oop(m, &w->tmm, d);
     if (st != TF_OK) {
@@ -75,6 +79,30 @@ void tf_oop_free(tf_oop *w)
 }
 
 size_t tf_oop_evals(const tf_oop *w) { return w->st.nevals; }
+
+/* A plan beyond TF_LIMIT_PLAN_UNKNOWNS (the root search's TF_ERR_CASE):
+ * which link, and its out-of-plane waves at that frequency. */
+static tf_status plan_refused(const tf_oop *w, double fmax_hz, tf_diag *d)
+{
+    tf_tmm_refusal r = tf_tmm_plan_refusal(w->tmm);
+    const tf_model *m = w->m;
+    const tf_link *k = &m->link[r.link];
+    const tf_material *a = &m->mat[k->mat];
+    const tf_section *q = &m->sec[k->sec];
+    double L = tf_model_link_length(m, r.link), om = r.omega;
+    double bl = sqrt(om * sqrt(a->rho * q->A / (a->E * q->Iy))) * L;
+    double tl = om * sqrt(a->rho * q->Ip / (tf_model_torsion_G(m, r.link, NULL) * q->J)) * L;
+    if (fmax_hz > 0)
+        return tf_diag_set(d, TF_ERR_USAGE, 0,
+                           "--fmax %.10g Hz: the out-of-plane transfer matrix plan up to it needs %zu unknowns (%zu "
+                           "segments on link '%s'), more than the limit %d: ask a lower --fmax or --modes",
+                           fmax_hz, r.n, r.nseg, k->name, TF_LIMIT_PLAN_UNKNOWNS);
+    return tf_diag_set(d, TF_ERR_CASE, q->line,
+                       "link '%s': the out-of-plane transfer matrix plan up to %.6g Hz needs %zu segments on it (%zu "
+                       "unknowns in all), more than the limit %d: at that frequency it holds bending waves of beta*L "
+                       "= %.3g and torsion waves of k*L = %.3g (check the section's Iy, J and Ip, or ask fewer modes)",
+                       k->name, om / (2 * TF_PI), r.nseg, r.n, TF_LIMIT_PLAN_UNKNOWNS, bl, tl);
+}
 
 tf_status tf_oop_run(tf_oop *w, const tf_config *c, size_t nmodes, double fmax_hz, double tol,
                      const double *guess_hz, size_t nguess, double *hz, size_t cap, size_t *n, size_t *nzero,
@@ -96,6 +124,7 @@ tf_status tf_oop_run(tf_oop *w, const tf_config *c, size_t nmodes, double fmax_h
     o.nguess = ng;
     o.guess_rel = TF_OOP_GUESS_REL;
     tf_status st = tf_roots_find(&f, &o, hz, cap, n, &w->st, d);
+    if (st == TF_ERR_CASE) return plan_refused(w, fmax_hz, d);
     for (size_t i = 0; st == TF_OK && i < *n; i++) hz[i] /= 2 * TF_PI;
     return st;
 }
