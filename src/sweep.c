@@ -331,12 +331,33 @@ static tf_status place(tf_sweep *s, tf_sweep_fault *fault, tf_diag *d)
     return TF_OK;
 }
 
+/* The finite element eigenproblems of the whole sweep against
+ * TF_LIMIT_FEM_WORK: n^3 for n unknowns (the joint unknowns and 3 per
+ * interior node) at every angle; TF_ERR_USAGE up front beyond it. */
+static tf_status fem_work(const tf_sweep *s, tf_diag *d)
+{
+    if (!s->o.compare && s->o.solver.method != TF_METHOD_FEM) return TF_OK;
+    size_t nel = s->o.solver.nel ? s->o.solver.nel : 1;
+    tf_topology t;
+    if (tf_model_topology(s->m, &t, d) != TF_OK) return TF_OK; /* the solve reports it */
+    double n = (double)(t.ntrans + t.nrot) + 3.0 * (double)s->m->nlink * (double)(nel - 1);
+    double work = (double)s->n * n * n * n;
+    if (work <= TF_LIMIT_FEM_WORK) return TF_OK;
+    double most = floor(TF_LIMIT_FEM_WORK / (n * n * n));
+    return tf_diag_set(d, TF_ERR_USAGE, 0,
+                       "%zu angles x a finite element eigenproblem of %.0f unknowns (%zu elements per link): %.3g "
+                       "(angles x unknowns^3), more than the limit %.3g: ask at most %.0f angles (a larger --step) "
+                       "or fewer --elements",
+                       s->n, n, nel, work, TF_LIMIT_FEM_WORK, most < 1 ? 1 : most);
+}
+
 tf_status tf_sweep_check(tf_sweep *s, tf_sweep_fault *fault, tf_diag *d)
 {
     fault_at(fault, TF_SWEEP_STAGE_NONE, 0, 0.0, TF_OK);
     if (s->kind == ANGLES_NONE)
         return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_sweep_check: no angles set");
-    tf_status st = TF_OK;
+    tf_status st = fem_work(s, d);
+    if (st != TF_OK) return st;
     if (s->kind == ANGLES_AT) {
         st = place(s, fault, d);
     } else {
