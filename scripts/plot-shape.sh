@@ -10,6 +10,9 @@
 # The title gives the mode, its frequency and the crank angle when known:
 # --mode, --freq, --angle, or --log FILE, the stderr of `tmfreq shape`
 # ("CASE: mode K: F Hz").  The legend sits outside, right of the linkage.
+# An out-of-plane mode (columns dz,twist: `shape` with out-of-plane data)
+# is drawn in an oblique view: dz along the diagonal up and right, the
+# title says so (the twist is not drawn).
 # Usage: sh scripts/plot-shape.sh [--case CASE.csv] [--mode K] [--freq HZ]
 #            [--angle DEG] [--log FILE] SHAPE.csv OUT.png [TITLE]
 set -eu
@@ -25,7 +28,7 @@ while [ $# -gt 0 ]; do
         --freq) [ $# -ge 2 ] || usage; freq=$2; shift 2 ;;
         --angle) [ $# -ge 2 ] || usage; angle=$2; shift 2 ;;
         --log) [ $# -ge 2 ] || usage
-               line=$(sed -n 's/.*: mode \([0-9][0-9]*\): \([0-9.eE+-]*\) Hz$/\1 \2/p' "$2" | tail -n 1)
+               line=$(sed -n 's/.*: mode \([0-9][0-9]*\): \([0-9.eE+-]*\) Hz\( (.* plane)\)\{0,1\}$/\1 \2/p' "$2" | tail -n 1)
                if [ -n "$line" ]; then mode=${line% *}; freq=${line#* }; fi
                shift 2 ;;
         --) shift; break ;;
@@ -64,6 +67,7 @@ set -- $(awk -F, -v t="$tmp" -v magf=0.12 '
         next }
     FNR == 1 { next }   # the shape header
     { n++; L[n] = $1; X[n] = $3; Y[n] = $4; DX[n] = $5; DY[n] = $6
+      if (NF >= 8 && $7 != 0) { hasz = 1; DX[n] += 0.7071067811865476 * $7; DY[n] += 0.7071067811865476 * $7 }
       if (n == 1 || $3 < xmin) xmin = $3; if (n == 1 || $3 > xmax) xmax = $3
       if (n == 1 || $4 < ymin) ymin = $4; if (n == 1 || $4 > ymax) ymax = $4 }
     function box(x, y) { if (x < bx0) bx0 = x; if (x > bx1) bx1 = x; if (y < by0) by0 = y; if (y > by1) by1 = y }
@@ -119,8 +123,8 @@ set -- $(awk -F, -v t="$tmp" -v magf=0.12 '
             if (j in spring) printf "%.10g %.10g\n", x, y > (t "/spring")
             if (mass[j] > 0) printf "%.10g %.10g\n", x, y > (t "/mass")
         }
-        printf "%.10g %.10g %.10g %.10g %.10g %.10g\n", a, ext, bx0, bx1, by0, by1 }' CASEFILE="$case_csv" ${case_csv:+"$case_csv"} "$csv")
-a=$1; ext=$2
+        printf "%.10g %.10g %.10g %.10g %.10g %.10g %d\n", a, ext, bx0, bx1, by0, by1, hasz }' CASEFILE="$case_csv" ${case_csv:+"$case_csv"} "$csv")
+a=$1; ext=$2; hasz=$7
 # ranges with margins for the symbols and labels; the canvas height from
 # the linkage's aspect (x and y are drawn to the same scale)
 set -- $(awk -v a="$a" -v e="$ext" -v x0="$3" -v x1="$4" -v y0="$5" -v y1="$6" 'BEGIN {
@@ -154,6 +158,7 @@ add spring 'using 1:2 with points pt 3 ps 3 lw 2 lc rgb "#2ca02c" title "spring 
 add names_l 'using 1:2:3 with labels left tc rgb "#1f4e9c" notitle'
 add names_r 'using 1:2:3 with labels right tc rgb "#1f4e9c" notitle'
 magn=$(awk -v a="$a" 'BEGIN { printf "displacements magnified: the largest drawn as %.3g m (12 %% of the linkage size)", a }')
+[ "$hasz" = 1 ] && magn="$magn\nout of the plane: dz drawn along the diagonal (oblique view)"
 gnuplot <<GP
 set terminal pngcairo size 1000,$height font ",11" noenhanced
 set output "$png"

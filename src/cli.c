@@ -96,7 +96,8 @@ static const char *help_text =
     "  sweep CASE [--from A --to B --step S]   angle_deg,f1_hz,...,fN_hz\n"
     "  compare CASE [--angle DEG | --from/--to/--step]\n"
     "                                          angle_deg,mode,tmm_hz,fem_hz,rel_diff\n"
-    "  shape CASE --mode K [--angle DEG]       link,s,x,y,dx,dy\n"
+    "  shape CASE --mode K [--angle DEG]       link,s,x,y,dx,dy (out of plane:\n"
+    "                                          also dz,twist)\n"
     "  preload CASE [--angle DEG] [--rpm N]    link,s,axial_n,euler_ratio\n"
     "  buckling CASE [--from A --to B --step S]\n"
     "                                          angle_deg,rpm_buckle\n"
@@ -124,10 +125,11 @@ static const char *help_text =
     "                   crossings and veers, which stderr names\n"
     "  --threads N      sweep/compare: threads (default: all cores); the output\n"
     "                   does not depend on it\n"
-    "  --plane P        freq, sweep: in, out (out-of-plane modes) or both; default\n"
-    "                   both when every section has out-of-plane data, else in;\n"
-    "                   with out-of-plane modes freq prints mode,freq_hz,plane,\n"
-    "                   sweep the lowest N of the planes selected (not --track)\n"
+    "  --plane P        freq, sweep, shape, energy: in, out (out-of-plane modes)\n"
+    "                   or both; default both when every section has\n"
+    "                   out-of-plane data, else in; with out-of-plane modes freq\n"
+    "                   prints mode,freq_hz,plane, sweep the lowest N of the\n"
+    "                   planes selected (not --track), shape adds dz,twist\n"
     "  --version        print the version\n"
     "\n"
     "exit status: 0 ok, 1 usage error, 2 bad case (FILE:LINE: message),\n"
@@ -159,8 +161,10 @@ static int cmd_help(const char *cmd)
                      "  [--rpm N]\n"
                      "Transfer matrix against finite element frequencies.  Output:\n"
                      "angle_deg,mode,tmm_hz,fem_hz,rel_diff with rel_diff = (fem-tmm)/tmm.\n" },
-        { "shape", "tmfreq shape CASE --mode K [--angle DEG] [--rpm N]\n"
-                   "Mode shape K: link,s,x,y,dx,dy along every link.\n" },
+        { "shape", "tmfreq shape CASE --mode K [--angle DEG] [--rpm N] [--plane in|out|both]\n"
+                   "Mode shape K: link,s,x,y,dx,dy along every link.  With out-of-plane modes\n"
+                   "(--plane, default as freq) K counts over the planes selected and the\n"
+                   "columns dz,twist are added (docs/out-of-plane.md).\n" },
         { "preload", "tmfreq preload CASE [--angle DEG] [--rpm N]\n"
                      "The quasi-static preload at one crank angle: the axial force of the static\n"
                      "solution under gravity, the loads and the inertia forces of the rigid-body\n"
@@ -1440,12 +1444,103 @@ static int one_open(const opts *o, const tf_model *m, one_config *c, notes *nt)
     return place(o, m, c->kin, c->cfg, nt);
 }
 
+/* ---- shape and energy over both planes (docs/out-of-plane.md) ------------------ */
+/* The lowest k frequencies of each plane asked at cfg: in plane by a
+ * solver of capacity k (*sk, the caller frees it), out of plane on *ow
+ * (the caller frees it); *nin, *nout found; 0 or the exit code. */
+static int planes_lowest(const opts *o, const tf_model *m, int plane, const tf_config *cfg, size_t k,
+                         tf_solver **sk, tf_oop **ow, double *fin, size_t *nin, double *fout, size_t *nout)
+{
+    tf_diag d = { 0, "" };
+    tf_solver_opts so = solver_opts(o, m);
+    size_t nz = 0;
+    so.nmodes = k;
+    so.fmax_hz = 0;
+    *nin = *nout = 0;
+    tf_status st = TF_OK;
+    if (plane & PLANE_IN) {
+        st = tf_solver_alloc(m, &so, sk, &d);
+        if (st == TF_OK) st = tf_solver_run(*sk, cfg, NULL, 0, fin, k, nin, &nz, &d);
+        if (st != TF_OK) return report(o, st, &d, 0, "in plane");
+    }
+    if (!(plane & PLANE_OUT)) return 0;
+    note_torsion_g(o, m);
+    st = tf_oop_alloc(m, 0, ow, &d);
+    if (st == TF_OK) st = tf_oop_run(*ow, cfg, k, 0, o->tol, NULL, 0, fout, k, nout, &nz, &d);
+    return st == TF_OK ? 0 : report(o, st, &d, 0, "out of plane");
+}
+
+/* The plane and the rank within it of mode `mode` (1-based) of the merged
+ * ascending list (an in-plane frequency first where both are equal);
+ * 0 when there are fewer. */
+static size_t merged_rank(size_t mode, const double *fin, size_t nin, const double *fout, size_t nout, int *out)
+{
+    size_t i = 0, k = 0;
+    for (size_t r = 0; r < mode; r++) {
+        if (i >= nin && k >= nout) return 0;
+        *out = !(k >= nout || (i < nin && fin[i] <= fout[k]));
+        if (*out) k++;
+        else i++;
+    }
+    return *out ? k : i;
+}
+
+/* shape with out-of-plane modes: columns dz,twist added. */
+static int shape_planes(const opts *o, const tf_model *m, int plane, tf_shape_point *pts, notes *nt)
+{
+    tf_kin *kin = NULL;
+    tf_config *cfg = NULL;
+    tf_solver *sk = NULL;
+    tf_oop *ow = NULL;
+    tf_diag d = { 0, "" };
+    size_t k = o->mode, nin = 0, nout = 0;
+    double *fin = malloc(k * sizeof *fin), *fout = malloc(k * sizeof *fout), f = 0;
+    tf_status st = fin && fout ? tf_kin_alloc(m, &kin, &d) : TF_ERR_NOMEM;
+    if (st == TF_OK && !(cfg = tf_config_alloc(m))) st = TF_ERR_NOMEM;
+    int rc = st != TF_OK ? report(o, st, &d, 0, "set-up") : place(o, m, kin, cfg, nt);
+    if (!rc) rc = planes_lowest(o, m, plane, cfg, k, &sk, &ow, fin, &nin, fout, &nout);
+    int out = 0;
+    size_t r = rc ? 0 : merged_rank(k, fin, nin, fout, nout, &out);
+    if (!rc && r == 0) {
+        fprintf(stderr, "%s: %s: mode %zu: only %zu modes found\n", prog, o->shown, k, nin + nout);
+        rc = EXIT_NUMERIC;
+    }
+    if (!rc) {
+        st = out ? tf_oop_shape(ow, cfg, f = fout[r - 1], SHAPE_POINTS, pts, &d)
+                 : tf_solver_shape(sk, cfg, r, SHAPE_POINTS, pts, &f, &d);
+        if (st != TF_OK) rc = report(o, st, &d, 0, "mode shape");
+    }
+    if (!rc) {
+        fprintf(stderr, "%s: mode %zu: %.12g Hz (%s plane)\n", o->shown, o->mode, f, out ? "out of" : "in");
+        printf("link,s,x,y,dx,dy,dz,twist\n");
+        for (size_t i = 0; i < m->nlink * SHAPE_POINTS; i++) {
+            const tf_shape_point *p = &pts[i];
+            printf("%s,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g\n", m->link[p->link].name, p->s + 0.0,
+                   p->x + 0.0, p->y + 0.0, p->dx + 0.0, p->dy + 0.0, p->dz + 0.0, p->twist + 0.0);
+        }
+    }
+    tf_oop_free(ow);
+    tf_solver_free(sk);
+    tf_config_free(cfg);
+    tf_kin_free(kin);
+    free(fin);
+    free(fout);
+    return rc;
+}
+
 static int cmd_shape(const opts *o, const tf_model *m)
 {
     notes nt = { o, m, 0, 0, 0, 0, 0 };
+    int plane = freq_plane(o, m);
+    if (plane < 0) return EXIT_USAGE;
     one_config c;
     tf_shape_point *pts = m->nlink <= SIZE_MAX / SHAPE_POINTS / sizeof *pts
                               ? malloc(m->nlink * SHAPE_POINTS * sizeof *pts) : NULL;
+    if (pts && plane & PLANE_OUT) {
+        int rc = shape_planes(o, m, plane, pts, &nt);
+        free(pts);
+        return rc;
+    }
     int rc = pts ? one_open(o, m, &c, &nt) : report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
     if (!rc) rc = shape_print(o, m, c.sol, c.cfg, pts, &nt);
     if (pts) one_free(&c);
@@ -2015,8 +2110,9 @@ static int check_command(opts *o, int npos, char **pos)
         return usage_error("--track follows a number of modes: give --modes N, not --fmax");
     if (o->track && o->has_modes && o->modes > TF_TRACK_MAX)
         return usage_error("--track follows at most %d modes, not %zu", TF_TRACK_MAX, o->modes);
-    if (o->plane & PLANE_OUT && strcmp(o->cmd, "freq") != 0 && strcmp(o->cmd, "sweep") != 0)
-        return usage_error("--plane %s: only freq and sweep compute out-of-plane modes",
+    if (o->plane & PLANE_OUT && strcmp(o->cmd, "freq") != 0 && strcmp(o->cmd, "sweep") != 0 &&
+        strcmp(o->cmd, "shape") != 0 && strcmp(o->cmd, "energy") != 0)
+        return usage_error("--plane %s: only freq, sweep, shape and energy compute out-of-plane modes",
                            o->plane & PLANE_IN ? "both" : "out");
     if (o->plane & PLANE_OUT && o->track)
         return usage_error("--plane %s: --track follows in-plane modes only", o->plane & PLANE_IN ? "both" : "out");

@@ -13,8 +13,11 @@ static const double gl_w[4] = { 0.36268378337836198296515044927719561, 0.3137066
                                 0.22238103445337447054435599442624088, 0.10122853629037625915253135430996219 };
 
 /* Energy densities (per m) at one section of link b with state st (beam.h)
- * and preload n0 there, added times wt into acc (TF_ENERGY_NLINK). */
-static void section_add(const tf_beam *b, double om2, double n0, const double st[6], double wt, double *acc)
+ * and preload n0 there, added times wt into acc (TF_ENERGY_NLINK).  tor:
+ * NULL in plane; out of plane (G J, rho Ip) and st the state of
+ * tf_tmm_mode_state there (twist and torque in the axial place). */
+static void section_add(const tf_beam *b, const double *tor, double om2, double n0, const double st[6], double wt,
+                        double *acc)
 {
     double u = st[0], w = st[1], psi = st[2], N = st[3], T = st[4], M = st[5];
     double q = T, slope = psi; /* shear force and the slope w' of the deflected axis */
@@ -23,10 +26,15 @@ static void section_add(const tf_beam *b, double om2, double n0, const double st
         slope = psi + q / b->kGA;
     }
     acc[TF_ENERGY_EI] += wt * M * M / (2 * b->EI);
-    acc[TF_ENERGY_EA] += wt * N * N / (2 * b->EA);
+    acc[TF_ENERGY_EA] += wt * N * N / (2 * (tor ? tor[0] : b->EA));
     if (b->kGA > 0) acc[TF_ENERGY_KGA] += wt * q * q / (2 * b->kGA);
     acc[TF_ENERGY_PRELOAD] += wt * n0 * slope * slope / 2;
-    acc[TF_ENERGY_RHOA] += wt * om2 * b->mu * (u * u + w * w) / 2;
+    if (tor) {
+        acc[TF_ENERGY_RHOA] += wt * om2 * b->mu * w * w / 2;
+        acc[TF_ENERGY_RHOIP] += wt * om2 * tor[1] * u * u / 2;
+    } else {
+        acc[TF_ENERGY_RHOA] += wt * om2 * b->mu * (u * u + w * w) / 2;
+    }
     acc[TF_ENERGY_RHOI] += wt * om2 * b->rhoI * psi * psi / 2;
 }
 
@@ -35,7 +43,11 @@ static void section_add(const tf_beam *b, double om2, double n0, const double st
 static tf_status link_energy(const tf_model *m, const tf_tmm *w, size_t l, double om2, const double *npoly,
                              double *acc)
 {
-    tf_beam b = tf_model_beam(m, l);
+    int oop = tf_tmm_map(w)->plane;
+    double ts = 1, tor[2];
+    tf_beam b = oop ? tf_model_beam_oop(m, l, &ts) : tf_model_beam(m, l);
+    tor[0] = b.EA * ts; /* G J, rho Ip (dofmap.h) */
+    tor[1] = b.mu * ts;
     double L = tf_model_link_length(m, l);
     size_t nsub = tf_tmm_mode_segments(w, l) * TF_ENERGY_SUB;
     double h = L / (double)nsub;
@@ -47,7 +59,7 @@ static tf_status link_energy(const tf_model *m, const tf_tmm *w, size_t l, doubl
             double s = mid + x * h / 2, st[6];
             tf_status r = tf_tmm_mode_state(w, l, s, st);
             if (r != TF_OK) return r;
-            section_add(&b, om2, n ? n[0] + s * (n[1] + s * n[2]) : 0.0, st, wt, acc);
+            section_add(&b, oop ? tor : NULL, om2, n ? n[0] + s * (n[1] + s * n[2]) : 0.0, st, wt, acc);
         }
     }
     return TF_OK;
@@ -87,6 +99,42 @@ void tf_energy_points(const tf_model *m, double omega, const double *q, tf_energ
     }
 }
 
+/* The joint j whose rotation-pair unknowns hold unknown t of the
+ * out-of-plane map (each joint's pairs follow its tfirst), and the axis
+ * (0: x, 1: y) of t. */
+static size_t pair_joint(const tf_dofmap *map, size_t t, int *axis)
+{
+    size_t best = 0;
+    for (size_t j = 0; j < map->njoint; j++)
+        if (map->tfirst[j] != TF_NONE && map->tfirst[j] <= t) best = j;
+    *axis = (int)((t - map->tfirst[best]) % 2);
+    return best;
+}
+
+/* Out of plane: the joint masses on w and the tilt springs' energies. */
+static void energy_points_oop(const tf_model *m, const tf_dofmap *map, double omega, const double *q,
+                              tf_energy *e)
+{
+    double om2 = omega * omega;
+    memset(e->joint, 0, m->njoint * TF_ENERGY_NJOINT * sizeof *e->joint);
+    e->drive = 0;
+    for (size_t r = 0; r < map->nrot; r++) {
+        double wz = q[tf_dofmap_rot(map, r)];
+        e->joint[TF_ENERGY_NJOINT * map->srot[r].joint + TF_ENERGY_MASS] += om2 * map->srot[r].inertia * wz * wz / 2;
+    }
+    int ax;
+    for (size_t t = 0; t < map->ntrans; t++) {
+        if (map->ktu[t] == 0) continue;
+        size_t j = pair_joint(map, t, &ax);
+        e->joint[TF_ENERGY_NJOINT * j + TF_ENERGY_TILT + ax] += map->ktu[t] * q[t] * q[t] / 2;
+    }
+    for (size_t i = 0; i < map->ncoup; i++) {
+        double dr = q[map->cpl[2 * i]] - q[map->cpl[2 * i + 1]];
+        size_t j = pair_joint(map, map->cpl[2 * i + 1], &ax);
+        e->joint[TF_ENERGY_NJOINT * j + TF_ENERGY_TILT + ax] += map->cpk[i] * dr * dr / 2;
+    }
+}
+
 tf_status tf_energy_tmm(const tf_model *m, const tf_tmm *w, double omega, const double *npoly, double *q,
                         tf_energy *e)
 {
@@ -98,7 +146,8 @@ tf_status tf_energy_tmm(const tf_model *m, const tf_tmm *w, double omega, const 
     }
     tf_status r = tf_tmm_mode_joints(w, q);
     if (r != TF_OK) return r;
-    tf_energy_points(m, omega, q, e);
+    if (tf_tmm_map(w)->plane) energy_points_oop(m, tf_tmm_map(w), omega, q, e);
+    else tf_energy_points(m, omega, q, e);
     tf_energy_totals(m, e);
     return TF_OK;
 }
@@ -110,11 +159,11 @@ void tf_energy_totals(const tf_model *m, tf_energy *e)
     for (size_t l = 0; l < m->nlink; l++) {
         const double *a = e->link + TF_ENERGY_NLINK * l;
         e->strain += a[TF_ENERGY_EI] + a[TF_ENERGY_EA] + a[TF_ENERGY_KGA] + a[TF_ENERGY_PRELOAD];
-        e->kinetic += a[TF_ENERGY_RHOA] + a[TF_ENERGY_RHOI];
+        e->kinetic += a[TF_ENERGY_RHOA] + a[TF_ENERGY_RHOI] + a[TF_ENERGY_RHOIP];
     }
     for (size_t j = 0; j < m->njoint; j++) {
         const double *a = e->joint + TF_ENERGY_NJOINT * j;
-        e->strain += a[TF_ENERGY_KX] + a[TF_ENERGY_KY] + a[TF_ENERGY_KT];
+        e->strain += a[TF_ENERGY_KX] + a[TF_ENERGY_KY] + a[TF_ENERGY_KT] + a[TF_ENERGY_TILT] + a[TF_ENERGY_TILT2];
         e->kinetic += a[TF_ENERGY_MASS] + a[TF_ENERGY_INERTIA];
     }
 }
@@ -124,7 +173,24 @@ int tf_energy_link_listed(const tf_model *m, size_t l, int i, int preload)
     int timo = m->mat[m->link[l].mat].has_G;
     if (i == TF_ENERGY_KGA || i == TF_ENERGY_RHOI) return timo;
     if (i == TF_ENERGY_PRELOAD) return preload;
-    return i >= 0 && i < TF_ENERGY_NLINK;
+    return i >= 0 && i < TF_ENERGY_RHOIP;
+}
+
+int tf_energy_link_listed_oop(const tf_model *m, size_t l, int i, int preload)
+{
+    return i == TF_ENERGY_RHOIP || tf_energy_link_listed(m, l, i, preload);
+}
+
+int tf_energy_joint_listed_oop(const tf_model *m, size_t j, int i)
+{
+    const tf_joint *jt = &m->joint[j];
+    int free_j = m->topo->active[j] && !jt->ground && !jt->slider;
+    int tilt = m->topo->active[j] && jt->has_tilt && (!free_j || tf_model_tilt_groups(m, j) >= 2);
+    switch (i) {
+    case TF_ENERGY_MASS: return free_j && jt->mass > 0;
+    case TF_ENERGY_TILT: case TF_ENERGY_TILT2: return tilt;
+    default: return 0;
+    }
 }
 
 int tf_energy_joint_listed(const tf_model *m, size_t j, int i)

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "const.h"
+#include "energy.h"
 #include "roots.h"
 #include "tmm.h"
 
@@ -41,6 +42,7 @@ static tf_status plan_cb(void *ctx, double om) { return tf_tmm_plan(ctx, om); }
 static tf_status eval_cb(void *ctx, double om, size_t *c, int *s, double *l) { return tf_tmm_eval(ctx, om, c, s, l); }
 
 struct tf_oop {
+    const tf_model *m;
     tf_tmm *tmm;
     size_t nzero, cap;
     double *guess;         /* cap predicted roots, rad/s */
@@ -55,6 +57,7 @@ tf_status tf_oop_alloc(const tf_model *m, size_t cap, tf_oop **out, tf_diag *d)
         free(w);
         return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
     }
+    w->m = m;
     w->cap = cap;
     w->nzero = tf_oop_zero_modes(m);
     tf_status st = tf_tmm_alloc_oop(m, &w->tmm, d);
@@ -110,4 +113,48 @@ tf_status tf_oop_freqs(const tf_model *m, const tf_config *c, size_t nmodes, dou
     if (st == TF_OK) st = tf_oop_run(w, c, nmodes, fmax_hz, tol, NULL, 0, hz, cap, n, nzero, d);
     tf_oop_free(w);
     return st;
+}
+
+/* ---- modes -------------------------------------------------------------------- */
+static tf_status oop_disp(void *ctx, size_t link, double s, double *dz, double *twist)
+{
+    double st[6];
+    tf_status r = tf_tmm_mode_state(ctx, link, s, st);
+    *dz = st[1];
+    *twist = st[0];
+    return r;
+}
+
+/* The mode at omega (rad/s) in the workspace, planned for it. */
+static tf_status oop_mode(tf_oop *w, double omega)
+{
+    tf_status st = tf_tmm_plan(w->tmm, omega);
+    return st == TF_OK ? tf_tmm_mode(w->tmm, omega) : st;
+}
+
+tf_status tf_oop_shape(tf_oop *w, const tf_config *c, double hz, size_t npts, tf_shape_point *pts, tf_diag *d)
+{
+    tf_status st = oop_mode(w, 2 * TF_PI * hz);
+    if (st == TF_OK) st = tf_shape_sample_oop(w->m, c, npts, oop_disp, w->tmm, pts);
+    if (st != TF_OK) return tf_diag_set(d, st, 0, "out-of-plane mode shape at %.10g Hz failed (%s)", hz,
+                                        tf_status_name(st));
+    return TF_OK;
+}
+
+tf_status tf_oop_energy(tf_oop *w, double hz, tf_energy *e, tf_diag *d)
+{
+    double om = 2 * TF_PI * hz, *q = malloc((tf_tmm_joint_dofs(w->tmm) + 1) * sizeof *q);
+    size_t lo = 0, hi = 0;
+    tf_status st = q ? tf_tmm_plan(w->tmm, om * (1 + 2 * TF_OOP_MULT_REL)) : TF_ERR_NOMEM;
+    if (st == TF_OK) st = tf_tmm_eval(w->tmm, om * (1 - TF_OOP_MULT_REL), &lo, NULL, NULL);
+    if (st == TF_OK) st = tf_tmm_eval(w->tmm, om * (1 + TF_OOP_MULT_REL), &hi, NULL, NULL);
+    e->freq_hz = hz;
+    e->multiplicity = hi > lo ? hi - lo : 1;
+    e->preload = 0;
+    if (st == TF_OK) st = oop_mode(w, om);
+    if (st == TF_OK) st = tf_energy_tmm(w->m, w->tmm, om, NULL, q, e);
+    free(q);
+    if (st != TF_OK) return tf_diag_set(d, st, 0, "out-of-plane mode at %.10g Hz: energies failed (%s)", hz,
+                                        tf_status_name(st));
+    return TF_OK;
 }

@@ -11,6 +11,8 @@
 
 #include "tmfreq/config.h"
 #include "tmfreq/model.h"
+#include "tmfreq/shape.h"
+#include "tmfreq/solver.h"
 
 /* Zero-frequency modes of the out-of-plane problem: 3 (w and the two
  * rotations of a rigid body) for every connected set of links that meets
@@ -46,5 +48,20 @@ tf_status tf_oop_run(tf_oop *w, const tf_config *c, size_t nmodes, double fmax_h
 
 /* Evaluations of the frequency function by the last tf_oop_run. */
 size_t tf_oop_evals(const tf_oop *w);
+
+/* The mode shape at hz, an out-of-plane natural frequency of
+ * configuration c found by the last tf_oop_run (on c), sampled and scaled
+ * as shape.h says (tf_shape_sample_oop: dz and twist; dx = dy = 0): the
+ * transfer matrix mode (tmm.h tf_tmm_mode) at that root.  For a repeated
+ * frequency one vector of its eigenspace.  The errors of tf_tmm_plan,
+ * tf_tmm_mode and the sampling. */
+tf_status tf_oop_shape(tf_oop *w, const tf_config *c, double hz, size_t npts, tf_shape_point *pts, tf_diag *d);
+
+/* The energies (solver.h tf_energy, the out-of-plane slots) of the mode at
+ * hz, found as tf_oop_shape's, into e (its link and joint arrays; freq_hz,
+ * multiplicity: the count's jump over hz +- TF_OOP_MULT_REL relative;
+ * preload 0).  TF_ERR_NOMEM; the errors of the mode. */
+#define TF_OOP_MULT_REL 1e-8
+tf_status tf_oop_energy(tf_oop *w, double hz, tf_energy *e, tf_diag *d);
 
 #endif

@@ -543,6 +543,7 @@ static void translation_basis(tf_tmm *w)
 }
 
 double tf_tmm_time_scale(const tf_tmm *w) { return w->t0; }
+const tf_dofmap *tf_tmm_map(const tf_tmm *w) { return w->map; }
 size_t tf_tmm_joint_dofs(const tf_tmm *w) { return w->ndof; }
 /* An evaluation with no plan since tf_tmm_set_config: the basis for the
  * plan in force. */
@@ -1696,7 +1697,7 @@ static tf_status mode_expand(tf_tmm *w, double om, const double *v, const tmm_tr
             for (size_t q = 0; q < nt; q++) s += w->T[a + nt * q] * v[q];
         x[a] = s;
     }
-    for (size_t r = 0; r < w->m->topo->nrot; r++) x[nt + r] = w->rotslot[r] >= 0 ? v[w->rotslot[r]] : 0.0;
+    for (size_t r = 0; r < w->nrot; r++) x[nt + r] = w->rotslot[r] >= 0 ? v[w->rotslot[r]] : 0.0;
     for (size_t l = 0; l < w->nlink; l++) {
         double dA[3], dB[3];
         end_disp(x, &w->emap[l][0], dA);
@@ -1714,7 +1715,7 @@ static tf_status mode_expand(tf_tmm *w, double om, const double *v, const tmm_tr
 tf_status tf_tmm_mode(tf_tmm *w, double omega)
 {
     double om = omega * w->t0;
-    if (w->plane || !(om > 0) || om > w->plan_max * (1 + 1e-12)) return TF_ERR_INTERNAL;
+    if (!(om > 0) || om > w->plan_max * (1 + 1e-12)) return TF_ERR_INTERNAL;
     basis_fresh(w);
     tf_status st = mode_buffers(w);
     if (st != TF_OK) return st;
@@ -1766,6 +1767,10 @@ static tf_status mode_state_scaled(const tf_tmm *w, size_t link, double s, doubl
     double dl[3], dr[3];
     end_disp(w->mode, &L, dl);
     end_disp(w->mode, &R, dr);
+    if (k->oop) { /* the assembly's local order (phi, psi_z, w_z) to the beam's (oop_local) */
+        double t = dl[1]; dl[1] = dl[2]; dl[2] = t;
+        t = dr[1]; dr[1] = dr[2]; dr[2] = t;
+    }
     /* forces applied ON the segment at its left end, then the state there */
     const double *pn = k->pseg ? w->segN[k->soff + j] : NULL;
     double S[6][6];
@@ -1792,7 +1797,7 @@ static int mode_ready(const tf_tmm *w) { return w->mode && w->mode_plan == w->pl
 
 tf_status tf_tmm_mode_displacement(const tf_tmm *w, size_t link, double s_m, double *dx, double *dy)
 {
-    if (link >= w->nlink || !mode_ready(w)) return TF_ERR_INTERNAL;
+    if (link >= w->nlink || !mode_ready(w) || w->plane) return TF_ERR_INTERNAL;
     const tmm_link *k = &w->lk[link];
     double st[6];
     tf_status r = mode_state_scaled(w, link, s_m / w->L0, st);
@@ -1808,10 +1813,13 @@ tf_status tf_tmm_mode_state(const tf_tmm *w, size_t link, double s_m, double sta
     double st[6];
     tf_status r = mode_state_scaled(w, link, s_m / w->L0, st);
     if (r != TF_OK) return r;
-    state[0] = st[0] * w->L0;
+    /* out of plane: the twist is an angle, the torque the torsional
+     * impedance's (ax times the beam's axial force: tf_model_beam_oop) */
+    const tmm_link *k = &w->lk[link];
+    state[0] = k->oop ? st[0] : st[0] * w->L0;
     state[1] = st[1] * w->L0;
     state[2] = st[2];
-    state[3] = st[3] * w->F0;
+    state[3] = k->oop ? k->ax * st[3] * w->F0 * w->L0 : st[3] * w->F0;
     state[4] = st[4] * w->F0;
     state[5] = st[5] * w->F0 * w->L0;
     return TF_OK;
@@ -1822,7 +1830,8 @@ size_t tf_tmm_mode_segments(const tf_tmm *w, size_t link) { return link < w->nli
 tf_status tf_tmm_mode_joints(const tf_tmm *w, double *q)
 {
     if (!mode_ready(w)) return TF_ERR_INTERNAL;
-    for (size_t i = 0; i < w->ndof; i++) q[i] = i < w->ntrans ? w->mode[i] * w->L0 : w->mode[i];
+    /* out of plane the translation place holds rotations, the rotation place w */
+    for (size_t i = 0; i < w->ndof; i++) q[i] = (i < w->ntrans) != (w->plane != 0) ? w->mode[i] * w->L0 : w->mode[i];
     return TF_OK;
 }
 
@@ -2028,7 +2037,7 @@ static void static_expand(tf_tmm *w, const tf_loadset *q, const double *v, tf_st
             for (size_t p = 0; p < nt; p++) s += w->T[a + nt * p] * v[p];
         x[a] = s;
     }
-    for (size_t r = 0; r < w->m->topo->nrot; r++) x[nt + r] = w->rotslot[r] >= 0 ? v[w->rotslot[r]] : 0.0;
+    for (size_t r = 0; r < w->nrot; r++) x[nt + r] = w->rotslot[r] >= 0 ? v[w->rotslot[r]] : 0.0;
     for (size_t l = 0; l < w->nlink; l++) static_link_result(w, l, q, x, &out->link[l]);
     for (size_t j = 0; j < w->m->njoint; j++) {
         size_t t = map->tfirst[j];

@@ -91,8 +91,11 @@ void tf_tmm_free(tf_tmm *w); /* NULL is harmless */
  * plane; ground and slider joints hold w and both rotations; a `tilt`
  * gives each rotation group its own pair, tied by its springs to the
  * joint's pair (assembled with the link terms, before the basis) or to
- * the frame (with the support springs).  Frequency evaluations only: tf_tmm_set_preload,
- * tf_tmm_mode and tf_tmm_static return TF_ERR_INTERNAL. */
+ * the frame (with the support springs).  Frequency evaluations and the
+ * mode (tf_tmm_mode, tf_tmm_mode_state, tf_tmm_mode_joints: the same
+ * code as in plane, the state in the out-of-plane quantities said there);
+ * tf_tmm_set_preload, tf_tmm_mode_displacement and tf_tmm_static return
+ * TF_ERR_INTERNAL. */
 tf_status tf_tmm_alloc_oop(const tf_model *m, tf_tmm **out, tf_diag *d);
 
 /* Use configuration c (link directions); copies what it needs. */
@@ -176,7 +179,7 @@ size_t tf_tmm_joint_dofs(const tf_tmm *w);
  * TF_ERR_INTERNAL for omega outside the plan. */
 tf_status tf_tmm_mode(tf_tmm *w, double omega);
 
-/* Modal displacement of that mode, global axes, arbitrary common scale, at
+/* Modal displacement of that mode (in plane), global axes, arbitrary common scale, at
  * arc length s (m) from end A of `link`: the state at the start of the
  * segment holding s (its displacements from the mode vector, its section
  * forces from the segment impedance) carried by the field matrix to s
@@ -189,8 +192,13 @@ tf_status tf_tmm_mode_displacement(const tf_tmm *w, size_t link, double s, doubl
  * in the link's axes (beam.h): state = (u, w, psi, N, T, M) in m, m, rad,
  * N, N, N*m, the same common scale as tf_tmm_mode_displacement (whose
  * (dx, dy) are (u, w) turned to global axes).  With a preload T is the
- * total transverse force (beam.h, tf_tmm_set_preload).  Computed as
- * tf_tmm_mode_displacement does; the same errors. */
+ * total transverse force (beam.h, tf_tmm_set_preload).  Out of plane
+ * (tf_tmm_alloc_oop): state = (phi, w, psi, Tq, T, M) in rad, m, rad,
+ * N*m, N, N*m: phi the twist (rotation about the link's axis from end A to
+ * B, right-handed), w the displacement along global z = x cross y, psi =
+ * dw/ds (Euler-Bernoulli; Timoshenko: the section's rotation), Tq the
+ * torque, T and M the shear force and the bending moment (M = E Iy psi').
+ * Computed as tf_tmm_mode_displacement does; the same errors. */
 tf_status tf_tmm_mode_state(const tf_tmm *w, size_t link, double s, double state[6]);
 
 /* Segments of `link` under the plan in force (equal lengths; 0 for a link
@@ -201,7 +209,8 @@ tf_status tf_tmm_mode_state(const tf_tmm *w, size_t link, double s, double state
 size_t tf_tmm_mode_segments(const tf_tmm *w, size_t link);
 
 /* The joint unknowns of that mode (tf_tmm_joint_dofs of them, dofmap.h
- * order: translations in m, rotations in rad), the same scale, into q.
+ * order: translations in m, rotations in rad; out of plane the rotation
+ * pairs in rad, then w in m), the same scale, into q.
  * TF_ERR_INTERNAL with no mode under the plan in force. */
 tf_status tf_tmm_mode_joints(const tf_tmm *w, double *q);
 
@@ -243,5 +252,9 @@ tf_status tf_tmm_static(tf_tmm *w, const tf_config *c, size_t nzero, const tf_lo
 
 /* Reference scales used internally: time scale t0 (s) so omega_scaled = omega*t0. */
 double tf_tmm_time_scale(const tf_tmm *w);
+
+/* The map of the joint unknowns the workspace solves on (the model's, or
+ * out of plane its own: dofmap.h, plane = 1). */
+const tf_dofmap *tf_tmm_map(const tf_tmm *w);
 
 #endif

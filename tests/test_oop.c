@@ -3,13 +3,15 @@
  * clamped-clamped bending with E Iy, torsion with G J, rho Ip, interleaved),
  * and an L-shaped welded grillage (the bending of one arm is the torsion of
  * the other) against an independent 30-digit computation
- * (scripts/refs/oop_ref.py lgrid). */
+ * (scripts/refs/oop_ref.py lgrid); mode shapes (tf_oop_shape) of the
+ * cantilever's bending and torsion against their closed forms. */
 #include "testutil.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "oop.h"
 #include "roots.h"
 #include "tmfreq/case.h"
 #include "tmfreq/config.h"
@@ -232,6 +234,84 @@ static void test_oop_tilt_between_two_links(void **state)
     tf_model_free(m);
 }
 
+/* The out-of-plane mode of m (reference configuration) at the root
+ * nearest hz_ref among its lowest nf (within 1e-10 of it), npts points
+ * per link into pts. */
+static void oop_shape_near(const tf_model *m, double hz_ref, size_t nf, size_t npts, tf_shape_point *pts)
+{
+    tf_oop *w = NULL;
+    tf_diag d;
+    if (tf_oop_alloc(m, 0, &w, &d) != TF_OK) fail_msg("oop: %s", d.msg);
+    tf_config *c = tf_config_alloc(m);
+    assert_non_null(c);
+    tf_config_reference(m, c);
+    double f[16];
+    size_t n = 0, nz = 0, best = 0;
+    assert_true(nf <= 16);
+    if (tf_oop_run(w, c, nf, 0, 1e-13, NULL, 0, f, nf, &n, &nz, &d) != TF_OK) fail_msg("oop run: %s", d.msg);
+    for (size_t i = 1; i < n; i++)
+        if (fabs(f[i] - hz_ref) < fabs(f[best] - hz_ref)) best = i;
+    assert_close(f[best], hz_ref, 1e-10, 0);
+    if (tf_oop_shape(w, c, f[best], npts, pts, &d) != TF_OK) fail_msg("oop shape: %s", d.msg);
+    tf_config_free(c);
+    tf_oop_free(w);
+}
+
+/* Out of plane the cantilever's bending modes are the closed form
+ * w = cosh bs - cos bs - sig (sinh bs - sin bs), sig = (cosh bL + cos bL) /
+ * (sinh bL + sin bL), largest at the tip: dz = w(s) / w(L); no twist, no
+ * in-plane displacement. */
+static void test_oop_cantilever_bending_shape_closed_form(void **state)
+{
+    (void)state;
+    tf_model *m = read_case(MEMBER("ground, A\n"));
+    enum { NP = 41 };
+    tf_shape_point pts[NP];
+    double cb = sqrt(E_ * IY_ / (RHO_ * A_)) / (2 * TPI * L_ * L_), worst = 0, tw = 0;
+    for (int k = 0; k < 3; k++) {
+        double bl = cant[k], sig = (cosh(bl) + cos(bl)) / (sinh(bl) + sin(bl));
+        oop_shape_near(m, bl * bl * cb, 8, NP, pts);
+        double wl = cosh(bl) - cos(bl) - sig * (sinh(bl) - sin(bl));
+        for (int i = 0; i < NP; i++) {
+            double x = bl * pts[i].s / L_, ref = (cosh(x) - cos(x) - sig * (sinh(x) - sin(x))) / wl;
+            worst = fmax(worst, fabs(pts[i].dz - ref));
+            tw = fmax(tw, fabs(pts[i].twist) * L_);
+            assert_true(pts[i].dx == 0 && pts[i].dy == 0);
+        }
+        assert_close(pts[NP - 1].dz, 1.0, 1e-14, 0);
+    }
+    print_message("cantilever: dz within %.3g of the closed form, |twist| L <= %.3g\n", worst, tw);
+    assert_true(worst < 1e-10); /* measured 9.5e-14 */
+    assert_true(tw < 1e-10);
+    tf_model_free(m);
+}
+
+/* The cantilever's torsion modes: twist sin((2n - 1) pi s / (2 L)), the
+ * largest 1 rad, no displacement (dz at roundoff).  The second mode's
+ * crests at L/3 and L are equal (+1 and -1): either can be the one made
+ * positive, so its sign is read at L/3. */
+static void test_oop_torsion_mode_twist_is_the_sine(void **state)
+{
+    (void)state;
+    tf_model *m = read_case(MEMBER("ground, A\n"));
+    enum { NP = 31 }; /* s = L/3, the second mode's crest, is a point */
+    tf_shape_point pts[NP];
+    double worst = 0, dz = 0;
+    for (int n = 1; n <= 2; n++) {
+        oop_shape_near(m, (2 * n - 1) * CT_ / (4 * L_), 8, NP, pts);
+        double sg = pts[10].twist < 0 ? -1.0 : 1.0;
+        for (int i = 0; i < NP; i++) {
+            double ref = sg * sin((2 * n - 1) * TPI * pts[i].s / (2 * L_));
+            worst = fmax(worst, fabs(pts[i].twist - ref));
+            dz = fmax(dz, fabs(pts[i].dz));
+        }
+    }
+    print_message("torsion: twist within %.3g of the sine, |dz| <= %.3g\n", worst, dz);
+    assert_true(worst < 1e-10); /* measured 6.1e-16 */
+    assert_true(dz < 1e-12);
+    tf_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -240,6 +320,8 @@ int main(void)
         cmocka_unit_test(test_oop_l_grillage_against_an_independent_reference),
         cmocka_unit_test(test_oop_tilt_at_ground_is_an_elastic_root),
         cmocka_unit_test(test_oop_tilt_between_two_links),
+        cmocka_unit_test(test_oop_cantilever_bending_shape_closed_form),
+        cmocka_unit_test(test_oop_torsion_mode_twist_is_the_sine),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -139,8 +139,18 @@ tf_status tf_solver_buckling_rpm(tf_solver *s, const tf_config *c, double rtol, 
  * arbitrary vector of the eigenspace.  The caller provides link (nlink *
  * TF_ENERGY_NLINK) and joint (njoint * TF_ENERGY_NJOINT). */
 enum { TF_ENERGY_EI, TF_ENERGY_EA, TF_ENERGY_KGA, TF_ENERGY_PRELOAD, TF_ENERGY_RHOA, TF_ENERGY_RHOI,
-       TF_ENERGY_NLINK };
-enum { TF_ENERGY_MASS, TF_ENERGY_INERTIA, TF_ENERGY_KX, TF_ENERGY_KY, TF_ENERGY_KT, TF_ENERGY_NJOINT };
+       TF_ENERGY_RHOIP, TF_ENERGY_NLINK };
+enum { TF_ENERGY_MASS, TF_ENERGY_INERTIA, TF_ENERGY_KX, TF_ENERGY_KY, TF_ENERGY_KT, TF_ENERGY_TILT,
+       TF_ENERGY_TILT2, TF_ENERGY_NJOINT };
+/* An out-of-plane mode (docs/out-of-plane.md; oop.h) uses the same slots
+ * for its own quantities: EI is the bending with E Iy (int M^2/(2 E Iy)),
+ * EA the torsion (int Tq^2/(2 G J)), KGA its Timoshenko shear, RHOA
+ * omega^2 int rho A w^2/2, RHOI omega^2 int rho Iy psi^2/2 (Timoshenko),
+ * RHOIP the torsional inertia omega^2 int rho Ip phi^2/2 (0 in plane);
+ * MASS the joint mass on w, TILT and TILT2 the tilt springs about global
+ * x and y (k and k2 of the `tilt` record: k (r - r')^2/2 between a
+ * rotation group and its joint, or to the frame; 0 in plane); the
+ * in-plane joint and drive items are 0. */
 
 typedef struct {
     double freq_hz;          /* the mode's frequency, Hz                      */
@@ -160,6 +170,12 @@ typedef struct {
 int tf_energy_link_listed(const tf_model *m, size_t l, int i, int preload);
 int tf_energy_joint_listed(const tf_model *m, size_t j, int i);
 int tf_energy_drive_listed(const tf_model *m);
+/* The same for an out-of-plane mode: link l's EI (E Iy), EA (G J), RHOA,
+ * RHOIP always, KGA and RHOI for a Timoshenko link, PRELOAD when preload
+ * is 1; joint j's MASS where it moves out of plane (not ground or slider)
+ * with a mass, TILT and TILT2 where its tilt springs act. */
+int tf_energy_link_listed_oop(const tf_model *m, size_t l, int i, int preload);
+int tf_energy_joint_listed_oop(const tf_model *m, size_t j, int i);
 
 /* The lowest n modes of configuration c (n at most the solver's capacity;
  * not with fmax_hz) into e[0 .. n-1].  TMM: each from the transfer matrix

@@ -96,6 +96,16 @@ for c in "fourbar:ground joint:drive joint:hinge (pin):lumped mass" \
     if [ -z "$miss" ]; then ok "plot-shape draws the supports of $name"; else bad "plot-shape draws the supports of $name" "missing:$miss"; fi
 done
 
+# an out-of-plane mode (columns dz,twist): drawn in an oblique view, said in the title
+printf 'material, steel, 2.06e11, 7800\nrect, bar, 0.01, 0.01\njoint, C, 0, 0, 0.1\njoint, Ga, 0.3, 0\njoint, Gb, 0, 0.2\nground, Ga, Gb\nlink, a, C, Ga, steel, bar, fixed, pin\nlink, b, C, Gb, steel, bar, fixed, pin\n' > "$tmpd/L.csv"
+"$TMFREQ" shape "$tmpd/L.csv" --mode 1 > "$tmpd/s.csv" 2> "$tmpd/s.log"
+if gp sh scripts/plot-shape.sh --case "$tmpd/L.csv" --log "$tmpd/s.log" "$tmpd/s.csv" "$tmpd/x.png" T &&
+   grep -q "mode 1, 119.191 Hz" "$tmpd/gp.txt" && grep -q 'dz drawn along the diagonal' "$tmpd/gp.txt"; then
+    ok "plot-shape of an out-of-plane mode: its mode and frequency from the log, dz in an oblique view"
+else
+    bad "plot-shape out of plane" "$(grep '^set title' "$tmpd/gp.txt" 2>/dev/null) $(head -c 200 "$tmpd/gp.err")"
+fi
+
 # Campbell: the speed range, one colour per harmonic, labels apart
 rpm=$(sh scripts/plot-campbell.sh --auto-rpm "$tmpd/fb.csv")
 if awk -F, -v r="$rpm" 'NR > 1 && $2 > m { m = $2 }
