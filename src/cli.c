@@ -129,7 +129,8 @@ static const char *help_text =
     "                   or both; default both when every section has\n"
     "                   out-of-plane data, else in; with out-of-plane modes freq\n"
     "                   prints mode,freq_hz,plane, sweep the lowest N of the\n"
-    "                   planes selected (not --track), shape adds dz,twist\n"
+    "                   planes selected (not --track), shape adds dz,twist,\n"
+    "                   energy lists EIy, GJ, rhoIp, tilt_k, tilt_k2\n"
     "  --version        print the version\n"
     "\n"
     "exit status: 0 ok, 1 usage error, 2 bad case (FILE:LINE: message),\n"
@@ -194,7 +195,9 @@ static int cmd_help(const char *cmd)
                     "mode,freq_hz,item,parameter,share,dlnf_dlnp.  A repeated frequency is\n"
                     "flagged on stderr.  With a preload the sensitivities hold its axial force\n"
                     "field fixed (docs/speed.md).  --method fem: from the finite element\n"
-                    "eigenvectors, element by element.\n" },
+                    "eigenvectors, element by element.  With out-of-plane modes (--plane,\n"
+                    "default as freq) the modes of both planes, an out-of-plane one with EIy,\n"
+                    "GJ, rhoA, rhoIp (kGA, rhoIy), mass, tilt_k, tilt_k2.\n" },
         { "check", "tmfreq check CASE\n"
                    "Reads and validates the case; prints joints, links, loops, branches,\n"
                    "chains, unknowns and the reachable crank range (human readable).\n" },
@@ -1587,8 +1590,11 @@ static int cmd_preload(const opts *o, const tf_model *m)
  * tests see at most about 1e-12). */
 #define ENERGY_BALANCE_WARN 1e-6
 
-static const char *const link_param[TF_ENERGY_NLINK] = { "EI", "EA", "kGA", "preload", "rhoA", "rhoI" };
-static const char *const joint_param[TF_ENERGY_NJOINT] = { "mass", "inertia", "kx", "ky", "kt" };
+static const char *const link_param[TF_ENERGY_NLINK] = { "EI", "EA", "kGA", "preload", "rhoA", "rhoI", "rhoIp" };
+static const char *const joint_param[TF_ENERGY_NJOINT] = { "mass", "inertia", "kx", "ky", "kt", "tilt_k", "tilt_k2" };
+/* the same slots of an out-of-plane mode (solver.h) */
+static const char *const link_param_oop[TF_ENERGY_NLINK] = { "EIy", "GJ", "kGA", "preload", "rhoA", "rhoIy",
+                                                              "rhoIp" };
 
 /* One row: stiffness (kinetic 0) or mass parameter of energy v. */
 static void energy_row(size_t mode, const tf_energy *e, const char *item, const char *param, double v, int kinetic)
@@ -1599,9 +1605,12 @@ static void energy_row(size_t mode, const tf_energy *e, const char *item, const 
     printf(",%s,%s,%.15g,%.15g\n", item, param, share + 0.0, (kinetic ? -share : share) / 2 + 0.0);
 }
 
-/* Mode k (1-based) with energies e[k - 1]: its notes and rows. */
-static void energy_mode(const opts *o, const tf_model *m, size_t k, const tf_energy *all)
+/* Mode k (1-based) with energies e[k - 1]: its notes and rows (out: NULL,
+ * in plane; else 1 where all[i] is an out-of-plane mode). */
+static void energy_mode(const opts *o, const tf_model *m, size_t k, const tf_energy *all, const unsigned char *out)
 {
+    int oop = out && out[k - 1];
+    const char *const *lp = oop ? link_param_oop : link_param;
     const tf_energy *e = &all[k - 1], *prev = k > 1 ? &all[k - 2] : NULL;
     double imb = fabs(e->strain - e->kinetic) / fmax(e->strain, e->kinetic);
     int same = prev && prev->multiplicity > 1 && fabs(e->freq_hz - prev->freq_hz) <= 1e-8 * e->freq_hz;
@@ -1617,15 +1626,14 @@ static void energy_mode(const opts *o, const tf_model *m, size_t k, const tf_ene
                 o->shown, k, e->freq_hz, imb);
     for (size_t l = 0; l < m->nlink; l++)
         for (int i = 0; i < TF_ENERGY_NLINK; i++)
-            if (tf_energy_link_listed(m, l, i, e->preload))
-                energy_row(k, e, m->link[l].name, link_param[i], e->link[TF_ENERGY_NLINK * l + i],
-                           i >= TF_ENERGY_RHOA);
+            if (oop ? tf_energy_link_listed_oop(m, l, i, e->preload) : tf_energy_link_listed(m, l, i, e->preload))
+                energy_row(k, e, m->link[l].name, lp[i], e->link[TF_ENERGY_NLINK * l + i], i >= TF_ENERGY_RHOA);
     for (size_t j = 0; j < m->njoint; j++)
         for (int i = 0; i < TF_ENERGY_NJOINT; i++)
-            if (tf_energy_joint_listed(m, j, i))
+            if (oop ? tf_energy_joint_listed_oop(m, j, i) : tf_energy_joint_listed(m, j, i))
                 energy_row(k, e, m->joint[j].name, joint_param[i], e->joint[TF_ENERGY_NJOINT * j + i],
                            i <= TF_ENERGY_INERTIA);
-    if (tf_energy_drive_listed(m)) energy_row(k, e, "drive", "k", e->drive, 0);
+    if (!oop && tf_energy_drive_listed(m)) energy_row(k, e, "drive", "k", e->drive, 0);
 }
 
 static int energy_print(const opts *o, const tf_model *m, tf_solver *sol, const tf_config *cfg, tf_energy *e,
@@ -1647,13 +1655,76 @@ static int energy_print(const opts *o, const tf_model *m, tf_solver *sol, const 
     note_zero(nt, nz);
     if (o->method == TF_METHOD_FEM) note_roundoff(nt, tf_solver_fem_roundoff(sol), cfg->crank_deg);
     printf("mode,freq_hz,item,parameter,share,dlnf_dlnp\n");
-    for (size_t k = 0; k < nf; k++) energy_mode(o, m, k + 1, e);
+    for (size_t k = 0; k < nf; k++) energy_mode(o, m, k + 1, e, NULL);
     return 0;
+}
+
+/* energy over both planes: the n lowest modes of the planes selected, each
+ * plane's energies (in plane from sk, out of plane from ow) merged in
+ * ascending order into e, buf: room for 2 n modes. */
+static int energy_merge(const opts *o, const tf_model *m, int plane, const tf_config *cfg, size_t n, tf_energy *e,
+                        notes *nt)
+{
+    tf_solver *sk = NULL;
+    tf_oop *ow = NULL;
+    tf_diag d = { 0, "" };
+    size_t nin = 0, nout = 0, nz = 0;
+    tf_energy *ein = e + n, *eout = e + 2 * n;
+    double *fin = malloc(n * sizeof *fin), *fout = malloc(n * sizeof *fout);
+    unsigned char *out = malloc(n);
+    int rc = fin && fout && out ? planes_lowest(o, m, plane, cfg, n, &sk, &ow, fin, &nin, fout, &nout)
+                                : report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
+    tf_status st = TF_OK;
+    if (!rc && nin) st = tf_solver_energy(sk, cfg, nin, ein, &nin, &nz, &d);
+    if (!rc && st == TF_OK) note_zero(nt, nz);
+    for (size_t i = 0; !rc && st == TF_OK && i < nout; i++) st = tf_oop_energy(ow, fout[i], &eout[i], &d);
+    if (!rc && st != TF_OK) rc = report(o, st, &d, 0, "energy");
+    size_t i = 0, k = 0, r = 0;
+    for (; !rc && r < n && (i < nin || k < nout); r++) {
+        out[r] = !(k >= nout || (i < nin && ein[i].freq_hz <= eout[k].freq_hz));
+        e[r] = out[r] ? eout[k++] : ein[i++];
+    }
+    if (!rc) {
+        printf("mode,freq_hz,item,parameter,share,dlnf_dlnp\n");
+        for (size_t q = 0; q < r; q++) energy_mode(o, m, q + 1, e, out);
+    }
+    tf_oop_free(ow);
+    tf_solver_free(sk);
+    free(fin);
+    free(fout);
+    free(out);
+    return rc;
+}
+
+static int energy_planes(const opts *o, const tf_model *m, int plane, notes *nt)
+{
+    size_t n = solver_opts(o, m).nmodes, nl = m->nlink * TF_ENERGY_NLINK, nj = m->njoint * TF_ENERGY_NJOINT;
+    tf_energy *e = calloc(3 * n, sizeof *e);
+    double *buf = calloc(2 * n * (nl + nj) + 1, sizeof *buf);
+    tf_kin *kin = NULL;
+    tf_config *cfg = NULL;
+    tf_diag d = { 0, "" };
+    tf_status st = e && buf ? tf_kin_alloc(m, &kin, &d) : TF_ERR_NOMEM;
+    if (st == TF_OK && !(cfg = tf_config_alloc(m))) st = TF_ERR_NOMEM;
+    int rc = st != TF_OK ? report(o, st, &d, 0, "set-up") : place(o, m, kin, cfg, nt);
+    for (size_t k = 0; !rc && k < 2 * n; k++) { /* the planes' own: e[n ..] */
+        e[n + k].link = buf + k * (nl + nj);
+        e[n + k].joint = e[n + k].link + nl;
+    }
+    if (!rc) rc = energy_merge(o, m, plane, cfg, n, e, nt);
+    tf_config_free(cfg);
+    tf_kin_free(kin);
+    free(e);
+    free(buf);
+    return rc;
 }
 
 static int cmd_energy(const opts *o, const tf_model *m)
 {
     notes nt = { o, m, 0, 0, 0, 0, 0 };
+    int plane = freq_plane(o, m);
+    if (plane < 0) return EXIT_USAGE;
+    if (plane & PLANE_OUT) return energy_planes(o, m, plane, &nt);
     size_t n = solver_opts(o, m).nmodes, nl = m->nlink * TF_ENERGY_NLINK, nj = m->njoint * TF_ENERGY_NJOINT;
     tf_energy *e = calloc(n, sizeof *e);
     double *buf = calloc(n * (nl + nj) + 1, sizeof *buf);

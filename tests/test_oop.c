@@ -312,6 +312,83 @@ static void test_oop_torsion_mode_twist_is_the_sine(void **state)
     tf_model_free(m);
 }
 
+/* The energies of the lowest n out-of-plane modes of m into e (buf: room). */
+static void oop_energies(const tf_model *m, size_t n, tf_energy *e, double *buf)
+{
+    tf_oop *w = NULL;
+    tf_diag d;
+    if (tf_oop_alloc(m, 0, &w, &d) != TF_OK) fail_msg("oop: %s", d.msg);
+    tf_config *c = tf_config_alloc(m);
+    assert_non_null(c);
+    tf_config_reference(m, c);
+    double f[16];
+    size_t nf = 0, nz = 0, per = m->nlink * TF_ENERGY_NLINK + m->njoint * TF_ENERGY_NJOINT;
+    if (tf_oop_run(w, c, n, 0, 1e-13, NULL, 0, f, n, &nf, &nz, &d) != TF_OK) fail_msg("oop run: %s", d.msg);
+    assert_int_equal(nf, n);
+    for (size_t i = 0; i < n; i++) {
+        e[i].link = buf + i * per;
+        e[i].joint = e[i].link + m->nlink * TF_ENERGY_NLINK;
+        if (tf_oop_energy(w, f[i], &e[i], &d) != TF_OK) fail_msg("oop energy: %s", d.msg);
+    }
+    tf_config_free(c);
+    tf_oop_free(w);
+}
+
+/* Energies out of the plane: the cantilever's bending modes are all E Iy
+ * and rho A, its torsion modes all G J and rho Ip (shares 1, the others 0);
+ * every mode of the L grillage (bending and torsion coupled at the corner,
+ * a mass on w) and of a tilted two-link shaft balances its strain and
+ * kinetic energies to roundoff. */
+static void test_oop_energies_closed_form_and_balance(void **state)
+{
+    (void)state;
+    enum { N = 7 };
+    tf_energy e[N];
+    double *buf = calloc(N * (3 * TF_ENERGY_NLINK + 3 * TF_ENERGY_NJOINT), sizeof *buf);
+    assert_non_null(buf);
+    tf_model *m = read_case(MEMBER("ground, A\n"));
+    double ft = CT_ / (4 * L_), worst = 0;
+    int ntor = 0;
+    oop_energies(m, N, e, buf);
+    for (int i = 0; i < N; i++) {
+        const double *a = e[i].link;
+        int tor = fabs(fmod(e[i].freq_hz / ft, 2.0) - 1.0) < 1e-9; /* (2n - 1) ft */
+        ntor += tor;
+        worst = fmax(worst, fabs((tor ? a[TF_ENERGY_EA] : a[TF_ENERGY_EI]) / e[i].strain - 1));
+        worst = fmax(worst, fabs((tor ? a[TF_ENERGY_RHOIP] : a[TF_ENERGY_RHOA]) / e[i].kinetic - 1));
+        worst = fmax(worst, fabs((tor ? a[TF_ENERGY_EI] : a[TF_ENERGY_EA]) / e[i].strain));
+        assert_int_equal(e[i].multiplicity, 1);
+    }
+    print_message("cantilever: %d torsion and %d bending modes, shares within %.3g of 1 and 0\n", ntor, N - ntor,
+                  worst);
+    assert_true(ntor >= 1 && ntor < N);
+    assert_true(worst < 1e-11);
+    tf_model_free(m);
+    m = read_case("material, steel, 2.06e11, 7800\nrect, bar, 0.01, 0.01\njoint, C, 0, 0, 0.1\n"
+                  "joint, Ga, 0.3, 0\njoint, Gb, 0, 0.2\nground, Ga, Gb\n"
+                  "link, a, C, Ga, steel, bar, fixed, pin\nlink, b, C, Gb, steel, bar, fixed, pin\n");
+    worst = 0;
+    oop_energies(m, 6, e, buf);
+    for (int i = 0; i < 6; i++) worst = fmax(worst, fabs(e[i].strain - e[i].kinetic) / e[i].strain);
+    tf_model_free(m);
+    m = read_case("material, steel, 2.06e11, 7800\nsection, s, 2.0e-4, 1.7e-9, , 3.1e-9, 4.4e-9, 9.7e-9\n"
+                  "joint, A, 0, 0\njoint, M, 0.7, 0, 0.05\njoint, B, 1.4, 0.3\nground, A, B\n"
+                  "link, l1, A, M, steel, s, fixed, pin\nlink, l2, M, B, steel, s, pin, fixed\n"
+                  "tilt, M, 420, 900\ntilt, A, 3e3\n");
+    oop_energies(m, 6, e, buf);
+    double tilt = 0;
+    for (int i = 0; i < 6; i++) {
+        worst = fmax(worst, fabs(e[i].strain - e[i].kinetic) / e[i].strain);
+        tilt = fmax(tilt, (e[i].joint[TF_ENERGY_NJOINT + TF_ENERGY_TILT] + e[i].joint[TF_ENERGY_NJOINT + TF_ENERGY_TILT2] +
+                           e[i].joint[TF_ENERGY_TILT]) / e[i].strain);
+    }
+    print_message("L grillage, tilted shaft: strain and kinetic within %.3g; largest tilt share %.3g\n", worst, tilt);
+    assert_true(worst < 1e-11);
+    assert_true(tilt > 1e-3);
+    tf_model_free(m);
+    free(buf);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -322,6 +399,7 @@ int main(void)
         cmocka_unit_test(test_oop_tilt_between_two_links),
         cmocka_unit_test(test_oop_cantilever_bending_shape_closed_form),
         cmocka_unit_test(test_oop_torsion_mode_twist_is_the_sine),
+        cmocka_unit_test(test_oop_energies_closed_form_and_balance),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,7 +1,9 @@
 #!/bin/sh
 # shape and energy over both planes (docs/out-of-plane.md): the columns
 # dz,twist, the mode numbering over the merged list, the scaling, the
-# in-plane modes unchanged, a torsion mode's twist against its sine.
+# in-plane modes unchanged, a torsion mode's twist against its sine; the
+# out-of-plane energies' d ln f / d ln p against central differences of the
+# frequencies of modified cases, and the merged listing.
 . "$(dirname "$0")/lib.sh"
 # the L-shaped welded grillage of tests/test_oop.c
 cat > "$tmpd/L.csv" <<'CASE'
@@ -69,4 +71,91 @@ run "$TMFREQ" shape cases/fourbar.csv --mode 2 --plane out
 if [ "$rc" -eq 1 ] && grep -q "needs the out-of-plane data" "$err"; then
     ok "shape --plane out without the data: a usage error naming the section"
 else bad "no data" "rc $rc $(e)"; fi
+# ---- energy out of the plane: central differences (as tests/cli/energy.sh:
+# h = 1e-4, roots to 1e-14, tolerance 1e-7 on D = ln(f+/f-) / ln((1+h)/(1-h)))
+h=1e-4
+tol=1e-7
+mk() {
+    awk -v t="$1" -v f="$2" '{
+        while (match($0, /@[A-Za-z0-9_]+=[^@]+@/)) {
+            split(substr($0, RSTART + 1, RLENGTH - 2), kv, "=")
+            v = kv[1] == t ? sprintf("%.17g", kv[2] * f) : kv[2]
+            $0 = substr($0, 1, RSTART - 1) v substr($0, RSTART + RLENGTH)
+        }
+        print }'
+}
+# params TOKEN: the (item parameter) pairs that scaling TOKEN scales out of the plane
+params() {
+    n=${1#*_}
+    case $1 in
+    E_*) echo "$n EIy $n GJ" ;;   # G = E / 2.6
+    Iy_*) echo "$n EIy" ;;
+    J_*) echo "$n GJ" ;;
+    Ip_*) echo "$n rhoIp" ;;
+    A_*) echo "$n rhoA" ;;
+    rho_*) echo "$n rhoA $n rhoIp" ;;
+    m_*) echo "$n mass" ;;
+    tk_*) echo "$n tilt_k" ;;
+    tk2_*) echo "$n tilt_k2" ;;
+    esac
+}
+cat > "$tmpd/fb.tpl" <<'CASE'
+material, mcrank, @E_crank=2.06e11@, @rho_crank=7800@
+material, mcoupler, @E_coupler=2.06e11@, @rho_coupler=7800@
+material, mrocker, @E_rocker=2.06e11@, @rho_rocker=7800@
+section, scrank, @A_crank=1.0e-4@, 8.33e-10, , @Iy_crank=8.33e-10@, @J_crank=1.40577e-9@, @Ip_crank=1.666e-9@
+section, scoupler, @A_coupler=1.0e-4@, 8.33e-10, , @Iy_coupler=6.1e-10@, @J_coupler=1.1e-9@, @Ip_coupler=1.5e-9@
+section, srocker, @A_rocker=1.0e-4@, 8.33e-10, , @Iy_rocker=9.2e-10@, @J_rocker=1.6e-9@, @Ip_rocker=1.8e-9@
+joint, O2, 0.0, 0.0
+joint, A, 0.05, 0.0, @m_A=0.02@
+joint, B, 0.26, 0.10, @m_B=0.03@
+joint, O4, 0.25, 0.0
+ground, O2, O4
+tilt, A, @tk_A=2e3@, @tk2_A=3e3@
+tilt, O4, @tk_O4=1e3@, @tk2_O4=1.5e3@
+link, crank, O2, A, mcrank, scrank, fixed, pin
+link, coupler, A, B, mcoupler, scoupler
+link, rocker, B, O4, mrocker, srocker
+drive, crank, O2
+angle, 40
+modes, 4
+CASE
+mk none 1 < "$tmpd/fb.tpl" > "$tmpd/base.csv"
+run "$TMFREQ" energy "$tmpd/base.csv" --plane out
+cp "$out" "$tmpd/energy.csv"
+if [ "$rc" -eq 0 ] && awk -F, 'NR > 1 { if ($4 ~ /^(mass|rhoA|rhoIp|rhoIy)$/) k[$1] += $5; else s[$1] += $5; n = $1 }
+        END { for (i = 1; i <= n; i++) if (s[i] < 1 - 1e-8 || s[i] > 1 + 1e-8 || k[i] < 1 - 1e-8 || k[i] > 1 + 1e-8) exit 1; exit n != 4 }' "$out" &&
+   ! grep -q 'warning' "$err" && grep -q ',A,tilt_k2,' "$out" && grep -q ',O4,tilt_k,' "$out" && ! grep -q ',EA,\|,EI,\|,O2,' "$out"; then
+    ok "energy --plane out: EIy, GJ, rhoA, rhoIp, masses and tilts listed (no in-plane item), shares add up to 1, energies balanced"
+else bad "oop energy listing" "rc $rc $(o) $(e)"; fi
+worst=0; fails=
+for tok in E_crank Iy_crank J_crank Ip_crank A_crank E_coupler Iy_coupler J_coupler Ip_coupler rho_coupler \
+           Iy_rocker J_rocker Ip_rocker A_rocker m_A m_B tk_A tk2_A tk_O4 tk2_O4; do
+    mk "$tok" "$(awk -v h=$h 'BEGIN { printf "%.17g", 1 + h }')" < "$tmpd/fb.tpl" > "$tmpd/p.csv"
+    mk "$tok" "$(awk -v h=$h 'BEGIN { printf "%.17g", 1 - h }')" < "$tmpd/fb.tpl" > "$tmpd/m.csv"
+    "$TMFREQ" freq "$tmpd/p.csv" --plane out --tol 1e-14 > "$tmpd/fp" 2>/dev/null
+    "$TMFREQ" freq "$tmpd/m.csv" --plane out --tol 1e-14 > "$tmpd/fm" 2>/dev/null
+    r=$(paste -d, "$tmpd/fp" "$tmpd/fm" | awk -F, -v h=$h -v p="$(params "$tok")" -v e="$tmpd/energy.csv" '
+        BEGIN { n = split(p, a, " "); for (i = 1; i < n; i += 2) want[a[i] "," a[i + 1]] = 1
+                while ((getline line < e) > 0) { split(line, f, ","); if ((f[3] "," f[4]) in want) pred[f[1]] += f[6] } }
+        NR > 1 { d = log($2 / $5) / log((1 + h) / (1 - h)) - pred[$1]; if (d < 0) d = -d
+                 if (d > w) w = d; m++ }
+        END { printf "%.3g %d", w, m }')
+    set -- $r
+    if [ "$2" -ne 4 ] || awk -v d="$1" -v t=$tol 'BEGIN { exit !(d > t) }'; then fails="$fails $tok($1, $2 modes)"; fi
+    if awk -v d="$1" -v w="$worst" 'BEGIN { exit !(d > w) }'; then worst=$1; fi
+done
+if [ -z "$fails" ]; then ok "four-bar out of plane, tilts: d ln f / d ln p of 20 parameters against central differences (worst $worst)"
+else bad "oop central differences" "$fails"; fi
+# both planes: the modes of energy are those of freq, each with its plane's items
+run "$TMFREQ" energy "$tmpd/base.csv" --modes 5
+"$TMFREQ" freq "$tmpd/base.csv" --modes 5 > "$tmpd/fq" 2>/dev/null
+got=$(awk -F, 'NR > 1 && !($1 in s) { s[$1] = 1; print $1 "," $2 "," (($4 == "EI" || $4 == "EA") ? "in" : "out") }' "$out")
+if [ "$rc" -eq 0 ] && [ "$got" = "$(tail -n +2 "$tmpd/fq")" ]; then
+    ok "energy over both planes: modes, frequencies and planes those of freq, digit for digit"
+else bad "energy both" "$got"; fi
+run "$TMFREQ" energy "$tmpd/base.csv" --method fem --plane out
+if [ "$rc" -eq 1 ] && grep -q 'finite element model is in plane only' "$err"; then
+    ok "energy --method fem --plane out: a usage error (the finite element model is in plane)"
+else bad "energy fem" "rc $rc $(e)"; fi
 summary
