@@ -129,7 +129,8 @@ static const char *help_text =
     "                   or both; default both when every section has\n"
     "                   out-of-plane data, else in; with out-of-plane modes freq\n"
     "                   prints mode,freq_hz,plane, sweep the lowest N of the\n"
-    "                   planes selected (not --track), shape adds dz,twist,\n"
+    "                   planes selected (--track: modes of both), shape adds\n"
+    "                   dz,twist,\n"
     "                   energy lists EIy, GJ, rhoIp, tilt_k, tilt_k2\n"
     "  --version        print the version\n"
     "\n"
@@ -1250,13 +1251,15 @@ static tf_status track_row(sweep_client *c, const tf_sweep_row *r, tf_diag *d)
     return TF_OK;
 }
 
-/* --track: the tracker of c's columns at crank speed rpm; 0 or the exit code. */
-static int track_open(const opts *o, const tf_model *m, double rpm, sweep_client *c)
+/* --track: the tracker of c's columns at crank speed rpm over the planes
+ * of the sweep (TF_SWEEP_IN | TF_SWEEP_OUT); 0 or the exit code. */
+static int track_open(const opts *o, const tf_model *m, double rpm, unsigned planes, sweep_client *c)
 {
     tf_solver_opts so = solver_opts(o, m);
     so.nmodes += TF_TRACK_EXTRA;
     tf_diag d = { 0, "" };
     tf_status st = tf_track_alloc(m, &so, rpm, c->cap, &c->trk, &d);
+    if (st == TF_OK && planes & TF_SWEEP_OUT) st = tf_track_set_planes(c->trk, planes, &d);
     if (st == TF_OK && !(c->tf = malloc(c->cap * sizeof *c->tf))) st = tf_diag_set(&d, TF_ERR_NOMEM, 0, "out of memory");
     return st == TF_OK ? 0 : report(o, st, &d, o->has_speed ? 0 : m->speed_line, "set-up");
 }
@@ -1322,18 +1325,12 @@ static int sweep_angles(const opts *o, const tf_model *m, int compare, tf_sweep 
     return 0;
 }
 
-/* The planes of sweep (TF_SWEEP_IN | TF_SWEEP_OUT) as freq chooses them,
- * in plane only with --track (a note when freq would add the out-of-plane
- * modes); -1 after a usage error. */
+/* The planes of sweep (TF_SWEEP_IN | TF_SWEEP_OUT) as freq chooses them;
+ * -1 after a usage error. */
 static int sweep_planes(const opts *o, const tf_model *m)
 {
     int plane = freq_plane(o, m);
     if (plane < 0) return -1;
-    if (o->track && plane & PLANE_OUT) {
-        fprintf(stderr, "%s: note: out-of-plane modes not computed: --track follows in-plane modes only\n",
-                o->shown);
-        plane = PLANE_IN;
-    }
     return (plane & PLANE_IN ? TF_SWEEP_IN : 0) | (plane & PLANE_OUT ? TF_SWEEP_OUT : 0);
 }
 
@@ -1358,7 +1355,7 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
     long line = 0;
     int rc = open_sweep_planes(o, m, compare, (unsigned)planes, &sw);
     if (!rc) rc = sweep_angles(o, m, compare, sw, &line);
-    if (!rc && o->track) rc = track_open(o, m, chosen_rpm(o, m), &c);
+    if (!rc && o->track) rc = track_open(o, m, chosen_rpm(o, m), (unsigned)planes, &c);
     size_t nang = sw ? tf_sweep_count(sw) : 0;
     if (!rc) {
         rc = run_sweep(sw, line, sweep_header, sweep_row, &c.nt);
@@ -2185,8 +2182,6 @@ static int check_command(opts *o, int npos, char **pos)
         strcmp(o->cmd, "shape") != 0 && strcmp(o->cmd, "energy") != 0)
         return usage_error("--plane %s: only freq, sweep, shape and energy compute out-of-plane modes",
                            o->plane & PLANE_IN ? "both" : "out");
-    if (o->plane & PLANE_OUT && o->track)
-        return usage_error("--plane %s: --track follows in-plane modes only", o->plane & PLANE_IN ? "both" : "out");
     if (o->plane & PLANE_OUT && o->method == TF_METHOD_FEM)
         return usage_error("--plane %s: the finite element model is in plane only",
                            o->plane & PLANE_IN ? "both" : "out");

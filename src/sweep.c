@@ -99,10 +99,10 @@ tf_status tf_sweep_alloc(const tf_model *m, const tf_sweep_opts *o, tf_sweep **o
     }
     if (!s->o.planes) s->o.planes = TF_SWEEP_IN;
     if (s->o.planes & ~(unsigned)(TF_SWEEP_IN | TF_SWEEP_OUT) ||
-        (s->o.planes & TF_SWEEP_OUT && (o->compare || o->shape_points > 0 || o->solver.method != TF_METHOD_TMM))) {
+        (s->o.planes & TF_SWEEP_OUT && (o->compare || o->solver.method != TF_METHOD_TMM))) {
         free(s);
         return tf_diag_set(d, TF_ERR_USAGE, 0, "sweep: out-of-plane frequencies by the transfer matrix only, "
-                           "without compare or mode shapes");
+                           "without compare");
     }
     s->per = o->shape_points * m->nlink;
     s->nth_max = thread_count(o->threads);
@@ -123,7 +123,7 @@ tf_status tf_sweep_alloc(const tf_model *m, const tf_sweep_opts *o, tf_sweep **o
      * that a block's rows stay within SWEEP_BLOCK_BYTES */
     s->nblk = SWEEP_BLOCK;
     size_t row_bytes = s->cap * (sizeof(double) + s->per * sizeof(tf_shape_point));
-    if (s->oop) row_bytes = s->cap * (4 * sizeof(double) + 2);
+    if (s->oop) row_bytes = s->cap * (4 * sizeof(double) + 2 + s->per * sizeof(tf_shape_point));
     while (s->nblk > SWEEP_CHUNK * s->nth_max && s->nblk * row_bytes > SWEEP_BLOCK_BYTES)
         s->nblk -= SWEEP_CHUNK;
     *out = s;
@@ -466,6 +466,25 @@ static void merge_planes(tf_sweep *s, size_t i)
     ar->n = k;
 }
 
+/* TF_SWEEP_OUT with shapes: the shapes of angle i's merged row, in its
+ * order: the in-plane ones (tf_solver_shapes of the run, into the row's
+ * room, then moved back to their merged places: each in-plane mode's
+ * place is at or after its rank), then the out-of-plane ones. */
+static void merged_shapes(tf_sweep *s, size_t t, size_t i)
+{
+    angle_result *ar = &s->res[i];
+    const unsigned char *pl = s->pl + 2 * i * s->cap;
+    const double *fo = s->fo + i * s->cap;
+    tf_shape_point *S = s->shp + i * s->cap * s->per;
+    size_t per = s->per, nin = 0;
+    for (size_t k = 0; k < ar->n; k++) nin += !pl[k];
+    if (nin > 0) ar->st = tf_solver_shapes(s->sol[t], s->cfg[i], s->o.shape_points, S, &ar->d);
+    for (size_t k = ar->n, a = nin; ar->st == TF_OK && k-- > 0;)
+        if (!pl[k] && --a != k) memcpy(S + k * per, S + a * per, per * sizeof *S);
+    for (size_t k = 0, b = 0; ar->st == TF_OK && k < ar->n; k++)
+        if (pl[k]) ar->st = tf_oop_shape(s->oop[t], s->cfg[i], fo[b++], s->o.shape_points, S + k * per, &ar->d);
+}
+
 /* TF_SWEEP_OUT: the selected planes of angle i on thread t, merged; cont:
  * each plane continues its roots from angle i-1. */
 static void solve_oop(tf_sweep *s, size_t t, size_t i, int cont)
@@ -493,6 +512,7 @@ static void solve_oop(tf_sweep *s, size_t t, size_t i, int cont)
         return;
     }
     merge_planes(s, i);
+    if (s->per > 0 && ar->n > 0) merged_shapes(s, t, i);
 }
 
 /* The block's frequencies, in parallel by chunks of SWEEP_CHUNK angles;

@@ -6,24 +6,32 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "oop.h"
 #include "tmfreq/kinematics.h"
 
 #define TRACK_REMAP 1e-4 /* relative: values handed over by nearness, not by rank */
 
-/* One solve's candidates: nc frequencies (Hz) and their shapes. */
+/* One solve's candidates: nc frequencies (Hz) and their shapes; out of
+ * the plane too (tf_track_set_planes): pl, 1 for an out-of-plane one (NULL
+ * in plane only), and each plane's own frequencies fin, fout. */
 typedef struct {
     double *f;
     tf_shape_point *S;
+    unsigned char *pl;
+    double *fin, *fout;
 } cand;
 
 struct tf_track {
     const tf_model *m;
     tf_solver *sol;          /* refinement and beside solves                    */
+    tf_oop *oop;             /* out of plane too: their out-of-plane solves     */
+    unsigned planes;         /* TF_SWEEP_IN | TF_SWEEP_OUT                      */
     tf_kin *kin;
     tf_config *cfg;
     size_t nt, nc, per;      /* columns, candidates per angle, points per shape */
     size_t rows;             /* rows seen                                       */
     double rep;              /* relative: repeated frequencies (track.h)        */
+    double tol;              /* the root search's relative tolerance            */
     int first_repeated;      /* the first row had repeated frequencies          */
     double prev_ang;         /* the last row's angle, deg                       */
     double *prevf;           /* nt: the last row's tracked values               */
@@ -44,12 +52,16 @@ static void cand_free(cand *c)
 {
     free(c->f);
     free(c->S);
+    free(c->pl);
+    free(c->fin);
+    free(c->fout);
 }
 
 void tf_track_free(tf_track *t)
 {
     if (!t) return;
     tf_solver_free(t->sol);
+    tf_oop_free(t->oop);
     tf_kin_free(t->kin);
     tf_config_free(t->cfg);
     free(t->prevf);
@@ -91,6 +103,8 @@ tf_status tf_track_alloc(const tf_model *m, const tf_solver_opts *so, double rpm
     t->nc = nc;
     t->per = per;
     t->rep = fmax(TF_TRACK_REPEAT, TF_TRACK_REPEAT_TOL * so->tol);
+    t->tol = so->tol;
+    t->planes = TF_SWEEP_IN;
     tf_status st = tf_solver_alloc(m, so, &t->sol, d);
     if (st == TF_OK) st = tf_solver_set_speed(t->sol, rpm, d);
     if (st == TF_OK) st = tf_kin_alloc(m, &t->kin, d);
@@ -109,6 +123,23 @@ tf_status tf_track_alloc(const tf_model *m, const tf_solver_opts *so, double rpm
     }
     *out = t;
     return TF_OK;
+}
+
+tf_status tf_track_set_planes(tf_track *t, unsigned planes, tf_diag *d)
+{
+    if (!planes || planes & ~(unsigned)(TF_SWEEP_IN | TF_SWEEP_OUT))
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "track: planes %u", planes);
+    t->planes = planes;
+    if (!(planes & TF_SWEEP_OUT) || t->oop) return TF_OK;
+    tf_status st = tf_oop_alloc(t->m, t->nc, &t->oop, d);
+    for (int i = 0; st == TF_OK && i <= TF_TRACK_BISECT; i++) {
+        cand *c[2] = { &t->mid[i], &t->beside[i] };
+        for (int k = 0; k < 2; k++)
+            if (!(c[k]->pl = malloc(t->nc)) || !(c[k]->fin = malloc(t->nc * sizeof(double))) ||
+                !(c[k]->fout = malloc(t->nc * sizeof(double))))
+                st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory for the tracker");
+    }
+    return st;
 }
 
 tf_status tf_track_reset(tf_track *t, double rpm, tf_diag *d)
@@ -208,16 +239,22 @@ static void veers(tf_track *t, const double *f, int coarse)
 
 static tf_status solve_at(tf_track *t, double a, cand *c, tf_diag *d);
 
-/* 1 when candidate j of f (nc ascending) is repeated to relative tolerance rel. */
-static int repeated(const double *f, size_t nc, size_t j, double rel)
+/* 1 when candidate j of f (nc ascending) is repeated to relative tolerance
+ * rel; pl (NULL: one plane): the candidates' planes, a frequency repeated
+ * only by one of the other plane is not (its shape is its plane's own: the
+ * MAC of shapes of the two planes is 0). */
+static int repeated(const double *f, const unsigned char *pl, size_t nc, size_t j, double rel)
 {
-    return (j > 0 && f[j] - f[j - 1] <= rel * f[j]) || (j + 1 < nc && f[j + 1] - f[j] <= rel * f[j + 1]);
+    if (!pl) return (j > 0 && f[j] - f[j - 1] <= rel * f[j]) || (j + 1 < nc && f[j + 1] - f[j] <= rel * f[j + 1]);
+    for (size_t i = 0; i < nc; i++)
+        if (i != j && pl[i] == pl[j] && fabs(f[i] - f[j]) <= rel * fmax(f[i], f[j])) return 1;
+    return 0;
 }
 
-static int any_repeated(const tf_track *t, const double *f)
+static int any_repeated(const tf_track *t, const double *f, const unsigned char *pl)
 {
     for (size_t j = 0; j < t->nc; j++)
-        if (repeated(f, t->nc, j, t->rep)) return 1;
+        if (repeated(f, pl, t->nc, j, t->rep)) return 1;
     return 0;
 }
 
@@ -230,22 +267,50 @@ static tf_status solve_beside(tf_track *t, double x, double y, cand *c, tf_diag 
     double frac = TF_TRACK_BESIDE;
     for (int i = 0; i < 3 && st == TF_OK; i++, frac *= 10) {
         st = solve_at(t, x + frac * (y - x), c, d);
-        if (st == TF_OK && !any_repeated(t, c->f)) break;
+        if (st == TF_OK && !any_repeated(t, c->f, c->pl)) break;
     }
     return st;
 }
 
 /* ---- solves between the rows ---------------------------------------------------- */
 
+/* Both planes' candidates at t->cfg into c: the lowest nc of the planes
+ * selected, merged (an in-plane one first where equal), with their shapes
+ * and planes (the in-plane shapes computed into c->S, then moved back to
+ * their merged places, each at or after its rank). */
+static tf_status solve_planes(tf_track *t, cand *c, size_t *n, tf_diag *d)
+{
+    size_t nin = 0, nout = 0, nz = 0, per = t->per;
+    tf_status st = TF_OK;
+    if (t->planes & TF_SWEEP_IN) st = tf_solver_run(t->sol, t->cfg, NULL, 0, c->fin, t->nc, &nin, &nz, d);
+    if (st == TF_OK) st = tf_oop_run(t->oop, t->cfg, t->nc, 0, t->tol, NULL, 0, c->fout,
+                                     t->nc, &nout, &nz, d);
+    size_t a = 0, b = 0, k = 0, used = 0;
+    for (; st == TF_OK && k < t->nc && (a < nin || b < nout); k++) {
+        int in = b >= nout || (a < nin && c->fin[a] <= c->fout[b]);
+        c->f[k] = in ? c->fin[a++] : c->fout[b++];
+        c->pl[k] = (unsigned char)!in;
+    }
+    *n = k;
+    used = a;
+    if (st == TF_OK && used > 0) st = tf_solver_shapes(t->sol, t->cfg, TF_TRACK_POINTS, c->S, d);
+    for (size_t q = k, r = used; st == TF_OK && q-- > 0;)
+        if (!c->pl[q] && --r != q) memcpy(c->S + q * per, c->S + r * per, per * sizeof *c->S);
+    for (size_t q = 0, r = 0; st == TF_OK && q < k; q++)
+        if (c->pl[q]) st = tf_oop_shape(t->oop, t->cfg, c->fout[r++], TF_TRACK_POINTS, c->S + q * per, d);
+    return st;
+}
+
 /* Candidates at crank angle a (deg) on the tracker's own solver. */
 static tf_status solve_at(tf_track *t, double a, cand *c, tf_diag *d)
 {
     size_t n = 0, nz = 0;
     tf_status st = tf_kin_at(t->kin, (long double)a, t->cfg, d);
-    if (st == TF_OK) st = tf_solver_run(t->sol, t->cfg, NULL, 0, c->f, t->nc, &n, &nz, d);
+    if (st == TF_OK && t->oop) st = solve_planes(t, c, &n, d);
+    else if (st == TF_OK) st = tf_solver_run(t->sol, t->cfg, NULL, 0, c->f, t->nc, &n, &nz, d);
     if (st == TF_OK && n < t->nc)
         st = tf_diag_set(d, TF_ERR_NUMERIC, 0, "track: %zu frequencies at %.10g deg, %zu needed", n, a, t->nc);
-    if (st == TF_OK) st = tf_solver_shapes(t->sol, t->cfg, TF_TRACK_POINTS, c->S, d);
+    if (st == TF_OK && !t->oop) st = tf_solver_shapes(t->sol, t->cfg, TF_TRACK_POINTS, c->S, d);
     t->ev.nsolve++;
     return st;
 }
@@ -287,17 +352,19 @@ static void remap(tf_track *t, const double *fs, const double *fb)
 /* Follow the columns from their references (at angle a) to angle b, whose
  * candidates are cb; depth: halvings left.  On return t->asg maps the
  * columns to cb's candidates and the references are their shapes at b. */
-static tf_status follow(tf_track *t, double a, double b, const double *fb, const tf_shape_point *Sb, size_t depth,
-                        tf_diag *d)
+static tf_status follow(tf_track *t, double a, double b, const double *fb, const unsigned char *plb,
+                        const tf_shape_point *Sb, size_t depth, tf_diag *d)
 {
     const double *f = fb;
+    const unsigned char *pl = plb;
     const tf_shape_point *S = Sb;
     tf_status st = TF_OK;
-    if (any_repeated(t, fb)) { /* the shapes beside b, where they separate */
+    if (any_repeated(t, fb, plb)) { /* the shapes beside b, where they separate */
         cand *cs = &t->beside[depth];
         st = solve_beside(t, b, a, cs, d);
         if (st != TF_OK) return st;
         f = cs->f;
+        pl = cs->pl;
         S = cs->S;
     }
     double worst = match(t, S);
@@ -306,8 +373,8 @@ static tf_status follow(tf_track *t, double a, double b, const double *fb, const
         double mid = 0.5 * (a + b);
         cand *cm = &t->mid[depth];
         st = solve_at(t, mid, cm, d);
-        if (st == TF_OK) st = follow(t, a, mid, cm->f, cm->S, depth - 1, d);
-        if (st == TF_OK) st = follow(t, mid, b, fb, Sb, depth - 1, d);
+        if (st == TF_OK) st = follow(t, a, mid, cm->f, cm->pl, cm->S, depth - 1, d);
+        if (st == TF_OK) st = follow(t, mid, b, fb, plb, Sb, depth - 1, d);
         return st;
     }
     if (worst < t->ev.mac_min) t->ev.mac_min = worst;
@@ -318,7 +385,7 @@ static tf_status follow(tf_track *t, double a, double b, const double *fb, const
             t->ev.lost = k;
             t->ev.lost_mac = t->mac[k * t->nc + j];
         }
-        if (!repeated(f, t->nc, j, t->rep)) /* else: persistent, keep the reference */
+        if (!repeated(f, pl, t->nc, j, t->rep)) /* else: persistent, keep the reference */
             memcpy(t->ref + k * t->per, S + j * t->per, t->per * sizeof *t->ref);
     }
     if (f != fb) remap(t, f, fb);
@@ -354,7 +421,7 @@ tf_status tf_track_row(tf_track *t, const tf_sweep_row *r, double *out_hz, tf_tr
     if (t->rows == 0) {
         for (size_t k = 0; k < t->nt; k++) t->asg[k] = k;
         memcpy(t->ref, r->shapes, t->nt * t->per * sizeof *t->ref);
-        t->first_repeated = any_repeated(t, r->freq_hz);
+        t->first_repeated = any_repeated(t, r->freq_hz, r->out);
     } else {
         if (t->first_repeated) { /* the first row's references, beside it towards this one */
             cand *c0 = &t->beside[TF_TRACK_BISECT];
@@ -362,7 +429,7 @@ tf_status tf_track_row(tf_track *t, const tf_sweep_row *r, double *out_hz, tf_tr
             if (st == TF_OK) memcpy(t->ref, c0->S, t->nt * t->per * sizeof *t->ref);
             t->first_repeated = 0;
         }
-        if (st == TF_OK) st = follow(t, t->prev_ang, r->angle_deg, r->freq_hz, r->shapes, TF_TRACK_BISECT, d);
+        if (st == TF_OK) st = follow(t, t->prev_ang, r->angle_deg, r->freq_hz, r->out, r->shapes, TF_TRACK_BISECT, d);
         if (st != TF_OK) return st;
     }
     for (size_t k = 0; k < t->nt; k++) out_hz[k] = r->freq_hz[t->asg[k]];

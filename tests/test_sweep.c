@@ -232,11 +232,37 @@ static void place_at(const tf_model *m, double a, tf_config **c)
     tf_kin_free(k);
 }
 
+/* Row callback: every shape of a row with planes is of its plane's kind
+ * (in plane: dz = twist = 0, the largest displacement 1; out of plane:
+ * dx = dy = 0, the largest |dz| 1, or the largest twist in a torsion
+ * mode); ctx counts them (size_t[2]: in, out). */
+static tf_status plane_shapes_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
+{
+    size_t *kinds = ctx, per = 4 * 3; /* 3 links */
+    if (!r->shapes || !r->out) return tf_diag_set(d, TF_ERR_INTERNAL, 0, "no shapes or planes");
+    for (size_t k = 0; k < r->n; k++) {
+        const tf_shape_point *p = r->shapes + k * per;
+        double in = 0, oop = 0, big = 0, bigt = 0;
+        for (size_t i = 0; i < per; i++) {
+            in += fabs(p[i].dx) + fabs(p[i].dy);
+            oop += fabs(p[i].dz) + fabs(p[i].twist);
+            big = fmax(big, r->out[k] ? fabs(p[i].dz) : hypot(p[i].dx, p[i].dy));
+            bigt = fmax(bigt, fabs(p[i].twist));
+        }
+        if (r->out[k] && big < 1e-6) big = bigt; /* a torsion mode (shape.h) */
+        if ((r->out[k] ? in : oop) != 0 || !(fabs(big - 1) < 1e-14))
+            return tf_diag_set(d, TF_ERR_NUMERIC, 0, "mode %zu at %g deg: not a shape of its plane", k, r->angle_deg);
+        kinds[r->out[k]]++;
+    }
+    return TF_OK;
+}
+
 /* Both planes: each row is the lowest NM of the in-plane frequencies of
  * tf_solver_run and the out-of-plane ones of tf_oop_freqs at that angle
  * (the first angle, solved from scratch, to the last bit; the continued
  * ones to the tolerance), each flagged with its plane; the options the
- * out-of-plane problem does not take are usage errors. */
+ * out-of-plane problem does not take are usage errors; with shapes, each
+ * row's shapes are of their planes' kinds. */
 static void test_sweep_both_planes_are_the_single_angle_solves_merged(void **state)
 {
     (void)state;
@@ -286,8 +312,14 @@ static void test_sweep_both_planes_are_the_single_angle_solves_merged(void **sta
     bad.compare = 1;
     assert_int_equal(tf_sweep_alloc(m, &bad, &s, &d), TF_ERR_USAGE);
     bad = o;
-    bad.shape_points = 4;
-    assert_int_equal(tf_sweep_alloc(m, &bad, &s, &d), TF_ERR_USAGE);
+    bad.shape_points = 4; /* shapes of both planes, each flagged row's own kind */
+    assert_int_equal(tf_sweep_alloc(m, &bad, &s, &d), TF_OK);
+    assert_int_equal(tf_sweep_set_range(s, 0.0L, 90.0L, 45.0L, &d), TF_OK);
+    size_t kinds[2] = { 0, 0 };
+    if (tf_sweep_run(s, plane_shapes_row, kinds, NULL, &d) != TF_OK) fail_msg("shapes: %s", d.msg);
+    assert_true(kinds[0] > 0 && kinds[1] > 0);
+    tf_sweep_free(s);
+    s = NULL;
     bad = o;
     bad.solver.method = TF_METHOD_FEM;
     assert_int_equal(tf_sweep_alloc(m, &bad, &s, &d), TF_ERR_USAGE);

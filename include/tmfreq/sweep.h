@@ -57,7 +57,8 @@ typedef struct {
                               per link (solver.h tf_solver_shapes)             */
     unsigned planes;       /* TF_SWEEP_IN | TF_SWEEP_OUT; 0: TF_SWEEP_IN.  With
                               TF_SWEEP_OUT: transfer matrix only, no compare,
-                              no shapes, no preload (TF_ERR_USAGE)             */
+                              no preload (TF_ERR_USAGE); shapes of both planes
+                              (shape.h: dz and twist out of plane)            */
 } tf_sweep_opts;
 
 enum { TF_SWEEP_IN = 1, TF_SWEEP_OUT = 2 };

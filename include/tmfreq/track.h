@@ -96,6 +96,18 @@ tf_status tf_track_alloc(const tf_model *m, const tf_solver_opts *so, double rpm
                          tf_track **out, tf_diag *d);
 void tf_track_free(tf_track *t); /* NULL: nothing */
 
+/* Both planes (docs/out-of-plane.md): planes TF_SWEEP_IN | TF_SWEEP_OUT
+ * (sweep.h), those of the sweep whose rows follow (with TF_SWEEP_OUT they
+ * carry the out flags, and the shapes of both planes: shape.h).  The
+ * candidates are the lowest of the planes selected, merged; the MAC of an
+ * in-plane and an out-of-plane shape is 0, so the assignment never hands
+ * a column to the other plane's mode, also where the two cross exactly;
+ * a frequency is taken as repeated only with one of its own plane (one
+ * of the other plane leaves its shape its own).  No preload out of the
+ * plane.  TF_ERR_USAGE for other planes; TF_ERR_NOMEM; the errors of
+ * tf_oop_alloc. */
+tf_status tf_track_set_planes(tf_track *t, unsigned planes, tf_diag *d);
+
 /* Start again (the next row is a first row) at crank speed rpm (the
  * speed of the sweep that follows; tf_solver_set_speed's errors). */
 tf_status tf_track_reset(tf_track *t, double rpm, tf_diag *d);

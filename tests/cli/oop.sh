@@ -137,7 +137,7 @@ run "$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 90 --step 3 --modes 4 --threads
 if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/sw_t1"; then ok "sweep with out-of-plane modes: the same rows on 1 and 2 threads"
 else bad "sweep threads" "$(e)"; fi
 run "$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 30 --step 30 --modes 3 --track
-if [ "$rc" -eq 0 ] && grep -q 'note: out-of-plane modes not computed: --track follows in-plane modes only' "$err"; then
-    ok "sweep --track: in plane, with a note"
+if [ "$rc" -eq 0 ] && ! grep -q 'not computed' "$err" && [ "$(sed -n 2p "$out")" = "$(sed -n 2p "$tmpd/sw_t1" | cut -d, -f1-4)" ]; then
+    ok "sweep --track: both planes by default (tests/cli/oopshape.sh follows them)"
 else bad "sweep --track" "rc $rc, $(e)"; fi
 summary

@@ -3,7 +3,8 @@
 # dz,twist, the mode numbering over the merged list, the scaling, the
 # in-plane modes unchanged, a torsion mode's twist against its sine; the
 # out-of-plane energies' d ln f / d ln p against central differences of the
-# frequencies of modified cases, and the merged listing.
+# frequencies of modified cases, and the merged listing; sweep --track over
+# both planes through a crossing of an in-plane and an out-of-plane mode.
 . "$(dirname "$0")/lib.sh"
 # the L-shaped welded grillage of tests/test_oop.c
 cat > "$tmpd/L.csv" <<'CASE'
@@ -158,4 +159,41 @@ run "$TMFREQ" energy "$tmpd/base.csv" --method fem --plane out
 if [ "$rc" -eq 1 ] && grep -q 'finite element model is in plane only' "$err"; then
     ok "energy --method fem --plane out: a usage error (the finite element model is in plane)"
 else bad "energy fem" "rc $rc $(e)"; fi
+# ---- --track over both planes: the square four-bar's second out-of-plane
+# mode (647 -> 724 Hz) and its second in-plane one (988 -> 643 Hz) cross
+# between 70 and 80 deg; tracked, column 3 stays the out-of-plane mode and
+# column 4 the in-plane one (each within 1e-9 of its plane's own sweep)
+cat > "$tmpd/sq.csv" <<'CASE'
+material, steel, 2.06e11, 7800
+section, rod, 1.0e-4, 8.33e-10, , 8.33e-10, 1.40577e-9
+joint, O2, 0.0, 0.0
+joint, A, 0.05, 0.0, 0.02
+joint, B, 0.26, 0.10, 0.02
+joint, O4, 0.25, 0.0
+ground, O2, O4
+link, crank, O2, A, steel, rod, fixed, pin
+link, coupler, A, B, steel, rod
+link, rocker, B, O4, steel, rod
+drive, crank, O2
+CASE
+rng="--from 0 --to 90 --step 10"
+"$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 2 --plane in > "$tmpd/pin" 2>/dev/null
+"$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 2 --plane out > "$tmpd/pout" 2>/dev/null
+"$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 4 > "$tmpd/sorted" 2>/dev/null
+run "$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 4 --track --threads 1
+cp "$out" "$tmpd/tr1"
+if [ "$rc" -eq 0 ] && grep -q 'track: crossing of f3 and f4 between 70 and 80 deg' "$err" &&
+   paste -d, "$tmpd/tr1" "$tmpd/pout" "$tmpd/pin" | awk -F, 'NR > 1 {
+       d1 = ($4 - $8) / $8; d2 = ($5 - $11) / $11; d3 = ($2 - $7) / $7; d4 = ($3 - $10) / $10
+       if (d1 * d1 > 1e-18 || d2 * d2 > 1e-18 || d3 * d3 > 1e-18 || d4 * d4 > 1e-18) bad = 1 } END { exit bad }' &&
+   ! cmp -s "$tmpd/tr1" "$tmpd/sorted"; then
+    ok "sweep --track over both planes: the in-plane and out-of-plane modes that cross keep their columns (each its plane's own sweep to 1e-9), the crossing named"
+else bad "track both planes" "rc $rc $(e) $(tail -n 3 "$tmpd/tr1" | tr '\n' ' ')"; fi
+run "$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 4 --track --threads 2
+if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/tr1"; then ok "sweep --track over both planes: the same rows on 1 and 2 threads"
+else bad "track threads" "$(e)"; fi
+run "$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 2 --track --plane out
+if [ "$rc" -eq 0 ] && paste -d, "$out" "$tmpd/pout" | awk -F, 'NR > 1 { d = ($2 - $5) / $5; e = ($3 - $6) / $6; if (d * d > 1e-18 || e * e > 1e-18) bad = 1 } END { exit bad }'; then
+    ok "sweep --track --plane out: the out-of-plane modes followed (no crossing among them here)"
+else bad "track out" "rc $rc $(e)"; fi
 summary
