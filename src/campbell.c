@@ -11,6 +11,7 @@
 #include <gsl/gsl_min.h>
 #include <gsl/gsl_roots.h>
 
+#include "oop.h"
 #include "tmfreq/kinematics.h"
 
 #define CAMPBELL_GRID 24        /* speeds sampled between the ends          */
@@ -46,6 +47,8 @@ struct tf_campbell {
     double *amin, *amax;    /* nm: their angles, deg                             */
     size_t next;            /* modes with extremes                               */
     double *work;           /* nm: one solve's frequencies                       */
+    tf_oop *oop;            /* TF_SWEEP_OUT: the out-of-plane solves             */
+    double *wout, *wmer;    /* TF_SWEEP_OUT: nm each, out of plane and merged    */
     tf_status err;          /* first failure inside a GSL callback                */
     tf_track *trk;          /* track: the tracker of the sampled sweeps           */
     int noted;              /* track: the first tracked sweep has been run        */
@@ -73,6 +76,9 @@ void tf_campbell_free(tf_campbell *c)
 {
     if (!c) return;
     tf_solver_free(c->sol);
+    tf_oop_free(c->oop);
+    free(c->wout);
+    free(c->wmer);
     tf_track_free(c->trk);
     tf_kin_free(c->kin);
     tf_config_free(c->cfg);
@@ -107,6 +113,12 @@ tf_status tf_campbell_alloc(const tf_model *m, const tf_campbell_opts *o, tf_swe
         tf_solver_opts to = o->solver;
         to.nmodes += TF_TRACK_EXTRA;
         st = tf_track_alloc(m, &to, 0.0, c->nm, &c->trk, d);
+        if (st == TF_OK && o->planes & TF_SWEEP_OUT) st = tf_track_set_planes(c->trk, o->planes, d);
+    }
+    if (st == TF_OK && o->planes & TF_SWEEP_OUT) {
+        st = tf_oop_alloc(m, nm, &c->oop, d);
+        if (st == TF_OK && (!(c->wout = malloc(nm * sizeof *c->wout)) || !(c->wmer = malloc(nm * sizeof *c->wmer))))
+            st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory for the critical speeds");
     }
     if (st == TF_OK) {
         c->cfg = tf_config_alloc(m);
@@ -155,14 +167,38 @@ static tf_status sample_row(void *ctx, const tf_sweep_row *r, tf_diag *d)
 /* Mode k's frequency at crank angle a (deg) at the solver's speed: the
  * position continued from the last one (a short step), the roots
  * predicted by the guesses g (ng of them, may be NULL). */
+static tf_status freq_at_planes(tf_campbell *c, double a, size_t k, double *f);
+
 static tf_status freq_at(tf_campbell *c, double a, size_t k, const double *g, size_t ng, double *f)
 {
+    if (c->oop) return freq_at_planes(c, a, k, f);
     tf_status st = tf_kin_step(c->kin, a, c->cfg, c->d);
     size_t n = 0, nz = 0;
     if (st == TF_OK) st = tf_solver_set_modes(c->sol, k + 1);
     if (st == TF_OK) st = tf_solver_run(c->sol, c->cfg, g, ng < k + 1 ? ng : k + 1, c->work, c->nm, &n, &nz, c->d);
     if (st == TF_OK && n <= k) st = tf_diag_set(c->d, TF_ERR_NUMERIC, 0, "mode %zu not found at %.10g deg", k + 1, a);
     if (st == TF_OK) *f = c->work[k];
+    return st;
+}
+
+/* freq_at over the planes of the sweep (TF_SWEEP_OUT): mode k of the
+ * lowest k + 1 of each plane selected, merged as the sweep merges them (an
+ * in-plane one first where equal); no guesses (the samples' modes are of
+ * either plane). */
+static tf_status freq_at_planes(tf_campbell *c, double a, size_t k, double *f)
+{
+    tf_status st = tf_kin_step(c->kin, a, c->cfg, c->d);
+    size_t nin = 0, nout = 0, nz = 0;
+    if (st == TF_OK && c->o.planes & TF_SWEEP_IN) st = tf_solver_set_modes(c->sol, k + 1);
+    if (st == TF_OK && c->o.planes & TF_SWEEP_IN)
+        st = tf_solver_run(c->sol, c->cfg, NULL, 0, c->work, c->nm, &nin, &nz, c->d);
+    if (st == TF_OK)
+        st = tf_oop_run(c->oop, c->cfg, k + 1, 0, c->o.solver.tol, NULL, 0, c->wout, c->nm, &nout, &nz, c->d);
+    size_t i = 0, j = 0, r = 0;
+    for (; st == TF_OK && r <= k && (i < nin || j < nout); r++)
+        c->wmer[r] = j >= nout || (i < nin && c->work[i] <= c->wout[j]) ? c->work[i++] : c->wout[j++];
+    if (st == TF_OK && r <= k) st = tf_diag_set(c->d, TF_ERR_NUMERIC, 0, "mode %zu not found at %.10g deg", k + 1, a);
+    if (st == TF_OK) *f = c->wmer[k];
     return st;
 }
 
@@ -812,7 +848,7 @@ tf_status tf_campbell_bands(tf_campbell *c, double rpm_limit, tf_band **bands, s
     size_t H = c->o.nharm;
     grid_ext x = { { vmin, vmax }, { amin, amax }, { calloc(ng * nm, 1), calloc(ng * nm, 1) },
                    calloc(ng * nm * H * 2, 1), calloc(ng, sizeof(size_t)),
-                   c->o.solver.method == TF_METHOD_TMM && !(c->o.solver.fmax_hz > 0) && !c->trk,
+                   c->o.solver.method == TF_METHOD_TMM && !(c->o.solver.fmax_hz > 0) && !c->trk && !c->oop,
                    malloc(3 * H * sizeof(size_t)),
                    malloc(H * sizeof(size_t)), malloc(H * sizeof(size_t)), malloc(3 * H * sizeof(double)) };
     tf_status st = g && vmin && vmax && vl && vu && amin && amax && x.done[0] && x.done[1] && x.sg && x.kfull &&

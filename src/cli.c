@@ -125,13 +125,13 @@ static const char *help_text =
     "                   crossings and veers, which stderr names\n"
     "  --threads N      sweep/compare: threads (default: all cores); the output\n"
     "                   does not depend on it\n"
-    "  --plane P        freq, sweep, shape, energy: in, out (out-of-plane modes)\n"
-    "                   or both; default both when every section has\n"
+    "  --plane P        freq, sweep, shape, energy, critical: in, out (out-of-plane\n"
+    "                   modes) or both; default both when every section has\n"
     "                   out-of-plane data, else in; with out-of-plane modes freq\n"
     "                   prints mode,freq_hz,plane, sweep the lowest N of the\n"
     "                   planes selected (--track: modes of both), shape adds\n"
-    "                   dz,twist,\n"
-    "                   energy lists EIy, GJ, rhoIp, tilt_k, tilt_k2\n"
+    "                   dz,twist, energy lists EIy, GJ, rhoIp, tilt_k, tilt_k2,\n"
+    "                   critical their bands (--frozen: no preload out of plane)\n"
     "  --version        print the version\n"
     "\n"
     "exit status: 0 ok, 1 usage error, 2 bad case (FILE:LINE: message),\n"
@@ -187,7 +187,8 @@ static int cmd_help(const char *cmd)
                       "with --frozen); the bands stop at the lowest buckling speed.  Output:\n"
                       "mode,harmonic,rpm_low,rpm_high.  --track: mode i is the i-th tracked\n"
                       "mode (as sweep --track, at each speed), its band from its extremes over\n"
-                      "the sampled angles.\n" },
+                      "the sampled angles.  --plane (default as freq, the preload that of the\n"
+                      "speeds): the modes of both planes, out of plane with --frozen only.\n" },
         { "energy", "tmfreq energy CASE [--angle DEG] [--modes N] [--rpm N] [--method tmm|fem]\n"
                     "Per mode, every link's (EI, EA, kGA, rhoA, rhoI; preload with one), joint's\n"
                     "(mass, inertia, kx, ky, kt) and elastic drive's (drive, k) share of the\n"
@@ -1000,7 +1001,12 @@ static int preloaded(const opts *o, const tf_model *m)
  * preload or with --method fem), else in plane, with a note when some of
  * them have the data (none: nothing said, the output of the in-plane tool).
  * -1 after a usage error. */
-static int freq_plane(const opts *o, const tf_model *m)
+static int plane_rule(const opts *o, const tf_model *m, int pre);
+
+static int freq_plane(const opts *o, const tf_model *m) { return plane_rule(o, m, preloaded(o, m)); }
+
+/* The rule of freq_plane, pre: a preload is in force. */
+static int plane_rule(const opts *o, const tf_model *m, int pre)
 {
     const tf_section *with = oop_section(m, 1), *without = oop_section(m, 0);
     if (o->plane & PLANE_OUT) {
@@ -1010,7 +1016,7 @@ static int freq_plane(const opts *o, const tf_model *m)
                     without->name, without->line);
             return -1;
         }
-        if (preloaded(o, m)) {
+        if (pre) {
             fprintf(stderr, "%s: --plane %s: the out-of-plane problem does not carry the preload of a speed, "
                     "gravity or loads\n", prog, o->plane & PLANE_IN ? "both" : "out");
             return -1;
@@ -1024,7 +1030,7 @@ static int freq_plane(const opts *o, const tf_model *m)
     else if (o->method == TF_METHOD_FEM)
         fprintf(stderr, "%s: note: out-of-plane modes not computed: the finite element model is in plane only\n",
                 o->shown);
-    else if (preloaded(o, m))
+    else if (pre)
         fprintf(stderr, "%s: note: out-of-plane modes not computed: the out-of-plane problem does not carry "
                 "the preload\n", o->shown);
     else
@@ -1937,6 +1943,19 @@ static int critical_work(const opts *o, const tf_model *m, const tf_sweep *sw)
     return EXIT_USAGE;
 }
 
+/* The planes of critical (TF_SWEEP_IN | TF_SWEEP_OUT) by the rule of
+ * freq, the preload being that of the speeds (not --frozen), gravity and
+ * the loads; -1 after a usage error. */
+static int critical_planes(const opts *o, const tf_model *m)
+{
+    int pre = (!o->frozen && m->drive.present) || m->has_gravity;
+    for (size_t j = 0; j < m->njoint; j++) pre |= m->joint[j].has_load;
+    int plane = plane_rule(o, m, pre);
+    if (plane < 0) return -1;
+    if (plane & PLANE_OUT) note_torsion_g(o, m);
+    return (plane & PLANE_IN ? TF_SWEEP_IN : 0) | (plane & PLANE_OUT ? TF_SWEEP_OUT : 0);
+}
+
 static int cmd_critical(const opts *o, const tf_model *m)
 {
     notes nt = { o, m, 0, 0, 0, 0, 0 };
@@ -1946,7 +1965,9 @@ static int cmd_critical(const opts *o, const tf_model *m)
     size_t nb = 0;
     long line = 0;
     tf_diag d = { 0, "" };
-    int rc = open_sweep(o, m, 0, &sw);
+    int planes = critical_planes(o, m);
+    if (planes < 0) return EXIT_USAGE;
+    int rc = open_sweep_planes(o, m, 0, (unsigned)planes, &sw);
     if (!rc) rc = critical_angles(o, m, sw, &line);
     if (!rc) {
         tf_sweep_fault f;
@@ -1957,7 +1978,7 @@ static int cmd_critical(const opts *o, const tf_model *m)
     if (!rc) rc = critical_work(o, m, sw);
     if (!rc) {
         tf_campbell_opts co = { solver_opts(o, m), o->harmonics, o->rpm_lo, o->rpm_hi, o->frozen, critical_row, &nt,
-                                o->track, critical_track_note };
+                                o->track, critical_track_note, (unsigned)planes };
         tf_status st = tf_campbell_alloc(m, &co, sw, &cb, &d);
         if (st != TF_OK) rc = report(o, st, &d, 0, "critical");
     }
@@ -2179,8 +2200,8 @@ static int check_command(opts *o, int npos, char **pos)
     if (o->track && o->has_modes && o->modes > TF_TRACK_MAX)
         return usage_error("--track follows at most %d modes, not %zu", TF_TRACK_MAX, o->modes);
     if (o->plane & PLANE_OUT && strcmp(o->cmd, "freq") != 0 && strcmp(o->cmd, "sweep") != 0 &&
-        strcmp(o->cmd, "shape") != 0 && strcmp(o->cmd, "energy") != 0)
-        return usage_error("--plane %s: only freq, sweep, shape and energy compute out-of-plane modes",
+        strcmp(o->cmd, "shape") != 0 && strcmp(o->cmd, "energy") != 0 && strcmp(o->cmd, "critical") != 0)
+        return usage_error("--plane %s: only freq, sweep, shape, energy and critical compute out-of-plane modes",
                            o->plane & PLANE_IN ? "both" : "out");
     if (o->plane & PLANE_OUT && o->method == TF_METHOD_FEM)
         return usage_error("--plane %s: the finite element model is in plane only",

@@ -72,6 +72,10 @@ typedef struct {
     void *row_ctx;          /* also the context of track_note                  */
     int track;              /* 1: mode i is the i-th tracked mode (below)      */
     tf_campbell_track_fn track_note; /* optional, with track                   */
+    unsigned planes;        /* TF_SWEEP_IN | TF_SWEEP_OUT (sweep.h; 0: in plane),
+                               those of the sweep: mode i of the lowest of the
+                               planes selected, merged (with TF_SWEEP_OUT the
+                               refinements solve both planes, no counts)      */
 } tf_campbell_opts;
 
 typedef struct tf_campbell tf_campbell;

@@ -4,7 +4,9 @@
 # in-plane modes unchanged, a torsion mode's twist against its sine; the
 # out-of-plane energies' d ln f / d ln p against central differences of the
 # frequencies of modified cases, and the merged listing; sweep --track over
-# both planes through a crossing of an in-plane and an out-of-plane mode.
+# both planes through a crossing of an in-plane and an out-of-plane mode;
+# critical over both planes (the frozen model: the out-of-plane problem
+# carries no preload).
 . "$(dirname "$0")/lib.sh"
 # the L-shaped welded grillage of tests/test_oop.c
 cat > "$tmpd/L.csv" <<'CASE'
@@ -196,4 +198,35 @@ run "$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 2 --track --plane out
 if [ "$rc" -eq 0 ] && paste -d, "$out" "$tmpd/pout" | awk -F, 'NR > 1 { d = ($2 - $5) / $5; e = ($3 - $6) / $6; if (d * d > 1e-18 || e * e > 1e-18) bad = 1 } END { exit bad }'; then
     ok "sweep --track --plane out: the out-of-plane modes followed (no crossing among them here)"
 else bad "track out" "rc $rc $(e)"; fi
+# ---- critical over both planes: the frozen bands of the square four-bar;
+# mode 1 is out of the plane, its band [60 min f1, 60 max f1] over the
+# cycle with both planes merged: the refined extremes against a sweep at
+# 0.25 deg steps (at most 1e-6 relative beyond it, never inside it by more)
+run "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:40000 --frozen --modes 3
+cp "$out" "$tmpd/crit"
+"$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 360 --step 0.25 --modes 3 2>/dev/null |
+    awk -F, 'NR > 1 { for (k = 2; k <= 4; k++) { if (!(k in lo) || $k < lo[k]) lo[k] = $k; if ($k > hi[k]) hi[k] = $k } }
+             END { print "lo,hi"; for (k = 2; k <= 4; k++) printf "%.15g,%.15g\n", 60 * lo[k], 60 * hi[k] }' > "$tmpd/ext"
+"$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:40000 --frozen --modes 3 --plane in > "$tmpd/crit_in" 2>/dev/null
+if [ "$rc" -eq 0 ] && [ "$(wc -l < "$tmpd/crit")" -eq 4 ] &&
+   paste -d, "$tmpd/crit" - < "$tmpd/ext" | awk -F, 'NR == 2 || NR == 3 { lo = ($3 - $5) / $5; hi = ($4 - $6) / $6
+       if (lo > 1e-12 || lo < -1e-6 || hi < -1e-12 || hi > 1e-6) bad = 1 } END { exit bad }' - &&
+   awk -F, 'NR == 2 { print $4 }' "$tmpd/crit" > "$tmpd/hi1" &&
+   [ "$(awk -F, 'NR == 2 { print ($4 < $3 ? 1 : 0) }' "$tmpd/crit_in")" = 0 ] &&
+   awk -F, -v h="$(cat "$tmpd/hi1")" 'NR == 2 { exit !(h < $3) }' "$tmpd/crit_in"; then
+    ok "critical --frozen over both planes: mode 1 out of the plane, below the first in-plane band; bands within 1e-6 of a 0.25 deg sweep's extremes"
+else bad "critical both" "rc $rc $(o) $(e) $(cat "$tmpd/ext" | tr '\n' ' ')"; fi
+run "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:40000 --frozen --modes 3 --track
+if [ "$rc" -eq 0 ] && [ "$(wc -l < "$out")" -eq 4 ] && [ "$(sed -n 2p "$out" | cut -d, -f1,2)" = "1,1" ]; then
+    ok "critical --frozen --track over both planes: a band per tracked mode"
+else bad "critical track both" "rc $rc $(o) $(e)"; fi
+run "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --harmonics 1
+"$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --harmonics 1 --plane in > "$tmpd/cin" 2>/dev/null
+if [ "$rc" -eq 0 ] && grep -q 'out-of-plane modes not computed: the out-of-plane problem does not carry the preload' "$err" &&
+   cmp -s "$out" "$tmpd/cin"; then
+    ok "critical with the preload of the speeds: in plane, with a note (the out-of-plane problem carries none)"
+else bad "critical preload" "rc $rc $(e)"; fi
+run "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --plane both
+if [ "$rc" -eq 1 ] && grep -q 'does not carry the preload' "$err"; then ok "critical --plane both with the speeds' preload: a usage error"
+else bad "critical plane preload" "rc $rc $(e)"; fi
 summary
