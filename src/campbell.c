@@ -856,7 +856,7 @@ tf_status tf_campbell_bands(tf_campbell *c, double rpm_limit, tf_band **bands, s
                        ? TF_OK
                        : tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
     size_t nmode = nm;
-    for (size_t i = 0; i < ng; i++) g[i] = lo + (hi - lo) * (double)i / (double)(ng - 1);
+    for (size_t i = 0; st == TF_OK && i < ng; i++) g[i] = lo + (hi - lo) * (double)i / (double)(ng - 1);
     if (st == TF_OK && !speedless) st = grid_extremes(c, g, ng, &x, &nmode);
     for (size_t i = 0; speedless && st == TF_OK && i < ng; i++) {
         st = extremes(c, 0.0);

@@ -76,8 +76,14 @@ one compare compare $c --angle 10 --elements 2 --threads 1
 one shape shape $c --mode 2
 one preload preload $c
 one buckling buckling $c --from 0 --to 10 --step 10
+# out of the plane: the four-bar with its square bars' out-of-plane data
+sed 's/^section, rod, 1.0e-4, 8.33e-10$/section, rod, 1.0e-4, 8.33e-10, , 8.33e-10, 1.40577e-9/' cases/fourbar.csv > "$tmpd/sq.csv"
+one shape-oop shape "$tmpd/sq.csv" --mode 1
+one energy-oop energy "$tmpd/sq.csv" --modes 2
+one track-oop sweep "$tmpd/sq.csv" --from 0 --to 20 --step 10 --modes 2 --track --threads 1
 if [ "$full" = 1 ]; then
     one freq-fourbar freq cases/fourbar.csv --rpm 3000
     one critical critical $c --rpm 0:3000 --from 0 --to 20 --step 10
+    one critical-oop critical "$tmpd/sq.csv" --rpm 0:30000 --frozen --from 0 --to 20 --step 10 --modes 2
 fi
 summary
