@@ -97,7 +97,8 @@ static const char *help_text =
     "  sweep CASE [--from A --to B --step S]   angle_deg,f1_hz,...,fN_hz\n"
     "  compare CASE [--angle DEG | --from/--to/--step]\n"
     "                                          angle_deg,mode,tmm_hz,fem_hz,rel_diff\n"
-    "  shape CASE --mode K [--angle DEG]       link,s,x,y,dx,dy\n"
+    "  shape CASE --mode K [--angle DEG]       link,s,x,y,dx,dy (out of plane:\n"
+    "                                          also dz,twist)\n"
     "  preload CASE [--angle DEG] [--rpm N]    link,s,axial_n,euler_ratio\n"
     "  buckling CASE [--from A --to B --step S]\n"
     "                                          angle_deg,rpm_buckle\n"
@@ -125,10 +126,13 @@ static const char *help_text =
     "                   crossings and veers, which stderr names\n"
     "  --threads N      sweep/compare: threads (default: all cores); the output\n"
     "                   does not depend on it\n"
-    "  --plane P        freq, sweep: in, out (out-of-plane modes) or both; default\n"
-    "                   both when every section has out-of-plane data, else in;\n"
-    "                   with out-of-plane modes freq prints mode,freq_hz,plane,\n"
-    "                   sweep the lowest N of the planes selected (not --track)\n"
+    "  --plane P        freq, sweep, shape, energy, critical: in, out (out-of-plane\n"
+    "                   modes) or both; default both when every section has\n"
+    "                   out-of-plane data, else in; with out-of-plane modes freq\n"
+    "                   prints mode,freq_hz,plane, sweep the lowest N of the\n"
+    "                   planes selected (--track: modes of both), shape adds\n"
+    "                   dz,twist, energy lists EIy, GJ, rhoIp, tilt_k, tilt_k2,\n"
+    "                   critical their bands (--frozen: no preload out of plane)\n"
     "  --version        print the version\n"
     "\n"
     "exit status: 0 ok, 1 usage error, 2 bad case (FILE:LINE: message),\n"
@@ -160,8 +164,10 @@ static int cmd_help(const char *cmd)
                      "  [--rpm N]\n"
                      "Transfer matrix against finite element frequencies.  Output:\n"
                      "angle_deg,mode,tmm_hz,fem_hz,rel_diff with rel_diff = (fem-tmm)/tmm.\n" },
-        { "shape", "tmfreq shape CASE --mode K [--angle DEG] [--rpm N]\n"
-                   "Mode shape K: link,s,x,y,dx,dy along every link.\n" },
+        { "shape", "tmfreq shape CASE --mode K [--angle DEG] [--rpm N] [--plane in|out|both]\n"
+                   "Mode shape K: link,s,x,y,dx,dy along every link.  With out-of-plane modes\n"
+                   "(--plane, default as freq) K counts over the planes selected and the\n"
+                   "columns dz,twist are added (docs/out-of-plane.md).\n" },
         { "preload", "tmfreq preload CASE [--angle DEG] [--rpm N]\n"
                      "The quasi-static preload at one crank angle: the axial force of the static\n"
                      "solution under gravity, the loads and the inertia forces of the rigid-body\n"
@@ -182,7 +188,8 @@ static int cmd_help(const char *cmd)
                       "with --frozen); the bands stop at the lowest buckling speed.  Output:\n"
                       "mode,harmonic,rpm_low,rpm_high.  --track: mode i is the i-th tracked\n"
                       "mode (as sweep --track, at each speed), its band from its extremes over\n"
-                      "the sampled angles.\n" },
+                      "the sampled angles.  --plane (default as freq, the preload that of the\n"
+                      "speeds): the modes of both planes, out of plane with --frozen only.\n" },
         { "energy", "tmfreq energy CASE [--angle DEG] [--modes N] [--rpm N] [--method tmm|fem]\n"
                     "Per mode, every link's (EI, EA, kGA, rhoA, rhoI; preload with one), joint's\n"
                     "(mass, inertia, kx, ky, kt) and elastic drive's (drive, k) share of the\n"
@@ -191,7 +198,9 @@ static int cmd_help(const char *cmd)
                     "mode,freq_hz,item,parameter,share,dlnf_dlnp.  A repeated frequency is\n"
                     "flagged on stderr.  With a preload the sensitivities hold its axial force\n"
                     "field fixed (docs/speed.md).  --method fem: from the finite element\n"
-                    "eigenvectors, element by element.\n" },
+                    "eigenvectors, element by element.  With out-of-plane modes (--plane,\n"
+                    "default as freq) the modes of both planes, an out-of-plane one with EIy,\n"
+                    "GJ, rhoA, rhoIp (kGA, rhoIy), mass, tilt_k, tilt_k2.\n" },
         { "check", "tmfreq check CASE\n"
                    "Reads and validates the case; prints joints, links, loops, branches,\n"
                    "chains, unknowns and the reachable crank range (human readable).\n" },
@@ -993,7 +1002,12 @@ static int preloaded(const opts *o, const tf_model *m)
  * preload or with --method fem), else in plane, with a note when some of
  * them have the data (none: nothing said, the output of the in-plane tool).
  * -1 after a usage error. */
-static int freq_plane(const opts *o, const tf_model *m)
+static int plane_rule(const opts *o, const tf_model *m, int pre);
+
+static int freq_plane(const opts *o, const tf_model *m) { return plane_rule(o, m, preloaded(o, m)); }
+
+/* The rule of freq_plane, pre: a preload is in force. */
+static int plane_rule(const opts *o, const tf_model *m, int pre)
 {
     const tf_section *with = oop_section(m, 1), *without = oop_section(m, 0);
     if (o->plane & PLANE_OUT) {
@@ -1003,7 +1017,7 @@ static int freq_plane(const opts *o, const tf_model *m)
                     without->name, without->line);
             return -1;
         }
-        if (preloaded(o, m)) {
+        if (pre) {
             fprintf(stderr, "%s: --plane %s: the out-of-plane problem does not carry the preload of a speed, "
                     "gravity or loads\n", prog, o->plane & PLANE_IN ? "both" : "out");
             return -1;
@@ -1017,7 +1031,7 @@ static int freq_plane(const opts *o, const tf_model *m)
     else if (o->method == TF_METHOD_FEM)
         fprintf(stderr, "%s: note: out-of-plane modes not computed: the finite element model is in plane only\n",
                 o->shown);
-    else if (preloaded(o, m))
+    else if (pre)
         fprintf(stderr, "%s: note: out-of-plane modes not computed: the out-of-plane problem does not carry "
                 "the preload\n", o->shown);
     else
@@ -1244,13 +1258,15 @@ static tf_status track_row(sweep_client *c, const tf_sweep_row *r, tf_diag *d)
     return TF_OK;
 }
 
-/* --track: the tracker of c's columns at crank speed rpm; 0 or the exit code. */
-static int track_open(const opts *o, const tf_model *m, double rpm, sweep_client *c)
+/* --track: the tracker of c's columns at crank speed rpm over the planes
+ * of the sweep (TF_SWEEP_IN | TF_SWEEP_OUT); 0 or the exit code. */
+static int track_open(const opts *o, const tf_model *m, double rpm, unsigned planes, sweep_client *c)
 {
     tf_solver_opts so = solver_opts(o, m);
     so.nmodes += TF_TRACK_EXTRA;
     tf_diag d = { 0, "" };
     tf_status st = tf_track_alloc(m, &so, rpm, c->cap, &c->trk, &d);
+    if (st == TF_OK && planes & TF_SWEEP_OUT) st = tf_track_set_planes(c->trk, planes, &d);
     if (st == TF_OK && !(c->tf = malloc(c->cap * sizeof *c->tf))) st = tf_diag_set(&d, TF_ERR_NOMEM, 0, "out of memory");
     return st == TF_OK ? 0 : report(o, st, &d, o->has_speed ? 0 : m->speed_line, "set-up");
 }
@@ -1317,18 +1333,12 @@ static int sweep_angles(const opts *o, const tf_model *m, int compare, tf_sweep 
     return 0;
 }
 
-/* The planes of sweep (TF_SWEEP_IN | TF_SWEEP_OUT) as freq chooses them,
- * in plane only with --track (a note when freq would add the out-of-plane
- * modes); -1 after a usage error. */
+/* The planes of sweep (TF_SWEEP_IN | TF_SWEEP_OUT) as freq chooses them;
+ * -1 after a usage error. */
 static int sweep_planes(const opts *o, const tf_model *m)
 {
     int plane = freq_plane(o, m);
     if (plane < 0) return -1;
-    if (o->track && plane & PLANE_OUT) {
-        fprintf(stderr, "%s: note: out-of-plane modes not computed: --track follows in-plane modes only\n",
-                o->shown);
-        plane = PLANE_IN;
-    }
     return (plane & PLANE_IN ? TF_SWEEP_IN : 0) | (plane & PLANE_OUT ? TF_SWEEP_OUT : 0);
 }
 
@@ -1353,7 +1363,7 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
     long line = 0;
     int rc = open_sweep_planes(o, m, compare, (unsigned)planes, &sw);
     if (!rc) rc = sweep_angles(o, m, compare, sw, &line);
-    if (!rc && o->track) rc = track_open(o, m, chosen_rpm(o, m), &c);
+    if (!rc && o->track) rc = track_open(o, m, chosen_rpm(o, m), (unsigned)planes, &c);
     size_t nang = sw ? tf_sweep_count(sw) : 0;
     if (!rc) {
         rc = run_sweep(sw, line, sweep_header, sweep_row, &c.nt);
@@ -1442,12 +1452,103 @@ static int one_open(const opts *o, const tf_model *m, one_config *c, notes *nt)
     return place(o, m, c->kin, c->cfg, nt);
 }
 
+/* ---- shape and energy over both planes (docs/out-of-plane.md) ------------------ */
+/* The lowest k frequencies of each plane asked at cfg: in plane by a
+ * solver of capacity k (*sk, the caller frees it), out of plane on *ow
+ * (the caller frees it); *nin, *nout found; 0 or the exit code. */
+static int planes_lowest(const opts *o, const tf_model *m, int plane, const tf_config *cfg, size_t k,
+                         tf_solver **sk, tf_oop **ow, double *fin, size_t *nin, double *fout, size_t *nout)
+{
+    tf_diag d = { 0, "" };
+    tf_solver_opts so = solver_opts(o, m);
+    size_t nz = 0;
+    so.nmodes = k;
+    so.fmax_hz = 0;
+    *nin = *nout = 0;
+    tf_status st = TF_OK;
+    if (plane & PLANE_IN) {
+        st = tf_solver_alloc(m, &so, sk, &d);
+        if (st == TF_OK) st = tf_solver_run(*sk, cfg, NULL, 0, fin, k, nin, &nz, &d);
+        if (st != TF_OK) return report(o, st, &d, 0, "in plane");
+    }
+    if (!(plane & PLANE_OUT)) return 0;
+    note_torsion_g(o, m);
+    st = tf_oop_alloc(m, 0, ow, &d);
+    if (st == TF_OK) st = tf_oop_run(*ow, cfg, k, 0, o->tol, NULL, 0, fout, k, nout, &nz, &d);
+    return st == TF_OK ? 0 : report(o, st, &d, 0, "out of plane");
+}
+
+/* The plane and the rank within it of mode `mode` (1-based) of the merged
+ * ascending list (an in-plane frequency first where both are equal);
+ * 0 when there are fewer. */
+static size_t merged_rank(size_t mode, const double *fin, size_t nin, const double *fout, size_t nout, int *out)
+{
+    size_t i = 0, k = 0;
+    for (size_t r = 0; r < mode; r++) {
+        if (i >= nin && k >= nout) return 0;
+        *out = !(k >= nout || (i < nin && fin[i] <= fout[k]));
+        if (*out) k++;
+        else i++;
+    }
+    return *out ? k : i;
+}
+
+/* shape with out-of-plane modes: columns dz,twist added. */
+static int shape_planes(const opts *o, const tf_model *m, int plane, tf_shape_point *pts, notes *nt)
+{
+    tf_kin *kin = NULL;
+    tf_config *cfg = NULL;
+    tf_solver *sk = NULL;
+    tf_oop *ow = NULL;
+    tf_diag d = { 0, "" };
+    size_t k = o->mode, nin = 0, nout = 0;
+    double *fin = malloc(k * sizeof *fin), *fout = malloc(k * sizeof *fout), f = 0;
+    tf_status st = fin && fout ? tf_kin_alloc(m, &kin, &d) : TF_ERR_NOMEM;
+    if (st == TF_OK && !(cfg = tf_config_alloc(m))) st = TF_ERR_NOMEM;
+    int rc = st != TF_OK ? report(o, st, &d, 0, "set-up") : place(o, m, kin, cfg, nt);
+    if (!rc) rc = planes_lowest(o, m, plane, cfg, k, &sk, &ow, fin, &nin, fout, &nout);
+    int out = 0;
+    size_t r = rc ? 0 : merged_rank(k, fin, nin, fout, nout, &out);
+    if (!rc && r == 0) {
+        fprintf(stderr, "%s: %s: mode %zu: only %zu modes found\n", prog, o->shown, k, nin + nout);
+        rc = EXIT_NUMERIC;
+    }
+    if (!rc) {
+        st = out ? tf_oop_shape(ow, cfg, f = fout[r - 1], SHAPE_POINTS, pts, &d)
+                 : tf_solver_shape(sk, cfg, r, SHAPE_POINTS, pts, &f, &d);
+        if (st != TF_OK) rc = report(o, st, &d, 0, "mode shape");
+    }
+    if (!rc) {
+        fprintf(stderr, "%s: mode %zu: %.12g Hz (%s plane)\n", o->shown, o->mode, f, out ? "out of" : "in");
+        printf("link,s,x,y,dx,dy,dz,twist\n");
+        for (size_t i = 0; i < m->nlink * SHAPE_POINTS; i++) {
+            const tf_shape_point *p = &pts[i];
+            printf("%s,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g\n", m->link[p->link].name, p->s + 0.0,
+                   p->x + 0.0, p->y + 0.0, p->dx + 0.0, p->dy + 0.0, p->dz + 0.0, p->twist + 0.0);
+        }
+    }
+    tf_oop_free(ow);
+    tf_solver_free(sk);
+    tf_config_free(cfg);
+    tf_kin_free(kin);
+    free(fin);
+    free(fout);
+    return rc;
+}
+
 static int cmd_shape(const opts *o, const tf_model *m)
 {
     notes nt = { o, m, 0, 0, 0, 0, 0 };
+    int plane = freq_plane(o, m);
+    if (plane < 0) return EXIT_USAGE;
     one_config c;
     tf_shape_point *pts = m->nlink <= SIZE_MAX / SHAPE_POINTS / sizeof *pts
                               ? malloc(m->nlink * SHAPE_POINTS * sizeof *pts) : NULL;
+    if (pts && plane & PLANE_OUT) {
+        int rc = shape_planes(o, m, plane, pts, &nt);
+        free(pts);
+        return rc;
+    }
     int rc = pts ? one_open(o, m, &c, &nt) : report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
     if (!rc) rc = shape_print(o, m, c.sol, c.cfg, pts, &nt);
     if (pts) one_free(&c);
@@ -1494,8 +1595,11 @@ static int cmd_preload(const opts *o, const tf_model *m)
  * tests see at most about 1e-12). */
 #define ENERGY_BALANCE_WARN 1e-6
 
-static const char *const link_param[TF_ENERGY_NLINK] = { "EI", "EA", "kGA", "preload", "rhoA", "rhoI" };
-static const char *const joint_param[TF_ENERGY_NJOINT] = { "mass", "inertia", "kx", "ky", "kt" };
+static const char *const link_param[TF_ENERGY_NLINK] = { "EI", "EA", "kGA", "preload", "rhoA", "rhoI", "rhoIp" };
+static const char *const joint_param[TF_ENERGY_NJOINT] = { "mass", "inertia", "kx", "ky", "kt", "tilt_k", "tilt_k2" };
+/* the same slots of an out-of-plane mode (solver.h) */
+static const char *const link_param_oop[TF_ENERGY_NLINK] = { "EIy", "GJ", "kGA", "preload", "rhoA", "rhoIy",
+                                                              "rhoIp" };
 
 /* One row: stiffness (kinetic 0) or mass parameter of energy v. */
 static void energy_row(size_t mode, const tf_energy *e, const char *item, const char *param, double v, int kinetic)
@@ -1506,9 +1610,12 @@ static void energy_row(size_t mode, const tf_energy *e, const char *item, const 
     printf(",%s,%s,%.15g,%.15g\n", item, param, share + 0.0, (kinetic ? -share : share) / 2 + 0.0);
 }
 
-/* Mode k (1-based) with energies e[k - 1]: its notes and rows. */
-static void energy_mode(const opts *o, const tf_model *m, size_t k, const tf_energy *all)
+/* Mode k (1-based) with energies e[k - 1]: its notes and rows (out: NULL,
+ * in plane; else 1 where all[i] is an out-of-plane mode). */
+static void energy_mode(const opts *o, const tf_model *m, size_t k, const tf_energy *all, const unsigned char *out)
 {
+    int oop = out && out[k - 1];
+    const char *const *lp = oop ? link_param_oop : link_param;
     const tf_energy *e = &all[k - 1], *prev = k > 1 ? &all[k - 2] : NULL;
     double imb = fabs(e->strain - e->kinetic) / fmax(e->strain, e->kinetic);
     int same = prev && prev->multiplicity > 1 && fabs(e->freq_hz - prev->freq_hz) <= 1e-8 * e->freq_hz;
@@ -1524,15 +1631,14 @@ static void energy_mode(const opts *o, const tf_model *m, size_t k, const tf_ene
                 o->shown, k, e->freq_hz, imb);
     for (size_t l = 0; l < m->nlink; l++)
         for (int i = 0; i < TF_ENERGY_NLINK; i++)
-            if (tf_energy_link_listed(m, l, i, e->preload))
-                energy_row(k, e, m->link[l].name, link_param[i], e->link[TF_ENERGY_NLINK * l + i],
-                           i >= TF_ENERGY_RHOA);
+            if (oop ? tf_energy_link_listed_oop(m, l, i, e->preload) : tf_energy_link_listed(m, l, i, e->preload))
+                energy_row(k, e, m->link[l].name, lp[i], e->link[TF_ENERGY_NLINK * l + i], i >= TF_ENERGY_RHOA);
     for (size_t j = 0; j < m->njoint; j++)
         for (int i = 0; i < TF_ENERGY_NJOINT; i++)
-            if (tf_energy_joint_listed(m, j, i))
+            if (oop ? tf_energy_joint_listed_oop(m, j, i) : tf_energy_joint_listed(m, j, i))
                 energy_row(k, e, m->joint[j].name, joint_param[i], e->joint[TF_ENERGY_NJOINT * j + i],
                            i <= TF_ENERGY_INERTIA);
-    if (tf_energy_drive_listed(m)) energy_row(k, e, "drive", "k", e->drive, 0);
+    if (!oop && tf_energy_drive_listed(m)) energy_row(k, e, "drive", "k", e->drive, 0);
 }
 
 static int energy_print(const opts *o, const tf_model *m, tf_solver *sol, const tf_config *cfg, tf_energy *e,
@@ -1554,13 +1660,76 @@ static int energy_print(const opts *o, const tf_model *m, tf_solver *sol, const 
     note_zero(nt, nz);
     if (o->method == TF_METHOD_FEM) note_roundoff(nt, tf_solver_fem_roundoff(sol), cfg->crank_deg);
     printf("mode,freq_hz,item,parameter,share,dlnf_dlnp\n");
-    for (size_t k = 0; k < nf; k++) energy_mode(o, m, k + 1, e);
+    for (size_t k = 0; k < nf; k++) energy_mode(o, m, k + 1, e, NULL);
     return 0;
+}
+
+/* energy over both planes: the n lowest modes of the planes selected, each
+ * plane's energies (in plane from sk, out of plane from ow) merged in
+ * ascending order into e, buf: room for 2 n modes. */
+static int energy_merge(const opts *o, const tf_model *m, int plane, const tf_config *cfg, size_t n, tf_energy *e,
+                        notes *nt)
+{
+    tf_solver *sk = NULL;
+    tf_oop *ow = NULL;
+    tf_diag d = { 0, "" };
+    size_t nin = 0, nout = 0, nz = 0;
+    tf_energy *ein = e + n, *eout = e + 2 * n;
+    double *fin = malloc(n * sizeof *fin), *fout = malloc(n * sizeof *fout);
+    unsigned char *out = malloc(n);
+    int rc = fin && fout && out ? planes_lowest(o, m, plane, cfg, n, &sk, &ow, fin, &nin, fout, &nout)
+                                : report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
+    tf_status st = TF_OK;
+    if (!rc && nin) st = tf_solver_energy(sk, cfg, nin, ein, &nin, &nz, &d);
+    if (!rc && st == TF_OK) note_zero(nt, nz);
+    for (size_t i = 0; !rc && st == TF_OK && i < nout; i++) st = tf_oop_energy(ow, fout[i], &eout[i], &d);
+    if (!rc && st != TF_OK) rc = report(o, st, &d, 0, "energy");
+    size_t i = 0, k = 0, r = 0;
+    for (; !rc && r < n && (i < nin || k < nout); r++) {
+        out[r] = !(k >= nout || (i < nin && ein[i].freq_hz <= eout[k].freq_hz));
+        e[r] = out[r] ? eout[k++] : ein[i++];
+    }
+    if (!rc) {
+        printf("mode,freq_hz,item,parameter,share,dlnf_dlnp\n");
+        for (size_t q = 0; q < r; q++) energy_mode(o, m, q + 1, e, out);
+    }
+    tf_oop_free(ow);
+    tf_solver_free(sk);
+    free(fin);
+    free(fout);
+    free(out);
+    return rc;
+}
+
+static int energy_planes(const opts *o, const tf_model *m, int plane, notes *nt)
+{
+    size_t n = solver_opts(o, m).nmodes, nl = m->nlink * TF_ENERGY_NLINK, nj = m->njoint * TF_ENERGY_NJOINT;
+    tf_energy *e = calloc(3 * n, sizeof *e);
+    double *buf = calloc(2 * n * (nl + nj) + 1, sizeof *buf);
+    tf_kin *kin = NULL;
+    tf_config *cfg = NULL;
+    tf_diag d = { 0, "" };
+    tf_status st = e && buf ? tf_kin_alloc(m, &kin, &d) : TF_ERR_NOMEM;
+    if (st == TF_OK && !(cfg = tf_config_alloc(m))) st = TF_ERR_NOMEM;
+    int rc = st != TF_OK ? report(o, st, &d, 0, "set-up") : place(o, m, kin, cfg, nt);
+    for (size_t k = 0; !rc && k < 2 * n; k++) { /* the planes' own: e[n ..] */
+        e[n + k].link = buf + k * (nl + nj);
+        e[n + k].joint = e[n + k].link + nl;
+    }
+    if (!rc) rc = energy_merge(o, m, plane, cfg, n, e, nt);
+    tf_config_free(cfg);
+    tf_kin_free(kin);
+    free(e);
+    free(buf);
+    return rc;
 }
 
 static int cmd_energy(const opts *o, const tf_model *m)
 {
     notes nt = { o, m, 0, 0, 0, 0, 0 };
+    int plane = freq_plane(o, m);
+    if (plane < 0) return EXIT_USAGE;
+    if (plane & PLANE_OUT) return energy_planes(o, m, plane, &nt);
     size_t n = solver_opts(o, m).nmodes, nl = m->nlink * TF_ENERGY_NLINK, nj = m->njoint * TF_ENERGY_NJOINT;
     tf_energy *e = calloc(n, sizeof *e);
     double *buf = calloc(n * (nl + nj) + 1, sizeof *buf);
@@ -1776,6 +1945,19 @@ static int critical_work(const opts *o, const tf_model *m, const tf_sweep *sw)
     return EXIT_USAGE;
 }
 
+/* The planes of critical (TF_SWEEP_IN | TF_SWEEP_OUT) by the rule of
+ * freq, the preload being that of the speeds (not --frozen), gravity and
+ * the loads; -1 after a usage error. */
+static int critical_planes(const opts *o, const tf_model *m)
+{
+    int pre = (!o->frozen && m->drive.present) || m->has_gravity;
+    for (size_t j = 0; j < m->njoint; j++) pre |= m->joint[j].has_load;
+    int plane = plane_rule(o, m, pre);
+    if (plane < 0) return -1;
+    if (plane & PLANE_OUT) note_torsion_g(o, m);
+    return (plane & PLANE_IN ? TF_SWEEP_IN : 0) | (plane & PLANE_OUT ? TF_SWEEP_OUT : 0);
+}
+
 static int cmd_critical(const opts *o, const tf_model *m)
 {
     notes nt = { o, m, 0, 0, 0, 0, 0 };
@@ -1785,7 +1967,9 @@ static int cmd_critical(const opts *o, const tf_model *m)
     size_t nb = 0;
     long line = 0;
     tf_diag d = { 0, "" };
-    int rc = open_sweep(o, m, 0, &sw);
+    int planes = critical_planes(o, m);
+    if (planes < 0) return EXIT_USAGE;
+    int rc = open_sweep_planes(o, m, 0, (unsigned)planes, &sw);
     if (!rc) rc = critical_angles(o, m, sw, &line);
     if (!rc) {
         tf_sweep_fault f;
@@ -1796,7 +1980,7 @@ static int cmd_critical(const opts *o, const tf_model *m)
     if (!rc) rc = critical_work(o, m, sw);
     if (!rc) {
         tf_campbell_opts co = { solver_opts(o, m), o->harmonics, o->rpm_lo, o->rpm_hi, o->frozen, critical_row, &nt,
-                                o->track, critical_track_note };
+                                o->track, critical_track_note, (unsigned)planes };
         tf_status st = tf_campbell_alloc(m, &co, sw, &cb, &d);
         if (st != TF_OK) rc = report(o, st, &d, 0, "critical");
     }
@@ -2017,11 +2201,10 @@ static int check_command(opts *o, int npos, char **pos)
         return usage_error("--track follows a number of modes: give --modes N, not --fmax");
     if (o->track && o->has_modes && o->modes > TF_TRACK_MAX)
         return usage_error("--track follows at most %d modes, not %zu", TF_TRACK_MAX, o->modes);
-    if (o->plane & PLANE_OUT && strcmp(o->cmd, "freq") != 0 && strcmp(o->cmd, "sweep") != 0)
-        return usage_error("--plane %s: only freq and sweep compute out-of-plane modes",
+    if (o->plane & PLANE_OUT && strcmp(o->cmd, "freq") != 0 && strcmp(o->cmd, "sweep") != 0 &&
+        strcmp(o->cmd, "shape") != 0 && strcmp(o->cmd, "energy") != 0 && strcmp(o->cmd, "critical") != 0)
+        return usage_error("--plane %s: only freq, sweep, shape, energy and critical compute out-of-plane modes",
                            o->plane & PLANE_IN ? "both" : "out");
-    if (o->plane & PLANE_OUT && o->track)
-        return usage_error("--plane %s: --track follows in-plane modes only", o->plane & PLANE_IN ? "both" : "out");
     if (o->plane & PLANE_OUT && o->method == TF_METHOD_FEM)
         return usage_error("--plane %s: the finite element model is in plane only",
                            o->plane & PLANE_IN ? "both" : "out");

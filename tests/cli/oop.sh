@@ -159,7 +159,7 @@ run "$TMFREQ" freq "$tmpd/sqk.csv" --plane out --modes 1
 if [ "$rc" -eq 0 ] && close "$(awk -F, 'NR == 2 { print $2 }' "$out")" "$fw" 1e-12; then ok "tilt of 1e300 to the frame: the rigid support"
 else bad "ground tilt" "rc $rc, $(o) vs $fw"; fi
 run "$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 30 --step 30 --modes 3 --track
-if [ "$rc" -eq 0 ] && grep -q 'note: out-of-plane modes not computed: --track follows in-plane modes only' "$err"; then
-    ok "sweep --track: in plane, with a note"
+if [ "$rc" -eq 0 ] && ! grep -q 'not computed' "$err" && [ "$(sed -n 2p "$out")" = "$(sed -n 2p "$tmpd/sw_t1" | cut -d, -f1-4)" ]; then
+    ok "sweep --track: both planes by default (tests/cli/oopshape.sh follows them)"
 else bad "sweep --track" "rc $rc, $(e)"; fi
 summary

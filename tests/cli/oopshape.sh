@@ -1,0 +1,232 @@
+#!/bin/sh
+# shape and energy over both planes (docs/out-of-plane.md): the columns
+# dz,twist, the mode numbering over the merged list, the scaling, the
+# in-plane modes unchanged, a torsion mode's twist against its sine; the
+# out-of-plane energies' d ln f / d ln p against central differences of the
+# frequencies of modified cases, and the merged listing; sweep --track over
+# both planes through a crossing of an in-plane and an out-of-plane mode;
+# critical over both planes (the frozen model: the out-of-plane problem
+# carries no preload).
+. "$(dirname "$0")/lib.sh"
+# the L-shaped welded grillage of tests/test_oop.c
+cat > "$tmpd/L.csv" <<'CASE'
+material, steel, 2.06e11, 7800
+rect, bar, 0.01, 0.01
+joint, C, 0, 0, 0.1
+joint, Ga, 0.3, 0
+joint, Gb, 0, 0.2
+ground, Ga, Gb
+link, a, C, Ga, steel, bar, fixed, pin
+link, b, C, Gb, steel, bar, fixed, pin
+CASE
+run "$TMFREQ" shape "$tmpd/L.csv" --mode 1
+if [ "$rc" -eq 0 ] && [ "$(head -n 1 "$out")" = "link,s,x,y,dx,dy,dz,twist" ] &&
+   grep -q 'mode 1: 119.190616955 Hz (out of plane)$' "$err" &&
+   awk -F, 'NR > 1 { if ($5 != 0 || $6 != 0) bad = 1; z = $7 < 0 ? -$7 : $7; if (z > big) big = z; if ($7 == 1) one = 1 }
+            END { exit !(!bad && big == 1 && one) }' "$out"; then
+    ok "shape --mode 1 of the L grillage: out of plane (119.19 Hz), dx = dy = 0, the largest dz exactly 1"
+else bad "shape oop" "rc $rc, $(o) $(e)"; fi
+# welded corner: arm a's twist (about +x) is the slope of arm b along +y there,
+# and arm b's twist (about +y) minus the slope of arm a along +x
+awk -F, '$1 == "a" && $2 == 0 { print $8 } $1 == "b" && $2 == 0 { print $8 }' "$out" > "$tmpd/tw"
+slope() { awk -F, -v l="$1" '$1 == l && NR > 1 { n++; s[n] = $2; z[n] = $7 } END {
+    # one-sided second-order difference at s = 0
+    h = s[2] - s[1]; printf "%.10g\n", (-3 * z[1] + 4 * z[2] - z[3]) / (2 * h) }' "$out"; }
+ta=$(sed -n 1p "$tmpd/tw"); tb=$(sed -n 2p "$tmpd/tw"); sb=$(slope b); sa=$(slope a)
+if close "$ta" "$sb" 2e-2 && close "$tb" "$(awk -v x="$sa" 'BEGIN { print -x }')" 2e-2; then
+    ok "L grillage corner: twist of one arm = the slope of the other ($ta vs $sb, $tb vs -($sa))"
+else bad "corner compatibility" "$ta $sb $tb $sa"; fi
+run "$TMFREQ" shape "$tmpd/L.csv" --mode 2
+cp "$out" "$tmpd/m2"
+run "$TMFREQ" shape "$tmpd/L.csv" --mode 1 --plane in
+if awk -F, 'NR > 1 && ($7 != 0 || $8 != 0) { exit 1 }' "$tmpd/m2" &&
+   cut -d, -f1-6 "$tmpd/m2" | cmp -s - "$out" && [ "$(head -n 1 "$out")" = "link,s,x,y,dx,dy" ]; then
+    ok "shape --mode 2 (the first in-plane mode): dz = twist = 0, dx, dy those of --plane in --mode 1 bit for bit"
+else bad "in-plane mode of both" "$(head -n 3 "$tmpd/m2" | tr '\n' ' ')"; fi
+run "$TMFREQ" shape "$tmpd/L.csv" --mode 2 --plane out
+if [ "$rc" -eq 0 ] && grep -q 'mode 2: 468.473941597 Hz (out of plane)$' "$err"; then
+    ok "shape --plane out --mode 2: the second out-of-plane mode (468.47 Hz)"
+else bad "--plane out" "rc $rc $(e)"; fi
+# a round cantilever with G: its first torsion mode twist sin(pi s / (2 L)),
+# the largest twist 1 rad, no displacement
+cat > "$tmpd/rod.csv" <<'CASE'
+material, steel, 2.06e11, 7800, 7.9e10
+round, rod, 0.01
+joint, O, 0, 0
+joint, T, 0.3, 0.4
+ground, O
+link, r, O, T, steel, rod
+CASE
+run "$TMFREQ" shape "$tmpd/rod.csv" --plane out --mode 5
+ft=$(awk 'BEGIN { printf "%.17g", 1 / (4 * 0.5) * sqrt(7.9e10 / 7800) }')
+fs=$(sed -n 's/.*mode 5: \([0-9.]*\) Hz (out of plane)$/\1/p' "$err")
+if [ "$rc" -eq 0 ] && close "$fs" "$ft" 1e-9 &&
+   awk -F, 'NR > 1 { r = sin(3.14159265358979324 * $2 / 1.0); d = $8 - r; if (d < 0) d = -d; if (d > w) w = d
+                     z = $7 < 0 ? -$7 : $7; if (z > zz) zz = z }
+            END { exit !(w < 1e-9 && zz < 1e-12) }' "$out"; then
+    ok "round cantilever mode 5: torsion at $ft Hz, twist = sin(pi s / (2 L)) to 1e-9, |dz| < 1e-12"
+else bad "torsion shape" "rc $rc $fs $(e)"; fi
+run "$TMFREQ" shape "$tmpd/L.csv" --mode 1 --method fem --plane both
+if [ "$rc" -eq 1 ] && grep -q 'finite element model is in plane only' "$err"; then
+    ok "shape --method fem --plane both: a usage error"
+else bad "fem plane" "rc $rc $(e)"; fi
+run "$TMFREQ" shape cases/fourbar.csv --mode 2 --plane out
+if [ "$rc" -eq 1 ] && grep -q "needs the out-of-plane data" "$err"; then
+    ok "shape --plane out without the data: a usage error naming the section"
+else bad "no data" "rc $rc $(e)"; fi
+# ---- energy out of the plane: central differences (as tests/cli/energy.sh:
+# h = 1e-4, roots to 1e-14, tolerance 1e-7 on D = ln(f+/f-) / ln((1+h)/(1-h)))
+h=1e-4
+tol=1e-7
+mk() {
+    awk -v t="$1" -v f="$2" '{
+        while (match($0, /@[A-Za-z0-9_]+=[^@]+@/)) {
+            split(substr($0, RSTART + 1, RLENGTH - 2), kv, "=")
+            v = kv[1] == t ? sprintf("%.17g", kv[2] * f) : kv[2]
+            $0 = substr($0, 1, RSTART - 1) v substr($0, RSTART + RLENGTH)
+        }
+        print }'
+}
+# params TOKEN: the (item parameter) pairs that scaling TOKEN scales out of the plane
+params() {
+    n=${1#*_}
+    case $1 in
+    E_*) echo "$n EIy $n GJ" ;;   # G = E / 2.6
+    Iy_*) echo "$n EIy" ;;
+    J_*) echo "$n GJ" ;;
+    Ip_*) echo "$n rhoIp" ;;
+    A_*) echo "$n rhoA" ;;
+    rho_*) echo "$n rhoA $n rhoIp" ;;
+    m_*) echo "$n mass" ;;
+    tk_*) echo "$n tilt_k" ;;
+    tk2_*) echo "$n tilt_k2" ;;
+    esac
+}
+cat > "$tmpd/fb.tpl" <<'CASE'
+material, mcrank, @E_crank=2.06e11@, @rho_crank=7800@
+material, mcoupler, @E_coupler=2.06e11@, @rho_coupler=7800@
+material, mrocker, @E_rocker=2.06e11@, @rho_rocker=7800@
+section, scrank, @A_crank=1.0e-4@, 8.33e-10, , @Iy_crank=8.33e-10@, @J_crank=1.40577e-9@, @Ip_crank=1.666e-9@
+section, scoupler, @A_coupler=1.0e-4@, 8.33e-10, , @Iy_coupler=6.1e-10@, @J_coupler=1.1e-9@, @Ip_coupler=1.5e-9@
+section, srocker, @A_rocker=1.0e-4@, 8.33e-10, , @Iy_rocker=9.2e-10@, @J_rocker=1.6e-9@, @Ip_rocker=1.8e-9@
+joint, O2, 0.0, 0.0
+joint, A, 0.05, 0.0, @m_A=0.02@
+joint, B, 0.26, 0.10, @m_B=0.03@
+joint, O4, 0.25, 0.0
+ground, O2, O4
+tilt, A, @tk_A=2e3@, @tk2_A=3e3@
+tilt, O4, @tk_O4=1e3@, @tk2_O4=1.5e3@
+link, crank, O2, A, mcrank, scrank, fixed, pin
+link, coupler, A, B, mcoupler, scoupler
+link, rocker, B, O4, mrocker, srocker
+drive, crank, O2
+angle, 40
+modes, 4
+CASE
+mk none 1 < "$tmpd/fb.tpl" > "$tmpd/base.csv"
+run "$TMFREQ" energy "$tmpd/base.csv" --plane out
+cp "$out" "$tmpd/energy.csv"
+if [ "$rc" -eq 0 ] && awk -F, 'NR > 1 { if ($4 ~ /^(mass|rhoA|rhoIp|rhoIy)$/) k[$1] += $5; else s[$1] += $5; n = $1 }
+        END { for (i = 1; i <= n; i++) if (s[i] < 1 - 1e-8 || s[i] > 1 + 1e-8 || k[i] < 1 - 1e-8 || k[i] > 1 + 1e-8) exit 1; exit n != 4 }' "$out" &&
+   ! grep -q 'warning' "$err" && grep -q ',A,tilt_k2,' "$out" && grep -q ',O4,tilt_k,' "$out" && ! grep -q ',EA,\|,EI,\|,O2,' "$out"; then
+    ok "energy --plane out: EIy, GJ, rhoA, rhoIp, masses and tilts listed (no in-plane item), shares add up to 1, energies balanced"
+else bad "oop energy listing" "rc $rc $(o) $(e)"; fi
+worst=0; fails=
+for tok in E_crank Iy_crank J_crank Ip_crank A_crank E_coupler Iy_coupler J_coupler Ip_coupler rho_coupler \
+           Iy_rocker J_rocker Ip_rocker A_rocker m_A m_B tk_A tk2_A tk_O4 tk2_O4; do
+    mk "$tok" "$(awk -v h=$h 'BEGIN { printf "%.17g", 1 + h }')" < "$tmpd/fb.tpl" > "$tmpd/p.csv"
+    mk "$tok" "$(awk -v h=$h 'BEGIN { printf "%.17g", 1 - h }')" < "$tmpd/fb.tpl" > "$tmpd/m.csv"
+    "$TMFREQ" freq "$tmpd/p.csv" --plane out --tol 1e-14 > "$tmpd/fp" 2>/dev/null
+    "$TMFREQ" freq "$tmpd/m.csv" --plane out --tol 1e-14 > "$tmpd/fm" 2>/dev/null
+    r=$(paste -d, "$tmpd/fp" "$tmpd/fm" | awk -F, -v h=$h -v p="$(params "$tok")" -v e="$tmpd/energy.csv" '
+        BEGIN { n = split(p, a, " "); for (i = 1; i < n; i += 2) want[a[i] "," a[i + 1]] = 1
+                while ((getline line < e) > 0) { split(line, f, ","); if ((f[3] "," f[4]) in want) pred[f[1]] += f[6] } }
+        NR > 1 { d = log($2 / $5) / log((1 + h) / (1 - h)) - pred[$1]; if (d < 0) d = -d
+                 if (d > w) w = d; m++ }
+        END { printf "%.3g %d", w, m }')
+    set -- $r
+    if [ "$2" -ne 4 ] || awk -v d="$1" -v t=$tol 'BEGIN { exit !(d > t) }'; then fails="$fails $tok($1, $2 modes)"; fi
+    if awk -v d="$1" -v w="$worst" 'BEGIN { exit !(d > w) }'; then worst=$1; fi
+done
+if [ -z "$fails" ]; then ok "four-bar out of plane, tilts: d ln f / d ln p of 20 parameters against central differences (worst $worst)"
+else bad "oop central differences" "$fails"; fi
+# both planes: the modes of energy are those of freq, each with its plane's items
+run "$TMFREQ" energy "$tmpd/base.csv" --modes 5
+"$TMFREQ" freq "$tmpd/base.csv" --modes 5 > "$tmpd/fq" 2>/dev/null
+got=$(awk -F, 'NR > 1 && !($1 in s) { s[$1] = 1; print $1 "," $2 "," (($4 == "EI" || $4 == "EA") ? "in" : "out") }' "$out")
+if [ "$rc" -eq 0 ] && [ "$got" = "$(tail -n +2 "$tmpd/fq")" ]; then
+    ok "energy over both planes: modes, frequencies and planes those of freq, digit for digit"
+else bad "energy both" "$got"; fi
+run "$TMFREQ" energy "$tmpd/base.csv" --method fem --plane out
+if [ "$rc" -eq 1 ] && grep -q 'finite element model is in plane only' "$err"; then
+    ok "energy --method fem --plane out: a usage error (the finite element model is in plane)"
+else bad "energy fem" "rc $rc $(e)"; fi
+# ---- --track over both planes: the square four-bar's second out-of-plane
+# mode (647 -> 724 Hz) and its second in-plane one (988 -> 643 Hz) cross
+# between 70 and 80 deg; tracked, column 3 stays the out-of-plane mode and
+# column 4 the in-plane one (each within 1e-9 of its plane's own sweep)
+cat > "$tmpd/sq.csv" <<'CASE'
+material, steel, 2.06e11, 7800
+section, rod, 1.0e-4, 8.33e-10, , 8.33e-10, 1.40577e-9
+joint, O2, 0.0, 0.0
+joint, A, 0.05, 0.0, 0.02
+joint, B, 0.26, 0.10, 0.02
+joint, O4, 0.25, 0.0
+ground, O2, O4
+link, crank, O2, A, steel, rod, fixed, pin
+link, coupler, A, B, steel, rod
+link, rocker, B, O4, steel, rod
+drive, crank, O2
+CASE
+rng="--from 0 --to 90 --step 10"
+"$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 2 --plane in > "$tmpd/pin" 2>/dev/null
+"$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 2 --plane out > "$tmpd/pout" 2>/dev/null
+"$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 4 > "$tmpd/sorted" 2>/dev/null
+run "$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 4 --track --threads 1
+cp "$out" "$tmpd/tr1"
+if [ "$rc" -eq 0 ] && grep -q 'track: crossing of f3 and f4 between 70 and 80 deg' "$err" &&
+   paste -d, "$tmpd/tr1" "$tmpd/pout" "$tmpd/pin" | awk -F, 'NR > 1 {
+       d1 = ($4 - $8) / $8; d2 = ($5 - $11) / $11; d3 = ($2 - $7) / $7; d4 = ($3 - $10) / $10
+       if (d1 * d1 > 1e-18 || d2 * d2 > 1e-18 || d3 * d3 > 1e-18 || d4 * d4 > 1e-18) bad = 1 } END { exit bad }' &&
+   ! cmp -s "$tmpd/tr1" "$tmpd/sorted"; then
+    ok "sweep --track over both planes: the in-plane and out-of-plane modes that cross keep their columns (each its plane's own sweep to 1e-9), the crossing named"
+else bad "track both planes" "rc $rc $(e) $(tail -n 3 "$tmpd/tr1" | tr '\n' ' ')"; fi
+run "$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 4 --track --threads 2
+if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/tr1"; then ok "sweep --track over both planes: the same rows on 1 and 2 threads"
+else bad "track threads" "$(e)"; fi
+run "$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 2 --track --plane out
+if [ "$rc" -eq 0 ] && paste -d, "$out" "$tmpd/pout" | awk -F, 'NR > 1 { d = ($2 - $5) / $5; e = ($3 - $6) / $6; if (d * d > 1e-18 || e * e > 1e-18) bad = 1 } END { exit bad }'; then
+    ok "sweep --track --plane out: the out-of-plane modes followed (no crossing among them here)"
+else bad "track out" "rc $rc $(e)"; fi
+# ---- critical over both planes: the frozen bands of the square four-bar;
+# mode 1 is out of the plane, its band [60 min f1, 60 max f1] over the
+# cycle with both planes merged: the refined extremes against a sweep at
+# 0.25 deg steps (at most 1e-6 relative beyond it, never inside it by more)
+run "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:40000 --frozen --modes 3
+cp "$out" "$tmpd/crit"
+"$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 360 --step 0.25 --modes 3 2>/dev/null |
+    awk -F, 'NR > 1 { for (k = 2; k <= 4; k++) { if (!(k in lo) || $k < lo[k]) lo[k] = $k; if ($k > hi[k]) hi[k] = $k } }
+             END { print "lo,hi"; for (k = 2; k <= 4; k++) printf "%.15g,%.15g\n", 60 * lo[k], 60 * hi[k] }' > "$tmpd/ext"
+"$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:40000 --frozen --modes 3 --plane in > "$tmpd/crit_in" 2>/dev/null
+if [ "$rc" -eq 0 ] && [ "$(wc -l < "$tmpd/crit")" -eq 4 ] &&
+   paste -d, "$tmpd/crit" - < "$tmpd/ext" | awk -F, 'NR == 2 || NR == 3 { lo = ($3 - $5) / $5; hi = ($4 - $6) / $6
+       if (lo > 1e-12 || lo < -1e-6 || hi < -1e-12 || hi > 1e-6) bad = 1 } END { exit bad }' - &&
+   awk -F, 'NR == 2 { print $4 }' "$tmpd/crit" > "$tmpd/hi1" &&
+   [ "$(awk -F, 'NR == 2 { print ($4 < $3 ? 1 : 0) }' "$tmpd/crit_in")" = 0 ] &&
+   awk -F, -v h="$(cat "$tmpd/hi1")" 'NR == 2 { exit !(h < $3) }' "$tmpd/crit_in"; then
+    ok "critical --frozen over both planes: mode 1 out of the plane, below the first in-plane band; bands within 1e-6 of a 0.25 deg sweep's extremes"
+else bad "critical both" "rc $rc $(o) $(e) $(cat "$tmpd/ext" | tr '\n' ' ')"; fi
+run "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:40000 --frozen --modes 3 --track
+if [ "$rc" -eq 0 ] && [ "$(wc -l < "$out")" -eq 4 ] && [ "$(sed -n 2p "$out" | cut -d, -f1,2)" = "1,1" ]; then
+    ok "critical --frozen --track over both planes: a band per tracked mode"
+else bad "critical track both" "rc $rc $(o) $(e)"; fi
+run "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --harmonics 1
+"$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --harmonics 1 --plane in > "$tmpd/cin" 2>/dev/null
+if [ "$rc" -eq 0 ] && grep -q 'out-of-plane modes not computed: the out-of-plane problem does not carry the preload' "$err" &&
+   cmp -s "$out" "$tmpd/cin"; then
+    ok "critical with the preload of the speeds: in plane, with a note (the out-of-plane problem carries none)"
+else bad "critical preload" "rc $rc $(e)"; fi
+run "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --plane both
+if [ "$rc" -eq 1 ] && grep -q 'does not carry the preload' "$err"; then ok "critical --plane both with the speeds' preload: a usage error"
+else bad "critical plane preload" "rc $rc $(e)"; fi
+summary
