@@ -40,7 +40,8 @@
  * One element traversal (sys_scatter) hands every element - its link, its
  * index along the link, its slots (DOF index and coefficient per element
  * DOF) and through the link its matrices - and then every DOF's lumped
- * terms to a target: dense storage, LAPACK band storage, a matrix-vector
+ * terms (and springs between two DOFs: the out-of-plane tilt springs)
+ * to a target: dense storage, LAPACK band storage, a matrix-vector
  * product, the strain energy form, the DOF graph for the band ordering, or
  * the consistent load vector.  A matrix is one FEM_NMAT entry: its element
  * entries (filled by link_setup; G: its Gauss-point slopes there, the
@@ -53,6 +54,10 @@
  * refinement against roundoff (see fem.h): Rayleigh-Ritz in the strain
  * energy form and block shift-invert steps with a banded LU of K - sigma M,
  * the DOFs renumbered by reverse Cuthill-McKee for a small bandwidth.
+ *
+ * Out of plane (fem.h) the same element on the slots (rx, ry, w) at each
+ * end: local (twist, w, slope) = R (rx, ry, w) with R = [c s 0; 0 0 1;
+ * s -c 0] (link_rot), the twist in the axial place (G J, rho Ip).
  *
  * Kernel: no stdio, never exits.
  */
@@ -104,6 +109,8 @@ typedef struct {
     double ea_h;    /* EA/h / kref, dimensionless (per m^2 of elongation) */
     double kab[3];  /* Kab / kref: (1,1), (1,2), (2,2), m^2/rad^2          */
     double phi;     /* Timoshenko shear parameter (0: Euler-Bernoulli)    */
+    int oop;        /* out of plane: slots (rx, ry, w) at each end, local
+                     * (twist, w, slope) = (e_l . r, w, -e_n . r)          */
     double e[FEM_NCONST][36]; /* element K / kref and M / mref, global slot
                                * order (X1,Y1,T1,X2,Y2,T2), column-major */
     /* preload (G; zero without one) */
@@ -133,6 +140,14 @@ typedef struct {
     int geo;          /* 1: a preload is given (G in the stiffness)        */
     const double *preload; /* 3 per link, N (see fem.h), or NULL           */
     double *dsc;      /* n: physical value per scaled unit (1 or 1/Lref)   */
+    int plane;        /* 0: in plane; 1: out of plane                      */
+    tf_dofmap *omap;  /* out of plane: the map (tf_dofmap_build_oop), owned */
+    size_t *jdof;     /* out of plane: DOF of each map unknown (TF_NONE: a
+                       * tilted joint's own massless pair, condensed)      */
+    size_t nspr;      /* springs between two DOFs (K only): out of plane the
+                       * tilt springs, the massless joint pairs condensed  */
+    size_t *spr;      /* 2 nspr: their DOFs                                */
+    double *sprk;     /* nspr: their stiffnesses / (Lref^2 kref)           */
     size_t *iperm;    /* n: position of each DOF in the band ordering      */
     size_t bw;        /* half bandwidth of K and M in that ordering        */
 } fem_sys;
@@ -364,6 +379,8 @@ static void shape_w(double xi, double h, double phi, double N[4])
     N[3] = g * h * (x3 - (1.0 - 0.5 * phi) * x2 - 0.5 * phi * xi);
 }
 
+static void strains(const fem_link *lk, const double g[6], double e[3]);
+
 /* Gauss-Legendre rule of FEM_NGAUSS points on [0, 1]: abscissae x, weights w. */
 static void gauss4(double x[FEM_NGAUSS], double w[FEM_NGAUSS])
 {
@@ -385,6 +402,11 @@ static void link_geo(const fem_sys *s, size_t l, fem_link *lk)
 {
     double xi[FEM_NGAUSS], w[FEM_NGAUSS], h = lk->h, phi = lk->phi, g = 1.0 / (1.0 + phi);
     double db[6] = {lk->sn / h, -lk->cs / h, 0.0, -lk->sn / h, lk->cs / h, 0.0};
+    if (lk->oop) { /* beta = (w2 - w1) / h */
+        db[0] = db[1] = db[3] = db[4] = 0.0;
+        db[2] = -1.0 / h;
+        db[5] = 1.0 / h;
+    }
     for (int k = 0; k < 3; k++)
         lk->npl[k] = s->preload ? s->preload[3 * l + (size_t)k] / s->kref : 0.0;
     gauss4(xi, w);
@@ -396,22 +418,38 @@ static void link_geo(const fem_sys *s, size_t l, fem_link *lk)
         lk->gb[q] = g * (3.0 * x * x - (2.0 - phi) * x - 0.5 * phi);
         for (int i = 0; i < 6; i++)
             lk->gs[q][i] = db[i] * (1.0 - lk->ga[q] - lk->gb[q]);
-        lk->gs[q][2] += lk->ga[q];
-        lk->gs[q][5] += lk->gb[q];
+        if (lk->oop) { /* the end slopes s rx - c ry */
+            lk->gs[q][0] += lk->sn * lk->ga[q];
+            lk->gs[q][1] -= lk->cs * lk->ga[q];
+            lk->gs[q][3] += lk->sn * lk->gb[q];
+            lk->gs[q][4] -= lk->cs * lk->gb[q];
+        } else {
+            lk->gs[q][2] += lk->ga[q];
+            lk->gs[q][5] += lk->gb[q];
+        }
     }
 }
 
-/* G = T^T L T with T = blockdiag(R, R), R = [c s 0; -s c 0; 0 0 1]. */
-static void to_global(double cs, double sn, const double L[36], double G[36])
+/* The rotation R (local = R global) of one end's slots: in plane
+ * [c s 0; -s c 0; 0 0 1] on (X, Y, theta); out of plane [c s 0; 0 0 1;
+ * s -c 0] on (rx, ry, w), local (twist, w, slope). */
+static void link_rot(const fem_link *lk, double R[9])
+{
+    double cs = lk->cs, sn = lk->sn;
+    double ri[9] = {cs, sn, 0.0, -sn, cs, 0.0, 0.0, 0.0, 1.0};
+    double ro[9] = {cs, sn, 0.0, 0.0, 0.0, 1.0, sn, -cs, 0.0};
+    memcpy(R, lk->oop ? ro : ri, sizeof ri);
+}
+
+/* G = T^T L T with T = blockdiag(R, R) (link_rot, row-major). */
+static void to_global(const double R[9], const double L[36], double G[36])
 {
     double T[36] = {0};
     for (int b = 0; b < 2; b++) {
         int o = 3 * b;
-        T[(o + 0) + 6 * (o + 0)] = cs;
-        T[(o + 0) + 6 * (o + 1)] = sn;
-        T[(o + 1) + 6 * (o + 0)] = -sn;
-        T[(o + 1) + 6 * (o + 1)] = cs;
-        T[(o + 2) + 6 * (o + 2)] = 1.0;
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++)
+                T[(o + i) + 6 * (o + j)] = R[3 * i + j];
     }
     double LT[36];
     for (int i = 0; i < 6; i++)
@@ -440,19 +478,28 @@ static void to_global(double cs, double sn, const double L[36], double G[36])
 static void link_setup(const tf_model *m, const tf_config *c, const fem_sys *s, size_t l,
                        fem_link *lk)
 {
-    tf_beam b = tf_model_beam(m, l);
-    double kl[36], ml[36], kab[3];
+    double ts = 1.0; /* out of plane: rho Ip / rho A (tf_model_beam_oop) */
+    tf_beam b = s->plane ? tf_model_beam_oop(m, l, &ts) : tf_model_beam(m, l);
+    double kl[36], ml[36], kab[3], R[9];
+    double ea = s->plane ? b.EA * ts : b.EA; /* out of plane G J */
     lk->h = c->len[l] / (double)s->nel;
     lk->cs = cos(c->phi[l]);
     lk->sn = sin(c->phi[l]);
+    lk->oop = s->plane;
     lk->phi = shear_phi(&b, lk->h);
-    elem_local_k(lk->h, b.EA, lk->phi, b.EI, kl, kab);
+    elem_local_k(lk->h, ea, lk->phi, b.EI, kl, kab);
     elem_local_m(lk->h, b.mu, b.rhoI, lk->phi, ml);
-    lk->ea_h = b.EA / lk->h / s->kref;
+    if (s->plane) { /* torsional inertia rho Ip h / 6 [2 1; 1 2] on the twist */
+        double mt = b.mu * ts * lk->h / 6.0;
+        ml[0 + 6 * 0] = ml[3 + 6 * 3] = 2.0 * mt;
+        ml[0 + 6 * 3] = ml[3 + 6 * 0] = mt;
+    }
+    lk->ea_h = ea / lk->h / s->kref;
     for (int i = 0; i < 3; i++)
         lk->kab[i] = kab[i] / s->kref;
-    to_global(lk->cs, lk->sn, kl, lk->e[FEM_K]);
-    to_global(lk->cs, lk->sn, ml, lk->e[FEM_M]);
+    link_rot(lk, R);
+    to_global(R, kl, lk->e[FEM_K]);
+    to_global(R, ml, lk->e[FEM_M]);
     for (int i = 0; i < 36; i++) {
         lk->e[FEM_K][i] /= s->kref;
         lk->e[FEM_M][i] /= s->mref;
@@ -475,9 +522,10 @@ static void geo_weights(const fem_link *lk, size_t e, double c[FEM_NGAUSS])
  * element values, differences first. */
 static void slopes(const fem_link *lk, const double g[6], double sl[FEM_NGAUSS])
 {
-    double dX = g[3] - g[0], dY = g[4] - g[1];
-    double beta = (-lk->sn * dX + lk->cs * dY) / lk->h;
-    double a = g[2] - beta, b = g[5] - beta;
+    double st[3];
+    strains(lk, g, st);
+    double beta = lk->oop ? (g[5] - g[2]) / lk->h : (-lk->sn * (g[3] - g[0]) + lk->cs * (g[4] - g[1])) / lk->h;
+    double a = st[1], b = st[2];
     for (int q = 0; q < FEM_NGAUSS; q++)
         sl[q] = beta + a * lk->ga[q] + b * lk->gb[q];
 }
@@ -522,10 +570,19 @@ static double form_g(const fem_link *lk, size_t e, const double ga[6], const dou
     return t;
 }
 
-/* Element strains (delta, a, b) from global element values, differences first. */
+/* Element strains (delta, a, b) from global element values, differences
+ * first (out of plane: delta the twist's difference, a and b the end
+ * slopes s rx - c ry relative to the chord). */
 static void strains(const fem_link *lk, const double g[6], double e[3])
 {
     double dX = g[3] - g[0], dY = g[4] - g[1];
+    if (lk->oop) {
+        double beta = (g[5] - g[2]) / lk->h;
+        e[0] = lk->cs * dX + lk->sn * dY;
+        e[1] = (lk->sn * g[0] - lk->cs * g[1]) - beta;
+        e[2] = (lk->sn * g[3] - lk->cs * g[4]) - beta;
+        return;
+    }
     double delta = lk->cs * dX + lk->sn * dY;
     double beta = (-lk->sn * dX + lk->cs * dY) / lk->h;
     e[0] = delta;
@@ -543,7 +600,16 @@ static void apply_k(const fem_link *lk, const double g[6], double f[6])
     double mb = lk->kab[1] * st[1] + lk->kab[2] * st[2];
     double fw = (ma + mb) / lk->h;
     /* local nodal forces (u1 w1 t1 u2 w2 t2) = (-N, fw, ma, N, -fw, mb),
-     * rotated to global axes */
+     * rotated to global axes (R^T, link_rot) */
+    if (lk->oop) {
+        f[0] = lk->cs * (-N) + lk->sn * ma;
+        f[1] = lk->sn * (-N) - lk->cs * ma;
+        f[2] = fw;
+        f[3] = lk->cs * N + lk->sn * mb;
+        f[4] = lk->sn * N - lk->cs * mb;
+        f[5] = -fw;
+        return;
+    }
     f[0] = lk->cs * (-N) - lk->sn * fw;
     f[1] = lk->sn * (-N) + lk->cs * fw;
     f[2] = ma;
@@ -605,6 +671,9 @@ struct fem_target {
     /* after every element, the lumped terms of every DOF, in DOF order
      * (NULL: none) */
     void (*lumped)(fem_target *t, const fem_sys *s);
+    /* before the lumped terms, every spring between two DOFs i, j of
+     * (scaled) stiffness k, a term of K (NULL: none) */
+    void (*spring)(fem_target *t, size_t i, size_t j, double k);
 };
 
 /* Every element, link by link from end A, then every DOF: the one order in
@@ -620,6 +689,8 @@ static void sys_scatter(const fem_sys *s, fem_target *t)
             t->elem(t, lk, e, s->eidx + k, s->ecoef + k);
         }
     }
+    for (size_t i = 0; t->spring && i < s->nspr; i++)
+        t->spring(t, s->spr[2 * i], s->spr[2 * i + 1], s->sprk[i]);
     if (t->lumped)
         t->lumped(t, s);
 }
@@ -702,10 +773,29 @@ static void asm_lumped_band(fem_target *t, const fem_sys *s)
         a->A[2 * a->bw + a->lda * a->perm[i]] += lumped_comb(s, &a->c, i);
 }
 
+/* Entry (i, j) of the storage (dense, or band in the order perm). */
+static double *asm_at(asm_target *a, size_t i, size_t j)
+{
+    if (!a->perm)
+        return &a->A[i + a->lda * j];
+    size_t ri = a->perm[i], cj = a->perm[j];
+    return &a->A[2 * a->bw + ri - cj + a->lda * cj];
+}
+
+static void asm_spring(fem_target *t, size_t i, size_t j, double k)
+{
+    asm_target *a = (asm_target *)t;
+    double v = a->c.c[FEM_K] * k;
+    *asm_at(a, i, i) += v;
+    *asm_at(a, j, j) += v;
+    *asm_at(a, i, j) -= v;
+    *asm_at(a, j, i) -= v;
+}
+
 /* A = c (scaled), n x n, lda = n. */
 static void sys_assemble(const fem_sys *s, const fem_comb *c, double *A)
 {
-    asm_target a = {{asm_link, asm_elem_dense, asm_lumped_dense}, *c, A, s->n, NULL, 0, {0}, {0}};
+    asm_target a = {{asm_link, asm_elem_dense, asm_lumped_dense, asm_spring}, *c, A, s->n, NULL, 0, {0}, {0}};
     memset(A, 0, s->n * s->n * sizeof *A);
     sys_scatter(s, &a.base);
 }
@@ -714,7 +804,7 @@ static void sys_assemble(const fem_sys *s, const fem_comb *c, double *A)
  * ordering (iperm). */
 static void sys_assemble_band(const fem_sys *s, const fem_comb *c, double *AB, size_t ldab)
 {
-    asm_target a = {{asm_link, asm_elem_band, asm_lumped_band}, *c, AB, ldab, s->iperm, s->bw,
+    asm_target a = {{asm_link, asm_elem_band, asm_lumped_band, asm_spring}, *c, AB, ldab, s->iperm, s->bw,
                     {0}, {0}};
     memset(AB, 0, ldab * s->n * sizeof *AB);
     sys_scatter(s, &a.base);
@@ -790,9 +880,17 @@ static void prod_lumped(fem_target *t, const fem_sys *s)
     }
 }
 
+static void prod_spring(fem_target *t, size_t i, size_t j, double k)
+{
+    prod_target *p = (prod_target *)t;
+    double f = (p->c.c[FEM_K] * k) * (p->v[i] - p->v[j]);
+    p->out[i] += f;
+    p->out[j] -= f;
+}
+
 static void sys_product(const fem_sys *s, const fem_comb *c, const double *v, double *out)
 {
-    prod_target p = {{NULL, prod_elem, prod_lumped}, *c, v, out};
+    prod_target p = {{NULL, prod_elem, prod_lumped, prod_spring}, *c, v, out};
     memset(out, 0, s->n * sizeof *out);
     sys_scatter(s, &p.base);
 }
@@ -841,10 +939,16 @@ static void form_lumped(fem_target *t, const fem_sys *s)
     f->acc = acc;
 }
 
+static void form_spring(fem_target *t, size_t i, size_t j, double k)
+{
+    form_target *f = (form_target *)t;
+    f->acc += k * (f->a[i] - f->a[j]) * (f->b[i] - f->b[j]);
+}
+
 /* a^T b in the stiffness of the vibration (K, plus G with a preload). */
 static double sys_energy(const fem_sys *s, const double *a, const double *b)
 {
-    form_target f = {{NULL, form_elem, form_lumped}, a, b, s->geo, 0.0};
+    form_target f = {{NULL, form_elem, form_lumped, form_spring}, a, b, s->geo, 0.0};
     sys_scatter(s, &f.base);
     return f.acc;
 }
@@ -876,6 +980,19 @@ static void graph_elem(fem_target *t, const fem_link *lk, size_t e, const size_t
     }
 }
 
+static void graph_spring(fem_target *t, size_t i, size_t j, double k)
+{
+    graph_target *g = (graph_target *)t;
+    (void)k;
+    if (g->pass == 0) {
+        g->start[i + 1]++;
+        g->start[j + 1]++;
+        return;
+    }
+    g->adj[g->start[i] + g->fill[i]++] = j;
+    g->adj[g->start[j] + g->fill[j]++] = i;
+}
+
 /* ---- the system ---------------------------------------------------------- */
 
 static void sys_free(fem_sys *s)
@@ -887,16 +1004,23 @@ static void sys_free(fem_sys *s)
         free(s->lumped[k]);
     free(s->dsc);
     free(s->iperm);
+    tf_dofmap_free(s->omap);
+    free(s->jdof);
+    free(s->spr);
+    free(s->sprk);
     memset(s, 0, sizeof *s);
 }
 
+/* DOF i is a rotation (in plane the rotation entries and the interior
+ * nodes' theta; out of plane the rotation pairs and the interior nodes'
+ * rx, ry). */
 static int is_rot_dof(const fem_sys *s, size_t i)
 {
     if (i < s->rot0)
-        return 0;
+        return s->plane;
     if (i < s->int0)
-        return 1;
-    return (i - s->int0) % 3 == 2;
+        return !s->plane;
+    return s->plane ? (i - s->int0) % 3 < 2 : (i - s->int0) % 3 == 2;
 }
 
 static tf_status check_args(const tf_model *m, const tf_config *c, size_t nel, tf_diag *d)
@@ -926,15 +1050,14 @@ static tf_status check_args(const tf_model *m, const tf_config *c, size_t nel, t
     return TF_OK;
 }
 
-/* The DOF count n = joint unknowns + 3 nlink (nel - 1) interior-node DOFs
- * and the element slot count 6 nlink nel; *ntr: translation unknowns.
- * TF_ERR_NOMEM when a count overflows size_t. */
-static tf_status count_dofs(const tf_model *m, size_t nel, size_t *ntr, size_t *n,
-                            size_t *nslot, tf_diag *d)
+/* The DOF count n = njd joint DOFs + 3 nlink (nel - 1) interior-node DOFs
+ * and the element slot count 6 nlink nel.  TF_ERR_NOMEM when a count
+ * overflows size_t. */
+static tf_status count_dofs_n(const tf_model *m, size_t njd, size_t nel, size_t *n, size_t *nslot,
+                              tf_diag *d)
 {
     size_t nint, tot, ns;
-    if (!mul_ok(m->nlink, nel - 1, &nint) || !mul_ok(nint, 3, &nint) ||
-        !add_ok(m->topo->dofs->ntrans, m->topo->nrot, &tot) || !add_ok(tot, nint, &tot))
+    if (!mul_ok(m->nlink, nel - 1, &nint) || !mul_ok(nint, 3, &nint) || !add_ok(njd, nint, &tot))
         return tf_diag_set(d, TF_ERR_NOMEM, 0,
                            "fem: the DOF count of %zu links with %zu elements each "
                            "overflows size_t", m->nlink, nel);
@@ -942,10 +1065,18 @@ static tf_status count_dofs(const tf_model *m, size_t nel, size_t *ntr, size_t *
         return tf_diag_set(d, TF_ERR_NOMEM, 0,
                            "fem: the element table of %zu links with %zu elements each "
                            "overflows size_t", m->nlink, nel);
-    *ntr = m->topo->dofs->ntrans;
     *n = tot;
     *nslot = ns;
     return TF_OK;
+}
+
+/* The same in plane: njd = translation unknowns + rotation entries (no
+ * overflow: both count model objects); *ntr: translation unknowns. */
+static tf_status count_dofs(const tf_model *m, size_t nel, size_t *ntr, size_t *n,
+                            size_t *nslot, tf_diag *d)
+{
+    *ntr = m->topo->dofs->ntrans;
+    return count_dofs_n(m, m->topo->dofs->ntrans + m->topo->nrot, nel, n, nslot, d);
 }
 
 /* n x n doubles: TF_ERR_NOMEM when the byte count overflows size_t. */
@@ -1002,8 +1133,10 @@ static tf_status sys_order(fem_sys *s, tf_diag *d)
     size_t *start = NULL, *adj = NULL, *fill = NULL, *order = NULL;
     unsigned char *seen = NULL;
     tf_status st = TF_OK;
-    /* at most 6*5 neighbours per element: 5 times the slot count, checked */
-    if (!mul_ok(s->nlink * s->nel, 30, &nadj) || nadj > SIZE_MAX / sizeof *adj)
+    /* at most 6*5 neighbours per element: 5 times the slot count, and 2
+     * per spring, checked */
+    if (!mul_ok(s->nlink * s->nel, 30, &nadj) || !add_ok(nadj, 2 * s->nspr, &nadj) ||
+        nadj > SIZE_MAX / sizeof *adj)
         return tf_diag_set(d, TF_ERR_NOMEM, 0, "fem: the DOF graph of %zu DOFs overflows size_t",
                            n);
     s->iperm = alloc_array(n, sizeof *s->iperm);
@@ -1018,7 +1151,7 @@ static tf_status sys_order(fem_sys *s, tf_diag *d)
                          n, nadj);
         goto cleanup;
     }
-    graph_target g = {{NULL, graph_elem, NULL}, 0, start, fill, adj};
+    graph_target g = {{NULL, graph_elem, NULL, graph_spring}, 0, start, fill, adj};
     sys_scatter(s, &g.base);
     for (size_t i = 0; i < n; i++)
         start[i + 1] += start[i];
@@ -1050,9 +1183,10 @@ static tf_status sys_scales(const tf_model *m, const tf_config *c, fem_sys *s, t
 {
     double Lref = 0.0, EImax = 0.0, mumax = 0.0;
     for (size_t l = 0; l < m->nlink; l++) {
-        tf_beam b = tf_model_beam(m, l);
+        double ts = 1.0; /* out of plane (EA: torsion, EI: E Iy) */
+        tf_beam b = s->plane ? tf_model_beam_oop(m, l, &ts) : tf_model_beam(m, l);
         if (!(b.EA > 0) || !(b.EI > 0) || !(b.mu > 0) || !isfinite(b.EA) || !isfinite(b.EI) ||
-            !isfinite(b.mu))
+            !isfinite(b.mu) || !(ts > 0) || !isfinite(ts))
             return tf_diag_set(d, TF_ERR_INTERNAL, 0, "fem: link %s has non-positive EA, EI or rho A",
                                link_name(m, l));
         if (c->len[l] > Lref) Lref = c->len[l];
@@ -1074,6 +1208,15 @@ static void sys_lumped(const tf_model *m, fem_sys *s)
 {
     const tf_dofmap *map = m->topo->dofs;
     double *kd = s->lumped[FEM_K], *md = s->lumped[FEM_M];
+    if (s->plane) { /* joint masses on w, tilt springs to the frame on the pairs */
+        const tf_dofmap *om = s->omap;
+        for (size_t r = 0; r < om->nrot; r++)
+            md[s->jdof[om->ntrans + r]] += om->srot[r].inertia / s->mref;
+        for (size_t t = 0; t < om->ntrans; t++)
+            if (s->jdof[t] != TF_NONE)
+                kd[s->jdof[t]] += om->ktu[t] / (s->Lref * s->Lref) / s->kref;
+        return;
+    }
     for (size_t j = 0; j < m->njoint; j++) {
         size_t t = map->tfirst[j];
         for (size_t q = 0; q < map->tcount[j]; q++) {
@@ -1090,24 +1233,120 @@ static void sys_lumped(const tf_model *m, fem_sys *s)
     }
 }
 
+/* Out of plane, slots of element e of link l (rx1, ry1, w1, rx2, ry2,
+ * w2): the map's unknowns of its end (tf_dofmap_end) or of its interior
+ * nodes, rotations with coefficient 1/Lref. */
+static void elem_slots_oop(const tf_model *m, const fem_sys *s, size_t l, size_t e, size_t idx[6],
+                           double coef[6])
+{
+    double rc = 1.0 / s->Lref;
+    for (int side = 0; side < 2; side++) {
+        size_t node = e + (size_t)side, *ix = idx + 3 * side;
+        double *cf = coef + 3 * side;
+        if (node == 0 || node == s->nel) {
+            size_t u[3];
+            double C[4];
+            tf_dofmap_end(s->omap, m, l, node == 0 ? 0 : 1, u, C);
+            for (int i = 0; i < 3; i++) {
+                ix[i] = u[i] == TF_NONE ? TF_NONE : s->jdof[u[i]];
+                cf[i] = u[i] == TF_NONE ? 0.0 : i < 2 ? rc : 1.0;
+            }
+        } else {
+            size_t base = s->int0 + 3 * (l * (s->nel - 1) + (node - 1));
+            for (int i = 0; i < 3; i++) {
+                ix[i] = base + (size_t)i;
+                cf[i] = i < 2 ? rc : 1.0;
+            }
+        }
+    }
+}
+
+/* Out of plane: the map (s->omap), the DOF of each of its unknowns in map
+ * order (s->jdof; *njd of them, the pairs first: s->rot0), except the
+ * unknowns no link end uses - a tilted free joint's own pair, massless -,
+ * which are condensed exactly: the star of springs k_i from the joint's
+ * pair to its groups' becomes springs k_i k_j / sum k between the groups'
+ * pairs (s->spr, s->sprk, physical N*m/rad until sys_build scales them). */
+static tf_status sys_oop_map(const tf_model *m, fem_sys *s, size_t *njd, tf_diag *d)
+{
+    double *ksum = NULL;
+    size_t nc, room;
+    if (tf_dofmap_build_oop(m, &s->omap) != TF_OK)
+        return tf_diag_set(d, TF_ERR_NOMEM, 0, "fem: out of memory for the out-of-plane map");
+    const tf_dofmap *om = s->omap;
+    nc = om->ncoup;
+    if (!mul_ok(nc, nc, &room) || !add_ok(room, 1, &room))
+        return tf_diag_set(d, TF_ERR_NOMEM, 0, "fem: %zu tilt springs overflow size_t", nc);
+    s->jdof = alloc_array(om->n, sizeof *s->jdof);
+    s->spr = alloc_array(2 * room, sizeof *s->spr);
+    s->sprk = alloc_array(room, sizeof *s->sprk);
+    ksum = alloc_array(om->n, sizeof *ksum);
+    if (!s->jdof || !s->spr || !s->sprk || !ksum) {
+        free(ksum);
+        return tf_diag_set(d, TF_ERR_NOMEM, 0, "fem: out of memory for the out-of-plane map");
+    }
+    for (size_t u = 0; u < om->n; u++)
+        s->jdof[u] = TF_NONE;
+    for (size_t l = 0; l < m->nlink; l++)
+        for (int e = 0; e < 2; e++) {
+            size_t u[3];
+            double C[4];
+            tf_dofmap_end(om, m, l, e, u, C);
+            for (int i = 0; i < 3; i++)
+                if (u[i] != TF_NONE)
+                    s->jdof[u[i]] = 0;
+        }
+    *njd = s->rot0 = 0;
+    for (size_t u = 0; u < om->n; u++)
+        if (s->jdof[u] != TF_NONE) {
+            s->jdof[u] = (*njd)++;
+            if (u < om->ntrans)
+                s->rot0++;
+        }
+    for (size_t i = 0; i < nc; i++)
+        ksum[om->cpl[2 * i + 1]] += om->cpk[i];
+    for (size_t a = 0; a < nc; a++) {
+        size_t ua = om->cpl[2 * a + 1];
+        if (s->jdof[ua] != TF_NONE) { /* a joint side with DOFs: the spring itself */
+            s->spr[2 * s->nspr] = s->jdof[om->cpl[2 * a]];
+            s->spr[2 * s->nspr + 1] = s->jdof[ua];
+            s->sprk[s->nspr++] = om->cpk[a];
+            continue;
+        }
+        for (size_t b = a + 1; b < nc; b++)
+            if (om->cpl[2 * b + 1] == ua) {
+                s->spr[2 * s->nspr] = s->jdof[om->cpl[2 * a]];
+                s->spr[2 * s->nspr + 1] = s->jdof[om->cpl[2 * b]];
+                s->sprk[s->nspr++] = om->cpk[a] * om->cpk[b] / ksum[ua];
+            }
+    }
+    free(ksum);
+    return TF_OK;
+}
+
 /* Build the scaled system of m in configuration c with nel elements per
- * link and the preload (3 per link, or NULL: none): element matrices,
- * slots, lumped terms, band ordering. */
+ * link and the preload (3 per link, or NULL: none), in plane or out of
+ * plane (plane 1): element matrices, slots, lumped terms, springs, band
+ * ordering. */
 static tf_status sys_build(const tf_model *m, const tf_config *c, size_t nel,
-                           const double *preload, fem_sys *s, tf_diag *d)
+                           const double *preload, int plane, fem_sys *s, tf_diag *d)
 {
     tf_status st;
-    size_t ntr, n, nslot;
+    size_t ntr = 0, n, nslot, njd = 0;
     memset(s, 0, sizeof *s);
-    if ((st = count_dofs(m, nel, &ntr, &n, &nslot, d)) != TF_OK)
-        return st;
+    s->plane = plane;
+    if (plane && (st = sys_oop_map(m, s, &njd, d)) != TF_OK)
+        goto cleanup;
+    if ((st = plane ? count_dofs_n(m, njd, nel, &n, &nslot, d) : count_dofs(m, nel, &ntr, &n, &nslot, d)) != TF_OK)
+        goto cleanup;
     s->geo = preload != NULL;
     s->preload = preload;
     s->n = n;
     s->nel = nel;
     s->nlink = m->nlink;
-    s->rot0 = ntr;
-    s->int0 = ntr + m->topo->nrot;
+    if (!plane)
+        s->rot0 = ntr;
+    s->int0 = plane ? njd : ntr + m->topo->nrot;
     s->lk = alloc_array(m->nlink, sizeof *s->lk);
     s->eidx = alloc_array(nslot, sizeof *s->eidx);
     s->ecoef = alloc_array(nslot, sizeof *s->ecoef);
@@ -1125,9 +1364,14 @@ static tf_status sys_build(const tf_model *m, const tf_config *c, size_t nel,
     for (size_t l = 0; l < m->nlink; l++) {
         link_setup(m, c, s, l, &s->lk[l]);
         for (size_t e = 0; e < nel; e++)
-            elem_slots(m, nel, s->rot0, s->int0, l, e, 1.0 / s->Lref,
-                       s->eidx + 6 * (l * nel + e), s->ecoef + 6 * (l * nel + e));
+            if (plane)
+                elem_slots_oop(m, s, l, e, s->eidx + 6 * (l * nel + e), s->ecoef + 6 * (l * nel + e));
+            else
+                elem_slots(m, nel, s->rot0, s->int0, l, e, 1.0 / s->Lref,
+                           s->eidx + 6 * (l * nel + e), s->ecoef + 6 * (l * nel + e));
     }
+    for (size_t i = 0; i < s->nspr; i++)
+        s->sprk[i] /= s->Lref * s->Lref * s->kref;
     sys_lumped(m, s);
     if (n > 0)
         st = sys_order(s, d);
@@ -1456,7 +1700,7 @@ static tf_status work_alloc_vectors(const fem_sys *s, fem_work *w, size_t ncol, 
 }
 
 /* Arguments, options and the problem size, before anything is built. */
-static tf_status solve_check(const tf_model *m, const tf_config *c, const tf_fem_opts *o,
+static tf_status solve_check(const tf_model *m, const tf_config *c, const tf_fem_opts *o, int plane,
                              tf_diag *d)
 {
     tf_status st;
@@ -1472,6 +1716,9 @@ static tf_status solve_check(const tf_model *m, const tf_config *c, const tf_fem
             if (!isfinite(o->preload[k]))
                 return tf_diag_set(d, TF_ERR_INTERNAL, 0, "fem: the preload of link %s is not finite",
                                    link_name(m, k / 3));
+    if (plane) /* the out-of-plane map is built first: tf_fem_solve checks the size */
+        return tf_model_has_oop(m) ? TF_OK
+                                   : tf_diag_set(d, TF_ERR_INTERNAL, 0, "fem: a section without out-of-plane data");
     if ((st = count_dofs(m, o->nel, &ntr, &n, &nslot, d)) != TF_OK)
         return st;
     return dense_size(n, &nn, d);
@@ -1727,17 +1974,27 @@ void tf_fem_result_clear(tf_fem_result *res)
 tf_status tf_fem_solve(const tf_model *m, const tf_config *c, const tf_fem_opts *o,
                        tf_fem_result *res, tf_diag *d)
 {
+    return tf_fem_solve_plane(m, c, o, 0, res, d);
+}
+
+tf_status tf_fem_solve_plane(const tf_model *m, const tf_config *c, const tf_fem_opts *o, int plane,
+                             tf_fem_result *res, tf_diag *d)
+{
     tf_status st;
     fem_sys s;
     fem_work w;
-    size_t iu = 0, nout;
+    size_t iu = 0, nout, nn;
     if (!res || !o)
         return tf_diag_set(d, TF_ERR_INTERNAL, 0, "fem: NULL argument");
     memset(res, 0, sizeof *res);
-    if ((st = solve_check(m, c, o, d)) != TF_OK)
+    if ((st = solve_check(m, c, o, plane, d)) != TF_OK)
         return st;
-    if ((st = sys_build(m, c, o->nel, o->preload, &s, d)) != TF_OK)
+    if ((st = sys_build(m, c, o->nel, o->preload, plane, &s, d)) != TF_OK)
         return st;
+    if (plane && (st = dense_size(s.n, &nn, d)) != TF_OK) {
+        sys_free(&s);
+        return st;
+    }
     memset(&w, 0, sizeof w);
     res->ndof = s.n;
     if (s.n == 0 || o->nzero >= s.n)
@@ -1913,7 +2170,7 @@ static tf_status dense_setup(const tf_model *m, const tf_config *c, size_t nel, 
     if ((st = check_args(m, c, nel, d)) != TF_OK || (st = count_dofs(m, nel, &ntr, n, &nslot, d)) != TF_OK ||
         (st = dense_size(*n, nn, d)) != TF_OK)
         return st;
-    return sys_build(m, c, nel, preload, s, d);
+    return sys_build(m, c, nel, preload, 0, s, d);
 }
 
 /* A new dense matrix of combination comb in physical DOFs (q = dsc .*
@@ -2042,7 +2299,7 @@ static void load_elem(fem_target *t, const fem_link *lk, size_t e, const size_t 
 /* f (scaled, n) = the consistent load vector of q. */
 static void static_rhs(const tf_model *m, const fem_sys *s, const tf_fem_loads *q, double *f)
 {
-    load_target lt = {{load_link, load_elem, NULL}, s, q->link, NULL, f};
+    load_target lt = {{load_link, load_elem, NULL, NULL}, s, q->link, NULL, f};
     double rsc = 1.0 / (s->Lref * s->kref); /* a moment on a scaled rotation */
     memset(f, 0, s->n * sizeof *f);
     sys_scatter(s, &lt.base);
@@ -2178,7 +2435,7 @@ tf_status tf_fem_static(const tf_model *m, const tf_config *c, size_t nel, const
         return tf_diag_set(d, TF_ERR_CASE, 0,
                            "fem: the preload needs a model with no zero-frequency mode "
                            "(this configuration has %zu)", nz);
-    if ((st = sys_build(m, c, nel, NULL, &s, d)) != TF_OK)
+    if ((st = sys_build(m, c, nel, NULL, 0, &s, d)) != TF_OK)
         return st;
     f = alloc_array(n, sizeof *f);
     u = alloc_array(n, sizeof *u);

@@ -75,9 +75,28 @@
  * NULL: no geometric stiffness, exactly the arithmetic of the model
  * without it; an all-zero preload gives the same numbers bit for bit.
  *
+ * Out of plane (tf_fem_solve_plane, plane 1; docs/out-of-plane.md).  The
+ * same elements, traversal and targets with the out-of-plane beam of
+ * tf_model_beam_oop: per node the rotations (rx, ry) about global x and
+ * y (rad) and the displacement w along z (m); in the link's axes the twist
+ * e_l . r takes the axial place (linear, G J, consistent torsional mass
+ * rho Ip h/6 [2 1; 1 2]), w and the slope dw/ds = -(e_n . r) the bending
+ * places (E Iy, rho A; Timoshenko with k G A and rho Iy where the
+ * material gives G).  DOF vector on the map of tf_dofmap_build_oop:
+ *   1. its rotation pairs (rx, ry), in map order, except the own pair of
+ *      a tilted free joint (massless: condensed exactly, the star of its
+ *      springs k_i to the joint's rotation groups becoming springs
+ *      k_i k_j / sum k between the groups' pairs);
+ *   2. its w unknowns (one per free joint, the joint's mass on it);
+ *   3. interior nodes, link by link, each (rx, ry, w).
+ * Ground and slider joints hold w and their pairs (tilt springs to the
+ * frame on the groups' pairs there).  A preload enters as K_g on the slope
+ * of w, exactly as in plane.
+ *
  * Convergence.  Euler-Bernoulli bending frequencies converge from above
  * like h^4 (h = link length / nel), with or without a preload; axial modes
- * like h^2; Timoshenko links like h^2 where shear matters.
+ * (out of plane: torsion) like h^2; Timoshenko links like h^2 where shear
+ * matters.
  *
  * Errors.  Every failure returns its status and, where the function takes a
  * tf_diag, says why in it ("fem: ..."):
@@ -148,6 +167,15 @@ typedef struct {
  * empty.  Finding no frequency is not an error (res->nfreq = 0). */
 tf_status tf_fem_solve(const tf_model *m, const tf_config *c, const tf_fem_opts *o,
                        tf_fem_result *res, tf_diag *d);
+
+/* The same for the in-plane problem (plane 0: tf_fem_solve) or the
+ * out-of-plane one (plane 1; o->nzero then tf_oop_zero_modes, oop.h;
+ * every section a link uses has out-of-plane data, else TF_ERR_INTERNAL):
+ * see "Out of plane" above.  res->vec is then in the out-of-plane DOFs;
+ * tf_fem_link_displacement and tf_fem_link_energies take in-plane results
+ * only. */
+tf_status tf_fem_solve_plane(const tf_model *m, const tf_config *c, const tf_fem_opts *o, int plane,
+                             tf_fem_result *res, tf_diag *d);
 
 /* Free res's arrays and zero it; NULL and a cleared result are harmless. */
 void tf_fem_result_clear(tf_fem_result *res);
