@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "const.h"
+#include "fem.h"
 #include "roots.h"
 #include "tmm.h"
 
@@ -42,6 +43,9 @@ static tf_status eval_cb(void *ctx, double om, size_t *c, int *s, double *l) { r
 
 struct tf_oop {
     tf_tmm *tmm;
+    const tf_model *m;
+    int pre;               /* a preload is set (tf_oop_set_preload) */
+    double rpm;            /* its crank speed, for the messages */
     size_t nzero, cap;
     double *guess;         /* cap predicted roots, rad/s */
     tf_roots_stats st;     /* of the last run */
@@ -56,6 +60,7 @@ tf_status tf_oop_alloc(const tf_model *m, size_t cap, tf_oop **out, tf_diag *d)
         return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
     }
     w->cap = cap;
+    w->m = m;
     w->nzero = tf_oop_zero_modes(m);
     tf_status st = tf_tmm_alloc_oop(m, &w->tmm, d);
     if (st != TF_OK) {
@@ -76,6 +81,43 @@ void tf_oop_free(tf_oop *w)
 
 size_t tf_oop_evals(const tf_oop *w) { return w->st.nevals; }
 
+tf_status tf_oop_set_preload(tf_oop *w, const double *npoly, double rpm, tf_diag *d)
+{
+    int any = 0;
+    for (size_t i = 0; npoly && i < 3 * w->m->nlink; i++) any |= npoly[i] != 0;
+    if (!any && !w->pre) return TF_OK;
+    tf_status st = tf_tmm_set_preload(w->tmm, any ? npoly : NULL);
+    w->pre = any && st == TF_OK;
+    w->rpm = rpm;
+    if (st == TF_ERR_NUMERIC || st == TF_ERR_CASE)
+        return tf_diag_set(d, TF_ERR_BUCKLED, 0, "out of the plane the linkage buckles under its preload: a link's "
+                           "compression is beyond any certified segmentation (the buckled modes are not counted)");
+    if (st != TF_OK) return tf_diag_set(d, st, 0, "out of plane: the preload cannot be set (%s)", tf_status_name(st));
+    return TF_OK;
+}
+
+/* TF_ERR_BUCKLED when the preloaded configuration c has negative
+ * out-of-plane eigenvalues (the count at omega = 0). */
+static tf_status check_buckled(tf_oop *w, const tf_config *c, tf_diag *d)
+{
+    size_t nb = 0;
+    tf_status st = tf_tmm_plan(w->tmm, 0.0);
+    if (st == TF_OK) st = tf_tmm_buckled(w->tmm, &nb);
+    if (st != TF_OK) return tf_diag_set(d, st, 0, "out of plane: the preloaded system failed (%s)", tf_status_name(st));
+    if (nb == 0) return TF_OK;
+    if (!w->m->drive.present)
+        return tf_diag_set(d, TF_ERR_BUCKLED, 0, "the structure buckles out of its plane under its loads (%zu "
+                           "buckled mode%s)", nb, nb == 1 ? "" : "s");
+    return tf_diag_set(d, TF_ERR_BUCKLED, 0, "at crank angle %.10g deg and %.10g rpm the linkage buckles out of its "
+                       "plane under its preload (%zu buckled mode%s)", c->crank_deg, w->rpm, nb, nb == 1 ? "" : "s");
+}
+
+tf_status tf_oop_buckled(tf_oop *w, const tf_config *c, tf_diag *d)
+{
+    tf_tmm_set_config(w->tmm, c);
+    return w->pre ? check_buckled(w, c, d) : TF_OK;
+}
+
 tf_status tf_oop_run(tf_oop *w, const tf_config *c, size_t nmodes, double fmax_hz, double tol,
                      const double *guess_hz, size_t nguess, double *hz, size_t cap, size_t *n, size_t *nzero,
                      tf_diag *d)
@@ -84,6 +126,10 @@ tf_status tf_oop_run(tf_oop *w, const tf_config *c, size_t nmodes, double fmax_h
     *nzero = w->nzero;
     memset(&w->st, 0, sizeof w->st);
     tf_tmm_set_config(w->tmm, c);
+    if (w->pre) {
+        tf_status bst = check_buckled(w, c, d);
+        if (bst != TF_OK) return bst;
+    }
     size_t ng = guess_hz ? (nguess < w->cap ? nguess : w->cap) : 0;
     for (size_t i = 0; i < ng; i++) w->guess[i] = 2 * TF_PI * guess_hz[i];
     tf_freqfun f = { w->tmm, plan_cb, eval_cb };
@@ -109,5 +155,29 @@ tf_status tf_oop_freqs(const tf_model *m, const tf_config *c, size_t nmodes, dou
     tf_status st = tf_oop_alloc(m, 0, &w, d);
     if (st == TF_OK) st = tf_oop_run(w, c, nmodes, fmax_hz, tol, NULL, 0, hz, cap, n, nzero, d);
     tf_oop_free(w);
+    return st;
+}
+
+tf_status tf_oop_fem(const tf_model *m, const tf_config *c, size_t nel, size_t nmodes, double fmax_hz,
+                     const double *npoly, double *hz, size_t cap, size_t *n, double *roundoff, tf_diag *d)
+{
+    tf_fem_opts o = { nel, fmax_hz > 0 ? 0 : nmodes, fmax_hz, tf_oop_zero_modes(m), 0, npoly };
+    tf_fem_result r;
+    *n = 0;
+    *roundoff = 0.0;
+    tf_status st = tf_fem_solve_plane(m, c, &o, 1, &r, d);
+    if (st != TF_OK) return st;
+    if (r.nbuckled > 0)
+        st = tf_diag_set(d, TF_ERR_BUCKLED, 0, "fem: at crank angle %.10g deg the linkage buckles out of its plane "
+                         "under its preload (%zu buckled mode%s)", c->crank_deg, r.nbuckled, r.nbuckled == 1 ? "" : "s");
+    else if (r.nfreq > cap)
+        st = tf_diag_set(d, TF_ERR_USAGE, 0, "fem: more than %zu out-of-plane frequencies below %.10g Hz", cap,
+                         fmax_hz);
+    if (st == TF_OK) {
+        memcpy(hz, r.freq_hz, r.nfreq * sizeof *hz);
+        *n = r.nfreq;
+        *roundoff = r.roundoff_rel;
+    }
+    tf_fem_result_clear(&r);
     return st;
 }

@@ -44,7 +44,29 @@ tf_status tf_oop_run(tf_oop *w, const tf_config *c, size_t nmodes, double fmax_h
                      const double *guess_hz, size_t nguess, double *hz, size_t cap, size_t *n, size_t *nzero,
                      tf_diag *d);
 
+/* The axial preload of every link (tmm.h tf_tmm_set_preload: 3 per link,
+ * N(s) = n0 + n1 s + n2 s^2, N, tension positive; NULL or all zero: none)
+ * in the out-of-plane bending of the following runs, at crank speed rpm
+ * (for the messages).  TF_ERR_BUCKLED when a link's compression is beyond
+ * any certified segmentation; TF_ERR_NOMEM. */
+tf_status tf_oop_set_preload(tf_oop *w, const double *npoly, double rpm, tf_diag *d);
+
+/* With a preload set: TF_ERR_BUCKLED ("... buckles out of its plane ...",
+ * naming the crank angle, the speed and the number of buckled modes) when
+ * configuration c has negative out-of-plane eigenvalues (the certified
+ * count at omega = 0); TF_OK otherwise.  tf_oop_run checks the same first. */
+tf_status tf_oop_buckled(tf_oop *w, const tf_config *c, tf_diag *d);
+
 /* Evaluations of the frequency function by the last tf_oop_run. */
 size_t tf_oop_evals(const tf_oop *w);
+
+/* The out-of-plane frequencies of c by the finite element cross-check
+ * (fem.h tf_fem_solve_plane, nel elements per link): the nmodes lowest, or
+ * with fmax_hz > 0 every one below it, into hz (room for cap: TF_ERR_USAGE
+ * beyond); npoly (3 per link, or NULL) the preload as geometric stiffness
+ * (TF_ERR_BUCKLED when K + K_g has negative eigenvalues).  *n the number,
+ * *roundoff the solve's roundoff_rel.  The errors of tf_fem_solve_plane. */
+tf_status tf_oop_fem(const tf_model *m, const tf_config *c, size_t nel, size_t nmodes, double fmax_hz,
+                     const double *npoly, double *hz, size_t cap, size_t *n, double *roundoff, tf_diag *d);
 
 #endif

@@ -743,7 +743,6 @@ tf_status tf_tmm_plan(tf_tmm *w, double omega_max)
 tf_status tf_tmm_set_preload(tf_tmm *w, const double *npoly)
 {
     int any = 0;
-    if (w->plane) return TF_ERR_INTERNAL;
     for (size_t l = 0; npoly && l < w->nlink; l++)
         for (int i = 0; i < 3; i++) {
             if (!isfinite(npoly[3 * l + i])) return TF_ERR_INTERNAL;
@@ -1236,8 +1235,10 @@ TMM_INLINE int link_impedances(tf_tmm *w, size_t l, double om, int fresh, double
     size_t ns = k->pre[1] == 0 && k->pre[2] == 0 ? 1 : k->nseg;
     *S = P;
     *sst = ns > 1;
-    for (size_t i = 0; fresh && i < ns; i++)
+    for (size_t i = 0; fresh && i < ns; i++) {
         if (!segment_impedance(&k->b, w->segN[k->soff + i], om, h, P[i])) return 0;
+        if (k->oop) oop_local(P[i], k->ax);
+    }
     return 1;
 }
 

@@ -91,8 +91,11 @@ void tf_tmm_free(tf_tmm *w); /* NULL is harmless */
  * plane; ground and slider joints hold w and both rotations; a `tilt`
  * gives each rotation group its own pair, tied by its springs to the
  * joint's pair (assembled with the link terms, before the basis) or to
- * the frame (with the support springs).  Frequency evaluations only: tf_tmm_set_preload,
- * tf_tmm_mode and tf_tmm_static return TF_ERR_INTERNAL. */
+ * the frame (with the support springs).  tf_tmm_set_preload puts the axial
+ * preload into the bending with E Iy as in plane (the same beam-column
+ * segments, plans and certified counts; torsion does not see it).
+ * Frequency evaluations only: tf_tmm_mode and tf_tmm_static return
+ * TF_ERR_INTERNAL. */
 tf_status tf_tmm_alloc_oop(const tf_model *m, tf_tmm **out, tf_diag *d);
 
 /* Use configuration c (link directions); copies what it needs. */

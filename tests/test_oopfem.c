@@ -5,7 +5,10 @@
  * 30-digit roots of scripts/refs/oop_ref.py lgrid, and linkages with
  * rectangular sections, tilt springs, a crosshead and Timoshenko links
  * converging from above onto the certified out-of-plane transfer matrix
- * roots (tf_oop_freqs). */
+ * roots (tf_oop_freqs).  The preload out of plane: the rotating
+ * cantilever crank against the 30-digit Southwell references (with E Iy),
+ * torsion unchanged; the clamped-clamped buckling load; a four-bar at
+ * speed, the FEM's geometric stiffness converging onto the TMM. */
 #include "testutil.h"
 
 #include <math.h>
@@ -17,6 +20,7 @@
 #include "tmfreq/case.h"
 #include "tmfreq/config.h"
 #include "tmfreq/kinematics.h"
+#include "tmfreq/solver.h"
 
 #define TPI 3.14159265358979323846
 
@@ -245,6 +249,134 @@ static void test_oopfem_slider_crank_and_free_body(void **state)
     tf_model_free(m);
 }
 
+/* The out-of-plane TMM frequencies under the preload npoly (rpm: for the
+ * messages): the n lowest into f; the status of the run. */
+static tf_status tmm_oop_pre(const tf_model *m, const tf_config *c, const double *npoly, size_t n, double *f,
+                             tf_diag *d)
+{
+    tf_oop *w = NULL;
+    size_t nf = 0, nz = 0;
+    if (tf_oop_alloc(m, 0, &w, d) != TF_OK) fail_msg("oop: %s", d->msg);
+    tf_status st = tf_oop_set_preload(w, npoly, 0.0, d);
+    if (st == TF_OK) st = tf_oop_run(w, c, n, 0.0, 1e-13, NULL, 0, f, n, &nf, &nz, d);
+    if (st == TF_OK) assert_int_equal(nf, n);
+    tf_oop_free(w);
+    return st;
+}
+
+/* The rotating cantilever crank (clamped at its drive, free tip, turning
+ * at Omega: N(s) = rho A Omega^2 (L^2 - s^2)/2) out of its plane: its
+ * bending is the Southwell problem with E Iy in place of E I, so
+ * omega sqrt(rho A L^4/(E Iy)) at lambda = Omega sqrt(rho A L^4/(E Iy))
+ * are the 30-digit references of scripts/refs/beamcol_ref.py cantilever
+ * (as tests/test_tmm_pre.c uses them in plane); the torsion modes,
+ * (2n - 1)/(4 L) sqrt(G J/(rho Ip)), do not see the preload. */
+static void test_oop_rotating_cantilever_southwell(void **state)
+{
+    (void)state;
+    static const double lam[4] = { 0, 2, 5, 12 };
+    static const double ref[4][3] = {
+        { 3.5160152685001511834, 22.034491564666769905, 61.697214413549101966 },
+        { 4.1373195730253577942, 22.614921956504050119, 62.273184105671616562 },
+        { 6.4495447485686512342, 25.446080358048940773, 65.205040521861505591 },
+        { 13.170150487506176804, 37.603112331191865581, 79.614478489457206781 },
+    };
+    tf_model *m = read_case("material, steel, 2.06e11, 7800\n"
+                            "section, s, 2.0e-4, 1.7e-9, , 3.1e-9, 4.4e-9, 9.7e-9\n"
+                            "joint, O, 0.1, 0.2\njoint, B, 0.706217782649107, 0.55\n"
+                            "ground, O\nlink, crank, O, B, steel, s, fixed, pin\ndrive, crank, O\n");
+    tf_config *c = config_at(m, 0);
+    double mu = RHO_ * A_, sc = sqrt(E_ * IY_ / (mu * L_ * L_ * L_ * L_)); /* rad/s per unit */
+    double ct = sqrt(E_ / 2.6 * J_ / (RHO_ * IP_)) / L_;                  /* rad/s per unit of kL */
+    for (int i = 0; i < 4; i++) {
+        double Om = lam[i] * sc, n[3] = { 0.5 * mu * Om * Om * L_ * L_, 0.0, -0.5 * mu * Om * Om };
+        double f[8];
+        tf_diag d;
+        if (tmm_oop_pre(m, c, n, 8, f, &d) != TF_OK) fail_msg("oop: %s", d.msg);
+        /* the lowest 8: the bending roots below 80 units and the torsion ones */
+        for (int k = 0; k < 3; k++) {
+            double x = ref[i][k] * sc / (2 * TPI);
+            int found = 0;
+            for (int j = 0; j < 8; j++) found |= fabs(f[j] - x) <= 1e-10 * x;
+            if (!found) fail_msg("lambda %g mode %d: %.15g Hz not found", lam[i], k + 1, x);
+        }
+        for (int k = 0; k < 2; k++) {
+            double x = (k + 0.5) * TPI * ct / (2 * TPI);
+            int found = 0;
+            for (int j = 0; j < 8; j++) found |= fabs(f[j] - x) <= 1e-10 * x;
+            if (!found) fail_msg("lambda %g torsion %d: %.15g Hz not found", lam[i], k + 1, x);
+        }
+    }
+    tf_config_free(c);
+    tf_model_free(m);
+}
+
+/* A link on ground joints at both ends is clamped-clamped out of its
+ * plane: under a constant compression P it buckles out of the plane at
+ * exactly 4 pi^2 E Iy / L^2 (TF_ERR_BUCKLED just above, a full set of
+ * frequencies just below, the lowest falling towards 0). */
+static void test_oop_clamped_clamped_buckling_load(void **state)
+{
+    (void)state;
+    tf_model *m = read_case("material, steel, 2.06e11, 7800\n"
+                            "section, s, 2.0e-4, 1.7e-9, , 3.1e-9, 4.4e-9, 9.7e-9\n"
+                            "joint, A, 0.1, 0.2\njoint, B, 0.706217782649107, 0.55\n"
+                            "ground, A, B\nlink, l, A, B, steel, s\n");
+    tf_config *c = config_at(m, 0);
+    double pcr = 4 * TPI * TPI * E_ * IY_ / (L_ * L_), f0[2], f[2];
+    tf_diag d;
+    double none[3] = { 0, 0, 0 };
+    assert_int_equal(tmm_oop_pre(m, c, none, 2, f0, &d), TF_OK);
+    double below[3] = { -0.999 * pcr, 0, 0 }, above[3] = { -1.001 * pcr, 0, 0 };
+    assert_int_equal(tmm_oop_pre(m, c, below, 2, f, &d), TF_OK);
+    assert_true(f[0] < 0.1 * f0[0]);
+    assert_int_equal(tmm_oop_pre(m, c, above, 2, f, &d), TF_ERR_BUCKLED);
+    assert_non_null(strstr(d.msg, "1 buckled mode"));
+    tf_config_free(c);
+    tf_model_free(m);
+}
+
+/* The four-bar at 3000 rpm (its preload from the in-plane static solution
+ * of the solver): the out-of-plane FEM with geometric stiffness converges
+ * from above onto the preloaded out-of-plane TMM, and the preload moves
+ * the frequencies by much more than that agreement. */
+static void test_oopfem_fourbar_at_speed(void **state)
+{
+    (void)state;
+    tf_model *m = read_case(FOURBAR("tilt, B, 2e3\n"));
+    tf_solver_opts so = { TF_METHOD_TMM, 4, 0.0, 1e-12, 8 };
+    tf_solver *sol = NULL;
+    tf_diag d;
+    double *np = calloc(3 * m->nlink, sizeof *np);
+    assert_non_null(np);
+    if (tf_solver_alloc(m, &so, &sol, &d) != TF_OK || tf_solver_set_speed(sol, 3000.0, &d) != TF_OK)
+        fail_msg("solver: %s", d.msg);
+    for (int a = 0; a < 2; a++) {
+        tf_config *c = config_at(m, a ? 250.0 : 40.0);
+        if (tf_solver_preload(sol, c, np, &d) != TF_OK) fail_msg("preload: %s", d.msg);
+        double t[6], t0[6], fk[3][6];
+        assert_int_equal(tmm_oop_pre(m, c, np, 6, t, &d), TF_OK);
+        tmm_oop(m, c, 6, t0);
+        assert_true(fabs(t[0] - t0[0]) > 1e-3 * t0[0]);
+        for (int k = 0; k < 3; k++) {
+            size_t nf = 0;
+            double ro;
+            if (tf_oop_fem(m, c, (size_t)8 << k, 6, 0.0, np, fk[k], 6, &nf, &ro, &d) != TF_OK)
+                fail_msg("fem: %s", d.msg);
+            assert_int_equal(nf, 6);
+        }
+        for (int i = 0; i < 6; i++) {
+            double e1 = (fk[1][i] - t[i]) / t[i], e2 = (fk[2][i] - t[i]) / t[i];
+            assert_true(e2 > 0 && e2 < 1e-4 && fk[0][i] > fk[1][i] && e1 / e2 > 3.8);
+            if (i == 0) assert_true(e1 / e2 > 14.0);
+        }
+        tf_config_free(c);
+    }
+    free(np);
+    tf_solver_free(sol);
+    tf_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -254,6 +386,9 @@ int main(void)
         cmocka_unit_test(test_oopfem_fourbar_with_tilt),
         cmocka_unit_test(test_oopfem_fourbar_timoshenko),
         cmocka_unit_test(test_oopfem_slider_crank_and_free_body),
+        cmocka_unit_test(test_oop_rotating_cantilever_southwell),
+        cmocka_unit_test(test_oop_clamped_clamped_buckling_load),
+        cmocka_unit_test(test_oopfem_fourbar_at_speed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
