@@ -124,10 +124,11 @@ static const char *help_text =
     "                   crossings and veers, which stderr names\n"
     "  --threads N      sweep/compare: threads (default: all cores); the output\n"
     "                   does not depend on it\n"
-    "  --plane P        freq, sweep: in, out (out-of-plane modes) or both; default\n"
-    "                   both when every section has out-of-plane data, else in;\n"
-    "                   with out-of-plane modes freq prints mode,freq_hz,plane,\n"
-    "                   sweep the lowest N of the planes selected (not --track)\n"
+    "  --plane P        freq, sweep, compare: in, out (out-of-plane modes) or both;\n"
+    "                   default both when every section has out-of-plane data,\n"
+    "                   else in; with out-of-plane modes freq prints\n"
+    "                   mode,freq_hz,plane, sweep the lowest N of the planes\n"
+    "                   selected (not --track), compare adds a column plane\n"
     "  --version        print the version\n"
     "\n"
     "exit status: 0 ok, 1 usage error, 2 bad case (FILE:LINE: message),\n"
@@ -977,8 +978,7 @@ static const tf_section *oop_section(const tf_model *m, int some)
     return NULL;
 }
 
-/* A preload (speed, gravity, loads) is in force: the out-of-plane problem
- * does not carry it yet. */
+/* A preload (speed, gravity, loads) is in force. */
 static int preloaded(const opts *o, const tf_model *m)
 {
     if (chosen_rpm(o, m) > 0 || m->has_gravity) return 1;
@@ -987,11 +987,11 @@ static int preloaded(const opts *o, const tf_model *m)
     return 0;
 }
 
-/* The planes freq computes: --plane, else both when every section that a
- * link uses has out-of-plane data (in plane only, with a note, under a
- * preload or with --method fem), else in plane, with a note when some of
- * them have the data (none: nothing said, the output of the in-plane tool).
- * -1 after a usage error. */
+/* The planes freq, sweep and compare compute: --plane, else both when
+ * every section that a link uses has out-of-plane data (freq and sweep
+ * with --method fem: in plane only, with a note), else in plane, with a
+ * note when some of them have the data (none: nothing said, the output
+ * of the in-plane tool).  -1 after a usage error. */
 static int freq_plane(const opts *o, const tf_model *m)
 {
     const tf_section *with = oop_section(m, 1), *without = oop_section(m, 0);
@@ -1002,23 +1002,15 @@ static int freq_plane(const opts *o, const tf_model *m)
                     without->name, without->line);
             return -1;
         }
-        if (preloaded(o, m)) {
-            fprintf(stderr, "%s: --plane %s: the out-of-plane problem does not carry the preload of a speed, "
-                    "gravity or loads\n", prog, o->plane & PLANE_IN ? "both" : "out");
-            return -1;
-        }
         return o->plane;
     }
     if (o->plane || !with) return PLANE_IN;
     if (without)
         fprintf(stderr, "%s: note: out-of-plane modes not computed: section '%s' has no out-of-plane data\n",
                 o->shown, without->name);
-    else if (o->method == TF_METHOD_FEM)
+    else if (o->method == TF_METHOD_FEM && strcmp(o->cmd, "compare") != 0)
         fprintf(stderr, "%s: note: out-of-plane modes not computed: the finite element model is in plane only\n",
                 o->shown);
-    else if (preloaded(o, m))
-        fprintf(stderr, "%s: note: out-of-plane modes not computed: the out-of-plane problem does not carry "
-                "the preload\n", o->shown);
     else
         return PLANE_IN | PLANE_OUT;
     return PLANE_IN;
@@ -1055,6 +1047,35 @@ static void note_torsion_g(const opts *o, const tf_model *m)
 
 static int place(const opts *o, const tf_model *m, tf_kin *kin, tf_config *cfg, notes *nt);
 
+/* The out-of-plane frequencies of cfg at the chosen speed: with a preload
+ * (speed, gravity, loads) its axial forces from the in-plane static
+ * solution, which must not buckle in plane either. */
+static tf_status oop_at_speed(const opts *o, const tf_model *m, const tf_config *cfg, tf_solver_opts so, double *out,
+                              size_t cap, size_t *n, size_t *nz, tf_diag *d)
+{
+    tf_oop *w = NULL;
+    tf_solver *sol = NULL;
+    double *np = NULL;
+    tf_status st = tf_oop_alloc(m, 0, &w, d);
+    if (st == TF_OK && preloaded(o, m)) {
+        so.method = TF_METHOD_TMM;
+        so.nmodes = 1;
+        so.fmax_hz = 0;
+        if (!(np = malloc(3 * m->nlink * sizeof *np))) st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
+        if (st == TF_OK) st = tf_solver_alloc(m, &so, &sol, d);
+        if (st == TF_OK) st = tf_solver_set_speed(sol, chosen_rpm(o, m), d);
+        if (st == TF_OK) st = tf_solver_check(sol, cfg, d);
+        if (st == TF_OK) st = tf_solver_preload(sol, cfg, np, d);
+        if (st == TF_OK) st = tf_oop_set_preload(w, np, chosen_rpm(o, m), d);
+    }
+    so = solver_opts(o, m);
+    if (st == TF_OK) st = tf_oop_run(w, cfg, so.nmodes, so.fmax_hz, o->tol, NULL, 0, out, cap, n, nz, d);
+    tf_solver_free(sol);
+    tf_oop_free(w);
+    free(np);
+    return st;
+}
+
 /* The out-of-plane frequencies at the chosen configuration into out. */
 static int freq_out(const opts *o, const tf_model *m, notes *nt, double *out, size_t cap, size_t *n)
 {
@@ -1068,8 +1089,9 @@ static int freq_out(const opts *o, const tf_model *m, notes *nt, double *out, si
         tf_solver_opts so = solver_opts(o, m);
         size_t nz = 0;
         note_torsion_g(o, m);
-        st = tf_oop_freqs(m, cfg, so.nmodes, so.fmax_hz, o->tol, out, cap, n, &nz, &d);
-        if (st != TF_OK) rc = report(o, st, &d, 0, "out of plane");
+        st = oop_at_speed(o, m, cfg, so, out, cap, n, &nz, &d);
+        if (st == TF_ERR_CASE) rc = case_error(o, &d, preload_line(m));
+        else if (st != TF_OK) rc = report(o, st, &d, 0, "out of plane");
         else if (nz)
             fprintf(stderr, "%s: note: %zu out-of-plane zero-frequency modes (free motion out of the plane) "
                     "not listed\n", o->shown, nz);
@@ -1123,6 +1145,7 @@ static int cmd_freq_planes(const opts *o, const tf_model *m, int plane)
 typedef struct {
     notes nt;                   /* first: run_sweep passes &nt as the context */
     int compare, collect, tty;
+    int planes;                 /* compare: TF_SWEEP_OUT adds the plane column */
     size_t cap;                 /* frequencies per angle                 */
     size_t nbelow;              /* compare rows with fem below tmm       */
     double *rows;               /* collect (--fmax): angle, then values  */
@@ -1137,7 +1160,7 @@ static void sweep_header(void *ctx)
 {
     const sweep_client *c = ctx;
     if (c->compare) {
-        printf("angle_deg,mode,tmm_hz,fem_hz,rel_diff\n");
+        printf("angle_deg,mode,tmm_hz,fem_hz,rel_diff%s\n", c->planes & TF_SWEEP_OUT ? ",plane" : "");
     } else if (!c->collect) {
         printf("angle_deg");
         for (size_t i = 0; i < c->cap; i++) printf(",f%zu_hz", i + 1);
@@ -1158,6 +1181,7 @@ static void compare_row(sweep_client *c, const tf_sweep_row *r)
         print_num(f2[j]);
         putchar(',');
         print_num((f2[j] - f[j]) / f[j]);
+        if (r->out) printf(",%s", r->out[j] ? "out" : "in");
         putchar('\n');
         /* consistent-mass elements bound the exact frequencies from above
          * (Rayleigh-Ritz): a finite element value clearly below the
@@ -1344,8 +1368,9 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
     c.collect = o->has_fmax && !compare;
     c.tty = isatty(STDERR_FILENO);
     c.cap = solver_opts(o, m).nmodes;
-    int planes = compare ? TF_SWEEP_IN : sweep_planes(o, m);
+    int planes = sweep_planes(o, m);
     if (planes < 0) return EXIT_USAGE;
+    c.planes = planes;
     if (planes & TF_SWEEP_OUT) note_torsion_g(o, m);
     tf_sweep *sw = NULL;
     long line = 0;
@@ -2015,14 +2040,15 @@ static int check_command(opts *o, int npos, char **pos)
         return usage_error("--track follows a number of modes: give --modes N, not --fmax");
     if (o->track && o->has_modes && o->modes > TF_TRACK_MAX)
         return usage_error("--track follows at most %d modes, not %zu", TF_TRACK_MAX, o->modes);
-    if (o->plane & PLANE_OUT && strcmp(o->cmd, "freq") != 0 && strcmp(o->cmd, "sweep") != 0)
-        return usage_error("--plane %s: only freq and sweep compute out-of-plane modes",
+    if (o->plane & PLANE_OUT && strcmp(o->cmd, "freq") != 0 && strcmp(o->cmd, "sweep") != 0 &&
+        strcmp(o->cmd, "compare") != 0)
+        return usage_error("--plane %s: only freq, sweep and compare compute out-of-plane modes",
                            o->plane & PLANE_IN ? "both" : "out");
     if (o->plane & PLANE_OUT && o->track)
         return usage_error("--plane %s: --track follows in-plane modes only", o->plane & PLANE_IN ? "both" : "out");
-    if (o->plane & PLANE_OUT && o->method == TF_METHOD_FEM)
-        return usage_error("--plane %s: the finite element model is in plane only",
-                           o->plane & PLANE_IN ? "both" : "out");
+    if (o->plane & PLANE_OUT && o->method == TF_METHOD_FEM && strcmp(o->cmd, "compare") != 0)
+        return usage_error("--plane %s: freq and sweep solve out of plane by the transfer matrix method "
+                           "(compare adds the finite elements)", o->plane & PLANE_IN ? "both" : "out");
     if (strcmp(o->cmd, "energy") == 0) return check_energy(o);
     return 0;
 }

@@ -170,9 +170,11 @@ tf_status tf_oop_fem(const tf_model *m, const tf_config *c, size_t nel, size_t n
     if (r.nbuckled > 0)
         st = tf_diag_set(d, TF_ERR_BUCKLED, 0, "fem: at crank angle %.10g deg the linkage buckles out of its plane "
                          "under its preload (%zu buckled mode%s)", c->crank_deg, r.nbuckled, r.nbuckled == 1 ? "" : "s");
-    else if (r.nfreq > cap)
+    else if (r.nfreq > cap) {
         st = tf_diag_set(d, TF_ERR_USAGE, 0, "fem: more than %zu out-of-plane frequencies below %.10g Hz", cap,
                          fmax_hz);
+        *n = r.nfreq;
+    }
     if (st == TF_OK) {
         memcpy(hz, r.freq_hz, r.nfreq * sizeof *hz);
         *n = r.nfreq;

@@ -30,6 +30,7 @@ typedef struct {
     int fem;            /* the failure was the finite element solver's */
     size_t n, n2, nzero, nevals;
     size_t nin, nout, nzero_out; /* TF_SWEEP_OUT: the frequencies of each plane */
+    size_t n2in, n2out; /* TF_SWEEP_OUT with compare: the finite element ones */
     double roundoff;    /* finite element solves: fem.h roundoff_rel */
     double neglected[3];/* tf_solver_neglected */
 } angle_result;
@@ -62,6 +63,9 @@ struct tf_sweep {
     double *f, *f2;          /* ncfg x cap (f2: compare only) */
     double *fo, *fm;         /* TF_SWEEP_OUT: ncfg x cap out of plane; ncfg x 2 cap merged */
     unsigned char *pl;       /* TF_SWEEP_OUT: ncfg x 2 cap, 1 for out of plane  */
+    double *fo2, *fm2;       /* TF_SWEEP_OUT with compare: ncfg x cap finite element
+                                out of plane; ncfg x 2 cap paired with fm's   */
+    double *npl;             /* TF_SWEEP_OUT with a preload: 3 nlink per thread */
     size_t per;              /* shape points per mode: nlink x shape_points (0: none) */
     tf_shape_point *shp;     /* ncfg x cap x per (shape_points > 0 only) */
 };
@@ -99,10 +103,11 @@ tf_status tf_sweep_alloc(const tf_model *m, const tf_sweep_opts *o, tf_sweep **o
     }
     if (!s->o.planes) s->o.planes = TF_SWEEP_IN;
     if (s->o.planes & ~(unsigned)(TF_SWEEP_IN | TF_SWEEP_OUT) ||
-        (s->o.planes & TF_SWEEP_OUT && (o->compare || o->shape_points > 0 || o->solver.method != TF_METHOD_TMM))) {
+        (s->o.planes & TF_SWEEP_OUT &&
+         (o->shape_points > 0 || (!o->compare && o->solver.method != TF_METHOD_TMM)))) {
         free(s);
-        return tf_diag_set(d, TF_ERR_USAGE, 0, "sweep: out-of-plane frequencies by the transfer matrix only, "
-                           "without compare or mode shapes");
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "sweep: out-of-plane frequencies by the transfer matrix (or "
+                           "compare), without mode shapes");
     }
     s->per = o->shape_points * m->nlink;
     s->nth_max = thread_count(o->threads);
@@ -115,7 +120,8 @@ tf_status tf_sweep_alloc(const tf_model *m, const tf_sweep_opts *o, tf_sweep **o
     s->sol = calloc(s->nth_max, sizeof *s->sol);
     s->fem = o->compare ? calloc(s->nth_max, sizeof *s->fem) : NULL;
     s->oop = s->o.planes & TF_SWEEP_OUT ? calloc(s->nth_max, sizeof *s->oop) : NULL;
-    if (!s->at || !s->sol || (o->compare && !s->fem) || (s->o.planes & TF_SWEEP_OUT && !s->oop)) {
+    s->npl = s->oop ? calloc(3 * m->nlink * s->nth_max, sizeof *s->npl) : NULL;
+    if (!s->at || !s->sol || (o->compare && !s->fem) || (s->o.planes & TF_SWEEP_OUT && (!s->oop || !s->npl))) {
         tf_sweep_free(s);
         return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
     }
@@ -123,7 +129,7 @@ tf_status tf_sweep_alloc(const tf_model *m, const tf_sweep_opts *o, tf_sweep **o
      * that a block's rows stay within SWEEP_BLOCK_BYTES */
     s->nblk = SWEEP_BLOCK;
     size_t row_bytes = s->cap * (sizeof(double) + s->per * sizeof(tf_shape_point));
-    if (s->oop) row_bytes = s->cap * (4 * sizeof(double) + 2);
+    if (s->oop) row_bytes = s->cap * ((o->compare ? 8 : 4) * sizeof(double) + 2);
     while (s->nblk > SWEEP_CHUNK * s->nth_max && s->nblk * row_bytes > SWEEP_BLOCK_BYTES)
         s->nblk -= SWEEP_CHUNK;
     *out = s;
@@ -144,6 +150,9 @@ void tf_sweep_free(tf_sweep *s)
     free(s->fo);
     free(s->fm);
     free(s->pl);
+    free(s->fo2);
+    free(s->fm2);
+    free(s->npl);
     for (size_t i = 0; i < s->ncfg; i++) tf_config_free(s->cfg[i]);
     free(s->f);
     free(s->f2);
@@ -251,8 +260,6 @@ tf_status tf_sweep_set_speed(tf_sweep *s, double rpm, tf_diag *d)
 {
     tf_status cs = tf_speed_check(s->m, rpm, d);
     if (cs != TF_OK) return cs;
-    if (s->oop && (rpm > 0 || tf_speed_has_static(s->m)))
-        return tf_diag_set(d, TF_ERR_USAGE, 0, "sweep: the out-of-plane problem does not carry a preload");
     s->rpm = rpm;
     s->pre = rpm > 0 || tf_speed_has_static(s->m);
     s->checked = 0;
@@ -264,6 +271,17 @@ tf_status tf_sweep_set_speed(tf_sweep *s, double rpm, tf_diag *d)
     return TF_OK;
 }
 
+/* Configuration c's check with a preload on chk: in plane, and with
+ * TF_SWEEP_OUT out of plane too (on oop, npl its preload). */
+static tf_status scan_one(tf_sweep *s, tf_solver *chk, tf_oop *oop, double *npl, const tf_config *c, tf_diag *d)
+{
+    tf_status st = tf_solver_check(chk, c, d);
+    if (st != TF_OK || !oop) return st;
+    st = tf_solver_preload(chk, c, npl, d);
+    if (st == TF_OK) st = tf_oop_set_preload(oop, npl, s->rpm, d);
+    return st == TF_OK ? tf_oop_buckled(oop, c, d) : st;
+}
+
 /* With a preload: every angle's configuration is checked for buckling
  * (and for a held model) before any row, on a solver of its own. */
 static tf_status preload_scan(tf_sweep *s, tf_sweep_fault *fault, tf_diag *d)
@@ -273,15 +291,17 @@ static tf_status preload_scan(tf_sweep *s, tf_sweep_fault *fault, tf_diag *d)
     so.nmodes = 1;
     so.fmax_hz = 0;
     tf_solver *chk = NULL;
+    tf_oop *oop = NULL;
     tf_kin *dry = NULL;
     tf_config *dc = tf_config_alloc(s->m);
     tf_status st = tf_kin_alloc(s->m, &dry, d);
     if (st == TF_OK && !dc) st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
     if (st == TF_OK) st = tf_solver_alloc(s->m, &so, &chk, d);
     if (st == TF_OK) st = tf_solver_set_speed(chk, s->rpm, d);
+    if (st == TF_OK && s->oop) st = tf_oop_alloc(s->m, 0, &oop, d);
     tf_sweep_stage stage = so.method == TF_METHOD_FEM ? TF_SWEEP_STAGE_FEM : TF_SWEEP_STAGE_TMM;
     if (st == TF_OK && s->kind == ANGLES_AT) {
-        st = tf_solver_check(chk, s->at, d);
+        st = scan_one(s, chk, oop, s->npl, s->at, d);
         if (st != TF_OK) fault_at(fault, stage, 0, s->at->crank_deg, st);
     }
     for (size_t i = 0; st == TF_OK && s->kind != ANGLES_AT && i < s->n; i++) {
@@ -291,9 +311,10 @@ static tf_status preload_scan(tf_sweep *s, tf_sweep_fault *fault, tf_diag *d)
             fault_at(fault, TF_SWEEP_STAGE_KINEMATICS, i, (double)a, st);
             break;
         }
-        st = tf_solver_check(chk, dc, d);
+        st = scan_one(s, chk, oop, s->npl, dc, d);
         if (st != TF_OK) fault_at(fault, stage, i, (double)a, st);
     }
+    tf_oop_free(oop);
     tf_solver_free(chk);
     tf_kin_free(dry);
     tf_config_free(dc);
@@ -388,6 +409,13 @@ static tf_status grow(tf_sweep *s, size_t nth, size_t nb, tf_diag *d)
         if (pl) s->pl = pl;
         if (!fo || !fm || !pl) return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
     }
+    if (s->oop && s->o.compare) {
+        double *fo2 = realloc(s->fo2, nb * s->cap * sizeof *fo2);
+        if (fo2) s->fo2 = fo2;
+        double *fm2 = realloc(s->fm2, 2 * nb * s->cap * sizeof *fm2);
+        if (fm2) s->fm2 = fm2;
+        if (!fo2 || !fm2) return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
+    }
     if (s->per > 0) {
         tf_shape_point *p = nb * s->cap <= SIZE_MAX / s->per / sizeof *p
                                 ? realloc(s->shp, nb * s->cap * s->per * sizeof *p) : NULL;
@@ -464,6 +492,44 @@ static void merge_planes(tf_sweep *s, size_t i)
         pl[k++] = (unsigned char)!in;
     }
     ar->n = k;
+    if (!s->o.compare) return;
+    /* compare: each merged value's finite element partner, the one of the
+     * same plane and rank, as long as there is one */
+    const double *gi = s->f2 + i * s->cap, *go = s->fo2 + i * s->cap;
+    double *fm2 = s->fm2 + 2 * i * s->cap;
+    size_t ra = 0, rb = 0;
+    for (ar->n2 = 0; ar->n2 < k; ar->n2++) {
+        size_t j = ar->n2, r = pl[j] ? rb++ : ra++;
+        if (r >= (pl[j] ? ar->n2out : ar->n2in)) break;
+        fm2[j] = pl[j] ? go[r] : gi[r];
+    }
+}
+
+/* TF_SWEEP_OUT with compare: the finite element frequencies of angle i on
+ * thread t, in plane (when selected) and out of plane (npl: the preload, or
+ * NULL). */
+static void solve_fem_planes(tf_sweep *s, size_t t, size_t i, const double *npl)
+{
+    angle_result *ar = &s->res[i];
+    const tf_solver_opts *so = &s->o.solver;
+    size_t cap = s->cap, nz2;
+    double ro = 0.0;
+    if (s->o.planes & TF_SWEEP_IN) {
+        ar->st = tf_solver_run(s->fem[t], s->cfg[i], NULL, 0, s->f2 + i * cap, cap, &ar->n2in, &nz2, &ar->d);
+        ar->roundoff = tf_solver_fem_roundoff(s->fem[t]);
+        if (ar->st != TF_OK) {
+            ar->fem = 1;
+            ar->n2 = ar->n2in;
+            return;
+        }
+    }
+    ar->st = tf_oop_fem(s->m, s->cfg[i], so->nel, so->nmodes, so->fmax_hz, npl, s->fo2 + i * cap, cap, &ar->n2out,
+                        &ro, &ar->d);
+    if (ro > ar->roundoff) ar->roundoff = ro;
+    if (ar->st != TF_OK) {
+        ar->fem = 1;
+        ar->n2 = ar->n2out;
+    }
 }
 
 /* TF_SWEEP_OUT: the selected planes of angle i on thread t, merged; cont:
@@ -484,6 +550,12 @@ static void solve_oop(tf_sweep *s, size_t t, size_t i, int cont)
         tf_solver_neglected(s->sol[t], ar->neglected);
         ar->nevals = tf_solver_evals(s->sol[t]);
     }
+    double *npl = s->pre ? s->npl + 3 * s->m->nlink * t : NULL;
+    if (npl) { /* the configuration's preload, from the in-plane static solution */
+        ar->st = tf_solver_preload(s->sol[t], s->cfg[i], npl, &ar->d);
+        if (ar->st == TF_OK) ar->st = tf_oop_set_preload(s->oop[t], npl, s->rpm, &ar->d);
+        if (ar->st != TF_OK) return;
+    }
     const double *prev = cont ? s->fo + (i - 1) * cap : NULL;
     ar->st = tf_oop_run(s->oop[t], s->cfg[i], so->nmodes, so->fmax_hz, so->tol, prev,
                         cont ? s->res[i - 1].nout : 0, s->fo + i * cap, cap, &ar->nout, &ar->nzero_out, &ar->d);
@@ -491,6 +563,10 @@ static void solve_oop(tf_sweep *s, size_t t, size_t i, int cont)
     if (ar->st != TF_OK) {
         ar->n = ar->nout;
         return;
+    }
+    if (s->o.compare) {
+        solve_fem_planes(s, t, i, npl);
+        if (ar->st != TF_OK) return;
     }
     merge_planes(s, i);
 }
@@ -547,7 +623,8 @@ static tf_status deliver(tf_sweep *s, size_t b0, size_t nb, tf_sweep_row_fn row,
             return solve_failure(s, ar);
         }
         tf_sweep_row r = { b0 + i, s->n, s->angle[i], s->oop ? s->fm + 2 * i * s->cap : s->f + i * s->cap, ar->n,
-                           s->o.compare ? s->f2 + i * s->cap : NULL, ar->n2, ar->nzero,
+                           !s->o.compare ? NULL : s->oop ? s->fm2 + 2 * i * s->cap : s->f2 + i * s->cap, ar->n2,
+                           ar->nzero,
                            ar->roundoff, s->cond[i], ar->nevals, i + 1 == nb,
                            { ar->neglected[0], ar->neglected[1], ar->neglected[2] },
                            s->per > 0 ? s->shp + i * s->cap * s->per : NULL,

@@ -232,25 +232,31 @@ static void place_at(const tf_model *m, double a, tf_config **c)
     tf_kin_free(k);
 }
 
+/* The four-bar with 10 x 10 mm bars (out-of-plane data). */
+static tf_model *square_fourbar(void)
+{
+    char text[1024];
+    snprintf(text, sizeof text, "%srect, sq, 0.01, 0.01\n", fourbar);
+    for (char *p = strstr(text, "steel, rod"); p; p = strstr(p, "steel, rod")) memcpy(p, "steel, sq ", 10);
+    return read_model(text);
+}
+
 /* Both planes: each row is the lowest NM of the in-plane frequencies of
  * tf_solver_run and the out-of-plane ones of tf_oop_freqs at that angle
  * (the first angle, solved from scratch, to the last bit; the continued
  * ones to the tolerance), each flagged with its plane; the options the
- * out-of-plane problem does not take are usage errors. */
+ * out-of-plane problem does not take (mode shapes; the finite elements
+ * outside compare) are usage errors. */
 static void test_sweep_both_planes_are_the_single_angle_solves_merged(void **state)
 {
     (void)state;
-    char text[1024];
-    snprintf(text, sizeof text, "%srect, sq, 0.01, 0.01\n", fourbar);
-    for (char *p = strstr(text, "steel, rod"); p; p = strstr(p, "steel, rod")) memcpy(p, "steel, sq ", 10);
-    tf_model *m = read_model(text);
+    tf_model *m = square_fourbar();
     rows *rs = malloc(sizeof *rs);
     tf_diag d = { 0, "" };
     tf_sweep_opts o = { { TF_METHOD_TMM, NM, 0.0, 1e-10, 16 }, 0, 1, 0, TF_SWEEP_IN | TF_SWEEP_OUT };
     tf_sweep *s = NULL;
     memset(rs, 0, sizeof *rs);
     assert_int_equal(tf_sweep_alloc(m, &o, &s, &d), TF_OK);
-    assert_int_equal(tf_sweep_set_speed(s, 100.0, &d), TF_ERR_USAGE);
     assert_int_equal(tf_sweep_set_range(s, 0.0L, 60.0L, 20.0L, &d), TF_OK);
     assert_int_equal(tf_sweep_run(s, keep_row, rs, NULL, &d), TF_OK);
     tf_sweep_free(s);
@@ -283,9 +289,6 @@ static void test_sweep_both_planes_are_the_single_angle_solves_merged(void **sta
     tf_solver_free(sol);
     free(rs);
     tf_sweep_opts bad = o;
-    bad.compare = 1;
-    assert_int_equal(tf_sweep_alloc(m, &bad, &s, &d), TF_ERR_USAGE);
-    bad = o;
     bad.shape_points = 4;
     assert_int_equal(tf_sweep_alloc(m, &bad, &s, &d), TF_ERR_USAGE);
     bad = o;
@@ -295,6 +298,59 @@ static void test_sweep_both_planes_are_the_single_angle_solves_merged(void **sta
     tf_model_free(m);
 }
 
+
+/* compare with both planes: the transfer matrix row is that of the
+ * planes merged, and each value's finite element partner is the finite
+ * element value of the same plane and rank (tf_solver's FEM in plane,
+ * tf_oop_fem out of plane), bit for bit; at 3000 rpm too (the
+ * out-of-plane problem with the in-plane static solution's preload). */
+static void test_sweep_compare_pairs_the_planes(void **state)
+{
+    (void)state;
+    tf_model *m = square_fourbar();
+    rows *rs = malloc(sizeof *rs);
+    tf_diag d = { 0, "" };
+    const double rpm[2] = { 0.0, 3000.0 };
+    for (int sp = 0; sp < 2; sp++) {
+        tf_sweep_opts o = { { TF_METHOD_TMM, NM, 0.0, 1e-10, 6 }, 1, 1, 0, TF_SWEEP_IN | TF_SWEEP_OUT };
+        tf_sweep *s = NULL;
+        memset(rs, 0, sizeof *rs);
+        assert_int_equal(tf_sweep_alloc(m, &o, &s, &d), TF_OK);
+        assert_int_equal(tf_sweep_set_speed(s, rpm[sp], &d), TF_OK);
+        assert_int_equal(tf_sweep_set_range(s, 0.0L, 60.0L, 30.0L, &d), TF_OK);
+        assert_int_equal(tf_sweep_run(s, keep_row, rs, NULL, &d), TF_OK);
+        tf_sweep_free(s);
+        assert_int_equal(rs->nrow, 3);
+        tf_solver_opts sf = { TF_METHOD_FEM, NM, 0.0, 1e-10, 6 }, st = { TF_METHOD_TMM, NM, 0.0, 1e-10, 6 };
+        tf_solver *fem = tf_test_solver(m, &sf), *tmm = tf_test_solver(m, &st);
+        assert_int_equal(tf_solver_set_speed(fem, rpm[sp], &d), TF_OK);
+        assert_int_equal(tf_solver_set_speed(tmm, rpm[sp], &d), TF_OK);
+        size_t nout_total = 0;
+        for (size_t i = 0; i < rs->nrow; i++) {
+            tf_config *c = NULL;
+            place_at(m, 30.0 * (double)i, &c);
+            double g[NM], h[NM], np[9];
+            size_t n = 0, nz = 0, no = 0, a = 0, b = 0;
+            double ro;
+            assert_int_equal(tf_solver_run(fem, c, NULL, 0, g, NM, &n, &nz, &d), TF_OK);
+            assert_int_equal(tf_solver_preload(tmm, c, np, &d), TF_OK);
+            assert_int_equal(tf_oop_fem(m, c, 6, NM, 0.0, sp ? np : NULL, h, NM, &no, &ro, &d), TF_OK);
+            assert_int_equal(rs->n[i], NM);
+            assert_int_equal(rs->nfem[i], NM);
+            for (size_t j = 0; j < NM; j++) {
+                assert_true(rs->fem[i][j] == (rs->out[i][j] ? h[b++] : g[a++]));
+                assert_true(rs->fem[i][j] > rs->f[i][j] && rs->fem[i][j] < rs->f[i][j] * (1 + 1e-3));
+            }
+            nout_total += b;
+            tf_config_free(c);
+        }
+        assert_true(nout_total > 0 && nout_total < NM * rs->nrow);
+        tf_solver_free(fem);
+        tf_solver_free(tmm);
+    }
+    free(rs);
+    tf_model_free(m);
+}
 
 /* The Wittrick-Williams counts of tf_solver_count against the roots the
  * root search finds (an independent use of the count: Brent's method on
@@ -379,6 +435,7 @@ int main(void)
         cmocka_unit_test(test_sweep_compare_fem_above_tmm),
         cmocka_unit_test(test_sweep_bad_ranges_are_usage_errors),
         cmocka_unit_test(test_sweep_both_planes_are_the_single_angle_solves_merged),
+        cmocka_unit_test(test_sweep_compare_pairs_the_planes),
         cmocka_unit_test(test_solver_counts_step_at_the_roots),
         cmocka_unit_test(test_solver_buckling_below_a_cap),
     };

@@ -25,7 +25,13 @@
  *    previous angle's out-of-plane roots in the same chunk; the row then
  *    holds the lowest nmodes of the planes selected (with fmax_hz, every
  *    one below it of each plane), merged in ascending order (an in-plane
- *    value first where two are equal).
+ *    value first where two are equal).  With a preload the out-of-plane
+ *    problem carries the axial forces of the in-plane static solution
+ *    (docs/out-of-plane.md), and the check before any row covers its
+ *    buckling too.  In compare mode each plane is also solved by the
+ *    finite element model (fem.h, tf_fem_solve_plane) and each merged
+ *    transfer matrix value is paired with the finite element value of
+ *    the same plane and rank (fem_hz, nfem: as long as there is one);
  *
  * Angles in degrees (crank angle, unwrapped as in kinematics.h), frequencies
  * in Hz, ascending, repeated roots repeated.
@@ -56,8 +62,8 @@ typedef struct {
                               mode shapes of its frequencies, this many points
                               per link (solver.h tf_solver_shapes)             */
     unsigned planes;       /* TF_SWEEP_IN | TF_SWEEP_OUT; 0: TF_SWEEP_IN.  With
-                              TF_SWEEP_OUT: transfer matrix only, no compare,
-                              no shapes, no preload (TF_ERR_USAGE)             */
+                              TF_SWEEP_OUT: the transfer matrix (or compare),
+                              no shapes (TF_ERR_USAGE)                         */
 } tf_sweep_opts;
 
 enum { TF_SWEEP_IN = 1, TF_SWEEP_OUT = 2 };
@@ -70,7 +76,9 @@ typedef struct {
     const double *freq_hz; /* n frequencies, Hz (compare: the transfer matrix;
                               TF_SWEEP_OUT: both planes merged)                */
     size_t n;
-    const double *fem_hz;  /* compare: nfem finite element frequencies; else NULL */
+    const double *fem_hz;  /* compare: nfem finite element frequencies (with
+                              TF_SWEEP_OUT paired with freq_hz by plane and
+                              rank); else NULL                                 */
     size_t nfem;
     size_t nzero;          /* zero-frequency modes, not listed (kinematics.h;
                               in plane: 0 without TF_SWEEP_IN)                 */

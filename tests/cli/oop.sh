@@ -1,7 +1,8 @@
 #!/bin/sh
 # Out-of-plane modes (docs/out-of-plane.md): freq --plane in|out|both, the
 # plane column, the notes, and the numbers against closed forms and the
-# 30-digit reference of scripts/refs/oop_ref.py (lgrid).
+# 30-digit reference of scripts/refs/oop_ref.py (lgrid); compare with the
+# plane column; the preload of a speed out of plane and its buckling.
 . "$(dirname "$0")/lib.sh"
 # the L-shaped welded grillage of tests/test_oop.c
 cat > "$tmpd/L.csv" <<'CASE'
@@ -66,7 +67,7 @@ else bad "partial" "$(o) $(e)"; fi
 run "$TMFREQ" freq "$tmpd/part.csv" --plane out
 if [ "$rc" -eq 1 ] && grep -q "section 'rod' (line" "$err" && [ ! -s "$out" ]; then ok "--plane out without the data: usage error"
 else bad "--plane out without data" "rc $rc, $(e)"; fi
-for args in "compare --plane out" "sweep --plane out --track" "sweep --plane both --rpm 100" "freq --plane sideways" "freq --plane both --method fem"; do
+for args in "shape --mode 1 --plane out" "sweep --plane out --track" "freq --plane sideways" "freq --plane both --method fem"; do
     # shellcheck disable=SC2086
     run "$TMFREQ" $args "$tmpd/L.csv"
     if [ "$rc" -eq 1 ] && [ ! -s "$out" ]; then ok "usage error: $args"; else bad "usage $args" "rc $rc, $(e)"; fi
@@ -140,4 +141,66 @@ run "$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 30 --step 30 --modes 3 --track
 if [ "$rc" -eq 0 ] && grep -q 'note: out-of-plane modes not computed: --track follows in-plane modes only' "$err"; then
     ok "sweep --track: in plane, with a note"
 else bad "sweep --track" "rc $rc, $(e)"; fi
+# compare: both planes by default, the plane column, each plane's finite
+# element values paired with its own transfer matrix ones
+run "$TMFREQ" compare "$tmpd/L.csv" --modes 6 --elements 16
+cp "$out" "$tmpd/cmp_both"
+if [ "$rc" -eq 0 ] && [ "$(head -n 1 "$out")" = "angle_deg,mode,tmm_hz,fem_hz,rel_diff,plane" ] &&
+   close "$(awk -F, 'NR == 2 && $6 == "out" { print $3 }' "$out")" 119.19061695515171219 1e-10 &&
+   awk -F, 'NR > 1 { if (!($5 > 0 && $5 < 1e-4)) bad++ } END { exit bad > 0 || NR != 7 }' "$out"; then
+    ok "compare: both planes, the plane column, fem above tmm within 1e-4 at 16 elements"
+else bad "compare both" "rc $rc, $(o) $(e)"; fi
+run "$TMFREQ" compare "$tmpd/L.csv" --modes 6 --elements 16 --plane out
+cp "$out" "$tmpd/cmp_out"
+run "$TMFREQ" compare "$tmpd/L.csv" --modes 6 --elements 16 --plane in
+cp "$out" "$tmpd/cmp_in"
+merged=$( { awk -F, 'NR > 1 { print $3 "," $4 ",in" }' "$tmpd/cmp_in"; awk -F, 'NR > 1 { print $3 "," $4 "," $6 }' "$tmpd/cmp_out"; } |
+          sort -t, -k1,1g | head -n 6)
+if [ "$merged" = "$(awk -F, 'NR > 1 { print $3 "," $4 "," $6 }' "$tmpd/cmp_both")" ] &&
+   [ "$(head -n 1 "$tmpd/cmp_in")" = "angle_deg,mode,tmm_hz,fem_hz,rel_diff" ]; then
+    ok "compare --plane both: the rows of --plane in and --plane out merged by tmm_hz, pairs kept"
+else bad "compare merge" "$merged"; fi
+run "$TMFREQ" compare "$tmpd/sq.csv" --angle 30 --plane in
+cp "$out" "$tmpd/cmp_sq_in"
+run "$TMFREQ" compare cases/fourbar.csv --angle 30
+if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/cmp_sq_in"; then
+    ok "compare --plane in: the output of the case without out-of-plane data, bit for bit"
+else bad "compare in" "$(o)"; fi
+# a speed out of plane: the preload stiffens (or softens) the out-of-plane
+# bending; both planes are the planes at that speed merged
+run "$TMFREQ" freq "$tmpd/sq.csv" --plane out --modes 3 --rpm 3000
+cp "$out" "$tmpd/sp_out"
+run "$TMFREQ" freq "$tmpd/sq.csv" --plane out --modes 3 --rpm 0
+if [ "$(wc -l < "$tmpd/sp_out")" -eq 4 ] && ! cmp -s "$out" "$tmpd/sp_out" &&
+   close "$(awk -F, 'NR == 2 { print $2 }' "$tmpd/sp_out")" "$(awk -F, 'NR == 2 { print $2 }' "$out")" 0.01; then
+    ok "freq --plane out --rpm 3000: the out-of-plane modes under the preload (moved, by under 1 %)"
+else bad "speed out" "$(o) $(e)"; fi
+run "$TMFREQ" freq "$tmpd/sq.csv" --plane in --modes 3 --rpm 3000
+cp "$out" "$tmpd/sp_in"
+run "$TMFREQ" freq "$tmpd/sq.csv" --modes 3 --rpm 3000
+merged=$( { awk -F, 'NR > 1 { print $2 ",in" }' "$tmpd/sp_in"; awk -F, 'NR > 1 { print $2 ",out" }' "$tmpd/sp_out"; } | sort -t, -k1,1g | head -n 3)
+if [ "$rc" -eq 0 ] && [ "$merged" = "$(awk -F, 'NR > 1 { print $2 "," $3 }' "$out")" ]; then
+    ok "freq --rpm 3000: both planes by default, the lowest 3 of the two planes at that speed"
+else bad "speed both" "$merged / $(o) $(e)"; fi
+run "$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 0 --step 5 --modes 3 --rpm 3000 --plane out
+if [ "$rc" -eq 0 ] && [ "$(tail -n 1 "$out")" = "0,$(awk -F, 'NR > 1 { print $2 }' "$tmpd/sp_out" | paste -sd, -)" ]; then
+    ok "sweep --plane out --rpm 3000: the row of freq at that speed"
+else bad "sweep speed" "$(o) $(e)"; fi
+# a flat strip (3 mm out of plane, 20 mm in it) buckles out of its plane at
+# a speed far below its in-plane buckling speed: exit 5 like in plane
+sed 's/^section, rod, 1.0e-4, 8.33e-10$/rect, rod, 0.02, 0.003/' cases/fourbar.csv > "$tmpd/strip.csv"
+run "$TMFREQ" freq "$tmpd/strip.csv" --rpm 20000 --plane in
+rc_in=$rc
+run "$TMFREQ" freq "$tmpd/strip.csv" --rpm 20000
+if [ "$rc_in" -eq 0 ] && [ "$rc" -eq 5 ] && [ ! -s "$out" ] &&
+   grep -q "at crank angle 0 deg and 20000 rpm the linkage buckles out of its plane under its preload (1 buckled mode)" "$err"; then
+    ok "out-of-plane buckling at 20000 rpm (none in plane): exit 5, the message names angle, speed, modes"
+else bad "buckling out" "rc_in $rc_in rc $rc, $(o) $(e)"; fi
+run "$TMFREQ" sweep "$tmpd/strip.csv" --rpm 20000 --from 90 --to 0 --step -30
+if [ "$rc" -eq 5 ] && [ ! -s "$out" ] && grep -q "at crank angle 0 deg .* buckles out of its plane" "$err"; then
+    ok "sweep: the out-of-plane buckling at the last angle found before any row"
+else bad "sweep buckling out" "rc $rc, $(o) $(e)"; fi
+run "$TMFREQ" compare "$tmpd/strip.csv" --rpm 20000 --angle 0
+if [ "$rc" -eq 5 ] && [ ! -s "$out" ]; then ok "compare: out-of-plane buckling exits 5"
+else bad "compare buckling out" "rc $rc, $(o) $(e)"; fi
 summary
