@@ -124,11 +124,12 @@ static const char *help_text =
     "                   crossings and veers, which stderr names\n"
     "  --threads N      sweep/compare: threads (default: all cores); the output\n"
     "                   does not depend on it\n"
-    "  --plane P        freq, sweep, compare: in, out (out-of-plane modes) or both;\n"
-    "                   default both when every section has out-of-plane data,\n"
-    "                   else in; with out-of-plane modes freq prints\n"
-    "                   mode,freq_hz,plane, sweep the lowest N of the planes\n"
-    "                   selected (not --track), compare adds a column plane\n"
+    "  --plane P        freq, sweep, compare, buckling: in, out (out-of-plane\n"
+    "                   modes) or both; default both when every section has\n"
+    "                   out-of-plane data, else in; with out-of-plane modes freq\n"
+    "                   prints mode,freq_hz,plane, sweep the lowest N of the\n"
+    "                   planes selected (not --track), compare adds a column\n"
+    "                   plane, buckling takes the lower of the planes\n"
     "  --version        print the version\n"
     "\n"
     "exit status: 0 ok, 1 usage error, 2 bad case (FILE:LINE: message),\n"
@@ -1609,34 +1610,61 @@ typedef struct {
     tf_solver *sol;
     tf_kin *kin;
     tf_config *cfg;
+    int plane;          /* PLANE_IN | PLANE_OUT: the planes searched      */
+    tf_oop *oop;        /* PLANE_OUT: the out-of-plane workspace          */
+    double *n0, *n1;    /* PLANE_OUT: the preload's parts (3 per link)    */
 } buckle_ctx;
 
 #define BUCKLE_RTOL 1e-12 /* relative tolerance of the buckling speed's square */
 
+/* The lower of the planes' buckling speeds of b->cfg (out of plane:
+ * searched below the in-plane one); *out 1 when it is out of plane. */
+static tf_status buckle_planes(buckle_ctx *b, double *rpm, int *found, int *out, tf_diag *d)
+{
+    tf_status st = TF_OK;
+    *out = *found = 0;
+    *rpm = 0;
+    if (b->plane & PLANE_IN) st = tf_solver_buckling_rpm(b->sol, b->cfg, BUCKLE_RTOL, rpm, found, d);
+    if (st != TF_OK || !(b->plane & PLANE_OUT)) return st;
+    double ro = 0;
+    int fo = 0;
+    st = tf_solver_preload_parts(b->sol, b->cfg, b->n0, b->n1, d);
+    if (st == TF_OK)
+        st = tf_oop_buckling_below(b->oop, b->cfg, b->n0, b->n1, BUCKLE_RTOL, *found ? *rpm : HUGE_VAL, &ro, &fo, d);
+    if (st == TF_OK && fo && (!*found || ro < *rpm)) {
+        *rpm = ro;
+        *found = *out = 1;
+    }
+    return st;
+}
+
 /* Buckling speed at crank angle a, reached from the reference (a fresh
  * placement: used to refine between sweep angles). */
-static tf_status buckle_at(buckle_ctx *b, long double a, double *rpm, int *found, tf_diag *d)
+static tf_status buckle_at(buckle_ctx *b, long double a, double *rpm, int *found, int *out, tf_diag *d)
 {
     tf_status st = tf_kin_at(b->kin, a, b->cfg, d);
-    if (st == TF_OK) st = tf_solver_buckling_rpm(b->sol, b->cfg, BUCKLE_RTOL, rpm, found, d);
+    if (st == TF_OK) st = buckle_planes(b, rpm, found, out, d);
     return st;
 }
 
 /* The minimum of the buckling speed between angles lo and hi around the
- * sampled minimum at mid (golden-section search to 1e-6 deg). */
-static void buckle_refine(buckle_ctx *b, double lo, double mid, double hi, double *best_rpm, double *best_deg)
+ * sampled minimum at mid (golden-section search to 1e-6 deg); *best_out:
+ * its plane. */
+static void buckle_refine(buckle_ctx *b, double lo, double mid, double hi, double *best_rpm, double *best_deg,
+                          int *best_out)
 {
     const double g = 0.3819660112501051;
     double x = mid, fx = *best_rpm;
     for (int it = 0; it < 60 && hi - lo > 1e-6; it++) {
         double u = (x - lo > hi - x) ? x - g * (x - lo) : x + g * (hi - x), fu;
-        int found = 0;
+        int found = 0, out = 0;
         tf_diag d = { 0, "" };
-        if (buckle_at(b, u, &fu, &found, &d) != TF_OK || !found) fu = HUGE_VAL;
+        if (buckle_at(b, u, &fu, &found, &out, &d) != TF_OK || !found) fu = HUGE_VAL;
         if (fu < fx) {
             if (u < x) hi = x; else lo = x;
             x = u;
             fx = fu;
+            *best_out = out;
         } else {
             if (u < x) lo = u; else hi = u;
         }
@@ -1651,6 +1679,7 @@ static int buckling_rows(buckle_ctx *b, tf_sweep *sw, long line)
     size_t n = tf_sweep_count(sw);
     double best = HUGE_VAL, best_deg = 0;
     size_t ibest = 0;
+    int best_out = 0;
     double *ang = malloc((n ? n : 1) * sizeof *ang), *val = malloc((n ? n : 1) * sizeof *val);
     if (!ang || !val) {
         free(ang);
@@ -1664,8 +1693,8 @@ static int buckling_rows(buckle_ctx *b, tf_sweep *sw, long line)
         long double a = tf_sweep_angle(sw, i);
         tf_status st = i == 0 ? tf_kin_at(b->kin, a, b->cfg, &d) : tf_kin_step(b->kin, a, b->cfg, &d);
         double rpm = 0;
-        int found = 0;
-        if (st == TF_OK) st = tf_solver_buckling_rpm(b->sol, b->cfg, BUCKLE_RTOL, &rpm, &found, &d);
+        int found = 0, out = 0;
+        if (st == TF_OK) st = buckle_planes(b, &rpm, &found, &out, &d);
         if (st != TF_OK) {
             rc = report(o, st, &d, line, "buckling");
             break;
@@ -1679,15 +1708,17 @@ static int buckling_rows(buckle_ctx *b, tf_sweep *sw, long line)
         if (val[i] < best) {
             best = val[i];
             ibest = i;
+            best_out = out;
         }
     }
     if (!rc && best < HUGE_VAL) {
         best_deg = ang[ibest];
         if (n > 2 && best > 0) {
             double lo = ang[ibest > 0 ? ibest - 1 : 0], hi = ang[ibest + 1 < n ? ibest + 1 : n - 1];
-            buckle_refine(b, lo < hi ? lo : hi, ang[ibest], lo < hi ? hi : lo, &best, &best_deg);
+            buckle_refine(b, lo < hi ? lo : hi, ang[ibest], lo < hi ? hi : lo, &best, &best_deg, &best_out);
         }
-        fprintf(stderr, "%s: lowest buckling speed %.10g rpm at crank angle %.10g deg\n", o->shown, best, best_deg);
+        fprintf(stderr, "%s: lowest buckling speed %.10g rpm at crank angle %.10g deg%s\n", o->shown, best, best_deg,
+                best_out ? " (out of the plane)" : "");
     } else if (!rc) {
         fprintf(stderr, "%s: no buckling at any speed over these angles\n", o->shown);
     }
@@ -1706,10 +1737,14 @@ static int cmd_buckling(const opts *o, const tf_model *m)
     so.method = TF_METHOD_TMM;
     so.nmodes = 1;
     so.fmax_hz = 0;
-    buckle_ctx b = { o, m, NULL, NULL, tf_config_alloc(m) };
+    buckle_ctx b = { o, m, NULL, NULL, tf_config_alloc(m), freq_plane(o, m), NULL, NULL, NULL };
     tf_sweep *sw = NULL;
     long line = 0;
     tf_diag d = { 0, "" };
+    if (b.plane < 0) {
+        tf_config_free(b.cfg);
+        return EXIT_USAGE;
+    }
     int rc = open_sweep(o, m, 0, &sw);
     if (!rc) rc = sweep_angles(o, m, 0, sw, &line);
     tf_status st = TF_OK;
@@ -1721,9 +1756,18 @@ static int cmd_buckling(const opts *o, const tf_model *m)
     }
     if (!rc) st = tf_kin_alloc(m, &b.kin, &d);
     if (!rc && st == TF_OK) st = tf_solver_alloc(m, &so, &b.sol, &d);
+    if (!rc && st == TF_OK && b.plane & PLANE_OUT) {
+        st = tf_oop_alloc(m, 0, &b.oop, &d);
+        b.n0 = malloc(3 * m->nlink * sizeof *b.n0);
+        b.n1 = malloc(3 * m->nlink * sizeof *b.n1);
+        if (st == TF_OK && (!b.n0 || !b.n1)) st = tf_diag_set(&d, TF_ERR_NOMEM, 0, "out of memory");
+    }
     if (!rc && st != TF_OK) rc = report(o, st, &d, 0, "set-up");
     if (!rc && !b.cfg) rc = report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
     if (!rc) rc = buckling_rows(&b, sw, line);
+    tf_oop_free(b.oop);
+    free(b.n0);
+    free(b.n1);
     tf_solver_free(b.sol);
     tf_kin_free(b.kin);
     tf_config_free(b.cfg);
@@ -2041,8 +2085,8 @@ static int check_command(opts *o, int npos, char **pos)
     if (o->track && o->has_modes && o->modes > TF_TRACK_MAX)
         return usage_error("--track follows at most %d modes, not %zu", TF_TRACK_MAX, o->modes);
     if (o->plane & PLANE_OUT && strcmp(o->cmd, "freq") != 0 && strcmp(o->cmd, "sweep") != 0 &&
-        strcmp(o->cmd, "compare") != 0)
-        return usage_error("--plane %s: only freq, sweep and compare compute out-of-plane modes",
+        strcmp(o->cmd, "compare") != 0 && strcmp(o->cmd, "buckling") != 0)
+        return usage_error("--plane %s: only freq, sweep, compare and buckling compute out-of-plane modes",
                            o->plane & PLANE_IN ? "both" : "out");
     if (o->plane & PLANE_OUT && o->track)
         return usage_error("--plane %s: --track follows in-plane modes only", o->plane & PLANE_IN ? "both" : "out");

@@ -1,10 +1,12 @@
 /* tmfreq: out-of-plane frequencies of one configuration (oop.h). */
 #include "oop.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "const.h"
+#include "dofmap.h"
 #include "fem.h"
 #include "roots.h"
 #include "tmm.h"
@@ -46,6 +48,7 @@ struct tf_oop {
     const tf_model *m;
     int pre;               /* a preload is set (tf_oop_set_preload) */
     double rpm;            /* its crank speed, for the messages */
+    double *np;            /* 3 nlink: the buckling search's preload */
     size_t nzero, cap;
     double *guess;         /* cap predicted roots, rad/s */
     tf_roots_stats st;     /* of the last run */
@@ -55,7 +58,9 @@ tf_status tf_oop_alloc(const tf_model *m, size_t cap, tf_oop **out, tf_diag *d)
 {
     *out = NULL;
     tf_oop *w = calloc(1, sizeof *w);
-    if (!w || !(w->guess = malloc((cap ? cap : 1) * sizeof *w->guess))) {
+    if (!w || !(w->guess = malloc((cap ? cap : 1) * sizeof *w->guess)) ||
+        !(w->np = malloc(3 * m->nlink * sizeof *w->np + 1))) {
+        if (w) free(w->guess);
         free(w);
         return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
     }
@@ -76,6 +81,7 @@ void tf_oop_free(tf_oop *w)
     if (!w) return;
     tf_tmm_free(w->tmm);
     free(w->guess);
+    free(w->np);
     free(w);
 }
 
@@ -156,6 +162,74 @@ tf_status tf_oop_freqs(const tf_model *m, const tf_config *c, size_t nmodes, dou
     if (st == TF_OK) st = tf_oop_run(w, c, nmodes, fmax_hz, tol, NULL, 0, hz, cap, n, nzero, d);
     tf_oop_free(w);
     return st;
+}
+
+/* The buckled-mode count out of plane at lambda = Omega^2 (rad^2/s^2):
+ * the preload n0 + lambda n1, the workspace at the configuration. */
+static tf_status oop_count_at(tf_oop *w, const double *n0, const double *n1, double lambda, size_t *nb)
+{
+    for (size_t i = 0; i < 3 * w->m->nlink; i++) w->np[i] = n0[i] + lambda * n1[i];
+    tf_status st = tf_tmm_set_preload(w->tmm, w->np);
+    if (st == TF_OK) st = tf_tmm_buckled(w->tmm, nb);
+    return st;
+}
+
+/* Largest compression of N(s) = n0 + n1 s + n2 s^2 on [0, L] (0 if none), N. */
+static double max_compression(const double n[3], double L)
+{
+    double worst = fmax(-n[0], -(n[0] + n[1] * L + n[2] * L * L));
+    if (n[2] != 0) {
+        double sv = -n[1] / (2 * n[2]);
+        if (sv > 0 && sv < L) worst = fmax(worst, -(n[0] + n[1] * sv + n[2] * sv * sv));
+    }
+    return worst > 0 ? worst : 0;
+}
+
+tf_status tf_oop_buckling_below(tf_oop *w, const tf_config *c, const double *n0, const double *n1, double rtol,
+                                double rpm_cap, double *rpm, int *found, tf_diag *d)
+{
+    const tf_model *m = w->m;
+    size_t nb = 0;
+    *found = 0;
+    *rpm = 0;
+    tf_tmm_set_config(w->tmm, c);
+    w->pre = 1; /* the workspace's preload is the search's from here on */
+    tf_status st = oop_count_at(w, n0, n1, 0.0, &nb);
+    if (st == TF_OK && nb > 0) { /* buckled at rest by gravity and loads */
+        *found = 1;
+        return TF_OK;
+    }
+    double cmax = 0; /* the compression per unit Omega^2 against each link's Euler load out of plane */
+    for (size_t l = 0; st == TF_OK && l < m->nlink; l++) {
+        double ts, L = c->len[l];
+        tf_beam b = tf_model_beam_oop(m, l, &ts);
+        cmax = fmax(cmax, max_compression(n1 + 3 * l, L) / (TF_PI * TF_PI * b.EI / (L * L)));
+    }
+    double lo = 0, hi = 0.5 / cmax, om_cap = rpm_cap * (2 * TF_PI / 60.0), lcap = om_cap * om_cap;
+    for (int capped = 0; st == TF_OK && cmax > 0;) {
+        if (hi > lcap && !capped) { /* one count says whether it buckles below the cap */
+            if ((st = oop_count_at(w, n0, n1, lcap, &nb)) != TF_OK || nb == 0) break;
+            capped = 1;
+        }
+        if ((st = oop_count_at(w, n0, n1, hi, &nb)) != TF_OK || nb > 0) break;
+        lo = hi;
+        hi *= 2;
+        if (hi * cmax > TF_OOP_BUCKLE_EULER) break; /* no buckling up to that compression */
+    }
+    if (st == TF_OK && nb > 0) { /* the count is monotone in Omega^2 (docs/speed.md) */
+        while (st == TF_OK && hi - lo > rtol * hi) {
+            double mid = 0.5 * (lo + hi);
+            if ((st = oop_count_at(w, n0, n1, mid, &nb)) != TF_OK) break;
+            if (nb > 0) hi = mid;
+            else lo = mid;
+        }
+        *found = st == TF_OK;
+        *rpm = sqrt(0.5 * (lo + hi)) * 60.0 / (2 * TF_PI);
+    }
+    if (st != TF_OK)
+        return tf_diag_set(d, st, 0, "out of plane: the buckling count failed (%s): a link's compression beyond "
+                           "what the transfer matrix plan can certify", tf_status_name(st));
+    return TF_OK;
 }
 
 tf_status tf_oop_fem(const tf_model *m, const tf_config *c, size_t nel, size_t nmodes, double fmax_hz,

@@ -57,6 +57,18 @@ tf_status tf_oop_set_preload(tf_oop *w, const double *npoly, double rpm, tf_diag
  * count at omega = 0); TF_OK otherwise.  tf_oop_run checks the same first. */
 tf_status tf_oop_buckled(tf_oop *w, const tf_config *c, tf_diag *d);
 
+/* The lowest crank speed (rpm) at which configuration c buckles out of
+ * its plane under the preload n0 + Omega^2 n1 (tf_solver_preload_parts),
+ * searched below rpm_cap (HUGE_VAL: no cap) as tf_solver_buckling_below
+ * does in plane: *found = 0 when it does not buckle below the cap, nor
+ * before the compression reaches TF_OOP_BUCKLE_EULER times a link's
+ * out-of-plane Euler load pi^2 E Iy / L^2; else *rpm (0: buckled at rest),
+ * by bisection on the certified count at omega = 0 to the relative
+ * tolerance rtol in Omega^2.  Leaves that preload set on w. */
+#define TF_OOP_BUCKLE_EULER 1e3
+tf_status tf_oop_buckling_below(tf_oop *w, const tf_config *c, const double *n0, const double *n1, double rtol,
+                                double rpm_cap, double *rpm, int *found, tf_diag *d);
+
 /* Evaluations of the frequency function by the last tf_oop_run. */
 size_t tf_oop_evals(const tf_oop *w);
 

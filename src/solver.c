@@ -452,6 +452,18 @@ tf_status tf_solver_preload(tf_solver *s, const tf_config *c, double *npoly, tf_
     return TF_OK;
 }
 
+tf_status tf_solver_preload_parts(tf_solver *s, const tf_config *c, double *n0, double *n1, tf_diag *d)
+{
+    size_t nz = 0;
+    tf_status st = pre_alloc(s, d);
+    if (st == TF_OK) st = zero_count(s, c, &nz, d);
+    if (st == TF_OK) st = pre_parts(s, c, nz, s->m->drive.present, d);
+    if (st != TF_OK) return st;
+    memcpy(n0, s->npart[0], 3 * s->m->nlink * sizeof *n0);
+    memcpy(n1, s->npart[1], 3 * s->m->nlink * sizeof *n1);
+    return TF_OK;
+}
+
 /* Largest compression of N(s) = n0 + n1 s + n2 s^2 on [0, L] (0 if none), N. */
 static double max_compression(const double n[3], double L)
 {

@@ -106,6 +106,12 @@ tf_status tf_solver_check(tf_solver *s, const tf_config *c, tf_diag *d);
  * n2 s^2 (N, tension positive, s in m from end A). */
 tf_status tf_solver_preload(tf_solver *s, const tf_config *c, double *npoly, tf_diag *d);
 
+/* The same split by speed, whatever the solver's speed: the preload at
+ * crank speed Omega (rad/s) is n0 + Omega^2 n1 (3 per link each, as
+ * npoly; n0 from gravity and the loads, n1 the inertia's per (rad/s)^2).
+ * A model without a drive has n1 = 0. */
+tf_status tf_solver_preload_parts(tf_solver *s, const tf_config *c, double *n0, double *n1, tf_diag *d);
+
 /* The lowest crank speed at which configuration c buckles (transfer matrix
  * solvers): *found = 0 when it does not (nothing in compression, or no
  * buckling before the compression reaches 1000 times a link's Euler load);

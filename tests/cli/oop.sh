@@ -203,4 +203,21 @@ else bad "sweep buckling out" "rc $rc, $(o) $(e)"; fi
 run "$TMFREQ" compare "$tmpd/strip.csv" --rpm 20000 --angle 0
 if [ "$rc" -eq 5 ] && [ ! -s "$out" ]; then ok "compare: out-of-plane buckling exits 5"
 else bad "compare buckling out" "rc $rc, $(o) $(e)"; fi
+# buckling: the lower of the planes' speeds; the count changes there
+run "$TMFREQ" buckling "$tmpd/strip.csv" --from 180 --to 180 --step 1 --plane in
+b_in=$(awk -F, 'NR == 2 { print $2 }' "$out")
+run "$TMFREQ" buckling "$tmpd/strip.csv" --from 180 --to 180 --step 1
+b=$(awk -F, 'NR == 2 { print $2 }' "$out")
+if [ "$rc" -eq 0 ] && grep -q "(out of the plane)" "$err" && awk -v a="$b" -v c="$b_in" 'BEGIN { exit !(a > 0 && a < 0.25 * c) }'; then
+    ok "buckling: out of the plane at $b rpm, far below the in-plane $b_in rpm"
+else bad "buckling planes" "rc $rc, $b / $b_in, $(e)"; fi
+lo=$(awk -v b="$b" 'BEGIN { printf "%.10g", b * (1 - 1e-7) }')
+hi=$(awk -v b="$b" 'BEGIN { printf "%.10g", b * (1 + 1e-7) }')
+run "$TMFREQ" freq "$tmpd/strip.csv" --angle 180 --rpm "$lo" --plane out --modes 1
+rc_lo=$rc
+f_lo=$(awk -F, 'NR == 2 { print $2 }' "$out")
+run "$TMFREQ" freq "$tmpd/strip.csv" --angle 180 --rpm "$hi" --plane out --modes 1
+if [ "$rc_lo" -eq 0 ] && [ "$rc" -eq 5 ] && awk -v f="$f_lo" 'BEGIN { exit !(f < 0.1) }'; then
+    ok "buckling speed out of plane: freq 1e-7 below it has f1 = $f_lo Hz, 1e-7 above it buckles (exit 5)"
+else bad "buckling consistency" "rc $rc_lo $rc, f $f_lo, $(e)"; fi
 summary
