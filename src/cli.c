@@ -989,8 +989,8 @@ static int preloaded(const opts *o, const tf_model *m)
 }
 
 /* The planes freq, sweep and compare compute: --plane, else both when
- * every section that a link uses has out-of-plane data (freq and sweep
- * with --method fem: in plane only, with a note), else in plane, with a
+ * every section that a link uses has out-of-plane data (sweep with
+ * --method fem: in plane only, with a note), else in plane, with a
  * note when some of them have the data (none: nothing said, the output
  * of the in-plane tool).  -1 after a usage error. */
 static int freq_plane(const opts *o, const tf_model *m)
@@ -1009,7 +1009,7 @@ static int freq_plane(const opts *o, const tf_model *m)
     if (without)
         fprintf(stderr, "%s: note: out-of-plane modes not computed: section '%s' has no out-of-plane data\n",
                 o->shown, without->name);
-    else if (o->method == TF_METHOD_FEM && strcmp(o->cmd, "compare") != 0)
+    else if (o->method == TF_METHOD_FEM && strcmp(o->cmd, "sweep") == 0)
         fprintf(stderr, "%s: note: out-of-plane modes not computed: the finite element model is in plane only\n",
                 o->shown);
     else
@@ -1048,9 +1048,9 @@ static void note_torsion_g(const opts *o, const tf_model *m)
 
 static int place(const opts *o, const tf_model *m, tf_kin *kin, tf_config *cfg, notes *nt);
 
-/* The out-of-plane frequencies of cfg at the chosen speed: with a preload
- * (speed, gravity, loads) its axial forces from the in-plane static
- * solution, which must not buckle in plane either. */
+/* The out-of-plane frequencies of cfg at the chosen speed, by --method:
+ * with a preload (speed, gravity, loads) its axial forces from the
+ * in-plane static solution, which must not buckle in plane either. */
 static tf_status oop_at_speed(const opts *o, const tf_model *m, const tf_config *cfg, tf_solver_opts so, double *out,
                               size_t cap, size_t *n, size_t *nz, tf_diag *d)
 {
@@ -1070,7 +1070,13 @@ static tf_status oop_at_speed(const opts *o, const tf_model *m, const tf_config 
         if (st == TF_OK) st = tf_oop_set_preload(w, np, chosen_rpm(o, m), d);
     }
     so = solver_opts(o, m);
-    if (st == TF_OK) st = tf_oop_run(w, cfg, so.nmodes, so.fmax_hz, o->tol, NULL, 0, out, cap, n, nz, d);
+    double ro = 0.0;
+    if (st == TF_OK && o->method == TF_METHOD_FEM) {
+        *nz = tf_oop_zero_modes(m);
+        st = tf_oop_fem(m, cfg, so.nel, so.nmodes, so.fmax_hz, np, out, cap, n, &ro, d);
+    } else if (st == TF_OK) {
+        st = tf_oop_run(w, cfg, so.nmodes, so.fmax_hz, o->tol, NULL, 0, out, cap, n, nz, d);
+    }
     tf_solver_free(sol);
     tf_oop_free(w);
     free(np);
@@ -2090,9 +2096,9 @@ static int check_command(opts *o, int npos, char **pos)
                            o->plane & PLANE_IN ? "both" : "out");
     if (o->plane & PLANE_OUT && o->track)
         return usage_error("--plane %s: --track follows in-plane modes only", o->plane & PLANE_IN ? "both" : "out");
-    if (o->plane & PLANE_OUT && o->method == TF_METHOD_FEM && strcmp(o->cmd, "compare") != 0)
-        return usage_error("--plane %s: freq and sweep solve out of plane by the transfer matrix method "
-                           "(compare adds the finite elements)", o->plane & PLANE_IN ? "both" : "out");
+    if (o->plane & PLANE_OUT && o->method == TF_METHOD_FEM && strcmp(o->cmd, "sweep") == 0)
+        return usage_error("--plane %s: sweep solves out of plane by the transfer matrix method "
+                           "(freq and compare by the finite elements too)", o->plane & PLANE_IN ? "both" : "out");
     if (strcmp(o->cmd, "energy") == 0) return check_energy(o);
     return 0;
 }

@@ -2,12 +2,13 @@
 # Allocation failure injection: tmfreq-failalloc (tmfreq linked with
 # tests/failalloc.c, beside $TMFREQ) run with TF_FAIL_ALLOC=K for K = 1, 2,
 # ... until a run ends without reaching its K-th allocation, over a few
-# representative commands on cases/aluminium_fourbar.csv.  A run whose K-th
-# allocation failed must exit 4 with "out of memory" on stderr, or (the
-# failure had a fallback) give the same exit status and stdout as the run
-# without a failure; never a crash or a sanitizer report (the ASan build
-# reports leaks too).  Default: a quick subset (about 25 values of K per
-# command, evenly spread); FAILALLOC=full: every K (make failalloc).
+# representative commands on cases/aluminium_fourbar.csv (and on the same
+# with out-of-plane data).  A run whose K-th allocation failed must exit 4
+# with "out of memory" on stderr, or (the failure had a fallback) give the
+# same exit status and stdout as the run without a failure; never a crash
+# or a sanitizer report (the ASan build reports leaks too).  Default: a
+# quick subset (about 25 values of K per command, evenly spread);
+# FAILALLOC=full: every K (make failalloc).
 . "$(dirname "$0")/lib.sh"
 
 fa=$(dirname "$TMFREQ")/tmfreq-failalloc
@@ -76,6 +77,11 @@ one compare compare $c --angle 10 --elements 2 --threads 1
 one shape shape $c --mode 2
 one preload preload $c
 one buckling buckling $c --from 0 --to 10 --step 10
+# the out-of-plane paths: the same case with its sections as rectangles
+sed 's/^section, bar, .*/rect, bar, 0.0127, 0.0127/; s/^section, strip, .*/rect, strip, 0.0015875, 0.0254/' $c > "$tmpd/oop.csv"
+one freq-oop freq "$tmpd/oop.csv"
+one compare-oop compare "$tmpd/oop.csv" --angle 10 --elements 2 --threads 1
+one buckling-oop buckling "$tmpd/oop.csv" --from 0 --to 10 --step 10
 if [ "$full" = 1 ]; then
     one freq-fourbar freq cases/fourbar.csv --rpm 3000
     one critical critical $c --rpm 0:3000 --from 0 --to 20 --step 10

@@ -67,7 +67,7 @@ else bad "partial" "$(o) $(e)"; fi
 run "$TMFREQ" freq "$tmpd/part.csv" --plane out
 if [ "$rc" -eq 1 ] && grep -q "section 'rod' (line" "$err" && [ ! -s "$out" ]; then ok "--plane out without the data: usage error"
 else bad "--plane out without data" "rc $rc, $(e)"; fi
-for args in "shape --mode 1 --plane out" "sweep --plane out --track" "freq --plane sideways" "freq --plane both --method fem"; do
+for args in "shape --mode 1 --plane out" "sweep --plane out --track" "freq --plane sideways" "sweep --plane both --method fem"; do
     # shellcheck disable=SC2086
     run "$TMFREQ" $args "$tmpd/L.csv"
     if [ "$rc" -eq 1 ] && [ ! -s "$out" ]; then ok "usage error: $args"; else bad "usage $args" "rc $rc, $(e)"; fi
@@ -166,6 +166,10 @@ run "$TMFREQ" compare cases/fourbar.csv --angle 30
 if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/cmp_sq_in"; then
     ok "compare --plane in: the output of the case without out-of-plane data, bit for bit"
 else bad "compare in" "$(o)"; fi
+run "$TMFREQ" freq "$tmpd/L.csv" --modes 6 --elements 16 --plane out --method fem
+if [ "$rc" -eq 0 ] && [ "$(awk -F, 'NR > 1 { print $2 }' "$out")" = "$(awk -F, 'NR > 1 { print $4 }' "$tmpd/cmp_out")" ]; then
+    ok "freq --method fem --plane out: compare's fem_hz column, digit for digit"
+else bad "freq fem out" "rc $rc, $(o) $(e)"; fi
 # a speed out of plane: the preload stiffens (or softens) the out-of-plane
 # bending; both planes are the planes at that speed merged
 run "$TMFREQ" freq "$tmpd/sq.csv" --plane out --modes 3 --rpm 3000
