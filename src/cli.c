@@ -988,9 +988,9 @@ static int preloaded(const opts *o, const tf_model *m)
     return 0;
 }
 
-/* The planes freq, sweep and compare compute: --plane, else both when
- * every section that a link uses has out-of-plane data (sweep with
- * --method fem: in plane only, with a note), else in plane, with a
+/* The planes freq, sweep, compare and buckling compute: --plane, else
+ * both when every section that a link uses has out-of-plane data (sweep
+ * with --method fem: in plane only, with a note), else in plane, with a
  * note when some of them have the data (none: nothing said, the output
  * of the in-plane tool).  -1 after a usage error. */
 static int freq_plane(const opts *o, const tf_model *m)
@@ -1097,8 +1097,7 @@ static int freq_out(const opts *o, const tf_model *m, notes *nt, double *out, si
         size_t nz = 0;
         note_torsion_g(o, m);
         st = oop_at_speed(o, m, cfg, so, out, cap, n, &nz, &d);
-        if (st == TF_ERR_CASE) rc = case_error(o, &d, preload_line(m));
-        else if (st != TF_OK) rc = report(o, st, &d, 0, "out of plane");
+        if (st != TF_OK) rc = report(o, st, &d, preloaded(o, m) ? preload_line(m) : 0, "out of plane");
         else if (nz)
             fprintf(stderr, "%s: note: %zu out-of-plane zero-frequency modes (free motion out of the plane) "
                     "not listed\n", o->shown, nz);

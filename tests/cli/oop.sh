@@ -190,6 +190,12 @@ run "$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 0 --step 5 --modes 3 --rpm 3000
 if [ "$rc" -eq 0 ] && [ "$(tail -n 1 "$out")" = "0,$(awk -F, 'NR > 1 { print $2 }' "$tmpd/sp_out" | paste -sd, -)" ]; then
     ok "sweep --plane out --rpm 3000: the row of freq at that speed"
 else bad "sweep speed" "$(o) $(e)"; fi
+run "$TMFREQ" compare "$tmpd/sq.csv" --rpm 3000 --from 0 --to 90 --step 3 --modes 4 --elements 4 --threads 1
+cp "$out" "$tmpd/cmp_t1"
+run "$TMFREQ" compare "$tmpd/sq.csv" --rpm 3000 --from 0 --to 90 --step 3 --modes 4 --elements 4 --threads 2
+if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/cmp_t1" && [ "$(wc -l < "$out")" -eq 125 ]; then
+    ok "compare with both planes at 3000 rpm: the same rows on 1 and 2 threads"
+else bad "compare threads" "rc $rc, $(e)"; fi
 # a flat strip (3 mm out of plane, 20 mm in it) buckles out of its plane at
 # a speed far below its in-plane buckling speed: exit 5 like in plane
 sed 's/^section, rod, 1.0e-4, 8.33e-10$/rect, rod, 0.02, 0.003/' cases/fourbar.csv > "$tmpd/strip.csv"
