@@ -338,12 +338,12 @@ static void test_oop_clamped_clamped_buckling_load(void **state)
 
 /* The four-bar at 3000 rpm (its preload from the in-plane static solution
  * of the solver): the out-of-plane FEM with geometric stiffness converges
- * from above onto the preloaded out-of-plane TMM, and the preload moves
- * the frequencies by much more than that agreement. */
-static void test_oopfem_fourbar_at_speed(void **state)
+ * from above onto the preloaded out-of-plane TMM (the first mode by at
+ * least rate1 from 16 to 32 elements), and the preload moves the
+ * frequencies by much more than that agreement. */
+static void fourbar_at_speed(const char *text, double rate1)
 {
-    (void)state;
-    tf_model *m = read_case(FOURBAR("tilt, B, 2e3\n"));
+    tf_model *m = read_case(text);
     tf_solver_opts so = { TF_METHOD_TMM, 4, 0.0, 1e-12, 8 };
     tf_solver *sol = NULL;
     tf_diag d;
@@ -368,13 +368,33 @@ static void test_oopfem_fourbar_at_speed(void **state)
         for (int i = 0; i < 6; i++) {
             double e1 = (fk[1][i] - t[i]) / t[i], e2 = (fk[2][i] - t[i]) / t[i];
             assert_true(e2 > 0 && e2 < 1e-4 && fk[0][i] > fk[1][i] && e1 / e2 > 3.8);
-            if (i == 0) assert_true(e1 / e2 > 14.0);
+            if (i == 0) assert_true(e1 / e2 > rate1);
         }
         tf_config_free(c);
     }
     free(np);
     tf_solver_free(sol);
     tf_model_free(m);
+}
+
+static void test_oopfem_fourbar_at_speed(void **state)
+{
+    (void)state;
+    fourbar_at_speed(FOURBAR("tilt, B, 2e3\n"), 14.0);
+}
+
+/* The same with Timoshenko links (the preload on the slope of the
+ * deflected axis in both methods). */
+static void test_oopfem_fourbar_at_speed_timoshenko(void **state)
+{
+    (void)state;
+    fourbar_at_speed("material, steel, 2.06e11, 7800, 7.9e10\n"
+                     "rect, bar, 0.01, 0.006\n"
+                     "joint, O2, 0.0, 0.0\njoint, A, 0.05, 0.0, 0.02\njoint, B, 0.26, 0.10, 0.02\n"
+                     "joint, O4, 0.25, 0.0\nground, O2, O4\n"
+                     "link, crank, O2, A, steel, bar, fixed, pin\nlink, coupler, A, B, steel, bar\n"
+                     "link, rocker, B, O4, steel, bar\ndrive, crank, O2\ntilt, B, 2e3\n",
+                     4.5);
 }
 
 int main(void)
@@ -389,6 +409,7 @@ int main(void)
         cmocka_unit_test(test_oop_rotating_cantilever_southwell),
         cmocka_unit_test(test_oop_clamped_clamped_buckling_load),
         cmocka_unit_test(test_oopfem_fourbar_at_speed),
+        cmocka_unit_test(test_oopfem_fourbar_at_speed_timoshenko),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
