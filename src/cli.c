@@ -126,13 +126,15 @@ static const char *help_text =
     "                   crossings and veers, which stderr names\n"
     "  --threads N      sweep/compare: threads (default: all cores); the output\n"
     "                   does not depend on it\n"
-    "  --plane P        freq, sweep, shape, energy, critical: in, out (out-of-plane\n"
-    "                   modes) or both; default both when every section has\n"
-    "                   out-of-plane data, else in; with out-of-plane modes freq\n"
-    "                   prints mode,freq_hz,plane, sweep the lowest N of the\n"
-    "                   planes selected (--track: modes of both), shape adds\n"
-    "                   dz,twist, energy lists EIy, GJ, rhoIp, tilt_k, tilt_k2,\n"
-    "                   critical their bands (--frozen: no preload out of plane)\n"
+    "  --plane P        freq, sweep, compare, buckling, shape, energy, critical:\n"
+    "                   in, out (out-of-plane modes) or both; default both when\n"
+    "                   every section has out-of-plane data, else in; with\n"
+    "                   out-of-plane modes freq prints mode,freq_hz,plane, sweep\n"
+    "                   the lowest N of the planes selected (--track: modes of\n"
+    "                   both), compare adds a column plane, buckling takes the\n"
+    "                   lower of the planes, shape adds dz,twist, energy lists\n"
+    "                   EIy, GJ, rhoIp, tilt_k, tilt_k2, critical their bands\n"
+    "                   (--frozen: no preload out of plane)\n"
     "  --version        print the version\n"
     "\n"
     "exit status: 0 ok, 1 usage error, 2 bad case (FILE:LINE: message),\n"
@@ -987,8 +989,7 @@ static const tf_section *oop_section(const tf_model *m, int some)
     return NULL;
 }
 
-/* A preload (speed, gravity, loads) is in force: the out-of-plane problem
- * does not carry it yet. */
+/* A preload (speed, gravity, loads) is in force. */
 static int preloaded(const opts *o, const tf_model *m)
 {
     if (chosen_rpm(o, m) > 0 || m->has_gravity) return 1;
@@ -997,16 +998,24 @@ static int preloaded(const opts *o, const tf_model *m)
     return 0;
 }
 
-/* The planes freq computes: --plane, else both when every section that a
- * link uses has out-of-plane data (in plane only, with a note, under a
- * preload or with --method fem), else in plane, with a note when some of
- * them have the data (none: nothing said, the output of the in-plane tool).
+/* The planes freq, sweep, compare, buckling, shape and energy compute:
+ * --plane, else both when every section that a link uses has
+ * out-of-plane data (in plane only, with a note: sweep with --method fem,
+ * and under a preload shape, energy and sweep --track, whose out-of-plane
+ * solves do not carry it), else in plane, with a note when some of them
+ * have the data (none: nothing said, the output of the in-plane tool).
  * -1 after a usage error. */
 static int plane_rule(const opts *o, const tf_model *m, int pre);
 
-static int freq_plane(const opts *o, const tf_model *m) { return plane_rule(o, m, preloaded(o, m)); }
+static int freq_plane(const opts *o, const tf_model *m)
+{
+    int no_oop_pre = strcmp(o->cmd, "shape") == 0 || strcmp(o->cmd, "energy") == 0 ||
+                     (strcmp(o->cmd, "sweep") == 0 && o->track);
+    return plane_rule(o, m, no_oop_pre && preloaded(o, m));
+}
 
-/* The rule of freq_plane, pre: a preload is in force. */
+/* The rule of freq_plane, pre: a preload is in force that the command's
+ * out-of-plane solves do not carry. */
 static int plane_rule(const opts *o, const tf_model *m, int pre)
 {
     const tf_section *with = oop_section(m, 1), *without = oop_section(m, 0);
@@ -1018,8 +1027,8 @@ static int plane_rule(const opts *o, const tf_model *m, int pre)
             return -1;
         }
         if (pre) {
-            fprintf(stderr, "%s: --plane %s: the out-of-plane problem does not carry the preload of a speed, "
-                    "gravity or loads\n", prog, o->plane & PLANE_IN ? "both" : "out");
+            fprintf(stderr, "%s: --plane %s: %s does not carry the preload of a speed, gravity or loads out of "
+                    "the plane\n", prog, o->plane & PLANE_IN ? "both" : "out", o->track ? "--track" : o->cmd);
             return -1;
         }
         return o->plane;
@@ -1028,12 +1037,12 @@ static int plane_rule(const opts *o, const tf_model *m, int pre)
     if (without)
         fprintf(stderr, "%s: note: out-of-plane modes not computed: section '%s' has no out-of-plane data\n",
                 o->shown, without->name);
-    else if (o->method == TF_METHOD_FEM)
+    else if (o->method == TF_METHOD_FEM && strcmp(o->cmd, "sweep") == 0)
         fprintf(stderr, "%s: note: out-of-plane modes not computed: the finite element model is in plane only\n",
                 o->shown);
     else if (pre)
-        fprintf(stderr, "%s: note: out-of-plane modes not computed: the out-of-plane problem does not carry "
-                "the preload\n", o->shown);
+        fprintf(stderr, "%s: note: out-of-plane modes not computed: %s does not carry the preload out of the "
+                "plane\n", o->shown, o->track ? "--track" : o->cmd);
     else
         return PLANE_IN | PLANE_OUT;
     return PLANE_IN;
@@ -1070,6 +1079,41 @@ static void note_torsion_g(const opts *o, const tf_model *m)
 
 static int place(const opts *o, const tf_model *m, tf_kin *kin, tf_config *cfg, notes *nt);
 
+/* The out-of-plane frequencies of cfg at the chosen speed, by --method:
+ * with a preload (speed, gravity, loads) its axial forces from the
+ * in-plane static solution, which must not buckle in plane either. */
+static tf_status oop_at_speed(const opts *o, const tf_model *m, const tf_config *cfg, tf_solver_opts so, double *out,
+                              size_t cap, size_t *n, size_t *nz, tf_diag *d)
+{
+    tf_oop *w = NULL;
+    tf_solver *sol = NULL;
+    double *np = NULL;
+    tf_status st = tf_oop_alloc(m, 0, &w, d);
+    if (st == TF_OK && preloaded(o, m)) {
+        so.method = TF_METHOD_TMM;
+        so.nmodes = 1;
+        so.fmax_hz = 0;
+        if (!(np = malloc(3 * m->nlink * sizeof *np))) st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
+        if (st == TF_OK) st = tf_solver_alloc(m, &so, &sol, d);
+        if (st == TF_OK) st = tf_solver_set_speed(sol, chosen_rpm(o, m), d);
+        if (st == TF_OK) st = tf_solver_check(sol, cfg, d);
+        if (st == TF_OK) st = tf_solver_preload(sol, cfg, np, d);
+        if (st == TF_OK) st = tf_oop_set_preload(w, np, chosen_rpm(o, m), d);
+    }
+    so = solver_opts(o, m);
+    double ro = 0.0;
+    if (st == TF_OK && o->method == TF_METHOD_FEM) {
+        *nz = tf_oop_zero_modes(m);
+        st = tf_oop_fem(m, cfg, so.nel, so.nmodes, so.fmax_hz, np, out, cap, n, &ro, d);
+    } else if (st == TF_OK) {
+        st = tf_oop_run(w, cfg, so.nmodes, so.fmax_hz, o->tol, NULL, 0, out, cap, n, nz, d);
+    }
+    tf_solver_free(sol);
+    tf_oop_free(w);
+    free(np);
+    return st;
+}
+
 /* The out-of-plane frequencies at the chosen configuration into out. */
 static int freq_out(const opts *o, const tf_model *m, notes *nt, double *out, size_t cap, size_t *n)
 {
@@ -1083,8 +1127,8 @@ static int freq_out(const opts *o, const tf_model *m, notes *nt, double *out, si
         tf_solver_opts so = solver_opts(o, m);
         size_t nz = 0;
         note_torsion_g(o, m);
-        st = tf_oop_freqs(m, cfg, so.nmodes, so.fmax_hz, o->tol, out, cap, n, &nz, &d);
-        if (st != TF_OK) rc = report(o, st, &d, 0, "out of plane");
+        st = oop_at_speed(o, m, cfg, so, out, cap, n, &nz, &d);
+        if (st != TF_OK) rc = report(o, st, &d, preloaded(o, m) ? preload_line(m) : 0, "out of plane");
         else if (nz)
             fprintf(stderr, "%s: note: %zu out-of-plane zero-frequency modes (free motion out of the plane) "
                     "not listed\n", o->shown, nz);
@@ -1138,6 +1182,7 @@ static int cmd_freq_planes(const opts *o, const tf_model *m, int plane)
 typedef struct {
     notes nt;                   /* first: run_sweep passes &nt as the context */
     int compare, collect, tty;
+    int planes;                 /* compare: TF_SWEEP_OUT adds the plane column */
     size_t cap;                 /* frequencies per angle                 */
     size_t nbelow;              /* compare rows with fem below tmm       */
     double *rows;               /* collect (--fmax): angle, then values  */
@@ -1152,7 +1197,7 @@ static void sweep_header(void *ctx)
 {
     const sweep_client *c = ctx;
     if (c->compare) {
-        printf("angle_deg,mode,tmm_hz,fem_hz,rel_diff\n");
+        printf("angle_deg,mode,tmm_hz,fem_hz,rel_diff%s\n", c->planes & TF_SWEEP_OUT ? ",plane" : "");
     } else if (!c->collect) {
         printf("angle_deg");
         for (size_t i = 0; i < c->cap; i++) printf(",f%zu_hz", i + 1);
@@ -1173,6 +1218,7 @@ static void compare_row(sweep_client *c, const tf_sweep_row *r)
         print_num(f2[j]);
         putchar(',');
         print_num((f2[j] - f[j]) / f[j]);
+        if (r->out) printf(",%s", r->out[j] ? "out" : "in");
         putchar('\n');
         /* consistent-mass elements bound the exact frequencies from above
          * (Rayleigh-Ritz): a finite element value clearly below the
@@ -1356,8 +1402,9 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
     c.collect = o->has_fmax && !compare;
     c.tty = isatty(STDERR_FILENO);
     c.cap = solver_opts(o, m).nmodes;
-    int planes = compare ? TF_SWEEP_IN : sweep_planes(o, m);
+    int planes = sweep_planes(o, m);
     if (planes < 0) return EXIT_USAGE;
+    c.planes = planes;
     if (planes & TF_SWEEP_OUT) note_torsion_g(o, m);
     tf_sweep *sw = NULL;
     long line = 0;
@@ -1755,34 +1802,61 @@ typedef struct {
     tf_solver *sol;
     tf_kin *kin;
     tf_config *cfg;
+    int plane;          /* PLANE_IN | PLANE_OUT: the planes searched      */
+    tf_oop *oop;        /* PLANE_OUT: the out-of-plane workspace          */
+    double *n0, *n1;    /* PLANE_OUT: the preload's parts (3 per link)    */
 } buckle_ctx;
 
 #define BUCKLE_RTOL 1e-12 /* relative tolerance of the buckling speed's square */
 
+/* The lower of the planes' buckling speeds of b->cfg (out of plane:
+ * searched below the in-plane one); *out 1 when it is out of plane. */
+static tf_status buckle_planes(buckle_ctx *b, double *rpm, int *found, int *out, tf_diag *d)
+{
+    tf_status st = TF_OK;
+    *out = *found = 0;
+    *rpm = 0;
+    if (b->plane & PLANE_IN) st = tf_solver_buckling_rpm(b->sol, b->cfg, BUCKLE_RTOL, rpm, found, d);
+    if (st != TF_OK || !(b->plane & PLANE_OUT)) return st;
+    double ro = 0;
+    int fo = 0;
+    st = tf_solver_preload_parts(b->sol, b->cfg, b->n0, b->n1, d);
+    if (st == TF_OK)
+        st = tf_oop_buckling_below(b->oop, b->cfg, b->n0, b->n1, BUCKLE_RTOL, *found ? *rpm : HUGE_VAL, &ro, &fo, d);
+    if (st == TF_OK && fo && (!*found || ro < *rpm)) {
+        *rpm = ro;
+        *found = *out = 1;
+    }
+    return st;
+}
+
 /* Buckling speed at crank angle a, reached from the reference (a fresh
  * placement: used to refine between sweep angles). */
-static tf_status buckle_at(buckle_ctx *b, long double a, double *rpm, int *found, tf_diag *d)
+static tf_status buckle_at(buckle_ctx *b, long double a, double *rpm, int *found, int *out, tf_diag *d)
 {
     tf_status st = tf_kin_at(b->kin, a, b->cfg, d);
-    if (st == TF_OK) st = tf_solver_buckling_rpm(b->sol, b->cfg, BUCKLE_RTOL, rpm, found, d);
+    if (st == TF_OK) st = buckle_planes(b, rpm, found, out, d);
     return st;
 }
 
 /* The minimum of the buckling speed between angles lo and hi around the
- * sampled minimum at mid (golden-section search to 1e-6 deg). */
-static void buckle_refine(buckle_ctx *b, double lo, double mid, double hi, double *best_rpm, double *best_deg)
+ * sampled minimum at mid (golden-section search to 1e-6 deg); *best_out:
+ * its plane. */
+static void buckle_refine(buckle_ctx *b, double lo, double mid, double hi, double *best_rpm, double *best_deg,
+                          int *best_out)
 {
     const double g = 0.3819660112501051;
     double x = mid, fx = *best_rpm;
     for (int it = 0; it < 60 && hi - lo > 1e-6; it++) {
         double u = (x - lo > hi - x) ? x - g * (x - lo) : x + g * (hi - x), fu;
-        int found = 0;
+        int found = 0, out = 0;
         tf_diag d = { 0, "" };
-        if (buckle_at(b, u, &fu, &found, &d) != TF_OK || !found) fu = HUGE_VAL;
+        if (buckle_at(b, u, &fu, &found, &out, &d) != TF_OK || !found) fu = HUGE_VAL;
         if (fu < fx) {
             if (u < x) hi = x; else lo = x;
             x = u;
             fx = fu;
+            *best_out = out;
         } else {
             if (u < x) lo = u; else hi = u;
         }
@@ -1797,6 +1871,7 @@ static int buckling_rows(buckle_ctx *b, tf_sweep *sw, long line)
     size_t n = tf_sweep_count(sw);
     double best = HUGE_VAL, best_deg = 0;
     size_t ibest = 0;
+    int best_out = 0;
     double *ang = malloc((n ? n : 1) * sizeof *ang), *val = malloc((n ? n : 1) * sizeof *val);
     if (!ang || !val) {
         free(ang);
@@ -1810,8 +1885,8 @@ static int buckling_rows(buckle_ctx *b, tf_sweep *sw, long line)
         long double a = tf_sweep_angle(sw, i);
         tf_status st = i == 0 ? tf_kin_at(b->kin, a, b->cfg, &d) : tf_kin_step(b->kin, a, b->cfg, &d);
         double rpm = 0;
-        int found = 0;
-        if (st == TF_OK) st = tf_solver_buckling_rpm(b->sol, b->cfg, BUCKLE_RTOL, &rpm, &found, &d);
+        int found = 0, out = 0;
+        if (st == TF_OK) st = buckle_planes(b, &rpm, &found, &out, &d);
         if (st != TF_OK) {
             rc = report(o, st, &d, line, "buckling");
             break;
@@ -1825,15 +1900,17 @@ static int buckling_rows(buckle_ctx *b, tf_sweep *sw, long line)
         if (val[i] < best) {
             best = val[i];
             ibest = i;
+            best_out = out;
         }
     }
     if (!rc && best < HUGE_VAL) {
         best_deg = ang[ibest];
         if (n > 2 && best > 0) {
             double lo = ang[ibest > 0 ? ibest - 1 : 0], hi = ang[ibest + 1 < n ? ibest + 1 : n - 1];
-            buckle_refine(b, lo < hi ? lo : hi, ang[ibest], lo < hi ? hi : lo, &best, &best_deg);
+            buckle_refine(b, lo < hi ? lo : hi, ang[ibest], lo < hi ? hi : lo, &best, &best_deg, &best_out);
         }
-        fprintf(stderr, "%s: lowest buckling speed %.10g rpm at crank angle %.10g deg\n", o->shown, best, best_deg);
+        fprintf(stderr, "%s: lowest buckling speed %.10g rpm at crank angle %.10g deg%s\n", o->shown, best, best_deg,
+                best_out ? " (out of the plane)" : "");
     } else if (!rc) {
         fprintf(stderr, "%s: no buckling at any speed over these angles\n", o->shown);
     }
@@ -1852,10 +1929,14 @@ static int cmd_buckling(const opts *o, const tf_model *m)
     so.method = TF_METHOD_TMM;
     so.nmodes = 1;
     so.fmax_hz = 0;
-    buckle_ctx b = { o, m, NULL, NULL, tf_config_alloc(m) };
+    buckle_ctx b = { o, m, NULL, NULL, tf_config_alloc(m), freq_plane(o, m), NULL, NULL, NULL };
     tf_sweep *sw = NULL;
     long line = 0;
     tf_diag d = { 0, "" };
+    if (b.plane < 0) {
+        tf_config_free(b.cfg);
+        return EXIT_USAGE;
+    }
     int rc = open_sweep(o, m, 0, &sw);
     if (!rc) rc = sweep_angles(o, m, 0, sw, &line);
     tf_status st = TF_OK;
@@ -1867,9 +1948,18 @@ static int cmd_buckling(const opts *o, const tf_model *m)
     }
     if (!rc) st = tf_kin_alloc(m, &b.kin, &d);
     if (!rc && st == TF_OK) st = tf_solver_alloc(m, &so, &b.sol, &d);
+    if (!rc && st == TF_OK && b.plane & PLANE_OUT) {
+        st = tf_oop_alloc(m, 0, &b.oop, &d);
+        b.n0 = malloc(3 * m->nlink * sizeof *b.n0);
+        b.n1 = malloc(3 * m->nlink * sizeof *b.n1);
+        if (st == TF_OK && (!b.n0 || !b.n1)) st = tf_diag_set(&d, TF_ERR_NOMEM, 0, "out of memory");
+    }
     if (!rc && st != TF_OK) rc = report(o, st, &d, 0, "set-up");
     if (!rc && !b.cfg) rc = report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
     if (!rc) rc = buckling_rows(&b, sw, line);
+    tf_oop_free(b.oop);
+    free(b.n0);
+    free(b.n1);
     tf_solver_free(b.sol);
     tf_kin_free(b.kin);
     tf_config_free(b.cfg);
@@ -2202,12 +2292,14 @@ static int check_command(opts *o, int npos, char **pos)
     if (o->track && o->has_modes && o->modes > TF_TRACK_MAX)
         return usage_error("--track follows at most %d modes, not %zu", TF_TRACK_MAX, o->modes);
     if (o->plane & PLANE_OUT && strcmp(o->cmd, "freq") != 0 && strcmp(o->cmd, "sweep") != 0 &&
-        strcmp(o->cmd, "shape") != 0 && strcmp(o->cmd, "energy") != 0 && strcmp(o->cmd, "critical") != 0)
-        return usage_error("--plane %s: only freq, sweep, shape, energy and critical compute out-of-plane modes",
-                           o->plane & PLANE_IN ? "both" : "out");
-    if (o->plane & PLANE_OUT && o->method == TF_METHOD_FEM)
-        return usage_error("--plane %s: the finite element model is in plane only",
-                           o->plane & PLANE_IN ? "both" : "out");
+        strcmp(o->cmd, "shape") != 0 && strcmp(o->cmd, "energy") != 0 && strcmp(o->cmd, "critical") != 0 &&
+        strcmp(o->cmd, "compare") != 0 && strcmp(o->cmd, "buckling") != 0)
+        return usage_error("--plane %s: only freq, sweep, compare, buckling, shape, energy and critical compute "
+                           "out-of-plane modes", o->plane & PLANE_IN ? "both" : "out");
+    if (o->plane & PLANE_OUT && o->method == TF_METHOD_FEM && strcmp(o->cmd, "freq") != 0 &&
+        strcmp(o->cmd, "compare") != 0)
+        return usage_error("--plane %s: %s solves out of plane by the transfer matrix method only (freq and "
+                           "compare by the finite elements too)", o->plane & PLANE_IN ? "both" : "out", o->cmd);
     if (strcmp(o->cmd, "energy") == 0) return check_energy(o);
     return 0;
 }

@@ -8,6 +8,8 @@
 #include "const.h"
 #include "energy.h"
 #include "tmfreq/limits.h"
+#include "dofmap.h"
+#include "fem.h"
 #include "roots.h"
 #include "tmm.h"
 
@@ -44,8 +46,11 @@ static tf_status plan_cb(void *ctx, double om) { return tf_tmm_plan(ctx, om); }
 static tf_status eval_cb(void *ctx, double om, size_t *c, int *s, double *l) { return tf_tmm_eval(ctx, om, c, s, l); }
 
 struct tf_oop {
-    const tf_model *m;
     tf_tmm *tmm;
+    const tf_model *m;
+    int pre;               /* a preload is set (tf_oop_set_preload) */
+    double rpm;            /* its crank speed, for the messages */
+    double *np;            /* 3 nlink: the buckling search's preload */
     size_t nzero, cap;
     double *guess;         /* cap predicted roots, rad/s */
     tf_roots_stats st;     /* of the last run */
@@ -55,13 +60,14 @@ tf_status tf_oop_alloc(const tf_model *m, size_t cap, tf_oop **out, tf_diag *d)
 {
     *out = NULL;
     tf_oop *w = calloc(1, sizeof *w);
-    if (!w || !(w->guess = malloc((cap ? cap : 1) * sizeof *w->guess))) {
+    if (!w || !(w->guess = malloc((cap ? cap : 1) * sizeof *w->guess)) ||
+        !(w->np = malloc(3 * m->nlink * sizeof *w->np + 1))) {
+        if (w) free(w->guess);
         free(w);
         return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
     }
     w->m = m;
     w->cap = cap;
-    w->m = m;
     w->nzero = tf_oop_zero_modes(m);
     tf_status st = tf_tmm_alloc_oop(m, &w->tmm, d);
     if (st != TF_OK) {
@@ -77,6 +83,7 @@ void tf_oop_free(tf_oop *w)
     if (!w) return;
     tf_tmm_free(w->tmm);
     free(w->guess);
+    free(w->np);
     free(w);
 }
 
@@ -106,6 +113,43 @@ static tf_status plan_refused(const tf_oop *w, double fmax_hz, tf_diag *d)
                        k->name, om / (2 * TF_PI), r.nseg, r.n, TF_LIMIT_PLAN_UNKNOWNS, bl, tl);
 }
 
+tf_status tf_oop_set_preload(tf_oop *w, const double *npoly, double rpm, tf_diag *d)
+{
+    int any = 0;
+    for (size_t i = 0; npoly && i < 3 * w->m->nlink; i++) any |= npoly[i] != 0;
+    if (!any && !w->pre) return TF_OK;
+    tf_status st = tf_tmm_set_preload(w->tmm, any ? npoly : NULL);
+    w->pre = any && st == TF_OK;
+    w->rpm = rpm;
+    if (st == TF_ERR_NUMERIC || st == TF_ERR_CASE)
+        return tf_diag_set(d, TF_ERR_BUCKLED, 0, "out of the plane the linkage buckles under its preload: a link's "
+                           "compression is beyond any certified segmentation (the buckled modes are not counted)");
+    if (st != TF_OK) return tf_diag_set(d, st, 0, "out of plane: the preload cannot be set (%s)", tf_status_name(st));
+    return TF_OK;
+}
+
+/* TF_ERR_BUCKLED when the preloaded configuration c has negative
+ * out-of-plane eigenvalues (the count at omega = 0). */
+static tf_status check_buckled(tf_oop *w, const tf_config *c, tf_diag *d)
+{
+    size_t nb = 0;
+    tf_status st = tf_tmm_plan(w->tmm, 0.0);
+    if (st == TF_OK) st = tf_tmm_buckled(w->tmm, &nb);
+    if (st != TF_OK) return tf_diag_set(d, st, 0, "out of plane: the preloaded system failed (%s)", tf_status_name(st));
+    if (nb == 0) return TF_OK;
+    if (!w->m->drive.present)
+        return tf_diag_set(d, TF_ERR_BUCKLED, 0, "the structure buckles out of its plane under its loads (%zu "
+                           "buckled mode%s)", nb, nb == 1 ? "" : "s");
+    return tf_diag_set(d, TF_ERR_BUCKLED, 0, "at crank angle %.10g deg and %.10g rpm the linkage buckles out of its "
+                       "plane under its preload (%zu buckled mode%s)", c->crank_deg, w->rpm, nb, nb == 1 ? "" : "s");
+}
+
+tf_status tf_oop_buckled(tf_oop *w, const tf_config *c, tf_diag *d)
+{
+    tf_tmm_set_config(w->tmm, c);
+    return w->pre ? check_buckled(w, c, d) : TF_OK;
+}
+
 tf_status tf_oop_run(tf_oop *w, const tf_config *c, size_t nmodes, double fmax_hz, double tol,
                      const double *guess_hz, size_t nguess, double *hz, size_t cap, size_t *n, size_t *nzero,
                      tf_diag *d)
@@ -114,6 +158,10 @@ tf_status tf_oop_run(tf_oop *w, const tf_config *c, size_t nmodes, double fmax_h
     *nzero = w->nzero;
     memset(&w->st, 0, sizeof w->st);
     tf_tmm_set_config(w->tmm, c);
+    if (w->pre) {
+        tf_status bst = check_buckled(w, c, d);
+        if (bst != TF_OK) return bst;
+    }
     size_t ng = guess_hz ? (nguess < w->cap ? nguess : w->cap) : 0;
     for (size_t i = 0; i < ng; i++) w->guess[i] = 2 * TF_PI * guess_hz[i];
     tf_freqfun f = { w->tmm, plan_cb, eval_cb };
@@ -185,4 +233,98 @@ tf_status tf_oop_energy(tf_oop *w, double hz, tf_energy *e, tf_diag *d)
     if (st != TF_OK) return tf_diag_set(d, st, 0, "out-of-plane mode at %.10g Hz: energies failed (%s)", hz,
                                         tf_status_name(st));
     return TF_OK;
+}
+
+/* The buckled-mode count out of plane at lambda = Omega^2 (rad^2/s^2):
+ * the preload n0 + lambda n1, the workspace at the configuration. */
+static tf_status oop_count_at(tf_oop *w, const double *n0, const double *n1, double lambda, size_t *nb)
+{
+    for (size_t i = 0; i < 3 * w->m->nlink; i++) w->np[i] = n0[i] + lambda * n1[i];
+    tf_status st = tf_tmm_set_preload(w->tmm, w->np);
+    if (st == TF_OK) st = tf_tmm_buckled(w->tmm, nb);
+    return st;
+}
+
+/* Largest compression of N(s) = n0 + n1 s + n2 s^2 on [0, L] (0 if none), N. */
+static double max_compression(const double n[3], double L)
+{
+    double worst = fmax(-n[0], -(n[0] + n[1] * L + n[2] * L * L));
+    if (n[2] != 0) {
+        double sv = -n[1] / (2 * n[2]);
+        if (sv > 0 && sv < L) worst = fmax(worst, -(n[0] + n[1] * sv + n[2] * sv * sv));
+    }
+    return worst > 0 ? worst : 0;
+}
+
+tf_status tf_oop_buckling_below(tf_oop *w, const tf_config *c, const double *n0, const double *n1, double rtol,
+                                double rpm_cap, double *rpm, int *found, tf_diag *d)
+{
+    const tf_model *m = w->m;
+    size_t nb = 0;
+    *found = 0;
+    *rpm = 0;
+    tf_tmm_set_config(w->tmm, c);
+    w->pre = 1; /* the workspace's preload is the search's from here on */
+    tf_status st = oop_count_at(w, n0, n1, 0.0, &nb);
+    if (st == TF_OK && nb > 0) { /* buckled at rest by gravity and loads */
+        *found = 1;
+        return TF_OK;
+    }
+    double cmax = 0; /* the compression per unit Omega^2 against each link's Euler load out of plane */
+    for (size_t l = 0; st == TF_OK && l < m->nlink; l++) {
+        double ts, L = c->len[l];
+        tf_beam b = tf_model_beam_oop(m, l, &ts);
+        cmax = fmax(cmax, max_compression(n1 + 3 * l, L) / (TF_PI * TF_PI * b.EI / (L * L)));
+    }
+    double lo = 0, hi = 0.5 / cmax, om_cap = rpm_cap * (2 * TF_PI / 60.0), lcap = om_cap * om_cap;
+    for (int capped = 0; st == TF_OK && cmax > 0;) {
+        if (hi > lcap && !capped) { /* one count says whether it buckles below the cap */
+            if ((st = oop_count_at(w, n0, n1, lcap, &nb)) != TF_OK || nb == 0) break;
+            capped = 1;
+        }
+        if ((st = oop_count_at(w, n0, n1, hi, &nb)) != TF_OK || nb > 0) break;
+        lo = hi;
+        hi *= 2;
+        if (hi * cmax > TF_OOP_BUCKLE_EULER) break; /* no buckling up to that compression */
+    }
+    if (st == TF_OK && nb > 0) { /* the count is monotone in Omega^2 (docs/speed.md) */
+        while (st == TF_OK && hi - lo > rtol * hi) {
+            double mid = 0.5 * (lo + hi);
+            if ((st = oop_count_at(w, n0, n1, mid, &nb)) != TF_OK) break;
+            if (nb > 0) hi = mid;
+            else lo = mid;
+        }
+        *found = st == TF_OK;
+        *rpm = sqrt(0.5 * (lo + hi)) * 60.0 / (2 * TF_PI);
+    }
+    if (st != TF_OK)
+        return tf_diag_set(d, st, 0, "out of plane: the buckling count failed (%s): a link's compression beyond "
+                           "what the transfer matrix plan can certify", tf_status_name(st));
+    return TF_OK;
+}
+
+tf_status tf_oop_fem(const tf_model *m, const tf_config *c, size_t nel, size_t nmodes, double fmax_hz,
+                     const double *npoly, double *hz, size_t cap, size_t *n, double *roundoff, tf_diag *d)
+{
+    tf_fem_opts o = { nel, fmax_hz > 0 ? 0 : nmodes, fmax_hz, tf_oop_zero_modes(m), 0, npoly };
+    tf_fem_result r;
+    *n = 0;
+    *roundoff = 0.0;
+    tf_status st = tf_fem_solve_plane(m, c, &o, 1, &r, d);
+    if (st != TF_OK) return st;
+    if (r.nbuckled > 0)
+        st = tf_diag_set(d, TF_ERR_BUCKLED, 0, "fem: at crank angle %.10g deg the linkage buckles out of its plane "
+                         "under its preload (%zu buckled mode%s)", c->crank_deg, r.nbuckled, r.nbuckled == 1 ? "" : "s");
+    else if (r.nfreq > cap) {
+        st = tf_diag_set(d, TF_ERR_USAGE, 0, "fem: more than %zu out-of-plane frequencies below %.10g Hz", cap,
+                         fmax_hz);
+        *n = r.nfreq;
+    }
+    if (st == TF_OK) {
+        memcpy(hz, r.freq_hz, r.nfreq * sizeof *hz);
+        *n = r.nfreq;
+        *roundoff = r.roundoff_rel;
+    }
+    tf_fem_result_clear(&r);
+    return st;
 }

@@ -67,7 +67,7 @@ if [ "$rc" -eq 0 ] && close "$fs" "$ft" 1e-9 &&
     ok "round cantilever mode 5: torsion at $ft Hz, twist = sin(pi s / (2 L)) to 1e-9, |dz| < 1e-12"
 else bad "torsion shape" "rc $rc $fs $(e)"; fi
 run "$TMFREQ" shape "$tmpd/L.csv" --mode 1 --method fem --plane both
-if [ "$rc" -eq 1 ] && grep -q 'finite element model is in plane only' "$err"; then
+if [ "$rc" -eq 1 ] && grep -q 'solves out of plane by the transfer matrix method only' "$err"; then
     ok "shape --method fem --plane both: a usage error"
 else bad "fem plane" "rc $rc $(e)"; fi
 run "$TMFREQ" shape cases/fourbar.csv --mode 2 --plane out
@@ -158,8 +158,8 @@ if [ "$rc" -eq 0 ] && [ "$got" = "$(tail -n +2 "$tmpd/fq")" ]; then
     ok "energy over both planes: modes, frequencies and planes those of freq, digit for digit"
 else bad "energy both" "$got"; fi
 run "$TMFREQ" energy "$tmpd/base.csv" --method fem --plane out
-if [ "$rc" -eq 1 ] && grep -q 'finite element model is in plane only' "$err"; then
-    ok "energy --method fem --plane out: a usage error (the finite element model is in plane)"
+if [ "$rc" -eq 1 ] && grep -q 'solves out of plane by the transfer matrix method only' "$err"; then
+    ok "energy --method fem --plane out: a usage error (out of plane by the transfer matrix only)"
 else bad "energy fem" "rc $rc $(e)"; fi
 # ---- --track over both planes: the square four-bar's second out-of-plane
 # mode (647 -> 724 Hz) and its second in-plane one (988 -> 643 Hz) cross
@@ -220,9 +220,18 @@ run "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:40000 --frozen --modes 3 --track
 if [ "$rc" -eq 0 ] && [ "$(wc -l < "$out")" -eq 4 ] && [ "$(sed -n 2p "$out" | cut -d, -f1,2)" = "1,1" ]; then
     ok "critical --frozen --track over both planes: a band per tracked mode"
 else bad "critical track both" "rc $rc $(o) $(e)"; fi
+for args in "shape --mode 1" "energy --modes 1" "sweep --from 0 --to 10 --step 10 --track"; do
+    # shellcheck disable=SC2086
+    run "$TMFREQ" $args "$tmpd/sq.csv" --rpm 3000
+    # shellcheck disable=SC2086
+    "$TMFREQ" $args "$tmpd/sq.csv" --rpm 3000 --plane in > "$tmpd/pin" 2>/dev/null
+    if [ "$rc" -eq 0 ] && grep -q 'out-of-plane modes not computed: .* does not carry the preload out of the plane' "$err" &&
+       cmp -s "$out" "$tmpd/pin"; then ok "$args with a preload: in plane, with a note"
+    else bad "$args preload" "rc $rc $(e)"; fi
+done
 run "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --harmonics 1
 "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --harmonics 1 --plane in > "$tmpd/cin" 2>/dev/null
-if [ "$rc" -eq 0 ] && grep -q 'out-of-plane modes not computed: the out-of-plane problem does not carry the preload' "$err" &&
+if [ "$rc" -eq 0 ] && grep -q 'out-of-plane modes not computed: critical does not carry the preload out of the plane' "$err" &&
    cmp -s "$out" "$tmpd/cin"; then
     ok "critical with the preload of the speeds: in plane, with a note (the out-of-plane problem carries none)"
 else bad "critical preload" "rc $rc $(e)"; fi
