@@ -70,7 +70,7 @@ int main(int argc, char **argv)
         return 1;
     }
     const char *path = argv[1];
-    tf_sweep_opts so = { { TF_METHOD_TMM, 6, 0.0, 1e-10, 8 }, 0, 1, 0 };
+    tf_sweep_opts so = { { TF_METHOD_TMM, 6, 0.0, 1e-10, 8 }, 0, 1, 0, 0 };
     tf_solver_opts *o = &so.solver;
     size_t nang = 360, rep = 7;
     double rpm = 0; /* --rpm N: the running-speed preload at N rev/min */
