@@ -41,6 +41,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #define AT(a, i, j) ((a)[(i) + 6 * (j)])
 
@@ -666,7 +667,8 @@ typedef struct {
 } pre_coef;
 
 /* One order of the series for column c: the new terms from the last ones
- * and the Q they need (q), added to S; returns their size. */
+ * and the Q they need (q), added to S (the even or the odd part); adds
+ * their size to mx. */
 #define PRE_ORDER(c, q, r)                                                                                     \
     do {                                                                                                       \
         double nw = (p->aw * ps[c] + p->aq * (q)) * (r), np = p->am * M[c] * (r);                              \
@@ -684,10 +686,10 @@ typedef struct {
         mx += (fabs(nw) + fabs(np)) + (fabs(nt) + fabs(nm));                                                   \
     } while (0)
 
-/* The series with shear (Timoshenko): orders added to S until four
- * consecutive ones are below PRE_TOL times the largest one, at most
- * PRE_TMAX. */
-static void pre_series(const pre_coef *p, double S[4][4])
+/* The series with shear (Timoshenko): orders added to Se (even orders,
+ * order 0 the identity) and So (odd) until four consecutive ones are below
+ * PRE_TOL times the largest one, at most PRE_TMAX. */
+static void pre_series(const pre_coef *p, double Se[4][4], double So[4][4])
 {
     double w[4] = {1, 0, 0, 0}, ps[4] = {0, 1, 0, 0}, T[4] = {0, 0, 1, 0}, M[4] = {0, 0, 0, 1};
     double ps1[4] = {0}, ps2[4] = {0}, q1[4] = {0}, q2[4] = {0};
@@ -695,6 +697,7 @@ static void pre_series(const pre_coef *p, double S[4][4])
     int quiet = 0;
     for (int k = 0; k < PRE_TMAX && quiet < 4; k++) {
         double r = 1.0 / (double)(k + 1), mx = 0.0;
+        double(*S)[4] = (k & 1) ? Se : So; /* the new terms are of order k + 1 */
         for (int c = 0; c < 4; c++) {
             double q = (T[c] - (p->mu0 * ps[c] + p->mu1 * ps1[c] + p->mu2 * ps2[c]) -
                         (p->d1 * q1[c] + p->d2 * q2[c])) * p->inv0;
@@ -707,54 +710,95 @@ static void pre_series(const pre_coef *p, double S[4][4])
     }
 }
 
-/* The same without shear (Euler-Bernoulli, aq = d1 = d2 = 0, inv0 = 1):
- * the shear terms, zeros, left out. */
-static void pre_series_eb(const pre_coef *p, double S[4][4])
+/* The same without shear (Euler-Bernoulli, aq = d1 = d2 = 0, inv0 = 1,
+ * aw = am = a): the shear terms, zeros, left out, the four columns as
+ * arrays (the compiler's vector code), two orders per pass (odd into So,
+ * even into Se). */
+#define PRE_ORDER_EB(S)                                                                                        \
+    do {                                                                                                       \
+        double r = 1.0 / (double)(k + 1), ca = a * r, ct = -at * r, e[4];                                     \
+        for (int c = 0; c < 4; c++) {                                                                          \
+            double q = T[c] - (m0 * ps[c] + m1 * ps1[c] + m2 * ps2[c]);                                        \
+            double nw = ca * ps[c], np = ca * M[c], nt = ct * w[c], nm = -ca * q;                              \
+            ps2[c] = ps1[c];                                                                                   \
+            ps1[c] = ps[c];                                                                                    \
+            w[c] = nw;                                                                                         \
+            ps[c] = np;                                                                                        \
+            T[c] = nt;                                                                                         \
+            M[c] = nm;                                                                                         \
+            S[0][c] += nw;                                                                                     \
+            S[1][c] += np;                                                                                     \
+            S[2][c] += nt;                                                                                     \
+            S[3][c] += nm;                                                                                     \
+            e[c] = (fabs(nw) + fabs(np)) + (fabs(nt) + fabs(nm));                                              \
+        }                                                                                                      \
+        double mx = (e[0] + e[1]) + (e[2] + e[3]);                                                             \
+        big = big > mx ? big : mx;                                                                             \
+        quiet = mx <= PRE_TOL * big ? quiet + 1 : 0;                                                           \
+        k++;                                                                                                   \
+    } while (0)
+
+static void pre_series_eb(const pre_coef *p, double Se[4][4], double So[4][4])
 {
     double w[4] = {1, 0, 0, 0}, ps[4] = {0, 1, 0, 0}, T[4] = {0, 0, 1, 0}, M[4] = {0, 0, 0, 1};
     double ps1[4] = {0}, ps2[4] = {0};
+    double e4[4][4], o4[4][4];
+    memcpy(e4, Se, sizeof e4);
+    memcpy(o4, So, sizeof o4);
+    const double a = p->am, at = p->at, m0 = p->mu0, m1 = p->mu1, m2 = p->mu2;
     double big = 1.0;
-    int quiet = 0;
-    for (int k = 0; k < PRE_TMAX && quiet < 4; k++) {
-        double r = 1.0 / (double)(k + 1), mx = 0.0;
-        for (int c = 0; c < 4; c++) {
-            double q = T[c] - (p->mu0 * ps[c] + p->mu1 * ps1[c] + p->mu2 * ps2[c]);
-            PRE_ORDER(c, q, r);
-        }
-        big = big > mx ? big : mx;
-        quiet = mx <= PRE_TOL * big ? quiet + 1 : 0;
+    int quiet = 0, k = 0;
+    while (k < PRE_TMAX && quiet < 4) {
+        PRE_ORDER_EB(o4);
+        if (k >= PRE_TMAX || quiet >= 4)
+            break;
+        PRE_ORDER_EB(e4);
     }
+    memcpy(Se, e4, sizeof e4);
+    memcpy(So, o4, sizeof o4);
 }
+#undef PRE_ORDER_EB
 
 /* The 4x4 bending block of the beam-column field matrix by its Taylor series
- * in t = x/h in [0, 1], written into F's (w, psi, T, M) rows and columns.
- * Dimensionless state (w/h, psi, T h^2/EI, M h/EI), then balanced by the
- * powers (1, kap, kap^3, kap^2) of the dominant wave number kap (h units)
- * so every term is of the size of the terms of exp(kap t).  The size of
- * an order is the sum of its 16 entries' magnitudes.  With
- *   lam4 = mu omega^2 h^4/EI, jh = rhoI omega^2 h^2/EI, sg = EI/(kGA h^2),
- *   p(t) = N0(t h) h^2/EI = nu0 + nu1 t + nu2 t^2,
+ * about the segment's midpoint, in t = (x - g)/g in [-1, 1], g = h/2,
+ * written into F's (w, psi, T, M) rows and columns.  Dimensionless state
+ * (w/g, psi, T g^2/EI, M g/EI), then balanced by the powers
+ * (1, kap, kap^3, kap^2) of the dominant wave number kap (g units) so every
+ * term is of the size of the terms of exp(kap t).  The size of an order is
+ * the sum of its 16 entries' magnitudes.  With
+ *   lam4 = mu omega^2 g^4/EI, jh = rhoI omega^2 g^2/EI, sg = EI/(kGA g^2),
+ *   p(t) = N0(g + t g) g^2/EI = nu0 + nu1 t + nu2 t^2,
  * the system is (beam.h)
  *   w' = psi + sg Q,  psi' = M,  T' = -lam4 w,  M' = -Q - jh psi,
  *   (1 + sg p) Q = T - p psi,
  * and the coefficients y_k of y(t) = sum y_k t^k (one column per unit
- * initial state) follow from
+ * state at the midpoint) follow from
  *   (1 + sg nu0) Q_k = T_k - (nu0 psi_k + nu1 psi_{k-1} + nu2 psi_{k-2})
  *                      - sg (nu1 Q_{k-1} + nu2 Q_{k-2})
  *   (k+1) w_{k+1} = psi_k + sg Q_k,   (k+1) psi_{k+1} = M_k,
  *   (k+1) T_{k+1} = -lam4 w_k,        (k+1) M_{k+1} = -Q_k - jh psi_k,
  * (the division by 1 + sg p is the exact recurrence of a power-series
  * quotient; its radius is the distance to the nearest complex root of
- * kGA + N0).  Orders are added until four consecutive ones are below
- * PRE_TOL times the largest one, at most PRE_TMAX. */
+ * kGA + N0, at least |h| from x = 0 in the accuracy domain, so at least
+ * |g| from the midpoint).  Orders are added until four consecutive ones
+ * are below PRE_TOL times the largest one, at most PRE_TMAX, the even and
+ * the odd ones apart: the fundamental matrices from the midpoint to the
+ * ends are Pp = E + O (t = 1, x = h) and Pm = E - O (t = -1, x = 0), from
+ * one series with half the step (about three quarters of the orders a
+ * series from x = 0 needs), and F = Pp Pm^-1.  The balanced matrices are
+ * symplectic for the same J as F (the scales d of w and T, and of psi and
+ * M, have the same product EI kap^3/g), so
+ *   Pm^-1 = -J Pm^T J = [D^T, -B^T; -C^T, A^T]  for  Pm = [A, B; C, D]
+ * (2x2 blocks over (w, psi) and (T, M)). */
 static void field_bending_pre(const tf_beam *b, const double n[3], double omega, double h,
                               double F[36])
 {
-    double EI = b->EI, h2 = h * h;
-    double lam4 = b->mu * omega * omega * h2 * h2 / EI;
-    double jh = b->rhoI * omega * omega * h2 / EI;
-    double sg = b->kGA > 0 ? EI / (b->kGA * h2) : 0.0;
-    double nu[3] = {n[0] * h2 / EI, n[1] * h2 * h / EI, n[2] * h2 * h2 / EI};
+    double EI = b->EI, g = 0.5 * h, g2 = g * g, nm[3];
+    tf_beam_pre_shift(n, g, nm);
+    double lam4 = b->mu * omega * omega * g2 * g2 / EI;
+    double jh = b->rhoI * omega * omega * g2 / EI;
+    double sg = b->kGA > 0 ? EI / (b->kGA * g2) : 0.0;
+    double nu[3] = {nm[0] * g2 / EI, nm[1] * g2 * g / EI, nm[2] * g2 * g2 / EI};
     double nabs = fabs(nu[0]) + fabs(nu[1]) + fabs(nu[2]);
     /* kap^2 = max(1, dimensionless pre_wave2 with nabs, g = 1) */
     double B = sg * lam4 + jh + nabs, C = (jh + nabs) * sg * lam4 + lam4;
@@ -763,17 +807,28 @@ static void field_bending_pre(const tf_beam *b, const double n[3], double omega,
     /* balanced coefficients */
     pre_coef p = { kap, sg * k3, lam4 / k3, kap, jh / kap, nu[0] / k2, nu[1] / k2, nu[2] / k2,
                    sg * nu[1], sg * nu[2], 1.0 / (1.0 + sg * nu[0]) };
-    double S[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+    double E[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}, O[4][4] = {{0}};
     if (sg == 0)
-        pre_series_eb(&p, S);
+        pre_series_eb(&p, E, O);
     else
-        pre_series(&p, S);
-    /* F = d S d^-1, d = (h, kap, EI kap^3/h^2, EI kap^2/h) */
-    const int id[4] = {IW, IPSI, IT, IM};
-    const double d[4] = {h, kap, EI * k3 / h2, EI * k2 / h};
+        pre_series(&p, E, O);
+    /* Pm^-1 (i, c) = +-Pm(sw(c), sw(i)), sw swapping the blocks, - off the
+     * diagonal blocks; F = d (Pp Pm^-1) d^-1, d = (g, kap, EI kap^3/g^2,
+     * EI kap^2/g) */
+    double Pp[4][4], Mi[4][4];
     for (int i = 0; i < 4; i++)
-        for (int c = 0; c < 4; c++)
-            AT(F, id[i], id[c]) = S[i][c] * (d[i] / d[c]);
+        for (int c = 0; c < 4; c++) {
+            double v = E[c ^ 2][i ^ 2] - O[c ^ 2][i ^ 2];
+            Pp[i][c] = E[i][c] + O[i][c];
+            Mi[i][c] = (i < 2) == (c < 2) ? v : -v;
+        }
+    const int id[4] = {IW, IPSI, IT, IM};
+    const double d[4] = {g, kap, EI * k3 / g2, EI * k2 / g};
+    for (int i = 0; i < 4; i++)
+        for (int c = 0; c < 4; c++) {
+            double v = (Pp[i][0] * Mi[0][c] + Pp[i][1] * Mi[1][c]) + (Pp[i][2] * Mi[2][c] + Pp[i][3] * Mi[3][c]);
+            AT(F, id[i], id[c]) = v * (d[i] / d[c]);
+        }
 }
 
 void tf_beam_field_pre(const tf_beam *b, const double n[3], double omega, double h, double F[36])

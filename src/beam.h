@@ -92,8 +92,10 @@ double tf_beam_kaxial(const tf_beam *b, double omega);
  * tf_beam_field_pre: s(h) = F s(0) over the segment [0, h] (h < 0 allowed:
  * the segment [h, 0] backwards, n still about x = 0).  With n = {0, 0, 0}
  * it returns exactly tf_beam_field's matrix (that function is called).
- * Otherwise the bending block is the Taylor series of the fundamental
- * matrix about x = 0, summed to roundoff (src/beam.c).  Accuracy: every
+ * Otherwise the bending block is F = P(h) P(0)^-1 from the Taylor series
+ * of the fundamental matrix P about the segment's midpoint, summed to
+ * roundoff (its even and odd orders apart give both ends; P(0)^-1 by the
+ * symplectic identity; src/beam.c).  Accuracy: every
  * entry within 1e-14 of the entries' scale |F(h/2; n shifted)| |F(h/2; n)|
  * (measured against 40-digit references: at most 1.3e-15 at the corners of
  * the domain, 5e-15 out to h^2 Z = 45) when the segment is in the domain
@@ -109,8 +111,9 @@ double tf_beam_kaxial(const tf_beam *b, double omega);
  * (the series of 1/(kGA + N0) then converges at least like 2^-k).
  * The caller must stay in this domain (tf_beam_pre_seglen gives a length
  * that does); outside it the series is still summed (at most 96 orders)
- * but the accuracy is not certified.  Cost: 25 to 40 series orders of
- * about 100 flops, about 3 times tf_beam_field's time; no allocation. */
+ * but the accuracy is not certified.  Cost: 14 to 28 series orders of
+ * about 100 flops and a 4x4 product, about 2.5 times tf_beam_field's time;
+ * no allocation. */
 #define TF_BEAM_PRE_WAVE 4.0
 
 void tf_beam_field_pre(const tf_beam *b, const double n[3], double omega, double h,
