@@ -790,10 +790,12 @@ static void pre_series_eb(const pre_coef *p, double Se[4][4], double So[4][4])
  * M, have the same product EI kap^3/g), so
  *   Pm^-1 = -J Pm^T J = [D^T, -B^T; -C^T, A^T]  for  Pm = [A, B; C, D]
  * (2x2 blocks over (w, psi) and (T, M)). */
-static void field_bending_pre(const tf_beam *b, const double n[3], double omega, double h,
-                              double F[36])
+/* The series about x = g (n about x = 0; g may be negative): the balanced
+ * even and odd parts E, O and the scales d (above). */
+static void pre_about(const tf_beam *b, const double n[3], double omega, double g, double E[4][4],
+                      double O[4][4], double d[4])
 {
-    double EI = b->EI, g = 0.5 * h, g2 = g * g, nm[3];
+    double EI = b->EI, g2 = g * g, nm[3];
     tf_beam_pre_shift(n, g, nm);
     double lam4 = b->mu * omega * omega * g2 * g2 / EI;
     double jh = b->rhoI * omega * omega * g2 / EI;
@@ -807,28 +809,75 @@ static void field_bending_pre(const tf_beam *b, const double n[3], double omega,
     /* balanced coefficients */
     pre_coef p = { kap, sg * k3, lam4 / k3, kap, jh / kap, nu[0] / k2, nu[1] / k2, nu[2] / k2,
                    sg * nu[1], sg * nu[2], 1.0 / (1.0 + sg * nu[0]) };
-    double E[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}, O[4][4] = {{0}};
+    for (int i = 0; i < 4; i++)
+        for (int c = 0; c < 4; c++) {
+            E[i][c] = i == c;
+            O[i][c] = 0.0;
+        }
     if (sg == 0)
         pre_series_eb(&p, E, O);
     else
         pre_series(&p, E, O);
-    /* Pm^-1 (i, c) = +-Pm(sw(c), sw(i)), sw swapping the blocks, - off the
-     * diagonal blocks; F = d (Pp Pm^-1) d^-1, d = (g, kap, EI kap^3/g^2,
-     * EI kap^2/g) */
-    double Pp[4][4], Mi[4][4];
+    d[0] = g;
+    d[1] = kap;
+    d[2] = EI * k3 / g2;
+    d[3] = EI * k2 / g;
+}
+
+/* F's bending block = d S d^-1. */
+static void pre_unbalance(double S[4][4], const double d[4], double F[36])
+{
+    const int id[4] = {IW, IPSI, IT, IM};
+    for (int i = 0; i < 4; i++)
+        for (int c = 0; c < 4; c++)
+            AT(F, id[i], id[c]) = S[i][c] * (d[i] / d[c]);
+}
+
+/* Pm^-1 for Pm = E - O: (i, c) = +-Pm(sw(c), sw(i)), sw swapping the
+ * blocks, - off the diagonal blocks. */
+static void pre_minus_inverse(double E[4][4], double O[4][4], double Mi[4][4])
+{
     for (int i = 0; i < 4; i++)
         for (int c = 0; c < 4; c++) {
             double v = E[c ^ 2][i ^ 2] - O[c ^ 2][i ^ 2];
-            Pp[i][c] = E[i][c] + O[i][c];
             Mi[i][c] = (i < 2) == (c < 2) ? v : -v;
         }
-    const int id[4] = {IW, IPSI, IT, IM};
-    const double d[4] = {g, kap, EI * k3 / g2, EI * k2 / g};
+}
+
+static void field_bending_pre(const tf_beam *b, const double n[3], double omega, double h,
+                              double F[36])
+{
+    double E[4][4], O[4][4], d[4], Mi[4][4], S[4][4];
+    pre_about(b, n, omega, 0.5 * h, E, O, d);
+    pre_minus_inverse(E, O, Mi);
+    for (int i = 0; i < 4; i++) {
+        double pp[4] = {E[i][0] + O[i][0], E[i][1] + O[i][1], E[i][2] + O[i][2], E[i][3] + O[i][3]};
+        for (int c = 0; c < 4; c++)
+            S[i][c] = (pp[0] * Mi[0][c] + pp[1] * Mi[1][c]) + (pp[2] * Mi[2][c] + pp[3] * Mi[3][c]);
+    }
+    pre_unbalance(S, d, F);
+}
+
+void tf_beam_field_pre2(const tf_beam *b, const double n[3], double omega, double h, double F1[36],
+                        double F2[36])
+{
+    if ((n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0) || h == 0.0) {
+        double n2[3];
+        tf_beam_pre_shift(n, h, n2);
+        tf_beam_field_pre(b, n, omega, h, F1);
+        tf_beam_field_pre(b, n2, omega, h, F2);
+        return;
+    }
+    double E[4][4], O[4][4], d[4], Mi[4][4], Pp[4][4];
+    pre_about(b, n, omega, h, E, O, d);
+    pre_minus_inverse(E, O, Mi);
     for (int i = 0; i < 4; i++)
-        for (int c = 0; c < 4; c++) {
-            double v = (Pp[i][0] * Mi[0][c] + Pp[i][1] * Mi[1][c]) + (Pp[i][2] * Mi[2][c] + Pp[i][3] * Mi[3][c]);
-            AT(F, id[i], id[c]) = v * (d[i] / d[c]);
-        }
+        for (int c = 0; c < 4; c++)
+            Pp[i][c] = E[i][c] + O[i][c];
+    field_axial(b, omega, h, F1);
+    field_axial(b, omega, h, F2);
+    pre_unbalance(Mi, d, F1);
+    pre_unbalance(Pp, d, F2);
 }
 
 void tf_beam_field_pre(const tf_beam *b, const double n[3], double omega, double h, double F[36])

@@ -119,6 +119,19 @@ double tf_beam_kaxial(const tf_beam *b, double omega);
 void tf_beam_field_pre(const tf_beam *b, const double n[3], double omega, double h,
                        double F[36]);
 
+/* The field matrices of the two consecutive segments [0, h] and [h, 2h]
+ * (n about x = 0, the first one's start; h < 0 allowed) from one series
+ * about their common end x = h: F2 = P(2h), F1 = P(0)^-1 (P the
+ * fundamental matrix from x = h; the even and odd orders of its series
+ * apart give both).  Each is tf_beam_field_pre's matrix of its segment to
+ * the same accuracy, for segments in the same domain (h^2 Z <= 16 with Z
+ * from the largest |N0| over both), at the cost of one series over twice
+ * the half-length tf_beam_field_pre uses: about 30 % less than two
+ * tf_beam_field_pre.  With n = {0, 0, 0} or h = 0: tf_beam_field_pre of
+ * each. */
+void tf_beam_field_pre2(const tf_beam *b, const double n[3], double omega, double h, double F1[36],
+                        double F2[36]);
+
 /* The coefficients about x = a of the same polynomial: out(x') = N0(a + x')
  * (out may alias n). */
 void tf_beam_pre_shift(const double n[3], double a, double out[3]);

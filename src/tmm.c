@@ -783,11 +783,30 @@ tf_status tf_tmm_buckled(tf_tmm *w, size_t *nneg)
  * the preload n (tf_beam_field_pre; NULL: none, tf_beam_field).  Returns 0
  * when Fdf is singular (the segment's clamped-clamped frequency: outside
  * any plan). */
+static int field_impedance(const double F[36], double S[6][6]);
+
 static int segment_impedance(const tf_beam *bm, const double *n, double om, double h, double S[6][6])
 {
     double F[36];
     if (n) tf_beam_field_pre(bm, n, om, h, F);
     else tf_beam_field(bm, om, h, F);
+    return field_impedance(F, S);
+}
+
+/* segment_impedance of the two consecutive preloaded segments of length h
+ * from the first one's start, n its preload (tf_beam_field_pre2: one
+ * series for both). */
+static int pair_impedances(const tf_beam *bm, const double *n, double om, double h, double S1[6][6],
+                           double S2[6][6])
+{
+    double F1[36], F2[36];
+    tf_beam_field_pre2(bm, n, om, h, F1, F2);
+    return field_impedance(F1, S1) && field_impedance(F2, S2);
+}
+
+/* The impedance of segment_impedance from the segment's field matrix F. */
+static int field_impedance(const double F[36], double S[6][6])
+{
 #define FE(i, j) F[(i) + 6 * (j)]
     double fdf = FE(0, 3);
     /* bending: d = (w, psi) rows/cols 1, 2; f = (T, M) rows/cols 4, 5 */
@@ -1218,7 +1237,8 @@ static size_t link_j0(const tmm_link *k, double om)
 /* The segment impedances of link l at scaled om: segment i's is
  * (*S)[i * *sst].  An unloaded link's segments are equal: one impedance,
  * into S0[0] (*sst = 0); a preloaded link's are w->segS (computed when fresh,
- * else those of the last call; a constant preload: one, *sst = 0).
+ * two consecutive segments at a time from one series, else those of the
+ * last call; a constant preload: one, *sst = 0).
  * Returns 0 when a segment's impedance is singular. */
 TMM_INLINE int link_impedances(tf_tmm *w, size_t l, double om, int fresh, double (*S0)[6][6],
                            double (**S)[6][6], size_t *sst)
@@ -1236,8 +1256,12 @@ TMM_INLINE int link_impedances(tf_tmm *w, size_t l, double om, int fresh, double
     size_t ns = k->pre[1] == 0 && k->pre[2] == 0 ? 1 : k->nseg;
     *S = P;
     *sst = ns > 1;
-    for (size_t i = 0; fresh && i < ns; i++)
-        if (!segment_impedance(&k->b, w->segN[k->soff + i], om, h, P[i])) return 0;
+    for (size_t i = 0; fresh && i < ns; i += 2) {
+        const double *pn = w->segN[k->soff + i];
+        if (!(i + 1 < ns ? pair_impedances(&k->b, pn, om, h, P[i], P[i + 1])
+                         : segment_impedance(&k->b, pn, om, h, P[i])))
+            return 0;
+    }
     return 1;
 }
 
