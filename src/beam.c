@@ -718,10 +718,10 @@ static void pre_series(const pre_coef *p, double Se[4][4], double So[4][4])
     do {                                                                                                       \
         double r = 1.0 / (double)(k + 1), ca = a * r, ct = -at * r, e[4];                                     \
         for (int c = 0; c < 4; c++) {                                                                          \
-            double q = T[c] - (m0 * ps[c] + m1 * ps1[c] + m2 * ps2[c]);                                        \
+            double q = T[c] - (m0 * ps[c] + b1[c]);                                                            \
             double nw = ca * ps[c], np = ca * M[c], nt = ct * w[c], nm = -ca * q;                              \
-            ps2[c] = ps1[c];                                                                                   \
-            ps1[c] = ps[c];                                                                                    \
+            b1[c] = m1 * ps[c] + b2[c];                                                                        \
+            b2[c] = m2 * ps[c];                                                                                \
             w[c] = nw;                                                                                         \
             ps[c] = np;                                                                                        \
             T[c] = nt;                                                                                         \
@@ -741,7 +741,7 @@ static void pre_series(const pre_coef *p, double Se[4][4], double So[4][4])
 static void pre_series_eb(const pre_coef *p, double Se[4][4], double So[4][4])
 {
     double w[4] = {1, 0, 0, 0}, ps[4] = {0, 1, 0, 0}, T[4] = {0, 0, 1, 0}, M[4] = {0, 0, 0, 1};
-    double ps1[4] = {0}, ps2[4] = {0};
+    double b1[4] = {0}, b2[4] = {0}; /* mu1 psi_{k-1} + mu2 psi_{k-2}, mu2 psi_{k-1} */
     double e4[4][4], o4[4][4];
     memcpy(e4, Se, sizeof e4);
     memcpy(o4, So, sizeof o4);
