@@ -63,12 +63,29 @@ struct tf_solver {
     double *npoly;        /* 3 per link: N at the speed                    */
     double *fl;           /* FEM loads: 4 per link, 3 per joint, 1 per rotation */
     double neglect[3];    /* the neglected rotating-frame terms of the last run */
+    /* tf_solver_run on a preload: the buckled count (the count at omega = 0)
+     * is certified by the root search's first evaluation under its own plan
+     * (eval_cb): 0 when that count is 0 (the count only grows with omega),
+     * else counted at omega = 0 under the same plan */
+    int bk_pending;       /* the first evaluation has not been seen yet      */
+    size_t bk_nb;         /* buckled modes found there                      */
 };
 
-static tf_status plan_cb(void *ctx, double om) { return tf_tmm_plan(ctx, om); }
-static tf_status eval_cb(void *ctx, double om, size_t *c, int *s, double *l)
+static tf_status plan_cb(void *ctx, double om) { return tf_tmm_plan(((tf_solver *)ctx)->tmm, om); }
+
+/* The frequency function of the root search (ctx: the solver), with the
+ * pending buckled check at its first evaluation (bk_pending):
+ * TF_ERR_BUCKLED when the count at omega = 0 is not 0 (bk_nb). */
+static tf_status eval_cb(void *ctx, double om, size_t *c, int *sg, double *l)
 {
-    return tf_tmm_eval(ctx, om, c, s, l);
+    tf_solver *s = ctx;
+    tf_status st = tf_tmm_eval(s->tmm, om, c, sg, l);
+    if (st != TF_OK || !s->bk_pending) return st;
+    s->bk_pending = 0;
+    if (*c == 0) return TF_OK;
+    st = tf_tmm_eval(s->tmm, 0.0, &s->bk_nb, NULL, NULL);
+    if (st != TF_OK) return st;
+    return s->bk_nb > 0 ? TF_ERR_BUCKLED : TF_OK;
 }
 
 
@@ -394,8 +411,8 @@ static tf_status pre_finite(const tf_solver *s, const tf_config *c, tf_diag *d)
 }
 
 /* Set the preload of configuration c in the TMM workspace and check that it
- * does not buckle. */
-static tf_status pre_tmm(tf_solver *s, const tf_config *c, size_t nz, tf_diag *d)
+ * does not buckle (lazy: the check is left to the root search, bk_pending). */
+static tf_status pre_tmm(tf_solver *s, const tf_config *c, size_t nz, int lazy, tf_diag *d)
 {
     double om = rpm_omega(s->rpm);
     tf_status st = pre_parts(s, c, nz, s->rpm > 0, d);
@@ -412,6 +429,10 @@ static tf_status pre_tmm(tf_solver *s, const tf_config *c, size_t nz, tf_diag *d
                            "the buckled modes are not counted)",
                            c->crank_deg, s->rpm);
     size_t nb = 0;
+    if (st == TF_OK && lazy) {
+        s->bk_pending = 1;
+        return TF_OK;
+    }
     if (st == TF_OK) st = tf_tmm_buckled(s->tmm, &nb);
     if (st != TF_OK) return tf_diag_set(d, st, 0, "the preloaded transfer matrix system failed (%s)", tf_status_name(st));
     if (nb > 0) return buckled_error(s, c, nb, d);
@@ -430,7 +451,7 @@ tf_status tf_solver_check(tf_solver *s, const tf_config *c, tf_diag *d)
     size_t nz = 0;
     tf_status st = zero_count(s, c, &nz, d);
     if (st != TF_OK) return st;
-    if (s->o.method == TF_METHOD_TMM) return pre_tmm(s, c, nz, d);
+    if (s->o.method == TF_METHOD_TMM) return pre_tmm(s, c, nz, 0, d);
     tf_fem_opts fo = { s->o.nel, 1, 0.0, nz, 0, NULL };
     tf_fem_result r = { 0 };
     st = fem_run(s, c, nz, &fo, &r, d);
@@ -661,24 +682,38 @@ static void remember(tf_solver *s, const double *freq_hz, size_t n, int cont)
 }
 
 /* The transfer matrix engine set to configuration c with its preload (nz
- * zero-frequency modes). */
-static tf_status tmm_prepare(tf_solver *s, const tf_config *c, size_t nz, tf_diag *d)
+ * zero-frequency modes; lazy: the buckled check left to tmm_roots). */
+static tf_status tmm_prepare(tf_solver *s, const tf_config *c, size_t nz, int lazy, tf_diag *d)
 {
-    if (s->pre) return pre_tmm(s, c, nz, d);
+    s->bk_pending = 0;
+    if (s->pre) return pre_tmm(s, c, nz, lazy, d);
     tf_tmm_set_config(s->tmm, c);
     return TF_OK;
 }
 
-/* The root search of a run on the prepared engine (tmm_prepare). */
-static tf_status tmm_roots(tf_solver *s, size_t nz, const double *guess_hz, size_t nguess, double *freq_hz,
-                           size_t room, size_t *n, tf_diag *d)
+/* A root search that failed (st) with the buckled check of configuration
+ * c pending or failed: the buckling error if it buckles (counted under a
+ * plan at omega = 0, as pre_tmm does), else st. */
+static tf_status roots_failed(tf_solver *s, const tf_config *c, tf_status st, tf_diag *d)
+{
+    size_t nb = s->bk_nb;
+    if (nb == 0 && s->bk_pending && tf_tmm_plan(s->tmm, 0.0) == TF_OK && tf_tmm_buckled(s->tmm, &nb) != TF_OK)
+        nb = 0; /* not counted: the search's own failure stands */
+    s->bk_pending = 0;
+    return nb > 0 ? buckled_error(s, c, nb, d) : st;
+}
+
+/* The root search of a run on the prepared engine (tmm_prepare) at
+ * configuration c. */
+static tf_status tmm_roots(tf_solver *s, const tf_config *c, size_t nz, const double *guess_hz, size_t nguess,
+                           double *freq_hz, size_t room, size_t *n, tf_diag *d)
 {
     tf_status st;
     size_t ng = guess_hz ? (nguess < s->ncap ? nguess : s->ncap) : 0;
     int cont = ng > 0 && s->nhist > 0 && nguess == s->hn &&
                memcmp(guess_hz, s->hist[0], nguess * sizeof *guess_hz) == 0;
     double rel = ng > 0 ? predict(s, guess_hz, ng, cont) : TF_SOLVER_GUESS_REL;
-    tf_freqfun f = { s->tmm, plan_cb, eval_cb };
+    tf_freqfun f = { s, plan_cb, eval_cb };
     tf_roots_opts ro = { 0 };
     ro.nmodes = s->o.nmodes;
     ro.omega_max = s->o.fmax_hz > 0 ? 2 * TF_PI * s->o.fmax_hz : 0.0;
@@ -688,7 +723,10 @@ static tf_status tmm_roots(tf_solver *s, size_t nz, const double *guess_hz, size
     ro.guess = ng ? s->guess : NULL;
     ro.nguess = ng;
     ro.guess_rel = rel;
+    s->bk_nb = 0;
     st = tf_roots_find(&f, &ro, s->omega, room, n, &s->st, d);
+    if (st != TF_OK && (s->bk_pending || s->bk_nb > 0)) return roots_failed(s, c, st, d);
+    s->bk_pending = 0;
     if (st == TF_ERR_CASE) return plan_refused(s, 0, d); /* only a plan refused by its size */
     if (st != TF_OK) return st;
     neglected_terms(s, *n ? s->omega[0] : 0.0);
@@ -708,8 +746,8 @@ tf_status tf_solver_run(tf_solver *s, const tf_config *c, const double *guess_hz
     *nzero = nz;
     size_t room = cap < s->ncap ? cap : s->ncap;
     if (s->o.method == TF_METHOD_FEM) return run_fem(s, c, nz, freq_hz, room, n, d);
-    if ((st = tmm_prepare(s, c, nz, d)) != TF_OK) return st;
-    return tmm_roots(s, nz, guess_hz, nguess, freq_hz, room, n, d);
+    if ((st = tmm_prepare(s, c, nz, 1, d)) != TF_OK) return st;
+    return tmm_roots(s, c, nz, guess_hz, nguess, freq_hz, room, n, d);
 }
 
 tf_status tf_solver_count(tf_solver *s, const tf_config *c, const double *freq_hz, size_t n, size_t *count,
@@ -719,14 +757,14 @@ tf_status tf_solver_count(tf_solver *s, const tf_config *c, const double *freq_h
         return tf_diag_set(d, TF_ERR_USAGE, 0, "frequency counts are made by the transfer matrix method only");
     size_t nz = 0;
     tf_status st = zero_count(s, c, &nz, d);
-    if (st == TF_OK) st = tmm_prepare(s, c, nz, d);
+    if (st == TF_OK) st = tmm_prepare(s, c, nz, 0, d);
     if (st != TF_OK) return st;
     *nzero = nz;
     if (lowest_hz) {
         size_t nm = s->o.nmodes, nf = 0, ng = *lowest_hz > 0 ? 1 : 0;
         double g = *lowest_hz;
         s->o.nmodes = 1;
-        st = tmm_roots(s, nz, ng ? &g : NULL, ng, lowest_hz, 1, &nf, d);
+        st = tmm_roots(s, c, nz, ng ? &g : NULL, ng, lowest_hz, 1, &nf, d);
         s->o.nmodes = nm;
         if (st != TF_OK) return st;
         if (nf == 0) *lowest_hz = 0;

@@ -22,6 +22,10 @@ Commands:
                              N0 = lambda^2 (1 - x^2)/2 with L = EI = mu = 1):
                              the first three roots of det[(T, M) rows x (T, M)
                              columns](L) = 0 for each lambda, 20 digits
+  beamcol_ref.py shape       the rotating cantilever's first mode at
+                             lambda = 12: w(x)/w(1) at x = i/40, i = 0..40
+                             (the null vector of the same determinant at the
+                             root of `cantilever`), 15 digits
   beamcol_ref.py check F.txt compare a file of 36 numbers per case (the C
                              kernel's output) with the references
 
@@ -146,6 +150,23 @@ def cmd_field():
 # ---------------------------------------------------------------------------
 # Rotating cantilever (geometric stiffness only), L = EI = mu = 1
 # ---------------------------------------------------------------------------
+def cantilever_sol(lam, om):
+    """The bending solutions from the clamped root with unit T and unit M
+    (w, psi, T, M of each, one after the other) as an mp.odefun function."""
+    b = dict(EA=mpf(1), EI=mpf(1), mu=mpf(1), kGA=mpf(0), rhoI=mpf(0))
+    n = (lam * lam / 2, mpf(0), -lam * lam / 2)
+    f6 = col_rhs(b, n, om)
+
+    def f4(x, y):  # bending only, columns T and M
+        out = []
+        for c in range(2):
+            w, psi, T, M = y[4 * c:4 * c + 4]
+            d = f6(x, [0, w, psi, 0, T, M])
+            out += [d[1], d[2], d[4], d[5]]
+        return out
+    return mp.odefun(f4, 0, [0, 0, 1, 0, 0, 0, 0, 1])
+
+
 def cantilever_det(lam, om):
     b = dict(EA=mpf(1), EI=mpf(1), mu=mpf(1), kGA=mpf(0), rhoI=mpf(0))
     n = (lam * lam / 2, mpf(0), -lam * lam / 2)
@@ -181,6 +202,20 @@ def cmd_cantilever():
         sys.stdout.flush()
 
 
+def cmd_shape():
+    mp.mp.dps = 30
+    lam = mpf(12)
+    om = mp.findroot(lambda o: cantilever_det(lam, o), (mpf("13.17") * (1 - mpf("1e-3")), mpf("13.17")),
+                     solver="secant", tol=mpf("1e-40"))
+    sol = cantilever_sol(lam, om)
+    y1 = sol(mpf(1))
+    # tip T = M = 0: a (column T) + b (column M) with T(1) = 0
+    a, bb = y1[6], -y1[2]
+    w = [a * sol(mpf(i) / 40)[0] + bb * sol(mpf(i) / 40)[4] for i in range(41)]
+    print("# lambda 12, omega %s" % mp.nstr(om, 20))
+    print(" ".join(mp.nstr(v / w[40], 15) for v in w))
+
+
 def cmd_check(path):
     vals = [mpf(t) for t in open(path).read().replace(",", " ").split()]
     for k, (name, b, n0, n1, n2, om, h) in enumerate(cases()):
@@ -196,6 +231,8 @@ if __name__ == "__main__":
         cmd_field()
     elif len(sys.argv) >= 2 and sys.argv[1] == "cantilever":
         cmd_cantilever()
+    elif len(sys.argv) >= 2 and sys.argv[1] == "shape":
+        cmd_shape()
     elif len(sys.argv) >= 3 and sys.argv[1] == "check":
         cmd_check(sys.argv[2])
     else:

@@ -9,6 +9,8 @@
 #     M r (1 - r/l) Omega^2 reaches its Euler load pi^2 EI / l^2;
 #   - the FEM (its own static solve and consistent geometric stiffness)
 #     converges onto the TMM like h^4, with speed, gravity and a load;
+#   - shape --rpm: the rotating cantilever's first mode shape at lambda = 12
+#     against an mpmath reference (scripts/refs/beamcol_ref.py shape);
 #   - exit status 5 on a buckled configuration (a sweep before any row),
 #     --rpm 0 is the frozen model bit for bit, and the case errors.
 . "$(dirname "$0")/lib.sh"
@@ -119,6 +121,40 @@ ft=$(sed -n 's/.*mode 1: \([0-9.]*\) Hz.*/\1/p' "$tmpd/e1"); ff=$(sed -n 's/.*mo
 if [ "$rc" -eq 0 ] && awk -v m="$mac" 'BEGIN { exit !(m > 0.99999) }' && close "$ff" "$ft" 1e-6; then
     ok "shape at 300 rpm: TMM and FEM (32 elements) shapes agree (MAC $mac), frequencies to 1e-6"
 else bad "shape at speed" "rc $rc, MAC $mac, $ft $ff"; fi
+
+# ---- shape --rpm: the rotating cantilever's first mode against mpmath ----------------
+# lambda = 12 (the crank of spin.csv, no speed record: the speed is --rpm's);
+# w(s)/w(L) at s = i L/40 from python3 scripts/refs/beamcol_ref.py shape
+# (30 digits, the null vector of the determinant at its root
+# 13.170150487506176804), printed to 15 digits
+ref='0.0 0.00265732065209527 0.00994713532862192 0.020996082561712 0.0350997774266949
+0.0516903171055855 0.0703099166114368 0.0905895537509898 0.11223169735148 0.134996356476273
+0.158689825104295 0.183155610454515 0.208267127283471 0.233921818137784 0.260036423372475
+0.286543177047371 0.313386747550458 0.340521776632121 0.367910898869053 0.395523146584692
+0.423332663912136 0.451317668806743 0.479459614069059 0.507742508375405 0.536152366384909
+0.564676763565844 0.593304476758488 0.622025195905121 0.650829296018521 0.679707661473751
+0.708651557201719 0.737652543411145 0.766702432112404 0.795793284979368 0.824917452956538
+0.854067658469973 0.88323712108605 0.912419726924134 0.941610241005354 0.970804559952044 1.0'
+rpm=$(awk -v t="$t" 'BEGIN { printf "%.17g", 12 / t * 60 / (2 * 3.14159265358979324) }')
+dev() { # the largest |dy/dy(tip) - ref| over the 41 points of $out
+    awk -F, 'NR > 1 { print $6 }' "$out" | awk -v r="$ref" '{ y[NR] = $1 } END {
+        n = split(r, w, " "); if (NR != n) { print "rows"; exit }
+        for (i = 1; i <= n; i++) { d = y[i] / y[n] - w[i]; if (d < 0) d = -d; if (d > m) m = d }
+        printf "%.3g", m }'
+}
+run "$TMFREQ" shape "$tmpd/spin.csv" --mode 1 --rpm "$rpm"; d12=$(dev); r12=$rc
+run "$TMFREQ" shape "$tmpd/spin.csv" --mode 1; d0=$(dev)
+if [ "$r12" -eq 0 ] && awk -v a="$d12" -v b="$d0" 'BEGIN { exit !(a < 1e-9 && b > 1e-2) }'; then
+    ok "shape --rpm: rotating cantilever mode 1 at lambda 12 within $d12 of mpmath (frozen: $d0 off)"
+else bad "shape --rpm rotating cantilever" "rc $r12, $d12 (frozen $d0), $(e)"; fi
+# --rpm overrides the case's speed: the same shape as the case with that speed
+grep -v '^speed' cases/aluminium_fourbar.csv > "$tmpd/al250.csv"; echo "speed, 250" >> "$tmpd/al250.csv"
+run "$TMFREQ" shape "$tmpd/al250.csv" --mode 2 --angle 40; cp "$out" "$tmpd/s250"
+run "$TMFREQ" shape cases/aluminium_fourbar.csv --mode 2 --angle 40; cp "$out" "$tmpd/s300"
+run "$TMFREQ" shape cases/aluminium_fourbar.csv --mode 2 --angle 40 --rpm 250
+if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/s250" && ! cmp -s "$out" "$tmpd/s300"; then
+    ok "shape --rpm 250 overrides the case's speed (300): the shape of the case at 250 rpm"
+else bad "shape --rpm override" "rc $rc $(e)"; fi
 
 # ---- no speed: the frozen model, bit for bit -----------------------------------------
 grep -v '^speed' cases/aluminium_fourbar.csv > "$tmpd/frozen.csv"
