@@ -97,8 +97,8 @@ double tf_beam_kaxial(const tf_beam *b, double omega);
  * roundoff (its even and odd orders apart give both ends; P(0)^-1 by the
  * symplectic identity; src/beam.c).  Accuracy: every
  * entry within 1e-14 of the entries' scale |F(h/2; n shifted)| |F(h/2; n)|
- * (measured against 40-digit references: at most 1.3e-15 at the corners of
- * the domain, 5e-15 out to h^2 Z = 45) when the segment is in the domain
+ * (measured against the four 40-digit references of tests/test_beam.c, up
+ * to h^2 Z = 15: at most 9.6e-16) when the segment is in the domain
  *   h^2 Z <= TF_BEAM_PRE_WAVE^2 (= 16), with
  *   Z = (B + sqrt(B^2 + 4C))/2 (1/m^2), a bound on the squares of the
  *   local wave numbers: B = g s m + j e + g Nmax e,
