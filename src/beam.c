@@ -784,7 +784,7 @@ static void pre_series_eb(const pre_coef *p, double Se[4][4], double So[4][4])
  * are below PRE_TOL times the largest one, at most PRE_TMAX, the even and
  * the odd ones apart: the fundamental matrices from the midpoint to the
  * ends are Pp = E + O (t = 1, x = h) and Pm = E - O (t = -1, x = 0), from
- * one series with half the step (about three quarters of the orders a
+ * one series with half the step (about four fifths of the orders a
  * series from x = 0 needs), and F = Pp Pm^-1.  The balanced matrices are
  * symplectic for the same J as F (the scales d of w and T, and of psi and
  * M, have the same product EI kap^3/g), so

@@ -126,7 +126,7 @@ void tf_beam_field_pre(const tf_beam *b, const double n[3], double omega, double
  * apart give both).  Each is tf_beam_field_pre's matrix of its segment to
  * the same accuracy, for segments in the same domain (h^2 Z <= 16 with Z
  * from the largest |N0| over both), at the cost of one series over twice
- * the half-length tf_beam_field_pre uses: about 30 % less than two
+ * the half-length tf_beam_field_pre uses: about 40 % less than two
  * tf_beam_field_pre.  With n = {0, 0, 0} or h = 0: tf_beam_field_pre of
  * each. */
 void tf_beam_field_pre2(const tf_beam *b, const double n[3], double omega, double h, double F1[36],
