@@ -14,7 +14,7 @@ for f in "$cases"/*.csv; do
     n=$(basename "$f" .csv)
     run "$TMFREQ" check "$f"
     if [ "$rc" -eq 0 ]; then ok "check $n"; else bad "check $n" "exit $rc: $(head -c 300 "$err")"; fi
-    run "$TMFREQ" freq "$f"
+    run "$TMFREQ" freq "$f" --plane in
     if [ "$rc" -ne 0 ]; then
         bad "freq $n" "exit $rc: $(head -c 300 "$err")"
     elif [ "$(head -n 1 "$out")" != "mode,freq_hz" ] || [ "$(wc -l <"$out")" -lt 2 ]; then
@@ -22,12 +22,20 @@ for f in "$cases"/*.csv; do
     else
         ok "freq $n"
     fi
+    # every bundled case has its sections' out-of-plane data
+    run "$TMFREQ" freq "$f" --plane out --rpm 0 --modes 2
+    if [ "$rc" -eq 0 ] && [ "$(head -n 1 "$out")" = "mode,freq_hz,plane" ] &&
+       [ "$(awk -F, 'NR > 1 && $3 == "out"' "$out" | wc -l)" -eq 2 ]; then
+        ok "freq --plane out $n"
+    else
+        bad "freq --plane out $n" "exit $rc: $(head -c 200 "$out") $(head -c 300 "$err")"
+    fi
 done
 
 # closed forms written in the headers of the bundled beams (mode, Hz)
 check_freqs() { # NAME MODE=HZ ...
     n=$1; shift
-    run "$TMFREQ" freq "$cases/$n.csv" --modes 6
+    run "$TMFREQ" freq "$cases/$n.csv" --modes 6 --plane in
     if [ "$rc" -ne 0 ]; then bad "closed form $n" "exit $rc: $(head -c 300 "$err")"; return; fi
     for mf in "$@"; do
         mode=${mf%%=*}; hz=${mf#*=}
@@ -44,6 +52,54 @@ check_freqs beam_clamped_clamped 1=79.0862191978 2=218.004208600 6=1474.00008678
 check_freqs beam_cantilever 1=24.7225998229 2=154.933888409 5=1405.29741953 6=2099.27100805
 check_freqs beam_cantilever_tipmass 1=15.7335688367 2=121.743425702 5=1271.04873069 6=1848.05866408
 check_freqs star_cantilevers 1=38.9930870294 3=38.9930870294 4=244.365505158 6=244.365505158
+
+# both planes of the bundled beams (their headers): out-of-plane bending with
+# Iy = 1.8e-8 m^4, torsion with G = E/2.6, J = 4.259513305e-9 m^4 and
+# rho Ip = rho (I + Iy), in closed form; the merged list in order, labelled
+#   check_planes NAME L SUPPORT N:  SUPPORT cf (clamped-free) or cc; the
+#   lowest N modes of freq --plane both against the union of the in-plane
+#   bending (I = 1.28e-9), the out-of-plane bending (Iy) and the torsion
+check_planes() {
+    n=$1; len=$2; sup=$3; nm=$4; mu=${5:-0}
+    run "$TMFREQ" freq "$cases/$n.csv" --modes "$nm" --plane both
+    if [ "$rc" -ne 0 ] || [ "$(head -n 1 "$out")" != "mode,freq_hz,plane" ]; then
+        bad "both planes $n" "exit $rc: $(head -c 300 "$out") $(head -c 300 "$err")"; return
+    fi
+    # lambda L of the bending modes (cos cosh = -1 clamped-free, = 1
+    # clamped-clamped; with a tip mass ratio mu, 1 + cos cosh + mu l (cos sinh
+    # - sin cosh) = 0), by bisection on the brackets ((k - 1/2) pi, k pi + 1)
+    awk -v L="$len" -v sup="$sup" -v nm="$nm" -v mu="$mu" -v pl="$(awk -F, 'NR > 1 { printf "%s ", $3 }' "$out")" '
+        function ch(x) { return (exp(x) + exp(-x)) / 2 }
+        function sh(x) { return (exp(x) - exp(-x)) / 2 }
+        function g(x) { return sup == "cf" ? 1 + cos(x) * ch(x) + mu * x * (cos(x) * sh(x) - sin(x) * ch(x)) : cos(x) * ch(x) - 1 }
+        function root(a, b,   m, i) { for (i = 0; i < 200; i++) { m = (a + b) / 2; if ((g(a) < 0) == (g(m) < 0)) a = m; else b = m } return (a + b) / 2 }
+        BEGIN {
+            pi = atan2(0, -1); E = 2.06e11; rho = 7800; A = 2.4e-4; I = 1.28e-9; Iy = 1.8e-8; J = 4.259513305e-9
+            ct = sqrt(E / 2.6 * J / (rho * (I + Iy)))
+            n = 0
+            for (k = 1; k <= nm; k++) {
+                lo = sup == "cf" ? (k - 0.5) * pi - 1 : k * pi; if (lo < 0.1) lo = 0.1
+                l = root(lo, lo + pi - 0.2 + (sup == "cf" ? 0 : 1.2))
+                fb = (l / L)^2 / (2 * pi)
+                f[++n] = fb * sqrt(E * I / (rho * A)); p[n] = "in"
+                f[++n] = fb * sqrt(E * Iy / (rho * A)); p[n] = "out"
+                f[++n] = (sup == "cf" ? (2 * k - 1) / (4 * L) : k / (2 * L)) * ct; p[n] = "out"
+            }
+            for (i = 1; i <= n; i++) for (j = i + 1; j <= n; j++) if (f[j] < f[i]) { t = f[i]; f[i] = f[j]; f[j] = t; t = p[i]; p[i] = p[j]; p[j] = t }
+            split(pl, got, " ")
+            for (i = 1; i <= nm; i++) { printf "%d %.15g %s %s\n", i, f[i], p[i], got[i] }
+        }' > "$tmpd/planes.ref"
+    bad_rows=$(awk -F, 'NR == FNR { f[$1] = $2; next } { d = ($2 - f[$1]) / $2; if (d < 0) d = -d; if (d > 1e-8 || $3 != $4) printf "mode %s %s Hz %s, closed form %s %s; ", $1, f[$1], $4, $2, $3 }' \
+        FS=, "$out" FS=' ' "$tmpd/planes.ref")
+    if [ -z "$bad_rows" ] && [ "$(wc -l < "$tmpd/planes.ref")" -eq "$nm" ]; then
+        ok "both planes $n: $nm modes and their planes as the closed forms give"
+    else
+        bad "both planes $n" "$bad_rows"
+    fi
+}
+check_planes beam_cantilever 0.5183 cf 8
+check_planes beam_cantilever_tipmass 0.5183 cf 8 0.360728944561
+check_planes beam_clamped_clamped 0.731 cc 8
 
 # a full turn gives back the first row (same configuration, same branch)
 for n in fourbar fourbar_arm slider_crank watt_sixbar stephenson_sixbar; do
