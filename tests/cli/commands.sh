@@ -134,7 +134,7 @@ fi
 for f in "$cases"/*.csv; do
     n=$(basename "$f" .csv)
     want=$(modes_of "$f")
-    run "$TMFREQ" freq "$f"
+    run "$TMFREQ" freq "$f" --plane in
     why=$(freq_table "$out" "$want")
     if [ "$rc" -ne 0 ]; then
         bad "freq $n" "exit $rc: $(e)"
@@ -146,26 +146,55 @@ for f in "$cases"/*.csv; do
     tail -n +2 "$out" | cut -d, -f2 >>"$tmpd/allnums"
 done
 
+# every bundled case has its out-of-plane data: freq lists both planes by
+# default (at --rpm 0: no preload), the lowest modes of the union of
+# --plane in and --plane out in ascending order, each labelled with its plane
+for f in "$cases"/*.csv; do
+    n=$(basename "$f" .csv)
+    "$TMFREQ" freq "$f" --rpm 0 --modes 8 --plane in 2>/dev/null | awk -F, 'NR > 1 { print $2 ",in" }' >"$tmpd/u"
+    "$TMFREQ" freq "$f" --rpm 0 --modes 8 --plane out 2>/dev/null | awk -F, 'NR > 1 { print $2 ",out" }' >>"$tmpd/u"
+    run "$TMFREQ" freq "$f" --rpm 0 --modes 8
+    diffs=$(sort -t, -k1,1g "$tmpd/u" | head -n 8 | awk -F, 'NR == FNR { f[FNR] = $1; p[FNR] = $2; next }
+        FNR == 1 { if ($0 != "mode,freq_hz,plane") print "header " $0; next }
+        { k = FNR - 1; d = ($2 - f[k]) / f[k]; if (d < 0) d = -d
+          if ($1 != k || d > 1e-12 || ($3 != p[k] && f[k] != f[k + 1] && f[k] != f[k - 1])) print "row " $0 " vs " f[k] "," p[k] }
+        END { if (FNR != 9) print FNR " lines" }' - "$out")
+    if [ "$rc" -eq 0 ] && [ -z "$diffs" ]; then ok "freq $n: both planes by default, the merge of --plane in and out"
+    else bad "freq $n both planes" "exit $rc: $diffs $(e)"; fi
+done
+# sweep: the lowest N of both planes at every angle
+"$TMFREQ" sweep "$fb" --from 0 --to 60 --step 20 --modes 4 --plane in >"$tmpd/swi" 2>/dev/null
+"$TMFREQ" sweep "$fb" --from 0 --to 60 --step 20 --modes 4 --plane out >"$tmpd/swo" 2>/dev/null
+run "$TMFREQ" sweep "$fb" --from 0 --to 60 --step 20 --modes 4
+diffs=$(paste -d, "$tmpd/swi" "$tmpd/swo" | awk -F, 'NR > 1 { for (i = 2; i <= 5; i++) { v[i - 1] = $i; v[i + 3] = $(i + 5) }
+        for (i = 1; i <= 8; i++) for (j = i + 1; j <= 8; j++) if (v[j] + 0 < v[i] + 0) { t = v[i]; v[i] = v[j]; v[j] = t }
+        s = $1; for (i = 1; i <= 4; i++) s = s "," v[i]; print s }' | awk -F, 'NR == FNR { r[FNR] = $0; next }
+        FNR > 1 { split(r[FNR - 1], w, ","); if (w[1] != $1) print "angle " $1 " vs " w[1]
+                  for (i = 2; i <= 5; i++) { d = ($i - w[i]) / w[i]; if (d < 0) d = -d; if (d > 1e-9) print "row " $0 " vs " r[FNR - 1] } }' - "$out")
+if [ "$rc" -eq 0 ] && [ "$(head -n 1 "$out")" = "angle_deg,f1_hz,f2_hz,f3_hz,f4_hz" ] && [ "$(wc -l <"$out")" -eq 5 ] && [ -z "$diffs" ]; then
+    ok "sweep fourbar: both planes by default, the lowest 4 of in and out at each angle"
+else bad "sweep both planes" "exit $rc: $diffs $(o)"; fi
+
 # --modes overrides the case's modes record; without one the default is 6
-run "$TMFREQ" freq "$fb" --modes 3
+run "$TMFREQ" freq "$fb" --plane in --modes 3
 why=$(freq_table "$out" 3)
 if [ "$rc" -eq 0 ] && [ -z "$why" ]; then ok "freq --modes 3"; else bad "freq --modes 3" "exit $rc: $why $(e)"; fi
-run "$TMFREQ" freq "$fb" --modes 12
+run "$TMFREQ" freq "$fb" --plane in --modes 12
 why=$(freq_table "$out" 12)
 if [ "$rc" -eq 0 ] && [ -z "$why" ]; then ok "freq --modes 12"; else bad "freq --modes 12" "exit $rc: $why $(e)"; fi
 cp "$out" "$tmpd/fb12"
 grep -v '^modes,' "$fb" >"$tmpd/nomodes.csv"
-run "$TMFREQ" freq "$tmpd/nomodes.csv"
+run "$TMFREQ" freq "$tmpd/nomodes.csv" --plane in
 why=$(freq_table "$out" 6)
 if [ "$rc" -eq 0 ] && [ -z "$why" ]; then ok "freq without a modes record lists 6"; else bad "freq default 6 modes" "exit $rc: $why $(e)"; fi
 
 # the first N of --modes 12 are the --modes N list
 head -n 4 "$tmpd/fb12" >"$tmpd/fb12-3"
-run "$TMFREQ" freq "$fb" --modes 3
+run "$TMFREQ" freq "$fb" --plane in --modes 3
 if same_output "$out" "$tmpd/fb12-3"; then ok "--modes 3 is the start of --modes 12"; else bad "--modes 3 vs 12" "$(o)"; fi
 
 # --method fem runs and gives a frequency table close to the TMM one
-run "$TMFREQ" freq "$fb" --method fem
+run "$TMFREQ" freq "$fb" --plane in --method fem
 why=$(freq_table "$out" 5)
 if [ "$rc" -eq 0 ] && [ -z "$why" ]; then ok "freq --method fem"; else bad "freq --method fem" "exit $rc: $why $(e)"; fi
 f1=$(sed -n 2p "$out" | cut -d, -f2); t1=$(sed -n 2p "$tmpd/fb12" | cut -d, -f2)
@@ -176,7 +205,7 @@ if [ -n "$f1" ] && close "$f1" "$t1" 1e-3; then ok "fem mode 1 near tmm"; else b
 # closed NAME NMODES MODE=HZ ...
 closed() {
     n=$1; nm=$2; shift 2
-    run "$TMFREQ" freq "$cases/$n.csv" --modes "$nm"
+    run "$TMFREQ" freq "$cases/$n.csv" --plane in --modes "$nm"
     if [ "$rc" -ne 0 ]; then bad "closed form $n" "exit $rc: $(e)"; return; fi
     okk=1; msg=
     for mf in "$@"; do
@@ -199,7 +228,7 @@ closed star_cantilevers 12 1=38.9930870294 2=38.9930870294 3=38.9930870294 \
     10=1340.81867530 12=1340.81867530
 
 # pinned-pinned, computed here from E, rho, A, I, L: f_n = (n pi / L)^2 sqrt(EI/(rho A)) / (2 pi)
-run "$TMFREQ" freq "$cases/beam_pinned_pinned.csv" --modes 10
+run "$TMFREQ" freq "$cases/beam_pinned_pinned.csv" --plane in --modes 10
 bad_rows=$(awk -F, 'NR > 1 {
         pi = atan2(0, -1); L = 0.731; a = sqrt(2.06e11 * 1.28e-9 / (7800 * 2.4e-4))
         f = ($1 * pi / L) ^ 2 * a / (2 * pi); d = ($2 - f) / f; if (d < 0) d = -d
@@ -213,7 +242,7 @@ fi
 # ---- --fmax: exactly the frequencies below it -------------------------------------
 
 for fmax in 2000 2360 5000; do
-    run "$TMFREQ" freq "$fb" --fmax "$fmax"
+    run "$TMFREQ" freq "$fb" --plane in --fmax "$fmax"
     want=$(awk -F, -v m="$fmax" 'NR > 1 && $2 < m' "$tmpd/fb12" | wc -l)
     why=$(freq_table "$out" "$want")
     if [ "$rc" -ne 0 ] || [ -n "$why" ]; then
@@ -226,7 +255,7 @@ for fmax in 2000 2360 5000; do
     done)
     if [ -z "$diffs" ]; then ok "--fmax $fmax lists the $want frequencies below it"; else bad "--fmax $fmax" "$diffs"; fi
 done
-run "$TMFREQ" freq "$fb" --fmax 100
+run "$TMFREQ" freq "$fb" --plane in --fmax 100
 if [ "$rc" -eq 0 ] && [ "$(cat "$out")" = "mode,freq_hz" ] && grep -q 'no frequency below' "$err"; then
     ok "--fmax below the first frequency: header only, a note"
 else
@@ -235,16 +264,16 @@ fi
 
 # ---- the case from stdin ------------------------------------------------------------
 
-run "$TMFREQ" freq "$fb"
+run "$TMFREQ" freq "$fb" --plane in
 cp "$out" "$tmpd/fb-file"
-"$TMFREQ" freq - <"$fb" >"$tmpd/out" 2>"$tmpd/err"; rc=$?
+"$TMFREQ" freq - --plane in <"$fb" >"$tmpd/out" 2>"$tmpd/err"; rc=$?
 if [ "$rc" -eq 0 ] && same_output "$tmpd/out" "$tmpd/fb-file"; then ok "freq - (stdin) = freq FILE"; else bad "freq -" "exit $rc: $(o)"; fi
-"$TMFREQ" sweep - --modes 2 --from 0 --to 20 --step 5 <"$fb" >"$tmpd/sw-stdin" 2>"$tmpd/err"; rc=$?
-run "$TMFREQ" sweep "$fb" --modes 2 --from 0 --to 20 --step 5
+"$TMFREQ" sweep - --plane in --modes 2 --from 0 --to 20 --step 5 <"$fb" >"$tmpd/sw-stdin" 2>"$tmpd/err"; rc=$?
+run "$TMFREQ" sweep "$fb" --plane in --modes 2 --from 0 --to 20 --step 5
 if [ "$rc" -eq 0 ] && same_output "$out" "$tmpd/sw-stdin"; then ok "sweep - (stdin) = sweep FILE"; else bad "sweep -" "exit $rc"; fi
 "$TMFREQ" check - <"$fb" >"$tmpd/out" 2>"$tmpd/err"; rc=$?
 if [ "$rc" -eq 0 ] && grep -q '^case: *<stdin>' "$tmpd/out"; then ok "check - names <stdin>"; else bad "check -" "exit $rc: $(o)"; fi
-"$TMFREQ" freq - --angle 170 <"$cases/nongrashof_fourbar.csv" >"$tmpd/out" 2>"$tmpd/err"; rc=$?
+"$TMFREQ" freq - --plane in --angle 170 <"$cases/nongrashof_fourbar.csv" >"$tmpd/out" 2>"$tmpd/err"; rc=$?
 if [ "$rc" -eq 2 ] && [ ! -s "$tmpd/out" ] && grep -Eq '^<stdin>:[0-9]+: cannot assemble' "$tmpd/err"; then
     ok "errors from stdin name <stdin>:LINE:"
 else
@@ -254,22 +283,22 @@ fi
 # ---- structures ----------------------------------------------------------------------
 
 pf="$cases/portal_frame.csv"
-run "$TMFREQ" freq "$pf"
+run "$TMFREQ" freq "$pf" --plane in
 cp "$out" "$tmpd/pf"
-run "$TMFREQ" freq "$pf" --angle 33
+run "$TMFREQ" freq "$pf" --plane in --angle 33
 if [ "$rc" -eq 0 ] && same_output "$out" "$tmpd/pf" && grep -q 'warning' "$err" && grep -q 'angle' "$err"; then
     ok "structure: --angle warns and is ignored"
 else
     bad "structure --angle" "exit $rc, stderr: $(e)"
 fi
-run "$TMFREQ" sweep "$pf"
+run "$TMFREQ" sweep "$pf" --plane in
 if [ "$rc" -eq 1 ] && [ ! -s "$out" ] && grep -q 'no drive' "$err"; then ok "structure: sweep is a usage error"; else bad "structure sweep" "exit $rc: $(o) $(e)"; fi
-run "$TMFREQ" sweep "$pf" --from 0 --to 10 --step 5
+run "$TMFREQ" sweep "$pf" --plane in --from 0 --to 10 --step 5
 if [ "$rc" -eq 1 ] && [ ! -s "$out" ]; then ok "structure: sweep with a range is a usage error"; else bad "structure sweep range" "exit $rc"; fi
 
 # ---- sweep ----------------------------------------------------------------------------
 
-run "$TMFREQ" sweep "$fb"
+run "$TMFREQ" sweep "$fb" --plane in
 cp "$out" "$tmpd/sweep"
 hdr=$(head -n 1 "$out")
 angles=$(tail -n +2 "$out" | cut -d, -f1 | tr '\n' ' ')
@@ -289,14 +318,14 @@ else
 fi
 tail -n +2 "$tmpd/sweep" | cut -d, -f2- >>"$tmpd/allnums"
 
-run "$TMFREQ" sweep "$fb" --from 0 --to 10 --step 3 --modes 2
+run "$TMFREQ" sweep "$fb" --plane in --from 0 --to 10 --step 3 --modes 2
 got=$(tail -n +2 "$out" | cut -d, -f1 | tr '\n' ' ')
 if [ "$rc" -eq 0 ] && [ "$got" = "0 3 6 9 10 " ]; then ok "sweep includes TO (0,3,6,9,10)"; else bad "sweep TO" "exit $rc: $got"; fi
 if [ "$(head -n 1 "$out")" = "angle_deg,f1_hz,f2_hz" ]; then ok "sweep --modes 2 header"; else bad "sweep --modes 2 header" "$(head -n 1 "$out")"; fi
-run "$TMFREQ" sweep "$fb" --from 10 --to 0 --step -5 --modes 1
+run "$TMFREQ" sweep "$fb" --plane in --from 10 --to 0 --step -5 --modes 1
 got=$(tail -n +2 "$out" | cut -d, -f1 | tr '\n' ' ')
 if [ "$rc" -eq 0 ] && [ "$got" = "10 5 0 " ]; then ok "sweep downwards"; else bad "sweep downwards" "exit $rc: $got"; fi
-run "$TMFREQ" sweep "$fb" --from 0 --to 10 --step -5
+run "$TMFREQ" sweep "$fb" --plane in --from 0 --to 10 --step -5
 if [ "$rc" -eq 1 ] && [ ! -s "$out" ] && grep -q 'towards TO' "$err"; then ok "sweep step away from TO is a usage error"; else bad "sweep step away from TO" "exit $rc: $(e)"; fi
 grep -v '^sweep,' "$fb" >"$tmpd/nosweep.csv"
 run "$TMFREQ" sweep "$tmpd/nosweep.csv"
@@ -306,7 +335,7 @@ usage_error "sweep --from alone without a sweep record" "$TMFREQ" sweep "$tmpd/n
 # sweep rows equal freq --angle at the same angle (12 digits / 1e-9)
 for a in 45 180 250 355; do
     row=$(awk -F, -v a="$a" 'NR > 1 && $1 == a' "$tmpd/sweep")
-    run "$TMFREQ" freq "$fb" --angle "$a"
+    run "$TMFREQ" freq "$fb" --plane in --angle "$a"
     diffs=$(tail -n +2 "$out" | while IFS=, read -r k v; do
         w=$(echo "$row" | cut -d, -f$((k + 1)))
         close "$v" "$w" 1e-9 || echo "mode $k: freq $v, sweep '$w'"
@@ -319,7 +348,7 @@ for a in 45 180 250 355; do
 done
 
 # sweep --fmax: rows collected, padded with empty fields to the widest
-run "$TMFREQ" sweep "$fb" --fmax 1000 --from 0 --to 30 --step 5
+run "$TMFREQ" sweep "$fb" --plane in --fmax 1000 --from 0 --to 30 --step 5
 shape=$(awk -F, 'NR == 1 { n = NF; next } NF != n { print "line " NR " has " NF " fields, header " n }' "$out")
 if [ "$rc" -eq 0 ] && [ "$(head -n 1 "$out")" = "angle_deg,f1_hz,f2_hz" ] && [ "$(wc -l <"$out")" -eq 8 ] && [ -z "$shape" ]; then
     ok "sweep --fmax pads rows"
