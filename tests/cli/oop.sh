@@ -51,13 +51,15 @@ if [ "$rc" -eq 0 ] && [ ! -s "$err" ] &&
     ok "round cantilever: torsion at (2n-1)/(4L) sqrt(G/rho) = $ft Hz (Timoshenko bending beside it)"
 else bad "round torsion" "rc $rc, $(o) $(e)"; fi
 # without out-of-plane data nothing changes: no plane column, nothing said
-run "$TMFREQ" freq cases/fourbar.csv
+# (the bundled four-bar with its section's out-of-plane fields taken off)
+sed 's/^\(section, rod, 1.0e-4, 8.33e-10\),.*$/\1/' cases/fourbar.csv > "$tmpd/nodata.csv"
+run "$TMFREQ" freq "$tmpd/nodata.csv"
 if [ "$rc" -eq 0 ] && [ "$(head -n 1 "$out")" = "mode,freq_hz" ] && [ ! -s "$err" ]; then
     ok "no out-of-plane data: the in-plane output, no note"
 else bad "no data" "$(o) $(e)"; fi
 # some sections with the data, not all: in plane, with a note
 sed 's/^section, rod, 1.0e-4, 8.33e-10$/&\nrect, bar, 0.01, 0.01/; s/^link, coupler, A, B, steel, rod/link, coupler, A, B, steel, bar/' \
-    cases/fourbar.csv > "$tmpd/part.csv"
+    "$tmpd/nodata.csv" > "$tmpd/part.csv"
 run "$TMFREQ" freq "$tmpd/part.csv"
 if [ "$rc" -eq 0 ] && grep -q "note: out-of-plane modes not computed: section 'rod' has no out-of-plane data" "$err" &&
    [ "$(head -n 1 "$out")" = "mode,freq_hz" ]; then
@@ -74,7 +76,7 @@ done
 # tilt: the square-bar four-bar's first out-of-plane mode drops with
 # elastic pins (docs/out-of-plane.md), and a tilt at a joint with a single
 # rotation group warns and changes nothing
-sed 's/^section, rod, 1.0e-4, 8.33e-10$/section, rod, 1.0e-4, 8.33e-10, , 8.33e-10, 1.40577e-9/' cases/fourbar.csv > "$tmpd/sq.csv"
+sed 's/^section, rod, 1.0e-4, 8.33e-10$/section, rod, 1.0e-4, 8.33e-10, , 8.33e-10, 1.40577e-9/' "$tmpd/nodata.csv" > "$tmpd/sq.csv"
 run "$TMFREQ" freq "$tmpd/sq.csv" --plane out --modes 1
 w1=$(awk -F, 'NR == 2 { print $2 }' "$out")
 { cat "$tmpd/sq.csv"; printf 'tilt, A, 2e3\ntilt, B, 2e3\ntilt, O4, 1e3\n'; } > "$tmpd/sqt.csv"
@@ -128,7 +130,7 @@ done)
 if [ "$merged" = "$(tail -n +2 "$tmpd/sw_both")" ] && [ "$(wc -l < "$tmpd/sw_out")" -eq 5 ]; then
     ok "sweep --plane both: at each angle the lowest 5 of the --plane in and --plane out columns, digit for digit"
 else bad "sweep merge" "$merged"; fi
-run "$TMFREQ" sweep cases/fourbar.csv --from 0 --to 90 --step 30 --modes 5
+run "$TMFREQ" sweep "$tmpd/nodata.csv" --from 0 --to 90 --step 30 --modes 5
 if cmp -s "$out" "$tmpd/sw_in"; then ok "sweep --plane in: the sweep of the case without out-of-plane data, bit for bit"
 else bad "sweep --plane in" "$(o)"; fi
 run "$TMFREQ" sweep "$tmpd/sq.csv" --from 0 --to 90 --step 3 --modes 4 --threads 1

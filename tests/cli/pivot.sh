@@ -56,6 +56,7 @@ else bad "bell compare" "rc $rc ratio $r"; fi
 # ground.  The spring is elastic, not a rigid-body freedom: the position
 # analysis holds O4 and the crank still turns fully; as the bearing stiffens
 # the frequencies converge onto the pivoted (ground) bell crank's, like 1/k.
+# (In plane: a spring acts in the plane only, so out of the plane O4 is free.)
 sprung() {
     sed -e 's/^ground, O2, O4/ground, O2/' -e 's/^pivot, O4/spring, O4, '"$1, $1"'/' \
         cases/bellcrank_fourbar.csv > "$tmpd/sprung.csv"
@@ -65,12 +66,12 @@ run "$TMFREQ" check "$tmpd/sprung.csv"
 if [ "$rc" -eq 0 ] && grep -q "^held:      'O4' x, y by its spring in the position analysis (without: mobility 3)" "$out" &&
    grep -q "mobility:  1 " "$out" && grep -q "the crank turns fully" "$out"; then ok "sprung pivot: held in the position analysis, the crank turns fully"
 else bad "sprung check" "$(o) $(e)"; fi
-run "$TMFREQ" sweep cases/bellcrank_fourbar.csv --from 0 --to 180 --step 60 --modes 3
+run "$TMFREQ" sweep cases/bellcrank_fourbar.csv --from 0 --to 180 --step 60 --modes 3 --plane in
 cp "$out" "$tmpd/ground"
 prev=1
 for k in 1e10 1e12; do
     sprung $k
-    run "$TMFREQ" sweep "$tmpd/sprung.csv" --from 0 --to 180 --step 60 --modes 3
+    run "$TMFREQ" sweep "$tmpd/sprung.csv" --from 0 --to 180 --step 60 --modes 3 --plane in
     dev=$(paste -d, "$tmpd/ground" "$out" | awk -F, 'NR > 1 { for (i = 2; i <= 4; i++) { d = ($(i + 4) - $i) / $i; if (d < 0) d = -d; if (d > m) m = d } } END { printf "%.3g", m }')
     if [ "$rc" -eq 0 ] && awk -v d="$dev" -v p="$prev" 'BEGIN { exit !(d < p / 30 && d > 0) }'; then
         ok "sprung pivot k $k swept: $dev from the ground pivot"
