@@ -5,11 +5,12 @@
 # angles, so each band contains the 5-degree sweep's range (within 1 %) and
 # the 0.05-degree sweep's, and exceeds the latter by less than 1e-5 (what
 # 0.05-degree sampling misses at a sharp veering).
-run "$TMFREQ" sweep cases/fourbar.csv
+# In plane (--plane in): the bands of the in-plane modes against in-plane sweeps.
+run "$TMFREQ" sweep cases/fourbar.csv --plane in
 cp "$out" "$tmpd/sweep"
-run "$TMFREQ" sweep cases/fourbar.csv --from 0 --to 360 --step 0.05
+run "$TMFREQ" sweep cases/fourbar.csv --from 0 --to 360 --step 0.05 --plane in
 cp "$out" "$tmpd/fine"
-run "$TMFREQ" critical cases/fourbar.csv --rpm 0:1000000 --harmonics 3 --frozen
+run "$TMFREQ" critical cases/fourbar.csv --rpm 0:1000000 --harmonics 3 --frozen --plane in
 cp "$out" "$tmpd/crit"
 if [ "$rc" -eq 0 ] && [ "$(head -n 1 "$tmpd/crit")" = "mode,harmonic,rpm_low,rpm_high" ]; then
     ok "critical: header"
@@ -45,10 +46,10 @@ fi
 # self-consistent: the steel four-bar buckles (19273 rpm) below its frozen
 # mode-1 band (24476 rpm); with the preload of each speed the band of mode 1
 # starts where 60 min f_1(n) = n, and stops at the buckling speed
-run "$TMFREQ" critical cases/fourbar.csv --rpm 100:100000
+run "$TMFREQ" critical cases/fourbar.csv --rpm 100:100000 --plane in
 lo=$(awk -F, 'NR == 2 && $1 == 1 && $2 == 1 { print $3 }' "$out"); hi=$(awk -F, 'NR == 2 { print $4 }' "$out")
 bk=$(sed -n 's/.*lowest buckling speed, \([0-9.e+]*\) rpm.*/\1/p' "$err")
-run "$TMFREQ" sweep cases/fourbar.csv --rpm "$lo" --from 0 --to 360 --step 0.05
+run "$TMFREQ" sweep cases/fourbar.csv --rpm "$lo" --from 0 --to 360 --step 0.05 --plane in
 fmin=$(awk -F, 'NR > 1 { if (m == "" || $2 < m) m = $2 } END { printf "%.15g", m }' "$out")
 if [ -n "$lo" ] && close "$hi" "$bk" 1e-8 && close "$(awk -v f="$fmin" 'BEGIN { printf "%.15g", 60 * f }')" "$lo" 1e-6; then
     ok "critical: self-consistent band of mode 1 from 60 min f_1(n) = n ($lo rpm) to the buckling speed ($bk)"
