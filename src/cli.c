@@ -491,11 +491,12 @@ static double loop_mu(const fb_loop *q, const tf_config *c)
 }
 
 /* The loops' transmission angles sampled every 1 deg of the crank over
- * its range (full, or lo to hi deg). 0 on success. */
+ * its range (full, or lo to hi deg). 0 on success, -1 if a position could
+ * not be found, -2 out of memory. */
 static int sample_loops(const tf_model *m, tf_kin *k, int full, double lo, double hi, fb_loop *q, size_t n)
 {
     tf_config *c = tf_config_alloc(m);
-    if (!c) return -1;
+    if (!c) return -2;
     double a0 = full ? 0 : lo, a1 = full ? 360 : hi;
     size_t ns = (size_t)ceil(a1 - a0);
     tf_diag d = { 0, "" };
@@ -504,7 +505,7 @@ static int sample_loops(const tf_model *m, tf_kin *k, int full, double lo, doubl
         double a = i == ns ? a1 : a0 + (double)i;
         tf_status st = i == 0 ? tf_kin_at(k, a, c, &d) : tf_kin_step(k, a, c, &d);
         if (st != TF_OK) {
-            rc = -1;
+            rc = st == TF_ERR_NOMEM ? -2 : -1;
             break;
         }
         for (size_t r = 0; r < n; r++) {
@@ -521,17 +522,22 @@ static int sample_loops(const tf_model *m, tf_kin *k, int full, double lo, doubl
  * from the drive joint through the crank, without a slider: its Grashof
  * class and (range known: full, or lo to hi deg) the closed-form
  * transmission angle range; with more loops, each four-bar loop's class and
- * (range known) its transmission angle sampled every crank degree. */
-static void check_fourbars(const tf_model *m, tf_kin *k, size_t nloop, int ranged, int full, double lo, double hi)
+ * (range known) its transmission angle sampled every crank degree.  0, or
+ * -1 out of memory (nothing printed). */
+static int check_fourbars(const tf_model *m, tf_kin *k, size_t nloop, int ranged, int full, double lo, double hi)
 {
     size_t nl = m->nlink, n = 0;
-    if (!m->drive.present || nloop == 0 || (nloop > 1 && !ranged)) return;
+    int rc = 0;
+    if (!m->drive.present || nloop == 0 || (nloop > 1 && !ranged)) return 0;
     int slider = 0;
     for (size_t j = 0; j < m->njoint; j++) slider |= m->joint[j].slider;
     size_t *p = malloc(nl * sizeof *p), *js = malloc(2 * nl * sizeof *js), *js2 = malloc(2 * nl * sizeof *js2);
     unsigned char *frame = malloc(nl);
     fb_loop q[CHECK_MAX_LOOPS];
-    if (!p || !js || !js2 || !frame) goto done;
+    if (!p || !js || !js2 || !frame) {
+        rc = -1;
+        goto done;
+    }
     body_map(m, p, frame);
     n = find_loops(m, p, frame, js, js2, q, CHECK_MAX_LOOPS);
     if (nloop == 1) {
@@ -545,7 +551,11 @@ static void check_fourbars(const tf_model *m, tf_kin *k, size_t nloop, int range
         if (ranged) check_transmission(len, gdir, full, lo, hi);
         goto done;
     }
-    int sampled = n > 0 && sample_loops(m, k, full, lo, hi, q, n) == 0;
+    int sr = n > 0 ? sample_loops(m, k, full, lo, hi, q, n) : -1, sampled = sr == 0;
+    if (sr == -2) {
+        rc = -1;
+        goto done;
+    }
     for (size_t r = 0; r < n; r++) {
         const fb_loop *f = &q[r];
         double len[4] = { ref_dist(m, f->g1, f->a), ref_dist(m, f->a, f->b), ref_dist(m, f->b, f->g2),
@@ -564,11 +574,13 @@ done:
     free(js);
     free(js2);
     free(frame);
+    return rc;
 }
 
 /* Every link's length, mass and EI, the moving mass, a four-bar's Grashof
- * class and (range known: full, or lo to hi deg) its transmission angle range. */
-static void check_links(const tf_model *m, tf_kin *k, size_t nloop, int ranged, int full, double lo, double hi)
+ * class and (range known: full, or lo to hi deg) its transmission angle range.
+ * 0, or -1 out of memory. */
+static int check_links(const tf_model *m, tf_kin *k, size_t nloop, int ranged, int full, double lo, double hi)
 {
     double mass = 0;
     printf("link lengths, masses and bending stiffnesses:\n");
@@ -582,7 +594,7 @@ static void check_links(const tf_model *m, tf_kin *k, size_t nloop, int ranged, 
     for (size_t j = 0; j < m->njoint; j++)
         if (!m->joint[j].ground) mass += m->joint[j].mass;
     printf("mass:      %.6g kg (the links and the joint masses off the ground)\n", mass);
-    check_fourbars(m, k, nloop, ranged, full, lo, hi);
+    return check_fourbars(m, k, nloop, ranged, full, lo, hi);
 }
 
 /* check: the joints that their support springs hold in the position analysis. */
@@ -648,8 +660,11 @@ static int cmd_check(const opts *o, const tf_model *m)
     } else if (m->drive.present) {
         printf("range:     the crank angle does not determine the configuration: reference only\n");
     }
-    check_links(m, k, t.nloop, ranged, full, lo, hi);
+    int rc = check_links(m, k, t.nloop, ranged, full, lo, hi);
     tf_kin_free(k);
+    if (rc) {
+        return report(o, tf_diag_set(&d, TF_ERR_NOMEM, 0, "out of memory"), &d, 0, "check");
+    }
     return 0;
 }
 
