@@ -6,7 +6,8 @@
 #   - every installed header compiles on its own from the staged include
 #     directory (no internal header is needed);
 #   - examples/freq.c, built with `pkg-config --cflags --libs tmfreq` against
-#     the staged install, prints the same frequencies as `tmfreq freq` (1e-12);
+#     the staged install, prints the same frequencies as `tmfreq freq --plane in`
+#     (the in-plane problem, 1e-12);
 #   - the man pages render without a warning (groff -ww) and with man -l,
 #     and tmfreq(1) names every command and option of `tmfreq --help`;
 #   - the installed plot script runs (when gnuplot is there);
@@ -74,7 +75,7 @@ fi
 # the example's frequencies against tmfreq freq, at two crank angles
 for a in "" 30; do
     if [ -x "$tmpd/freq" ] && "$tmpd/freq" cases/fourbar.csv $a > "$tmpd/ex.csv" 2>"$tmpd/ex.err"; then
-        "$TMFREQ" freq cases/fourbar.csv ${a:+--angle $a} > "$tmpd/cli.csv" 2>/dev/null
+        "$TMFREQ" freq cases/fourbar.csv --plane in ${a:+--angle $a} > "$tmpd/cli.csv" 2>/dev/null
         if [ "$(head -n 1 "$tmpd/ex.csv")" = mode,freq_hz ] &&
            [ "$(wc -l < "$tmpd/ex.csv")" -eq "$(wc -l < "$tmpd/cli.csv")" ] && [ "$(wc -l < "$tmpd/cli.csv")" -gt 1 ] &&
            paste -d, "$tmpd/ex.csv" "$tmpd/cli.csv" | awk -F, 'NR > 1 { d = $2 - $4; if (d < 0) d = -d
