@@ -6,7 +6,12 @@
 # with a running speed (a `speed` record) also gets its buckling speed over
 # the cycle (out/NAME-buckling.csv) and f1's band over the cycle against the
 # crank speed up to that buckling speed (out/NAME-speed.png, plot-speed.sh;
-# docs/speed.md).
+# docs/speed.md).  The sweep, the mode shape, the critical speeds and the
+# Campbell diagram are those of the in-plane problem (--plane in: the modes
+# that `shape`, `critical` and the preload work on); a case whose sections
+# carry out-of-plane data also gets its out-of-plane sweep, out/NAME-sweep-out.csv
+# and .png (a merged sweep's columns would jump between the planes where an
+# in-plane and an out-of-plane frequency cross).
 #   sh scripts/demo.sh [BIN]          the four-bar, cases/fourbar.csv, then the
 #                                     running-speed plot and the Campbell
 #                                     diagram of the aluminium four-bar,
@@ -21,7 +26,7 @@
 # from the case: 1.25 times the speed at which the running speed itself meets
 # the highest frequency of mode 1 in the frozen model, rounded, at most twice
 # the lowest buckling speed (plot-campbell.sh --auto-rpm --case), and
-# `tmfreq critical` is asked for the same range, 4 harmonics.  The diagram
+# `tmfreq critical` is asked for the same range, 4 harmonics, every 10 deg.  The diagram
 # sweeps the case at about 20 speeds up to just below its buckling speed,
 # each with its own inertia preload (every 2 deg; out/NAME-campbell.csv).
 set -eu
@@ -43,9 +48,9 @@ fi
 if [ "$readme" = 1 ]; then
     tmp=$(mktemp); trap 'rm -f "$tmp"' EXIT
     png=${README_PNG:-docs/fourbar-sweep.png}
-    "$bin" sweep cases/fourbar.csv > "$tmp"
+    "$bin" sweep cases/fourbar.csv --plane in > "$tmp"
     sh "$here/plot-sweep.sh" "$tmp" "$png" \
-        "Four-bar linkage (cases/fourbar.csv): natural frequencies over the crank cycle"
+        "Four-bar linkage (cases/fourbar.csv): in-plane natural frequencies over the crank cycle"
     echo "$png ($(wc -c < "$png") bytes)"
     exit
 fi
@@ -83,10 +88,26 @@ demo() {
     if [ "$v" = 1 ]; then "$bin" check "$c"; echo; fi
     if grep -q '^[ \t]*drive[ \t]*,' "$c"; then
         [ "$v" = 1 ] && echo "sweeping $c over its crank cycle ..."
-        "$bin" sweep "$c" > "$o-sweep.csv"
+        "$bin" sweep "$c" --plane in > "$o-sweep.csv"
         if [ "$v" = 1 ]; then
             head -n 4 "$o-sweep.csv"
             echo "... ($(($(wc -l < "$o-sweep.csv") - 1)) angles) -> $o-sweep.csv"
+        fi
+        # out of the plane, when every section has the data (at --rpm 0:
+        # the out-of-plane problem carries no preload)
+        rm -f "$o-sweep-out.csv" "$o-sweep-out.png"
+        if "$bin" sweep "$c" --plane out --rpm 0 > "$o-sweep-out.csv" 2> /dev/null; then
+            if [ "$v" = 1 ]; then
+                echo "out of the plane ($c --plane out, frozen):"
+                head -n 4 "$o-sweep-out.csv"
+                echo "... -> $o-sweep-out.csv"
+                awk -F, 'NR == FNR { if (FNR > 1 && (a == "" || $2 + 0 < a)) a = $2 + 0; next }
+                    FNR > 1 && (b == "" || $2 + 0 < b) { b = $2 + 0 }
+                    END { printf "lowest out-of-plane / lowest in-plane frequency over the cycle: %.3g\n", b / a }' \
+                    "$o-sweep.csv" "$o-sweep-out.csv"
+            fi
+        else
+            rm -f "$o-sweep-out.csv"
         fi
         # mode 1 where it is lowest over the sweep
         angle=$(awk -F, 'NR > 1 && $2 != "" && (m == "" || $2 + 0 < m) { m = $2 + 0; a = $1 } END { print a }' "$o-sweep.csv")
@@ -94,15 +115,20 @@ demo() {
         rpm=$(TMFREQ=$bin sh "$here/plot-campbell.sh" --auto-rpm --case "$c") ||
             rpm=$(sh "$here/plot-campbell.sh" --auto-rpm "$o-sweep.csv")
         # a command that fails says why on stderr; the demo goes on without it
-        "$bin" critical "$c" --rpm "0:$rpm" --harmonics 4 > "$o-critical.csv" ||
+        "$bin" critical "$c" --rpm "0:$rpm" --harmonics 4 --step 10 --plane in > "$o-critical.csv" ||
             echo "demo: $c: no critical speed bands (above)" >&2
         if [ "$v" = 1 ]; then
-            echo "mode 1 is lowest at crank angle $angle deg: its shape -> $o-shape1.csv"
+            echo "in-plane mode 1 is lowest at crank angle $angle deg: its shape -> $o-shape1.csv"
             echo "critical speed bands (rev/min, 0 to $rpm) -> $o-critical.csv:"
             cat "$o-critical.csv"
         fi
         if [ "$plots" = 1 ]; then
-            sh "$here/plot-sweep.sh" "$o-sweep.csv" "$o-sweep.png" "$t: natural frequencies over the crank cycle"
+            sh "$here/plot-sweep.sh" "$o-sweep.csv" "$o-sweep.png" "$t: in-plane natural frequencies over the crank cycle"
+            if [ -f "$o-sweep-out.csv" ]; then
+                sh "$here/plot-sweep.sh" "$o-sweep-out.csv" "$o-sweep-out.png" \
+                    "$t: out-of-plane natural frequencies over the crank cycle"
+                echo "plot -> $o-sweep-out.png"
+            fi
             sh "$here/plot-shape.sh" --case "$c" --log "$o-shape1.log" --angle "$angle" \
                 "$o-shape1.csv" "$o-shape1.png" "$t$how"
             campbell "$c" "$rpm" "$t"

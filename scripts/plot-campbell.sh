@@ -11,7 +11,8 @@
 # the band's right end, spread so that they do not collide.  Only the modes
 # that the highest harmonic reaches are shown.
 #
-# With --case the script sweeps the case itself, each speed with its own
+# With --case the script sweeps the in-plane modes of the case (--plane in,
+# the modes that carry the inertia preload) itself, each speed with its own
 # inertia preload: `tmfreq sweep CASE --rpm n --step S` at 25 speeds from 0
 # to RPM_MAX, or, when the case buckles below RPM_MAX (`tmfreq buckling`,
 # the lowest over the cycle), at 23 speeds from 0 to 0.995 of that buckling
@@ -71,7 +72,7 @@ buckling() {
 }
 # case_auto_rpm CASE: RPM_MAX auto of --case (needs buckling first)
 case_auto_rpm() {
-    "$bin" sweep "$1" --rpm 0 > "$tmp.s" 2> /dev/null
+    "$bin" sweep "$1" --rpm 0 --plane in > "$tmp.s" 2> /dev/null
     r=$(auto_rpm "$tmp.s") || { echo "plot-campbell.sh: $1: no frequency" >&2; return 1; }
     if [ -n "$nb" ]; then
         c=$(round_up "$(awk -v b="$nb" 'BEGIN { printf "%.17g", 2 * b }')")
@@ -254,7 +255,7 @@ if [ "${1:-}" = --case ]; then
     : > "$csv"
     for n in $speeds; do
         # shellcheck disable=SC2086
-        if "$bin" sweep "$case_file" --rpm "$n" --step "$step" $modes > "$tmp" 2> "$tmp.s"; then
+        if "$bin" sweep "$case_file" --rpm "$n" --step "$step" --plane in $modes > "$tmp" 2> "$tmp.s"; then
             [ -n "$hdr" ] || { hdr=1; bands_header "$tmp" > "$csv"; }
             sweep_bands "$tmp" "$n" >> "$csv"
         elif [ "$frozen" = 1 ]; then

@@ -6,7 +6,8 @@
 # f1 over the cycle) against n, with the frozen model's band (n = 0) as
 # dashed lines, the lowest buckling speed (`tmfreq buckling`, refined
 # between the angles) as a vertical line, and the case's `speed` if it has
-# one.
+# one.  f1 is the in-plane problem's (--plane in: the modes that carry the
+# preload).
 # The table goes to OUT.csv beside OUT.png (OUT.png's name with .csv):
 #   rpm,f1_min_hz,f1_max_hz,angle_min_deg,angle_max_deg
 # Usage: sh scripts/plot-speed.sh CASE OUT.png [TITLE [RPM_MAX]]
@@ -45,7 +46,7 @@ fi
 echo "rpm,f1_min_hz,f1_max_hz,angle_min_deg,angle_max_deg" > "$csv"
 for pc in 0 5 10 15 20 25 30 35 40 45 50 55 60 65 70 75 80 85 90 95 98 99; do
     n=$(awk -v t="$top" -v p="$pc" 'BEGIN { printf "%.6g", t * p / 100 }')
-    if "$bin" sweep "$case_file" --rpm "$n" --modes 1 > "$tmp" 2> /dev/null; then
+    if "$bin" sweep "$case_file" --rpm "$n" --modes 1 --plane in > "$tmp" 2> /dev/null; then
         awk -F, -v n="$n" 'NR > 1 && $2 != "" {
                 if (lo == "" || $2 + 0 < lo) { lo = $2 + 0; alo = $1 }
                 if (hi == "" || $2 + 0 > hi) { hi = $2 + 0; ahi = $1 } }

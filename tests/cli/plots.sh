@@ -57,8 +57,8 @@ gp() { PATH=$tmpd/stub:$PATH "$@" >/dev/null 2>"$tmpd/gp.err"; }
 
 # sweep axis: four-bar f1..f5 span 408-4045 Hz (under a decade), the
 # non-Grashof four-bar 122-3573 Hz (over one)
-"$TMFREQ" sweep cases/fourbar.csv > "$tmpd/fb.csv" 2>/dev/null
-"$TMFREQ" sweep cases/nongrashof_fourbar.csv > "$tmpd/ng.csv" 2>/dev/null
+"$TMFREQ" sweep cases/fourbar.csv --plane in > "$tmpd/fb.csv" 2>/dev/null
+"$TMFREQ" sweep cases/nongrashof_fourbar.csv --plane in > "$tmpd/ng.csv" 2>/dev/null
 for c in fb:unset ng:set; do
     n=${c%%:*}; want=${c#*:}
     span=$(awk -F, 'NR > 1 { for (i = 2; i <= NF; i++) { if (lo == "" || $i < lo) lo = $i; if ($i > hi) hi = $i } }
