@@ -56,11 +56,13 @@ check_freqs star_cantilevers 1=38.9930870294 3=38.9930870294 4=244.365505158 6=2
 # both planes of the bundled beams (their headers): out-of-plane bending with
 # Iy = 1.8e-8 m^4, torsion with G = E/2.6, J = 4.259513305e-9 m^4 and
 # rho Ip = rho (I + Iy), in closed form; the merged list in order, labelled
-#   check_planes NAME L SUPPORT N:  SUPPORT cf (clamped-free) or cc; the
-#   lowest N modes of freq --plane both against the union of the in-plane
-#   bending (I = 1.28e-9), the out-of-plane bending (Iy) and the torsion
+#   check_planes NAME L SUPPORT N [MU [MULT]]:  SUPPORT cf (clamped-free),
+#   cc, or pp (pinned-pinned in the plane: its ground joints clamp it out of
+#   the plane); the lowest N modes of freq --plane both against the union of
+#   the in-plane bending (I = 1.28e-9), the out-of-plane bending (Iy) and the
+#   torsion, each MULT times (identical arms)
 check_planes() {
-    n=$1; len=$2; sup=$3; nm=$4; mu=${5:-0}
+    n=$1; len=$2; sup=$3; nm=$4; mu=${5:-0}; mult=${6:-1}
     run "$TMFREQ" freq "$cases/$n.csv" --modes "$nm" --plane both
     if [ "$rc" -ne 0 ] || [ "$(head -n 1 "$out")" != "mode,freq_hz,plane" ]; then
         bad "both planes $n" "exit $rc: $(head -c 300 "$out") $(head -c 300 "$err")"; return
@@ -68,7 +70,7 @@ check_planes() {
     # lambda L of the bending modes (cos cosh = -1 clamped-free, = 1
     # clamped-clamped; with a tip mass ratio mu, 1 + cos cosh + mu l (cos sinh
     # - sin cosh) = 0), by bisection on the brackets ((k - 1/2) pi, k pi + 1)
-    awk -v L="$len" -v sup="$sup" -v nm="$nm" -v mu="$mu" -v pl="$(awk -F, 'NR > 1 { printf "%s ", $3 }' "$out")" '
+    awk -v L="$len" -v sup="$sup" -v nm="$nm" -v mu="$mu" -v mult="$mult" -v pl="$(awk -F, 'NR > 1 { printf "%s ", $3 }' "$out")" '
         function ch(x) { return (exp(x) + exp(-x)) / 2 }
         function sh(x) { return (exp(x) - exp(-x)) / 2 }
         function g(x) { return sup == "cf" ? 1 + cos(x) * ch(x) + mu * x * (cos(x) * sh(x) - sin(x) * ch(x)) : cos(x) * ch(x) - 1 }
@@ -80,10 +82,12 @@ check_planes() {
             for (k = 1; k <= nm; k++) {
                 lo = sup == "cf" ? (k - 0.5) * pi - 1 : k * pi; if (lo < 0.1) lo = 0.1
                 l = root(lo, lo + pi - 0.2 + (sup == "cf" ? 0 : 1.2))
-                fb = (l / L)^2 / (2 * pi)
-                f[++n] = fb * sqrt(E * I / (rho * A)); p[n] = "in"
-                f[++n] = fb * sqrt(E * Iy / (rho * A)); p[n] = "out"
-                f[++n] = (sup == "cf" ? (2 * k - 1) / (4 * L) : k / (2 * L)) * ct; p[n] = "out"
+                fb = (l / L)^2 / (2 * pi); fi = sup == "pp" ? (k * pi / L)^2 / (2 * pi) : fb
+                for (r = 0; r < mult; r++) {
+                    f[++n] = fi * sqrt(E * I / (rho * A)); p[n] = "in"
+                    f[++n] = fb * sqrt(E * Iy / (rho * A)); p[n] = "out"
+                    f[++n] = (sup == "cf" ? (2 * k - 1) / (4 * L) : k / (2 * L)) * ct; p[n] = "out"
+                }
             }
             for (i = 1; i <= n; i++) for (j = i + 1; j <= n; j++) if (f[j] < f[i]) { t = f[i]; f[i] = f[j]; f[j] = t; t = p[i]; p[i] = p[j]; p[j] = t }
             split(pl, got, " ")
@@ -100,6 +104,8 @@ check_planes() {
 check_planes beam_cantilever 0.5183 cf 8
 check_planes beam_cantilever_tipmass 0.5183 cf 8 0.360728944561
 check_planes beam_clamped_clamped 0.731 cc 8
+check_planes beam_pinned_pinned 0.731 pp 8
+check_planes star_cantilevers 0.4127 cf 12 0 3
 
 # a full turn gives back the first row (same configuration, same branch)
 for n in fourbar fourbar_arm slider_crank watt_sixbar stephenson_sixbar; do
