@@ -1,6 +1,8 @@
 #!/bin/sh
 # --track: sweep columns that follow each mode by its shape through crossings
 # and veers; critical --track: a band per tracked mode.
+# In plane (--plane in: the bundled cases carry out-of-plane data; --track
+# follows in-plane modes).
 . "$(dirname "$0")/lib.sh"
 
 # ---- an exact crossing: the four-bar and a cantilever that does not touch it --
@@ -19,7 +21,7 @@ link, cant, G, T, steel, rod, fixed, pin
 modes, 1
 CASE
 }
-f60=$("$TMFREQ" freq cases/fourbar.csv --angle 60 --modes 1 | awk -F, 'NR == 2 { print $2 }')
+f60=$("$TMFREQ" freq cases/fourbar.csv --plane in --angle 60 --modes 1 | awk -F, 'NR == 2 { print $2 }')
 L=0.14
 for i in 1 2 3; do # f ~ 1/L^2
     cant $L
@@ -38,9 +40,9 @@ modes, 3
 sweep, 0, 360, 10
 CASE
 # the four-bar alone over the same angles: the reference of its modes
-"$TMFREQ" sweep cases/fourbar.csv --modes 2 --from 0 --to 360 --step 10 > "$tmpd/fb.csv"
+"$TMFREQ" sweep cases/fourbar.csv --plane in --modes 2 --from 0 --to 360 --step 10 > "$tmpd/fb.csv"
 
-run "$TMFREQ" sweep "$tmpd/fc.csv"
+run "$TMFREQ" sweep "$tmpd/fc.csv" --plane in
 cp "$out" "$tmpd/untracked.csv"
 if [ "$rc" -eq 0 ] && awk -F, 'NR > 1 && $1 == 60 { d = ($3 - $2) / $2; exit !(d < 1e-9) }' "$out"; then
     ok "crossing case: a repeated root at 60 deg (the tuned cantilever)"
@@ -62,7 +64,7 @@ worst=$(paste -d, "$tmpd/untracked.csv" "$tmpd/fb.csv" | awk -F, -v fc="$fc" 'NR
 if awk -v w="$worst" 'BEGIN { exit !(w <= 1e-9) }'; then ok "untracked rows are the ranked frequencies of the two parts (to $worst)"
 else bad "untracked ranking" "worst $worst"; fi
 
-run "$TMFREQ" sweep "$tmpd/fc.csv" --track
+run "$TMFREQ" sweep "$tmpd/fc.csv" --plane in --track
 cp "$out" "$tmpd/tracked.csv"; cp "$err" "$tmpd/tracked.err"
 if [ "$rc" -eq 0 ] && [ "$(head -1 "$out")" = "angle_deg,f1_hz,f2_hz,f3_hz" ] &&
    [ "$(wc -l < "$out")" -eq 38 ]; then ok "sweep --track: header and rows"
@@ -90,7 +92,7 @@ else bad "crossing notes" "want $(tr '\n' ';' < "$tmpd/want.err") got $(tr '\n' 
 # a coarse root search (--tol 1e-5) merges the two roots at 60 deg into one
 # value: the null vector there mixes the two modes, and only the shapes
 # beside that angle tell the columns apart
-run "$TMFREQ" sweep "$tmpd/fc.csv" --track --tol 1e-5
+run "$TMFREQ" sweep "$tmpd/fc.csv" --plane in --track --tol 1e-5
 worst=$(paste -d, "$out" "$tmpd/fb.csv" | awk -F, -v fc="$fc" 'NR > 1 { c = ($2 - fc) / fc; if (c < 0) c = -c; if (c > w) w = c
     c = ($3 - $6) / $6; if (c < 0) c = -c; if (c > w) w = c } END { printf "%.3g", w }')
 if [ "$rc" -eq 0 ] && awk -v w="$worst" 'BEGIN { exit !(w <= 1e-4) }' && ! grep -q lost "$err"; then
@@ -99,7 +101,7 @@ else bad "merged roots" "rc $rc, worst $worst, $(e)"; fi
 
 # critical --track --frozen: the cantilever's band is one speed; the four-bar's
 # spans its f1 over the sampled angles
-run "$TMFREQ" critical "$tmpd/fc.csv" --rpm 0:60000 --frozen --track --modes 2
+run "$TMFREQ" critical "$tmpd/fc.csv" --plane in --rpm 0:60000 --frozen --track --modes 2
 want1=$(awk -v f="$fc" 'BEGIN { printf "%.17g", 60 * f }')
 lo2=$(awk -F, 'NR > 1 { if (m == "" || $2 < m) m = $2 } END { printf "%.17g", 60 * m }' "$tmpd/fb.csv")
 hi2=$(awk -F, 'NR > 1 { if ($2 > m) m = $2 } END { printf "%.17g", 60 * m }' "$tmpd/fb.csv")
@@ -115,10 +117,10 @@ else bad "critical --track" "rc $rc, $b1 (want $want1), $b2 (want $lo2 $hi2), $(
 # four-bar's mode is left, its lower edge n the self-consistent speed where
 # n = 60 min f(theta, n) over the sampled angles: checked by a sweep of the
 # four-bar alone at that speed
-run "$TMFREQ" critical "$tmpd/fc.csv" --rpm 0:30000 --track --modes 2 --from 0 --to 360 --step 30
+run "$TMFREQ" critical "$tmpd/fc.csv" --plane in --rpm 0:30000 --track --modes 2 --from 0 --to 360 --step 30
 nlo=$(awk -F, '$1 == 2 && $2 == 1 { print $3 }' "$out")
 rows=$(awk 'END { print NR }' "$out")
-fmin=$("$TMFREQ" sweep cases/fourbar.csv --rpm "$nlo" --from 0 --to 360 --step 30 --modes 1 2>/dev/null |
+fmin=$("$TMFREQ" sweep cases/fourbar.csv --plane in --rpm "$nlo" --from 0 --to 360 --step 30 --modes 1 2>/dev/null |
        awk -F, 'NR > 1 { if (m == "" || $2 < m) m = $2 } END { printf "%.17g", 60 * m }')
 if [ "$rc" -eq 0 ] && [ "$rows" -eq 2 ] && close "$nlo" "$fmin" 1e-8 && grep -q 'buckling speed' "$err" &&
    grep -q 'track: crossing of f1 and f2 between 30 and 90 deg' "$err"; then
@@ -126,7 +128,7 @@ if [ "$rc" -eq 0 ] && [ "$rows" -eq 2 ] && close "$nlo" "$fmin" 1e-8 && grep -q 
 else bad "critical --track at speed" "rc $rc, rows $rows, $nlo against $fmin, $(e)"; fi
 
 # ---- the slider-crank's modes 2 and 3 veer near the dead centres ------------------
-run "$TMFREQ" sweep cases/slider_crank.csv --modes 3 --from 150 --to 210 --step 5 --track
+run "$TMFREQ" sweep cases/slider_crank.csv --plane in --modes 3 --from 150 --to 210 --step 5 --track
 if [ "$rc" -eq 0 ] && grep -q 'track: veer of f2 and f3 between 175 and 180 deg' "$err" &&
    grep -q 'track: veer of f2 and f3 between 180 and 185 deg' "$err" && ! grep -q crossing "$err"; then
     ok "slider-crank: the veer of f2 and f3 at 180 deg is said, no crossing"
@@ -134,8 +136,8 @@ else bad "slider-crank veer" "rc $rc, $(e)"; fi
 # independent: the shape of each tracked column at neighbouring angles 1 deg
 # apart (its rank found in the untracked sweep) has a MAC above 0.8 with
 # itself and below it with the other columns' (so a swap would show)
-"$TMFREQ" sweep cases/slider_crank.csv --modes 3 --from 172 --to 188 --step 2 --track > "$tmpd/sct.csv" 2>/dev/null
-"$TMFREQ" sweep cases/slider_crank.csv --modes 3 --from 172 --to 188 --step 2 > "$tmpd/scu.csv"
+"$TMFREQ" sweep cases/slider_crank.csv --plane in --modes 3 --from 172 --to 188 --step 2 --track > "$tmpd/sct.csv" 2>/dev/null
+"$TMFREQ" sweep cases/slider_crank.csv --plane in --modes 3 --from 172 --to 188 --step 2 > "$tmpd/scu.csv"
 mac() { paste -d, "$1" "$2" | awk -F, 'NR > 1 { ab += $5 * $11 + $6 * $12; aa += $5 * $5 + $6 * $6; bb += $11 * $11 + $12 * $12 }
         END { printf "%.6f", ab * ab / (aa * bb) }'; }
 # rank of each tracked value at each angle: "angle k rank"
@@ -170,10 +172,10 @@ if [ "$(wc -l < "$tmpd/ranks")" -eq 27 ] && awk -v s="$minself" -v o="$maxother"
 else bad "slider-crank shape continuity" "ranks $(wc -l < "$tmpd/ranks"), self $minself, other $maxother"; fi
 
 # ---- usage ---------------------------------------------------------------------
-run "$TMFREQ" freq cases/fourbar.csv --track
+run "$TMFREQ" freq cases/fourbar.csv --plane in --track
 if [ "$rc" -eq 1 ] && grep -q 'track is an option of sweep and critical' "$err"; then ok "freq --track: usage error"
 else bad "freq --track" "rc $rc, $(e)"; fi
-run "$TMFREQ" sweep cases/fourbar.csv --track --fmax 2000
+run "$TMFREQ" sweep cases/fourbar.csv --plane in --track --fmax 2000
 if [ "$rc" -eq 1 ] && grep -q 'not --fmax' "$err"; then ok "sweep --track --fmax: usage error"
 else bad "--track --fmax" "rc $rc, $(e)"; fi
 summary
