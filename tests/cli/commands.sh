@@ -419,7 +419,7 @@ fi
 
 # ---- compare ---------------------------------------------------------------------------
 
-run "$TMFREQ" compare "$fb"
+run "$TMFREQ" compare "$fb" --plane in
 if [ "$rc" -ne 0 ]; then
     bad "compare" "exit $rc: $(e)"
 else

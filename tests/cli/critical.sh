@@ -37,7 +37,7 @@ set -- $(bands_vs "$tmpd/fine" near)
 if [ "$2" -eq 0 ]; then ok "critical --frozen: refined extremes contain a 0.05-degree sweep's and exceed them by < 1e-5"
 else bad "critical refinement" "$2 of $1 bands differ from the fine sweep"; fi
 # clipping: a speed window inside mode 1's first-harmonic band
-run "$TMFREQ" critical cases/fourbar.csv --rpm 25000:25100 --frozen
+run "$TMFREQ" critical cases/fourbar.csv --rpm 25000:25100 --frozen --plane in
 if [ "$rc" -eq 0 ] && [ "$(sed -n 2p "$out")" = "1,1,25000,25100" ] && [ "$(wc -l < "$out")" -eq 2 ]; then
     ok "critical: bands clipped to --rpm"
 else
@@ -75,7 +75,7 @@ fi
 run "$TMFREQ" critical cases/fourbar.csv --rpm 100:10
 if [ "$rc" -eq 1 ] && [ ! -s "$out" ]; then ok "critical: --rpm FROM >= TO is a usage error"; else bad "rpm order" "rc $rc"; fi
 # shape: header, 41 points per link, normalised to a largest displacement of 1
-run "$TMFREQ" shape cases/fourbar.csv --mode 2 --angle 30
+run "$TMFREQ" shape cases/fourbar.csv --mode 2 --angle 30 --plane in
 res=$(awk -F, 'NR == 1 { h = $0; next } { n++; m = sqrt($5 * $5 + $6 * $6); if (m > big) big = m }
                END { printf "%s %d %.12f", h, n, big }' "$out")
 if [ "$rc" -eq 0 ] && [ "$res" = "link,s,x,y,dx,dy 123 1.000000000000" ] && grep -q "mode 2: 1268.48" "$err"; then

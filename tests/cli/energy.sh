@@ -88,7 +88,7 @@ central() {
 }
 
 # ---- closed form: a pinned-pinned beam's bending modes are all EI and rhoA
-run "$TMFREQ" energy cases/beam_pinned_pinned.csv
+run "$TMFREQ" energy cases/beam_pinned_pinned.csv --plane in
 if [ "$rc" -eq 0 ] && awk -F, 'NR > 1 { if ($4 == "EI" || $4 == "rhoA") { if ($5 < 1 - 1e-12) bad = 1; n++ }
                                         else if ($5 > 1e-12) bad = 1
                                         d = $6 - ($4 == "EI" ? 0.5 : $4 == "rhoA" ? -0.5 : 0); if (d * d > 1e-24) bad = 1 }
@@ -159,8 +159,8 @@ preload() {
     run "$TMFREQ" energy "$2" --rpm "$3" --modes 3
     cp "$out" "$tmpd/pre.csv"
     check_sums "$1 at $3 rpm" "$tmpd/pre.csv"
-    "$TMFREQ" freq "$2" --modes 3 --tol 1e-14 --rpm "$(awk -v r="$3" -v h=$h 'BEGIN { printf "%.17g", r * (1 + h) }')" > "$tmpd/fp" 2>/dev/null
-    "$TMFREQ" freq "$2" --modes 3 --tol 1e-14 --rpm "$(awk -v r="$3" -v h=$h 'BEGIN { printf "%.17g", r * (1 - h) }')" > "$tmpd/fm" 2>/dev/null
+    "$TMFREQ" freq "$2" --plane in --modes 3 --tol 1e-14 --rpm "$(awk -v r="$3" -v h=$h 'BEGIN { printf "%.17g", r * (1 + h) }')" > "$tmpd/fp" 2>/dev/null
+    "$TMFREQ" freq "$2" --plane in --modes 3 --tol 1e-14 --rpm "$(awk -v r="$3" -v h=$h 'BEGIN { printf "%.17g", r * (1 - h) }')" > "$tmpd/fm" 2>/dev/null
     r=$(paste -d, "$tmpd/fp" "$tmpd/fm" | awk -F, -v h=$h -v e="$tmpd/pre.csv" '
         BEGIN { while ((getline line < e) > 0) { split(line, f, ","); if (f[4] == "preload") p[f[1]] += 2 * f[6] } }
         NR > 1 { d = log($2 / $4) / log((1 + h) / (1 - h)) - p[$1]; if (d < 0) d = -d; if (d > w) w = d
@@ -195,23 +195,23 @@ if [ "$rc" -eq 0 ] && grep -q "note: mode 1 (34.8875760[0-9]* Hz) is a repeated 
     ok "a repeated frequency is flagged once, with its multiplicity"
 else bad "repeated" "rc $rc $(e)"; fi
 check_sums "two identical beams" "$out"
-run "$TMFREQ" energy cases/fourbar.csv --modes 2
+run "$TMFREQ" energy cases/fourbar.csv --plane in --modes 2
 if [ "$rc" -eq 0 ] && [ ! -s "$err" ]; then ok "simple modes: no note"; else bad "simple modes note" "$(e)"; fi
 
 # ---- the finite element energies (eigenvectors, element by element)
 # converge onto the transfer matrix ones: on the four-bar's five modes the
 # largest share difference falls from 6.5e-4 (8 elements) to 6.9e-6 (32;
 # the axial elements converge like h^2)
-run "$TMFREQ" energy cases/fourbar.csv
+run "$TMFREQ" energy cases/fourbar.csv --plane in
 cp "$out" "$tmpd/tmm.csv"
 maxdiff() {
     paste -d, "$tmpd/tmm.csv" "$1" | awk -F, 'NR > 1 { if ($3 != $9 || $4 != $10) bad = 1; d = $5 - $11; if (d < 0) d = -d; if (d > w) w = d }
                                            END { if (bad || NR < 2) print 1; else printf "%.3g", w }'
 }
-run "$TMFREQ" energy cases/fourbar.csv --method fem --elements 8
+run "$TMFREQ" energy cases/fourbar.csv --plane in --method fem --elements 8
 cp "$out" "$tmpd/fem8.csv"
 check_sums "four-bar, fem" "$tmpd/fem8.csv"
-run "$TMFREQ" energy cases/fourbar.csv --method fem --elements 32
+run "$TMFREQ" energy cases/fourbar.csv --plane in --method fem --elements 32
 d8=$(maxdiff "$tmpd/fem8.csv"); d32=$(maxdiff "$out")
 if [ "$rc" -eq 0 ] && awk -v a="$d8" -v b="$d32" 'BEGIN { exit !(b < 2e-5 && b < a / 16) }'; then
     ok "four-bar: the finite element shares converge onto the transfer matrix ones ($d8 at 8 elements, $d32 at 32)"
@@ -229,7 +229,7 @@ else bad "fem timo preload" "rc $rc: $d32 $(e)"; fi
 # ---- bad usage: exit 1 with a message
 for a in "--mode 1" "--fmax 100" "--from 0 --to 10 --step 5" "--modes 0" "--bogus" "--reachable"; do
     # shellcheck disable=SC2086
-    run "$TMFREQ" energy cases/fourbar.csv $a
+    run "$TMFREQ" energy cases/fourbar.csv --plane in $a
     if [ "$rc" -eq 1 ] && [ ! -s "$out" ] && grep -q "^tmfreq: " "$err"; then ok "energy $a: usage error"
     else bad "energy $a" "rc $rc $(e)"; fi
 done

@@ -186,7 +186,7 @@ if [ "$merged" = "$(awk -F, 'NR > 1 { print $3 "," $4 "," $6 }' "$tmpd/cmp_both"
 else bad "compare merge" "$merged"; fi
 run "$TMFREQ" compare "$tmpd/sq.csv" --angle 30 --plane in
 cp "$out" "$tmpd/cmp_sq_in"
-run "$TMFREQ" compare cases/fourbar.csv --angle 30
+run "$TMFREQ" compare "$tmpd/nodata.csv" --angle 30
 if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/cmp_sq_in"; then
     ok "compare --plane in: the output of the case without out-of-plane data, bit for bit"
 else bad "compare in" "$(o)"; fi
@@ -222,7 +222,7 @@ if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/cmp_t1" && [ "$(wc -l < "$out")" -eq 
 else bad "compare threads" "rc $rc, $(e)"; fi
 # a flat strip (3 mm out of plane, 20 mm in it) buckles out of its plane at
 # a speed far below its in-plane buckling speed: exit 5 like in plane
-sed 's/^section, rod, 1.0e-4, 8.33e-10$/rect, rod, 0.02, 0.003/' cases/fourbar.csv > "$tmpd/strip.csv"
+sed 's/^section, rod, 1.0e-4, 8.33e-10.*$/rect, rod, 0.02, 0.003/' cases/fourbar.csv > "$tmpd/strip.csv"
 run "$TMFREQ" freq "$tmpd/strip.csv" --rpm 20000 --plane in
 rc_in=$rc
 run "$TMFREQ" freq "$tmpd/strip.csv" --rpm 20000

@@ -70,7 +70,8 @@ run "$TMFREQ" shape "$tmpd/L.csv" --mode 1 --method fem --plane both
 if [ "$rc" -eq 1 ] && grep -q 'solves out of plane by the transfer matrix method only' "$err"; then
     ok "shape --method fem --plane both: a usage error"
 else bad "fem plane" "rc $rc $(e)"; fi
-run "$TMFREQ" shape cases/fourbar.csv --mode 2 --plane out
+sed 's/^\(section, rod, 1.0e-4, 8.33e-10\),.*$/\1/' cases/fourbar.csv > "$tmpd/nodata.csv"
+run "$TMFREQ" shape "$tmpd/nodata.csv" --mode 2 --plane out
 if [ "$rc" -eq 1 ] && grep -q "needs the out-of-plane data" "$err"; then
     ok "shape --plane out without the data: a usage error naming the section"
 else bad "no data" "rc $rc $(e)"; fi

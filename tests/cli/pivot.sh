@@ -45,9 +45,9 @@ else bad "clamped warning" "$(e)"; fi
 # a four-bar with a bell-crank rocker: mobility 1, swept; the FEM converges onto the TMM
 run "$TMFREQ" check cases/bellcrank_fourbar.csv
 if grep -q "mobility:  1" "$out" && grep -q "bodies:    3" "$out"; then ok "bell-crank four-bar: 3 bodies, mobility 1"; else bad "bell check" "$(o)"; fi
-run "$TMFREQ" compare cases/bellcrank_fourbar.csv --from 0 --to 90 --step 30 --elements 8
+run "$TMFREQ" compare cases/bellcrank_fourbar.csv --plane in --from 0 --to 90 --step 30 --elements 8
 cp "$out" "$tmpd/c8"
-run "$TMFREQ" compare cases/bellcrank_fourbar.csv --from 0 --to 90 --step 30 --elements 16
+run "$TMFREQ" compare cases/bellcrank_fourbar.csv --plane in --from 0 --to 90 --step 30 --elements 16
 r=$(paste -d, "$tmpd/c8" "$out" | awk -F, 'NR > 1 && $2 == 1 { a = $5; b = $10; if (a < 0) a = -a; if (b < 0) b = -b; r = a / b; if (m == "" || r < m) m = r } END { print m }')
 # (mode 1 carries axial motion: the linear axial elements converge like h^2, bending like h^4)
 if [ "$rc" -eq 0 ] && awk -v r="$r" 'BEGIN { exit !(r > 3.5) }'; then ok "bell-crank four-bar: the FEM converges onto the TMM (error ratio per halving >= $r)"

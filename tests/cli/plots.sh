@@ -72,7 +72,7 @@ for c in fb:unset ng:set; do
 done
 
 # shape plots: title, magnification, the case's supports
-"$TMFREQ" shape cases/fourbar.csv --mode 1 --angle 160 > "$tmpd/s.csv" 2> "$tmpd/s.log"
+"$TMFREQ" shape cases/fourbar.csv --plane in --mode 1 --angle 160 > "$tmpd/s.csv" 2> "$tmpd/s.log"
 f1=$(sed -n 's/.*: mode 1: \([0-9.]*\) Hz$/\1/p' "$tmpd/s.log")
 f1=$(awk -v f="$f1" 'BEGIN { printf "%.6g", f }')
 if gp sh scripts/plot-shape.sh --case cases/fourbar.csv --log "$tmpd/s.log" --angle 160 "$tmpd/s.csv" "$tmpd/x.png" T &&

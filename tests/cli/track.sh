@@ -147,7 +147,7 @@ nbadmac=0; nmac=0; minself=1; maxother=0
 for a in 172 174 176 178 180 182 184 186 188; do
     for k in 1 2 3; do
         r=$(awk -v a=$a -v k=$k '$1 == a && $2 == k { print $3; exit }' "$tmpd/ranks")
-        "$TMFREQ" shape cases/slider_crank.csv --mode "$r" --angle $a > "$tmpd/s$a-$k.csv" 2>/dev/null
+        "$TMFREQ" shape cases/slider_crank.csv --plane in --mode "$r" --angle $a > "$tmpd/s$a-$k.csv" 2>/dev/null
     done
 done
 prev=""
