@@ -1,8 +1,9 @@
 #!/bin/sh
 # Scaling study: CPU time of `tmfreq freq` (6 modes, TMM) on generated
 # structures of growing size, the growth exponent between neighbouring sizes
-# (log time ratio / log size ratio), and the welded chain's first frequency
-# against the closed form of the uniform cantilever.
+# (log time ratio / log size ratio), and the welded chain's first six
+# frequencies against the closed form of the uniform cantilever (the largest
+# relative error of the six).
 #   sh scripts/bench-scaling.sh [BUILD_DIR] [OUTDIR]
 # CPU time (user + system, GNU time), median of 3 runs per case; a run over
 # 120 s is stopped and reported as 999.
@@ -13,10 +14,12 @@ bin=$build/tmfreq
 [ -x /usr/bin/time ] || { echo "bench-scaling: needs GNU time (Debian package time)" >&2; exit 1; }
 python3 scripts/gen-scaling.py "$out"
 echo "machine: $(uname -m), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo 2>/dev/null | sed 's/.*: //')"
-echo "family,n,links,median_s,exponent,f1_hz,f1_rel_err"
-# closed form of the 12 m chain's f1 (lambda_1 = 1.87510406871196...)
-f1=$(awk 'BEGIN { l = 1.8751040687119611664; EI = 2.06e11 * 8.33e-7; m = 7800 * 1e-3
-                 printf "%.17g", l * l / (2 * 3.14159265358979324 * 144) * sqrt(EI / m) }')
+echo "family,n,links,median_s,exponent,f1_hz,max_rel_err_6_modes"
+# closed forms of the 12 m chain's f1 .. f6: lambda_i of 1 + cos cosh = 0
+fs=$(awk 'BEGIN { split("1.8751040687119611664 4.6940911329741745764 7.8547574382376125649 " \
+                        "10.995540734875466991 14.137168391046470581 17.278759532088236334", l, " ")
+                 EI = 2.06e11 * 8.33e-7; m = 7800 * 1e-3
+                 for (i = 1; i <= 6; i++) printf "%.17g ", l[i] * l[i] / (2 * 3.14159265358979324 * 144) * sqrt(EI / m) }')
 for fam in ladder chain grid; do
     prev_n=""; prev_t=""
     for c in $(ls "$out"/${fam}_*.csv | sort -t_ -k2 -n); do
@@ -37,7 +40,9 @@ for fam in ladder chain grid; do
         fi
         fr=$(awk -F, 'NR == 2 { print $2 }' "$out/res")
         err=""
-        [ "$fam" = chain ] && err=$(awk -v a="$fr" -v b="$f1" 'BEGIN { d = (a - b) / b; if (d < 0) d = -d; printf "%.2g", d }')
+        [ "$fam" = chain ] && err=$(awk -F, -v fs="$fs" 'BEGIN { split(fs, f, " ") }
+            NR >= 2 && NR <= 7 { d = ($2 - f[NR - 1]) / f[NR - 1]; if (d < 0) d = -d; if (d > w) w = d }
+            END { printf "%.2g", w }' "$out/res")
         echo "$fam,$n,$links,$t,$e,$fr,$err"
         prev_n=$links; prev_t=$t
         [ "$t" = 999 ] && break

@@ -70,7 +70,7 @@ def main():
     os.makedirs(out, exist_ok=True)
     for n in (4, 8, 16, 32, 64):
         ladder(n, os.path.join(out, "ladder_%d.csv" % n))
-    for n in (8, 16, 32, 64, 128):
+    for n in (8, 16, 32, 64, 128, 200):
         chain(n, os.path.join(out, "chain_%d.csv" % n))
     for n in (2, 4, 8, 16):
         grid(n, os.path.join(out, "grid_%d.csv" % n))

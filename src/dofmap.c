@@ -196,6 +196,34 @@ void tf_dofmap_end(const tf_dofmap *map, const tf_model *m, size_t l, int e, siz
     idx[2] = r == TF_NONE ? TF_NONE : tf_dofmap_rot(map, r);
 }
 
+int tf_dofmap_run_joint(const tf_model *m, size_t j)
+{
+    const tf_topo *tp = m->topo;
+    const tf_joint *jt = &m->joint[j];
+    if (!tp || !tp->dofs || jt->ground || jt->slider || jt->mass != 0 || jt->inertia != 0 || jt->kx != 0 ||
+        jt->ky != 0 || jt->kt != 0 || tp->dofs->tcount[j] != 2)
+        return 0;
+    size_t k0 = tp->jend_start[j];
+    if (tp->jend_start[j + 1] - k0 != 2) return 0;
+    const tf_endref *a = &tp->jend[k0], *b = &tp->jend[k0 + 1];
+    if (a->link == b->link || m->link[a->link].end[a->end] != TF_END_FIXED ||
+        m->link[b->link].end[b->end] != TF_END_FIXED)
+        return 0;
+    size_t r = tp->end_rot[2 * a->link + a->end];
+    if (r == TF_NONE || r != tp->end_rot[2 * b->link + b->end] || tp->rot[r].nends != 2 ||
+        tp->rot[r].kt != 0 || tp->rot[r].inertia != 0)
+        return 0;
+    tf_beam ba = tf_model_beam(m, a->link), bb = tf_model_beam(m, b->link);
+    if (ba.EA != bb.EA || ba.EI != bb.EI || ba.mu != bb.mu || ba.kGA != bb.kGA || ba.rhoI != bb.rhoI) return 0;
+    /* directions away from j along each link */
+    const tf_joint *pa = &m->joint[m->link[a->link].joint[1 - a->end]];
+    const tf_joint *pb = &m->joint[m->link[b->link].joint[1 - b->end]];
+    double ax = pa->x - jt->x, ay = pa->y - jt->y, bx = pb->x - jt->x, by = pb->y - jt->y;
+    double la = hypot(ax, ay), lb = hypot(bx, by);
+    if (!(la > 0) || !(lb > 0)) return 0;
+    return ax * bx + ay * by < 0 && fabs(ax * by - ay * bx) <= 1e-12 * la * lb;
+}
+
 tf_beam tf_model_beam(const tf_model *m, size_t l)
 {
     const tf_material *mt = &m->mat[m->link[l].mat];

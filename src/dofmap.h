@@ -86,6 +86,16 @@ tf_status tf_dofmap_build_oop(const tf_model *m, tf_dofmap **out);
 void tf_dofmap_end(const tf_dofmap *map, const tf_model *m, size_t l, int e, size_t idx[3],
                    double C[4]);
 
+/* 1 when joint j (of a finalized model, in plane) only continues a straight
+ * beam: exactly two link ends, both `fixed` (its welded group of two ends,
+ * no rotary inertia, no torsional spring), two translation unknowns, no
+ * mass, no support spring, not ground; the two links have the same beam
+ * properties (tf_model_beam) and lie on one straight line through j (their
+ * reference directions within 1e-12).  Such a joint imposes nothing on the
+ * beam: the links through it are one uniform member, which the transfer
+ * matrix engine assembles as one (tmm.c, runs). */
+int tf_dofmap_run_joint(const tf_model *m, size_t j);
+
 /* Index of rotation entry r among the joint unknowns. */
 static inline size_t tf_dofmap_rot(const tf_dofmap *map, size_t r) { return map->ntrans + r; }
 

@@ -719,11 +719,14 @@ tf_status tf_model_finalize(tf_model *m, tf_diag *d)
         tf_diag_set(d, st, 0, "out of memory while deriving the topology");
         goto fail;
     }
-    if (m->topo->dofs->n > TF_LIMIT_JOINT_UNKNOWNS) {
+    size_t nrun = 0; /* joints inside straight runs: not in the joint system */
+    for (size_t j = 0; j < m->njoint; j++) nrun += (size_t)tf_dofmap_run_joint(m, j);
+    if (m->topo->dofs->n - 3 * nrun > TF_LIMIT_JOINT_UNKNOWNS) {
         st = tf_diag_set(d, TF_ERR_CASE, m->link[m->nlink - 1].line,
                          "the case has %zu joint unknowns (%zu translations, %zu rotations), more than the limit %d "
                          "(the dense joint system's cost grows with its size cubed)",
-                         m->topo->dofs->n, m->topo->dofs->ntrans, m->topo->dofs->nrot, TF_LIMIT_JOINT_UNKNOWNS);
+                         m->topo->dofs->n - 3 * nrun, m->topo->dofs->ntrans - 2 * nrun, m->topo->dofs->nrot - nrun,
+                         TF_LIMIT_JOINT_UNKNOWNS);
         goto fail;
     }
     m->finalized = 1;

@@ -67,6 +67,8 @@ typedef struct {
                            their polynomials and impedances from w->segN,
                            w->segS at soff (one per segment)                  */
     size_t soff;
+    long sup;           /* a link of a run: its run link lk[sup]; else -1     */
+    size_t rfirst, rcount; /* a run link: its links at w->rlink[rfirst ..]     */
 } tmm_link;
 
 struct tf_tmm {
@@ -139,7 +141,31 @@ struct tf_tmm {
     double (*segN)[3];
     double (*segS)[6][6];
     size_t segcap;
+    /* runs (find_runs): maximal sequences of links through joints that only
+     * continue a straight uniform beam (tf_dofmap_run_joint).  Run s is
+     * the link lk[nlink + s], of the summed length, between the run's end
+     * joints, its interior joints not in the joint system (their
+     * translation unknowns get a unit row, their rotations none): rlink
+     * (nlink) the links of every run in order, rrev whether each runs
+     * from its end B, rpos the scaled arc length of its start along the
+     * run; runs in force under the plan (ron: in plane, no preload, not a
+     * static solve (norun)); tcomp (ntrans) the column of each translation
+     * unknown in the basis rows (-1: interior to a run in force), ntk of
+     * them; Tc their right singular vectors */
+    size_t nsup;
+    size_t *rlink;
+    unsigned char *rrev;
+    double *rpos;
+    int ron, norun;
+    long *tcomp;
+    size_t ntk;
+    double *Tc;
 };
+
+/* Links the assembly goes over: the model's, and with runs in force the run
+ * links; lskip: a model link assembled as part of its run. */
+static size_t lcount(const tf_tmm *w) { return w->ron ? w->nlink + w->nsup : w->nlink; }
+static int lskip(const tf_tmm *w, size_t l) { return w->ron && l < w->nlink && w->lk[l].sup >= 0; }
 
 void tf_tmm_free(tf_tmm *w)
 {
@@ -155,6 +181,7 @@ void tf_tmm_free(tf_tmm *w)
     free(w->sfix); free(w->srhs); free(w->sx); free(w->srot);
     free(w->segN); free(w->segS);
     tf_dofmap_free(w->omap);
+    free(w->rlink); free(w->rrev); free(w->rpos); free(w->tcomp); free(w->Tc);
     free(w->emap); free(w->klink); free(w->lcond); free(w->lpsi); free(w->rotslot); free(w->lbase); free(w->rotpin);
     free(w);
 }
@@ -167,9 +194,14 @@ static tf_status plan_room(tf_tmm *w, size_t n);
 static tf_status alloc_arrays(tf_tmm *w)
 {
     const tf_model *m = w->m;
-    size_t nl = m->nlink, nr = w->nrot ? w->nrot : 1;
+    size_t nl = m->nlink + m->nlink / 2, nr = w->nrot ? w->nrot : 1; /* links and run links */
     size_t nt = w->ntrans ? w->ntrans : 1;
     w->lk = calloc(nl, sizeof *w->lk);
+    w->rlink = alloc_array(m->nlink, 1, sizeof *w->rlink);
+    w->rrev = alloc_array(m->nlink, 1, sizeof *w->rrev);
+    w->rpos = alloc_array(m->nlink, 1, sizeof *w->rpos);
+    w->tcomp = alloc_array(nt, 1, sizeof *w->tcomp);
+    w->Tc = alloc_array(nt, nt, sizeof(double));
     w->jmass = calloc(nt, sizeof(double));
     w->jk = calloc(nt, sizeof(double));
     w->rinertia = calloc(nr, sizeof(double));
@@ -202,7 +234,7 @@ static tf_status alloc_arrays(tf_tmm *w)
     if (!w->lk || !w->jmass || !w->jk || !w->rinertia || !w->rkt || !w->emap || !w->klink ||
         !w->lcond || !w->lpsi || !w->lbase || !w->rotslot || !w->rotpin || !w->lke || !w->T ||
         !w->H || !w->KsT || !w->MT || !w->Tk || !w->Hk || !w->KsTk || !w->MTk || !w->Tsv || !w->tvec || !w->svA || !w->kpre || !w->sfix || !w->srhs ||
-        !w->sx || !w->srot)
+        !w->sx || !w->srot || !w->rlink || !w->rrev || !w->rpos || !w->tcomp || !w->Tc)
         return TF_ERR_NOMEM;
     return TF_OK;
 }
@@ -286,6 +318,115 @@ static void set_links(tf_tmm *w)
     }
 }
 
+/* ---- runs: links that continue one straight uniform beam ------------------ *
+ *
+ * A link's end impedance (segment_impedance) has entries of O(EI/h^3), each
+ * rounded on its own, so its rigid-body rows (a rigid translation or
+ * rotation of the link costs only its inertia, O(mu omega^2 h)) are off by
+ * about DBL_EPSILON EI/h^3: a spurious spring of that size at every joint.
+ * A low mode of a long chain of short links moves each of them almost
+ * rigidly while its own stiffness is of O(EI/L^3) per length L, so those
+ * springs move omega^2 by about DBL_EPSILON (L/h)^4 relative, 16 times
+ * per doubling of the links: measured on a 12 m cantilever cut into n
+ * welded links, mode 1 off by 6.7e-10 at 64 links, 1.1e-8 at 128 and
+ * 1.8e-7 at 200 (docs/performance.md), and the basis, the condensation's
+ * growth test and the scaling do not change it.  Where the links are one
+ * uniform beam (every joint between them a run joint, tf_dofmap_run_joint)
+ * the beam is assembled as one member of their summed length, segmented at
+ * the plan like any link (beta h <= 4), which keeps every mode to 1e-15
+ * there.  Its interior joints leave the joint system: their rotation
+ * entries are not numbered, each translation unknown keeps a unit row
+ * (pivot 1: no count, no factor of the determinant) outside the basis,
+ * and a mode gives them the member's displacements (mode_run_joints).  The
+ * static solve and a preloaded or out-of-plane problem keep the links
+ * apart (each carries its own loads or preload). */
+
+/* The link at the other side of joint j from link l's end e when j is a
+ * run joint: *e2 its end at j; -1 otherwise. */
+static long run_next(const tf_model *m, size_t l, int e, int *e2)
+{
+    size_t j = m->link[l].joint[e];
+    if (!tf_dofmap_run_joint(m, j)) return -1;
+    const tf_endref *r = &m->topo->jend[m->topo->jend_start[j]];
+    if (r->link == l) r++;
+    *e2 = (int)r->end;
+    return (long)r->link;
+}
+
+/* Run s from link l0 (not in a run yet), its start end e0: its links into
+ * rlink (from *nr on), the run link lk[nlink + s] when there are two or
+ * more.  Returns the links taken. */
+static size_t take_run(tf_tmm *w, size_t l0, int e0, size_t *nr)
+{
+    const tf_model *m = w->m;
+    size_t first = *nr, cnt = 0, l = l0;
+    int s = e0, e2;
+    double pos = 0;
+    for (;;) {
+        w->rlink[first + cnt] = l;
+        w->rrev[first + cnt] = (unsigned char)s;
+        w->rpos[first + cnt] = pos;
+        w->lk[l].sup = (long)(w->nlink + w->nsup);
+        pos += w->lk[l].L;
+        cnt++;
+        long nx = run_next(m, l, 1 - s, &e2);
+        if (nx < 0 || w->lk[nx].sup >= 0) break;
+        l = (size_t)nx;
+        s = e2;
+    }
+    if (cnt < 2) {
+        w->lk[l0].sup = -1;
+        return 0;
+    }
+    size_t last = w->rlink[first + cnt - 1];
+    int fe = 1 - w->rrev[first + cnt - 1];
+    tmm_link *k = &w->lk[w->nlink + w->nsup];
+    memset(k, 0, sizeof *k);
+    k->b = w->lk[l0].b;
+    k->L = pos;
+    k->ax = 1.0;
+    k->sup = -1;
+    k->rfirst = first;
+    k->rcount = cnt;
+    for (int i = 0; i < 3; i++) {
+        k->idx[i] = w->lk[l0].idx[3 * e0 + i];
+        k->idx[3 + i] = w->lk[last].idx[3 * fe + i];
+    }
+    memcpy(k->C[0], w->lk[l0].C[e0], sizeof k->C[0]);
+    memcpy(k->C[1], w->lk[last].C[fe], sizeof k->C[1]);
+    k->nseg = k->nnext = 1;
+    *nr += cnt;
+    w->nsup++;
+    return cnt;
+}
+
+/* The runs of the model (in plane): from every link that is not in one
+ * yet and whose end is no run joint, walking through the run joints. */
+static void find_runs(tf_tmm *w)
+{
+    const tf_model *m = w->m;
+    size_t nr = 0;
+    int e2;
+    for (size_t l = 0; l < w->nlink; l++) w->lk[l].sup = -1;
+    for (size_t l = 0; l < w->nlink; l++)
+        for (int e = 0; e < 2 && w->lk[l].sup < 0; e++)
+            if (run_next(m, l, e, &e2) < 0 && run_next(m, l, 1 - e, &e2) >= 0) take_run(w, l, e, &nr);
+}
+
+/* The run links' directions in the configuration of their first links. */
+static void run_directions(tf_tmm *w)
+{
+    for (size_t s = 0; s < w->nsup; s++) {
+        tmm_link *k = &w->lk[w->nlink + s];
+        const tmm_link *f = &w->lk[w->rlink[k->rfirst]];
+        double sg = w->rrev[k->rfirst] ? -1.0 : 1.0;
+        k->c = sg * f->c;
+        k->s = sg * f->s;
+        end_map_joint(k, 0, &w->emap[w->nlink + s][0]);
+        end_map_joint(k, 1, &w->emap[w->nlink + s][1]);
+    }
+}
+
 /* The workspace of one problem (plane 0: in plane, 1: out of plane). */
 static tf_status alloc_plane(const tf_model *m, int plane, tf_tmm **out, tf_diag *d)
 {
@@ -323,6 +464,11 @@ static tf_status alloc_plane(const tf_model *m, int plane, tf_tmm **out, tf_diag
     set_scales(w);
     set_points(w);
     set_links(w);
+    for (size_t l = 0; l < w->nlink; l++) w->lk[l].sup = -1;
+    if (!plane) find_runs(w);
+    run_directions(w);
+    for (size_t t = 0; t < w->ntrans; t++) w->tcomp[t] = (long)t;
+    w->ntk = w->ntrans;
     translation_basis(w);
     st = tf_tmm_plan(w, 0.0);
     if (st != TF_OK) {
@@ -345,6 +491,7 @@ void tf_tmm_set_config(tf_tmm *w, const tf_config *c)
         end_map_joint(&w->lk[l], 0, &w->emap[l][0]);
         end_map_joint(&w->lk[l], 1, &w->emap[l][1]);
     }
+    run_directions(w);
     w->sv_ok = w->tsv_ok = 0; /* the rows are this configuration's */
     if (w->has_mass)
         w->basis_stale = 1; /* made at the next plan, from this configuration's own plan */
@@ -395,8 +542,8 @@ static size_t basis_link_row(const tf_tmm *w, size_t l, int i, double wg, double
     for (int e = 0; e < 2; e++) {
         const endmap *em = &w->emap[l][e];
         for (int j = 0; j < 2; j++) {
-            if (em->idx[j] < 0) continue;
-            A[r + ld * (size_t)em->idx[j]] += (e ? wg : -wg) * em->B[i][j];
+            if (em->idx[j] < 0 || w->tcomp[em->idx[j]] < 0) continue;
+            A[r + ld * (size_t)w->tcomp[em->idx[j]]] += (e ? wg : -wg) * em->B[i][j];
             has = 1;
         }
     }
@@ -410,7 +557,8 @@ static size_t basis_rows(tf_tmm *w)
     double *A = w->svA;
     memset(A, 0, ld * nt * sizeof *A);
     size_t r = 0;
-    for (size_t l = 0; l < w->nlink; l++) {
+    for (size_t l = 0; l < lcount(w); l++) {
+        if (lskip(w, l)) continue;
         const tmm_link *k = &w->lk[l];
         r = basis_link_row(w, l, 0, sqrt(fabs(k->b.EA / k->L)), A, ld, r);
         /* transverse row n_l . (u_B - u_A), weighted by a static bending
@@ -428,9 +576,27 @@ static size_t basis_rows(tf_tmm *w)
     double om2 = w->plan_max * w->plan_max;
     for (size_t t = 0; t < nt; t++) {
         double kk = fabs(w->jk[t]) + om2 * w->jmass[t];
-        if (kk != 0) A[r++ + ld * t] = sqrt(kk);
+        if (kk != 0 && w->tcomp[t] >= 0) A[r++ + ld * (size_t)w->tcomp[t]] = sqrt(kk);
     }
     return r;
+}
+
+/* T (ntrans^2) from the right singular vectors V (ntk^2) over the columns
+ * of the basis rows (tcomp): V on those, the identity on the others. */
+static void basis_expand(tf_tmm *w, const double *V)
+{
+    size_t nt = w->ntrans, nc = w->ntk;
+    double *T = w->T;
+    memset(T, 0, nt * nt * sizeof *T);
+    for (size_t q = 0; q < nt; q++) {
+        long cq = w->tcomp[q];
+        if (cq < 0) {
+            T[q + nt * q] = 1.0;
+            continue;
+        }
+        for (size_t a = 0; a < nt; a++)
+            if (w->tcomp[a] >= 0) T[a + nt * q] = V[(size_t)w->tcomp[a] + nc * (size_t)cq];
+    }
 }
 
 /* T from the r basis rows: their right singular vectors by one-sided
@@ -439,16 +605,18 @@ static size_t basis_rows(tf_tmm *w)
  * failure) the identity (tident). */
 static void basis_svd(tf_tmm *w, size_t r)
 {
-    size_t nt = w->ntrans;
+    size_t nt = w->ntrans, nc = w->ntk;
     double *T = w->T;
     w->tident = 1;
     w->sv_ok = w->tsv_ok = 0;
-    if (r > 0) {
-        size_t mr = r > nt ? r : nt;
+    if (r > 0 && nc > 0) {
+        size_t mr = r > nc ? r : nc;
         double *sv = w->tvec;
-        if (tf_la_jacobi_svd(mr, nt, w->svA, w->svld, sv, T, nt) == TF_OK) {
+        double *V = nc == nt ? T : w->Tc;
+        if (tf_la_jacobi_svd(mr, nc, w->svA, w->svld, sv, V, nc) == TF_OK) {
+            if (V != T) basis_expand(w, V);
             double smax = 0, smin = INFINITY;
-            for (size_t q = 0; q < nt; q++) {
+            for (size_t q = 0; q < nc; q++) {
                 double a2 = sv[q] * sv[q];
                 if (a2 > smax) smax = a2;
                 if (a2 < smin) smin = a2;
@@ -474,7 +642,8 @@ static void basis_project(tf_tmm *w)
 {
     size_t nt = w->ntrans;
     const double *T = w->T;
-    for (size_t l = 0; l < w->nlink; l++) {
+    for (size_t l = 0; l < lcount(w); l++) {
+        if (lskip(w, l)) continue;
         double *h = w->H + l * nt;
         for (size_t q = 0; q < nt; q++) h[q] = 0;
         for (int e = 0; e < 2; e++) {
@@ -679,11 +848,13 @@ static tf_status seg_room(tf_tmm *w, size_t n)
 /* The segments of every link at scaled om (nnext; TF_ERR_NUMERIC from
  * pre_segments), the system's size into *nout and the preloaded segments'
  * number into *npseg; the plan in force is not touched. */
-static tf_status plan_count(tf_tmm *w, double om, size_t *nout, size_t *npseg)
+static tf_status plan_count(tf_tmm *w, double om, int ron, size_t *nout, size_t *npseg)
 {
     size_t n = w->ndof, np = 0, most = 0;
-    for (size_t l = 0; l < w->nlink; l++) {
+    for (size_t l = 0; l < w->nlink + w->nsup; l++) {
         tmm_link *k = &w->lk[l];
+        k->nnext = 1;
+        if (l < w->nlink ? ron && k->sup >= 0 : !ron) continue; /* not assembled */
         size_t ns = link_segments(k, om);
         if (w->pre_on && k->haspre) {
             tf_status st = pre_segments(k, om, &ns);
@@ -695,7 +866,7 @@ static tf_status plan_count(tf_tmm *w, double om, size_t *nout, size_t *npseg)
         n += 3 * (ns - 1); /* ns <= TF_TMM_MAX_SEGMENTS: no overflow */
     }
     if (n > TF_LIMIT_PLAN_UNKNOWNS) {
-        w->over.link = most;
+        w->over.link = most < w->nlink ? most : w->rlink[w->lk[most].rfirst];
         w->over.nseg = w->lk[most].nnext;
         w->over.n = n;
         w->over.omega = om / w->t0;
@@ -708,19 +879,41 @@ static tf_status plan_count(tf_tmm *w, double om, size_t *nout, size_t *npseg)
 
 tf_tmm_refusal tf_tmm_plan_refusal(const tf_tmm *w) { return w->over; }
 
+/* Runs in force (ron) or not: the columns of the basis rows (tcomp, ntk),
+ * the interior joints' translations left out while they are. */
+static void run_slots(tf_tmm *w, int ron)
+{
+    w->ron = ron;
+    w->sv_ok = w->tsv_ok = 0; /* other rows */
+    for (size_t t = 0; t < w->ntrans; t++) w->tcomp[t] = 0;
+    for (size_t i = 0; ron && i < w->nsup; i++) {
+        const tmm_link *k = &w->lk[w->nlink + i];
+        for (size_t q = 1; q < k->rcount; q++) { /* the joint at the start of run link q */
+            const tmm_link *lq = &w->lk[w->rlink[k->rfirst + q]];
+            int e = w->rrev[k->rfirst + q];
+            w->tcomp[lq->idx[3 * e]] = w->tcomp[lq->idx[3 * e + 1]] = -1;
+        }
+    }
+    size_t c = 0;
+    for (size_t t = 0; t < w->ntrans; t++)
+        if (w->tcomp[t] == 0) w->tcomp[t] = (long)c++;
+    w->ntk = c;
+}
+
 tf_status tf_tmm_plan(tf_tmm *w, double omega_max)
 {
     double om = omega_max * w->t0;
     if (!(om >= 0) || !isfinite(om)) return TF_ERR_INTERNAL;
     size_t n, np;
-    tf_status st = plan_count(w, om, &n, &np);
+    int ron = w->nsup > 0 && !w->plane && !w->pre_on && !w->norun;
+    tf_status st = plan_count(w, om, ron, &n, &np);
     if (st == TF_OK) st = plan_room(w, n);
     if (st == TF_OK && np) st = seg_room(w, np);
     if (st != TF_OK) return st; /* the previous plan stays in force */
     w->plan_max = om;
     n = w->ndof;
     np = 0;
-    for (size_t l = 0; l < w->nlink; l++) {
+    for (size_t l = 0; l < w->nlink + w->nsup; l++) {
         tmm_link *k = &w->lk[l];
         k->nseg = k->nnext;
         k->base = n;
@@ -732,9 +925,12 @@ tf_status tf_tmm_plan(tf_tmm *w, double omega_max)
         for (size_t i = 0; i < k->nseg; i++) tf_beam_pre_shift(k->pre, (double)i * h, w->segN[np++]);
     }
     w->ntot = n;
+    int rchg = ron != w->ron;
+    if (rchg) run_slots(w, ron);
     /* the basis weighs the joint masses at omega_max^2: remake it when the
-     * plan moves far (within a plan T stays fixed) */
-    if (w->has_mass && (w->basis_stale || !(om <= 16 * w->basis_om && om >= w->basis_om / 16)))
+     * plan moves far (within a plan T stays fixed), and when the runs in
+     * force change (its rows) */
+    if (rchg || (w->has_mass && (w->basis_stale || !(om <= 16 * w->basis_om && om >= w->basis_om / 16))))
         translation_basis(w);
     w->basis_stale = 0;
     return TF_OK;
@@ -1293,8 +1489,15 @@ static size_t number_unknowns(tf_tmm *w)
 {
     size_t n = w->ntrans, nrot = w->nrot;
     for (size_t r = 0; r < nrot; r++) w->rotslot[r] = -2; /* -2: not seen yet */
-    for (size_t l = 0; l < w->nlink; l++)
+    for (size_t l = 0; w->ron && l < w->nlink; l++) /* the run joints' rotations */
+        if (w->lk[l].sup >= 0) {
+            const tmm_link *k = &w->lk[l];
+            for (int e = 0; e < 2; e++)
+                if (w->tcomp[k->idx[3 * e]] < 0) w->rotslot[(size_t)k->idx[3 * e + 2] - w->ntrans] = -1;
+        }
+    for (size_t l = 0; l < lcount(w); l++)
         for (int e = 0; e < 2; e++) {
+            if (lskip(w, l)) break;
             long g = w->lk[l].idx[3 * e + 2];
             if (g < 0) continue;
             size_t r = (size_t)g - w->ntrans;
@@ -1302,8 +1505,9 @@ static size_t number_unknowns(tf_tmm *w)
         }
     for (size_t r = 0; r < nrot; r++)
         if (w->rotslot[r] != -1) w->rotslot[r] = (long)n++;
-    for (size_t l = 0; l < w->nlink; l++) {
+    for (size_t l = 0; l < lcount(w); l++) {
         w->lbase[l] = n;
+        if (lskip(w, l)) continue;
         if (w->lcond[l] == LC_NONE) n += 3 * (w->lk[l].nseg - 1);
         else if (w->lcond[l] == LC_AXIAL) n += 2 * (w->lk[l].nseg - 1);
     }
@@ -1438,15 +1642,17 @@ static void add_points(tf_tmm *w, double om2, double *K, size_t n)
         K[a + a * n] += w->rkt[r] - om2 * w->rinertia[r];
     }
     size_t nt = w->ntrans;
+    for (size_t t = 0; w->ron && t < nt; t++) /* a run joint's translation: a unit row */
+        if (w->tcomp[t] < 0) K[t + t * n] = 1.0;
     if (!w->tident) {
         to_basis(w, om2, K, n);
     } else {
         for (size_t j = 0; j < nt; j++)
             for (size_t i = 0; i < nt; i++) K[i + j * n] += w->KsT[i + nt * j] - om2 * w->MT[i + nt * j];
     }
-    for (size_t l = 0; l < w->nlink; l++) {
+    for (size_t l = 0; l < lcount(w); l++) {
         double ke = w->lke[l];
-        if (ke == 0) continue;
+        if (ke == 0 || lskip(w, l)) continue;
         const double *h = w->H + l * nt;
         for (size_t j = 0; j < nt; j++) { /* lower triangle */
             double a = ke * h[j];
@@ -1464,7 +1670,8 @@ static tf_status assemble_condensed(tf_tmm *w, double om, size_t *j0out, size_t 
                                     const tmm_trace *tr)
 {
     size_t j0 = 0;
-    for (size_t l = 0; l < w->nlink; l++) {
+    for (size_t l = 0; l < lcount(w); l++) {
+        if (lskip(w, l)) continue;
         tf_status st = condense_link(w, l, om, acc, tr);
         if (st != TF_OK) return st;
         j0 += link_j0(&w->lk[l], om);
@@ -1472,7 +1679,8 @@ static tf_status assemble_condensed(tf_tmm *w, double om, size_t *j0out, size_t 
     size_t n = number_unknowns(w);
     double *K = w->K;
     memset(K, 0, n * n * sizeof *K);
-    for (size_t l = 0; l < w->nlink; l++) {
+    for (size_t l = 0; l < lcount(w); l++) {
+        if (lskip(w, l)) continue;
         tf_status st = scatter_link(w, l, om, K, n);
         if (st != TF_OK) return st;
     }
@@ -1683,6 +1891,32 @@ static tf_status mode_interior(tf_tmm *w, size_t l, double om, const double *v, 
     return TF_OK;
 }
 
+static tf_status mode_state_scaled(const tf_tmm *w, size_t link, double s, double out[6]);
+
+/* The unknowns of the run joints in w->mode: the run link's displacements
+ * at their arc lengths (global translations, rotation), at scaled om. */
+static tf_status mode_run_joints(tf_tmm *w, double om)
+{
+    double om0 = w->mode_om;
+    w->mode_om = om;
+    for (size_t i = 0; i < w->nsup; i++) {
+        size_t sl = w->nlink + i;
+        const tmm_link *k = &w->lk[sl];
+        for (size_t q = 1; q < k->rcount; q++) {
+            const tmm_link *lq = &w->lk[w->rlink[k->rfirst + q]];
+            int e = w->rrev[k->rfirst + q];
+            double st[6];
+            tf_status r = mode_state_scaled(w, sl, w->rpos[k->rfirst + q], st);
+            if (r != TF_OK) return r;
+            w->mode[lq->idx[3 * e]] = k->c * st[0] - k->s * st[1];
+            w->mode[lq->idx[3 * e + 1]] = k->s * st[0] + k->c * st[1];
+            w->mode[lq->idx[3 * e + 2]] = st[2];
+        }
+    }
+    w->mode_om = om0;
+    return TF_OK;
+}
+
 /* The whole mode in w->mode from the condensed null vector v (size of the
  * condensed system), assembled at scaled omega om with trace tr. */
 static tf_status mode_expand(tf_tmm *w, double om, const double *v, const tmm_trace *tr)
@@ -1697,7 +1931,8 @@ static tf_status mode_expand(tf_tmm *w, double om, const double *v, const tmm_tr
         x[a] = s;
     }
     for (size_t r = 0; r < w->m->topo->nrot; r++) x[nt + r] = w->rotslot[r] >= 0 ? v[w->rotslot[r]] : 0.0;
-    for (size_t l = 0; l < w->nlink; l++) {
+    for (size_t l = 0; l < lcount(w); l++) {
+        if (lskip(w, l)) continue;
         double dA[3], dB[3];
         end_disp(x, &w->emap[l][0], dA);
         end_disp(x, &w->emap[l][1], dB);
@@ -1708,7 +1943,7 @@ static tf_status mode_expand(tf_tmm *w, double om, const double *v, const tmm_tr
         tf_status st = mode_interior(w, l, om, v, nd, dA, dB);
         if (st != TF_OK) return st;
     }
-    return TF_OK;
+    return w->ron ? mode_run_joints(w, om) : TF_OK;
 }
 
 tf_status tf_tmm_mode(tf_tmm *w, double omega)
@@ -2116,7 +2351,9 @@ tf_status tf_tmm_static_n(tf_tmm *w, const tf_config *c, size_t nzero, const tf_
     tf_tmm_set_config(w, c);
     int pre = w->pre_on;
     w->pre_on = 0; /* the static solve is of the structure without preload */
+    w->norun = 1;  /* nor runs: each link carries its own loads */
     st = tf_tmm_plan(w, 0.0);
+    w->norun = 0;
     if (st != TF_OK) {
         w->pre_on = pre;
         return tf_diag_set(d, st, 0, "tmm: static solve: no plan at omega = 0");

@@ -752,6 +752,155 @@ static void test_tmm_mode_shapes_match_fine_fem_on_a_fourbar(void **state)
     tf_model_free(m);
 }
 
+/* ---- long welded chains: a 12 m steel cantilever cut into n links ---------- */
+#define CH_E 2.06e11
+#define CH_RHO 7800.0
+#define CH_A 1.0e-3
+#define CH_I 8.33e-7
+#define CH_L 12.0
+
+/* The chain's case (scripts/gen-scaling.py): n welded links along x, the
+ * root clamped; joint k at x = 12 k / n; with a lumped mass mid_mass on the
+ * middle joint and, when bend is non-zero, the second half turned by bend
+ * radians (a kink at the middle joint).  Returns a malloc'ed text. */
+static char *chain_case(size_t n, double mid_mass, double bend)
+{
+    size_t cap = 200 + 160 * (n + 1), p = 0;
+    char *buf = malloc(cap);
+    assert_non_null(buf);
+    p += (size_t)snprintf(buf + p, cap - p, "material, steel, %.17g, %.17g\nsection, bar, %.17g, %.17g\n", CH_E,
+                          CH_RHO, CH_A, CH_I);
+    double x = 0, y = 0, h = CH_L / (double)n;
+    for (size_t k = 0; k <= n; k++) {
+        if (k == n / 2 && mid_mass > 0)
+            p += (size_t)snprintf(buf + p, cap - p, "joint, J%zu, %.17g, %.17g, %.17g\n", k, x, y, mid_mass);
+        else
+            p += (size_t)snprintf(buf + p, cap - p, "joint, J%zu, %.17g, %.17g\n", k, x, y);
+        double a = k >= n / 2 ? bend : 0.0;
+        x += h * cos(a);
+        y += h * sin(a);
+    }
+    p += (size_t)snprintf(buf + p, cap - p, "ground, J0\n");
+    for (size_t k = 0; k < n; k++)
+        p += (size_t)snprintf(buf + p, cap - p, "link, l%zu, J%zu, J%zu, steel, bar, fixed, fixed\n", k, k, k + 1);
+    assert_true(p < cap);
+    return buf;
+}
+
+/* Closed form of the uniform cantilever: mode i (1-based) in Hz. */
+static double chain_f(int i)
+{
+    double lam = root_near(eq_cf, NULL, (i - 0.5) * TF_PI - 1.0, (i - 0.5) * TF_PI + 1.0);
+    return lam * lam / (2 * TF_PI * CH_L * CH_L) * sqrt(CH_E * CH_I / (CH_RHO * CH_A));
+}
+
+/* Every one of the first six modes of chains of 64, 128 and 200 links (the
+ * link limit) within 1e-10 of the uniform cantilever's closed form: the
+ * links through joints that only continue the beam are one member (was
+ * 6.7e-10, 1.1e-8 and 1.8e-7 for mode 1: each short link's rounding acted
+ * like a spring of eps EI/h^3 at every joint). */
+static void test_tmm_long_welded_chain_keeps_its_digits(void **state)
+{
+    (void)state;
+    static const size_t ns[3] = { 64, 128, TF_LIMIT_LINKS };
+    for (int c = 0; c < 3; c++) {
+        char *txt = chain_case(ns[c], 0, 0);
+        tf_model *m = read_case(txt);
+        free(txt);
+        double f[6];
+        size_t nz = 9;
+        assert_int_equal(solve(m, TF_METHOD_TMM, 6, 1e-13, 0, f, &nz), 6);
+        assert_int_equal(nz, 0);
+        for (int i = 0; i < 6; i++)
+            if (!(fabs(f[i] - chain_f(i + 1)) <= 1e-10 * chain_f(i + 1)))
+                fail_msg("%zu links, mode %d: %.15g Hz, closed form %.15g (rel %.3g)", ns[c], i + 1, f[i],
+                         chain_f(i + 1), fabs(f[i] - chain_f(i + 1)) / chain_f(i + 1));
+        tf_model_free(m);
+    }
+}
+
+/* The finite elements of the 16-link chain converge to the same closed
+ * form like h^4: each halving of the elements divides every error by more
+ * than 10, and 4 elements per link are within 1e-9 at mode 1. */
+static void test_fem_welded_chain_converges_to_the_closed_form(void **state)
+{
+    (void)state;
+    char *txt = chain_case(16, 0, 0);
+    tf_model *m = read_case(txt);
+    free(txt);
+    double prev[6];
+    for (size_t nel = 1; nel <= 4; nel *= 2) {
+        double f[6];
+        assert_int_equal(solve(m, TF_METHOD_FEM, 6, 1e-13, nel, f, NULL), 6);
+        for (int i = 0; i < 6; i++) {
+            double e = fabs(f[i] - chain_f(i + 1)) / chain_f(i + 1);
+            if (nel > 1 && !(e < prev[i] / 10)) fail_msg("%zu elements, mode %d: error %.3g, was %.3g", nel, i + 1, e, prev[i]);
+            prev[i] = e;
+        }
+    }
+    assert_true(prev[0] < 1e-9);
+    tf_model_free(m);
+}
+
+/* Mode 1 of the 64-link chain at its joints (shape sampled at the link
+ * ends, the run's interior joints from the merged member) is the
+ * cantilever's cosh - cos - sigma (sinh - sin), normalised at the tip. */
+static void test_tmm_welded_chain_mode_shape_is_the_cantilevers(void **state)
+{
+    (void)state;
+    const size_t n = 64;
+    char *txt = chain_case(n, 0, 0);
+    tf_model *m = read_case(txt);
+    free(txt);
+    tf_solver_opts o = { TF_METHOD_TMM, 1, 0.0, 1e-13, 0 };
+    tf_solver *s = tf_test_solver(m, &o);
+    tf_config *c = tf_config_alloc(m);
+    tf_config_reference(m, c);
+    tf_shape_point *pts = malloc(2 * n * sizeof *pts);
+    assert_non_null(pts);
+    double fs;
+    tf_diag d;
+    if (tf_solver_shape(s, c, 1, 2, pts, &fs, &d) != TF_OK) fail_msg("shape: %s", d.msg);
+    double lam = root_near(eq_cf, NULL, 0.5 * TF_PI - 1.0, 0.5 * TF_PI + 1.0);
+    double sg = (cosh(lam) + cos(lam)) / (sinh(lam) + sin(lam));
+#define PHI(x) (cosh(lam * (x) / CH_L) - cos(lam * (x) / CH_L) - sg * (sinh(lam * (x) / CH_L) - sin(lam * (x) / CH_L)))
+    for (size_t i = 0; i < 2 * n; i++) {
+        double x = pts[i].x;
+        assert_close(pts[i].dy, PHI(x) / PHI(CH_L), 0, 1e-9);
+        assert_close(pts[i].dx, 0.0, 0, 1e-9);
+    }
+#undef PHI
+    free(pts);
+    tf_config_free(c);
+    tf_solver_free(s);
+    tf_model_free(m);
+}
+
+/* Runs broken by a lumped mass, or by a kink, at the middle joint: the
+ * finite elements converge to the transfer matrices' first six modes (from
+ * 4 to 8 elements per link their distance falls at least like h^2, the
+ * order of their axial shape functions, and like h^4 on the bending modes
+ * of the straight chain; to below 5e-8, or to the 1e-11 floor). */
+static void test_tmm_broken_runs_agree_with_fem(void **state)
+{
+    (void)state;
+    static const double mass[2] = { 3.7, 0.0 }, bend[2] = { 0.0, 0.6 };
+    for (int c = 0; c < 2; c++) {
+        char *txt = chain_case(32, mass[c], bend[c]);
+        tf_model *m = read_case(txt);
+        free(txt);
+        double ft[6], f4[6], f8[6];
+        assert_int_equal(solve(m, TF_METHOD_TMM, 6, 1e-13, 0, ft, NULL), 6);
+        assert_int_equal(solve(m, TF_METHOD_FEM, 6, 1e-13, 4, f4, NULL), 6);
+        assert_int_equal(solve(m, TF_METHOD_FEM, 6, 1e-13, 8, f8, NULL), 6);
+        for (int i = 0; i < 6; i++) {
+            double e4 = fabs(f4[i] - ft[i]) / ft[i], e8 = fabs(f8[i] - ft[i]) / ft[i];
+            if (!((e8 < e4 / 3.5 || e8 < 1e-11) && e8 < 5e-8)) fail_msg("case %d, mode %d: FEM 4 el. %.3g, 8 el. %.3g from the TMM", c, i + 1, e4, e8);
+        }
+        tf_model_free(m);
+    }
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -773,6 +922,10 @@ int main(void)
         cmocka_unit_test(test_tmm_plan_beyond_the_size_limit_is_refused_and_named),
         cmocka_unit_test(test_tmm_mode_of_condensed_pinned_beam_is_its_sine),
         cmocka_unit_test(test_tmm_mode_shapes_match_fine_fem_on_a_fourbar),
+        cmocka_unit_test(test_tmm_long_welded_chain_keeps_its_digits),
+        cmocka_unit_test(test_fem_welded_chain_converges_to_the_closed_form),
+        cmocka_unit_test(test_tmm_welded_chain_mode_shape_is_the_cantilevers),
+        cmocka_unit_test(test_tmm_broken_runs_agree_with_fem),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -10,10 +10,14 @@
 /* ---- size of a case ------------------------------------------------------ */
 /* Links and joints of one case, and its joint unknowns (2 translations per
  * moving joint, 1 per slider, 1 rotation per welded group or pinned end:
- * `check` lists them): the transfer matrix joint system is dense, and its
- * factorisation costs its size cubed at every frequency evaluation: a
- * continuous beam of 100 links (300 joint unknowns) takes 0.8 s for 6
- * modes, of 200 links (600) 100 s. */
+ * `check` lists them), those of a joint that only continues a straight
+ * beam not counted (two `fixed` ends of links of the same material and
+ * section in line, nothing else at the joint: the links are assembled as
+ * one member, docs/method.md): the transfer matrix joint system is dense,
+ * and its factorisation costs its size cubed at every frequency
+ * evaluation: a continuous beam of 100 links (300 joint unknowns) takes
+ * 0.8 s for 6 modes, of 200 links (600) 100 s; a 12 m cantilever cut into
+ * 200 welded links (3 joint unknowns counted) 2 s. */
 enum { TF_LIMIT_LINKS = 200 };
 enum { TF_LIMIT_JOINTS = 400 };
 enum { TF_LIMIT_JOINT_UNKNOWNS = 300 };
