@@ -157,9 +157,11 @@ struct tf_tmm {
     unsigned char *rrev;
     double *rpos;
     int ron, norun;
+    int has_config;     /* tf_tmm_set_config was called (the basis is its own) */
     long *tcomp;
     size_t ntk;
     double *Tc;
+    size_t *spx, *spn;  /* to_basis: positions of the nonzero entries       */
 };
 
 /* Links the assembly goes over: the model's, and with runs in force the run
@@ -181,13 +183,14 @@ void tf_tmm_free(tf_tmm *w)
     free(w->sfix); free(w->srhs); free(w->sx); free(w->srot);
     free(w->segN); free(w->segS);
     tf_dofmap_free(w->omap);
-    free(w->rlink); free(w->rrev); free(w->rpos); free(w->tcomp); free(w->Tc);
+    free(w->rlink); free(w->rrev); free(w->rpos); free(w->tcomp); free(w->Tc); free(w->spx); free(w->spn);
     free(w->emap); free(w->klink); free(w->lcond); free(w->lpsi); free(w->rotslot); free(w->lbase); free(w->rotpin);
     free(w);
 }
 
 static void end_map_joint(const tmm_link *k, int e, endmap *em);
 static void translation_basis(tf_tmm *w);
+static void basis_identity(tf_tmm *w);
 static tf_status plan_room(tf_tmm *w, size_t n);
 
 /* The workspace's arrays, sized from the model (overflow-checked). */
@@ -202,6 +205,8 @@ static tf_status alloc_arrays(tf_tmm *w)
     w->rpos = alloc_array(m->nlink, 1, sizeof *w->rpos);
     w->tcomp = alloc_array(nt, 1, sizeof *w->tcomp);
     w->Tc = alloc_array(nt, nt, sizeof(double));
+    w->spx = alloc_array(nt, nt, sizeof *w->spx);
+    w->spn = alloc_array(nt + 1, 1, sizeof *w->spn);
     w->jmass = calloc(nt, sizeof(double));
     w->jk = calloc(nt, sizeof(double));
     w->rinertia = calloc(nr, sizeof(double));
@@ -234,7 +239,7 @@ static tf_status alloc_arrays(tf_tmm *w)
     if (!w->lk || !w->jmass || !w->jk || !w->rinertia || !w->rkt || !w->emap || !w->klink ||
         !w->lcond || !w->lpsi || !w->lbase || !w->rotslot || !w->rotpin || !w->lke || !w->T ||
         !w->H || !w->KsT || !w->MT || !w->Tk || !w->Hk || !w->KsTk || !w->MTk || !w->Tsv || !w->tvec || !w->svA || !w->kpre || !w->sfix || !w->srhs ||
-        !w->sx || !w->srot || !w->rlink || !w->rrev || !w->rpos || !w->tcomp || !w->Tc)
+        !w->sx || !w->srot || !w->rlink || !w->rrev || !w->rpos || !w->tcomp || !w->Tc || !w->spx || !w->spn)
         return TF_ERR_NOMEM;
     return TF_OK;
 }
@@ -469,7 +474,7 @@ static tf_status alloc_plane(const tf_model *m, int plane, tf_tmm **out, tf_diag
     run_directions(w);
     for (size_t t = 0; t < w->ntrans; t++) w->tcomp[t] = (long)t;
     w->ntk = w->ntrans;
-    translation_basis(w);
+    basis_identity(w); /* the configuration's own at tf_tmm_set_config */
     st = tf_tmm_plan(w, 0.0);
     if (st != TF_OK) {
         tf_tmm_free(w);
@@ -492,6 +497,7 @@ void tf_tmm_set_config(tf_tmm *w, const tf_config *c)
         end_map_joint(&w->lk[l], 1, &w->emap[l][1]);
     }
     run_directions(w);
+    w->has_config = 1;
     w->sv_ok = w->tsv_ok = 0; /* the rows are this configuration's */
     if (w->has_mass)
         w->basis_stale = 1; /* made at the next plan, from this configuration's own plan */
@@ -694,16 +700,25 @@ static int identity_holds(const tf_tmm *w)
     return lmin > 0 && lmax <= TF_TMM_SPREAD * (1 - TF_TMM_SPREAD_SLACK) * lmin;
 }
 
+/* The identity basis for the plan in force. */
+static void basis_identity(tf_tmm *w)
+{
+    w->tident = 1;
+    if (w->ntrans == 0) return;
+    w->basis_om = w->plan_max;
+    size_t nt = w->ntrans;
+    memset(w->T, 0, nt * nt * sizeof *w->T);
+    for (size_t p = 0; p < nt; p++) w->T[p + nt * p] = 1.0;
+    basis_project(w);
+}
+
 static void translation_basis(tf_tmm *w)
 {
     w->tident = 1;
     if (w->ntrans == 0) return;
     w->basis_om = w->plan_max;
     if (identity_holds(w)) {
-        size_t nt = w->ntrans;
-        memset(w->T, 0, nt * nt * sizeof *w->T);
-        for (size_t p = 0; p < nt; p++) w->T[p + nt * p] = 1.0;
-        basis_project(w);
+        basis_identity(w);
         return;
     }
     size_t r = basis_rows(w);
@@ -930,7 +945,9 @@ tf_status tf_tmm_plan(tf_tmm *w, double omega_max)
     /* the basis weighs the joint masses at omega_max^2: remake it when the
      * plan moves far (within a plan T stays fixed), and when the runs in
      * force change (its rows) */
-    if (rchg || (w->has_mass && (w->basis_stale || !(om <= 16 * w->basis_om && om >= w->basis_om / 16))))
+    if (rchg && !w->has_config)
+        basis_identity(w); /* the configuration's own at tf_tmm_set_config */
+    else if (rchg || (w->has_mass && (w->basis_stale || !(om <= 16 * w->basis_om && om >= w->basis_om / 16))))
         translation_basis(w);
     w->basis_stale = 0;
     return TF_OK;
@@ -1576,35 +1593,47 @@ static void to_basis(tf_tmm *w, double om2, double *K, size_t n)
     size_t nt = w->ntrans;
     const double *T = w->T;
     double *tv = w->tvec;
+    size_t *nz = w->spx;
     /* the (other, translation) block becomes K_xt T = (T^T K_tx)^T, one
      * pass over the columns j >= nt (skipping those with no entry in the
-     * translation rows) */
+     * translation rows); the dot products skip the zero entries of K (the
+     * same sums: a product with an exact zero adds nothing) */
     for (size_t j = nt; j < n; j++) {
         double *col = K + j * n;
-        int any = 0;
+        size_t cnt = 0;
         for (size_t p = 0; p < nt; p++) {
             tv[p] = col[p];
-            if (tv[p] != 0) any = 1;
+            if (tv[p] != 0) nz[cnt++] = p;
         }
-        if (!any) continue;
+        if (!cnt) continue;
         /* row j of the (other, translation) block = (T^T K_tx[:, j])^T */
         for (size_t i = 0; i < nt; i++) {
             const double *restrict ti = T + nt * i;
             double a = 0;
-            for (size_t p = 0; p < nt; p++) a += ti[p] * tv[p];
+            for (size_t q = 0; q < cnt; q++) a += ti[nz[q]] * tv[nz[q]];
             K[j + i * n] = a;
         }
     }
     /* K_tt <- T^T K_tt T + KsT - omega^2 MT (lower triangle), as dot
-     * products: M1 = K_tt T by rows of K_tt (symmetric) and columns of T,
-     * then the entries T[:, i] . M1[j, :] */
+     * products: M1 = K_tt T by rows of K_tt (symmetric, sparse: its nonzero
+     * entries of row i at nz[spn[i] ..]) and columns of T, then the entries
+     * T[:, i] . M1[j, :] */
+    size_t *spn = w->spn;
+    spn[0] = 0;
+    for (size_t i = 0; i < nt; i++) {
+        const double *ki = K + i * n;
+        size_t c = spn[i];
+        for (size_t p = 0; p < nt; p++)
+            if (ki[p] != 0) nz[c++] = p;
+        spn[i + 1] = c;
+    }
     double *restrict M1 = w->tvec + nt;
     for (size_t j = 0; j < nt; j++) {
         const double *restrict tj = T + nt * j;
         for (size_t i = 0; i < nt; i++) {
             const double *restrict ki = K + i * n; /* column i = row i */
             double a = 0;
-            for (size_t p = 0; p < nt; p++) a += ki[p] * tj[p];
+            for (size_t q = spn[i]; q < spn[i + 1]; q++) a += ki[nz[q]] * tj[nz[q]];
             M1[i + nt * j] = a; /* (K_tt T)[i, j] */
         }
     }
@@ -1650,14 +1679,19 @@ static void add_points(tf_tmm *w, double om2, double *K, size_t n)
         for (size_t j = 0; j < nt; j++)
             for (size_t i = 0; i < nt; i++) K[i + j * n] += w->KsT[i + nt * j] - om2 * w->MT[i + nt * j];
     }
+    size_t *nz = w->spx; /* the nonzero entries of h (the same sums: a zero adds nothing) */
     for (size_t l = 0; l < lcount(w); l++) {
         double ke = w->lke[l];
         if (ke == 0 || lskip(w, l)) continue;
         const double *h = w->H + l * nt;
-        for (size_t j = 0; j < nt; j++) { /* lower triangle */
+        size_t cnt = 0;
+        for (size_t j = 0; j < nt; j++)
+            if (h[j] != 0) nz[cnt++] = j;
+        for (size_t q = 0; q < cnt; q++) { /* lower triangle */
+            size_t j = nz[q];
             double a = ke * h[j];
             double *restrict kj = K + j * n;
-            for (size_t i = j; i < nt; i++) kj[i] += a * h[i];
+            for (size_t r = q; r < cnt; r++) kj[nz[r]] += a * h[nz[r]];
         }
     }
 }
