@@ -105,7 +105,7 @@ struct tf_tmm {
                            lone fixed end at a free joint) */
     endmap (*emap)[2];  /* per link, its two end maps in the current configuration */
     /* stiff/soft basis of the joint translations (translation_basis, at
-     * tf_tmm_set_config and when the plan moves far): T orthogonal (ntrans^2,
+     * tf_tmm_set_config and when the plan moves far): T orthogonal (ntk^2,
      * column-major), the right singular vectors of the weighted constraint
      * rows; H row l = T^T g_l (g_l . q = the elongation of link l);
      * KsT, MT = T^T diag(springs) T, T^T diag(masses) T; tident: T is the
@@ -144,14 +144,13 @@ struct tf_tmm {
     /* runs (find_runs): maximal sequences of links through joints that only
      * continue a straight uniform beam (tf_dofmap_run_joint).  Run s is
      * the link lk[nlink + s], of the summed length, between the run's end
-     * joints, its interior joints not in the joint system (their
-     * translation unknowns get a unit row, their rotations none): rlink
-     * (nlink) the links of every run in order, rrev whether each runs
-     * from its end B, rpos the scaled arc length of its start along the
-     * run; runs in force under the plan (ron: in plane, no preload, not a
-     * static solve (norun)); tcomp (ntrans) the column of each translation
-     * unknown in the basis rows (-1: interior to a run in force), ntk of
-     * them; Tc their right singular vectors */
+     * joints, its interior joints not in the joint system: rlink (nlink)
+     * the links of every run in order, rrev whether each runs from its end
+     * B, rpos the scaled arc length of its start along the run; runs in
+     * force under the plan (ron: in plane, no preload, not a static solve
+     * (norun)); tcomp (ntrans) the place of each translation unknown in
+     * the joint system and in the basis (-1: interior to a run in force),
+     * ntk of them (T, KsT, MT are ntk x ntk, H rows ntk long) */
     size_t nsup;
     size_t *rlink;
     unsigned char *rrev;
@@ -160,7 +159,6 @@ struct tf_tmm {
     int has_config;     /* tf_tmm_set_config was called (the basis is its own) */
     long *tcomp;
     size_t ntk;
-    double *Tc;
     size_t *spx, *spn;  /* to_basis: positions of the nonzero entries       */
 };
 
@@ -183,7 +181,7 @@ void tf_tmm_free(tf_tmm *w)
     free(w->sfix); free(w->srhs); free(w->sx); free(w->srot);
     free(w->segN); free(w->segS);
     tf_dofmap_free(w->omap);
-    free(w->rlink); free(w->rrev); free(w->rpos); free(w->tcomp); free(w->Tc); free(w->spx); free(w->spn);
+    free(w->rlink); free(w->rrev); free(w->rpos); free(w->tcomp); free(w->spx); free(w->spn);
     free(w->emap); free(w->klink); free(w->lcond); free(w->lpsi); free(w->rotslot); free(w->lbase); free(w->rotpin);
     free(w);
 }
@@ -204,7 +202,6 @@ static tf_status alloc_arrays(tf_tmm *w)
     w->rrev = alloc_array(m->nlink, 1, sizeof *w->rrev);
     w->rpos = alloc_array(m->nlink, 1, sizeof *w->rpos);
     w->tcomp = alloc_array(nt, 1, sizeof *w->tcomp);
-    w->Tc = alloc_array(nt, nt, sizeof(double));
     w->spx = alloc_array(nt, nt, sizeof *w->spx);
     w->spn = alloc_array(nt + 1, 1, sizeof *w->spn);
     w->jmass = calloc(nt, sizeof(double));
@@ -239,7 +236,7 @@ static tf_status alloc_arrays(tf_tmm *w)
     if (!w->lk || !w->jmass || !w->jk || !w->rinertia || !w->rkt || !w->emap || !w->klink ||
         !w->lcond || !w->lpsi || !w->lbase || !w->rotslot || !w->rotpin || !w->lke || !w->T ||
         !w->H || !w->KsT || !w->MT || !w->Tk || !w->Hk || !w->KsTk || !w->MTk || !w->Tsv || !w->tvec || !w->svA || !w->kpre || !w->sfix || !w->srhs ||
-        !w->sx || !w->srot || !w->rlink || !w->rrev || !w->rpos || !w->tcomp || !w->Tc || !w->spx || !w->spn)
+        !w->sx || !w->srot || !w->rlink || !w->rrev || !w->rpos || !w->tcomp || !w->spx || !w->spn)
         return TF_ERR_NOMEM;
     return TF_OK;
 }
@@ -340,9 +337,8 @@ static void set_links(tf_tmm *w)
  * the beam is assembled as one member of their summed length, segmented at
  * the plan like any link (beta h <= 4), which keeps every mode to 1e-15
  * there.  Its interior joints leave the joint system: their rotation
- * entries are not numbered, each translation unknown keeps a unit row
- * (pivot 1: no count, no factor of the determinant) outside the basis,
- * and a mode gives them the member's displacements (mode_run_joints).  The
+ * entries and translation unknowns are not numbered (tcomp), and a mode
+ * gives them the member's displacements (mode_run_joints).  The
  * static solve and a preloaded or out-of-plane problem keep the links
  * apart (each carries its own loads or preload). */
 
@@ -587,42 +583,22 @@ static size_t basis_rows(tf_tmm *w)
     return r;
 }
 
-/* T (ntrans^2) from the right singular vectors V (ntk^2) over the columns
- * of the basis rows (tcomp): V on those, the identity on the others. */
-static void basis_expand(tf_tmm *w, const double *V)
-{
-    size_t nt = w->ntrans, nc = w->ntk;
-    double *T = w->T;
-    memset(T, 0, nt * nt * sizeof *T);
-    for (size_t q = 0; q < nt; q++) {
-        long cq = w->tcomp[q];
-        if (cq < 0) {
-            T[q + nt * q] = 1.0;
-            continue;
-        }
-        for (size_t a = 0; a < nt; a++)
-            if (w->tcomp[a] >= 0) T[a + nt * q] = V[(size_t)w->tcomp[a] + nc * (size_t)cq];
-    }
-}
-
 /* T from the r basis rows: their right singular vectors by one-sided
  * Jacobi (LAPACK dgesvj, rows beyond r are zero so that m >= n) where the
  * squared singular values spread more than TF_TMM_SPREAD, else (or on a
  * failure) the identity (tident). */
 static void basis_svd(tf_tmm *w, size_t r)
 {
-    size_t nt = w->ntrans, nc = w->ntk;
+    size_t nt = w->ntk; /* the basis is over the translations in the joint system */
     double *T = w->T;
     w->tident = 1;
     w->sv_ok = w->tsv_ok = 0;
-    if (r > 0 && nc > 0) {
-        size_t mr = r > nc ? r : nc;
+    if (r > 0 && nt > 0) {
+        size_t mr = r > nt ? r : nt;
         double *sv = w->tvec;
-        double *V = nc == nt ? T : w->Tc;
-        if (tf_la_jacobi_svd(mr, nc, w->svA, w->svld, sv, V, nc) == TF_OK) {
-            if (V != T) basis_expand(w, V);
+        if (tf_la_jacobi_svd(mr, nt, w->svA, w->svld, sv, T, nt) == TF_OK) {
             double smax = 0, smin = INFINITY;
-            for (size_t q = 0; q < nc; q++) {
+            for (size_t q = 0; q < nt; q++) {
                 double a2 = sv[q] * sv[q];
                 if (a2 > smax) smax = a2;
                 if (a2 < smin) smin = a2;
@@ -646,27 +622,28 @@ static void basis_svd(tf_tmm *w, size_t r)
  * masses T^T diag T (KsT, MT). */
 static void basis_project(tf_tmm *w)
 {
-    size_t nt = w->ntrans;
+    size_t nt = w->ntk;
     const double *T = w->T;
     for (size_t l = 0; l < lcount(w); l++) {
         if (lskip(w, l)) continue;
-        double *h = w->H + l * nt;
+        double *h = w->H + l * w->ntrans;
         for (size_t q = 0; q < nt; q++) h[q] = 0;
         for (int e = 0; e < 2; e++) {
             const endmap *em = &w->emap[l][e];
             for (int j = 0; j < 2; j++) {
                 if (em->idx[j] < 0) continue;
                 double g = e ? em->B[0][j] : -em->B[0][j];
-                size_t a = (size_t)em->idx[j];
+                size_t a = (size_t)w->tcomp[em->idx[j]];
                 for (size_t q = 0; q < nt; q++) h[q] += g * T[a + nt * q];
             }
         }
     }
     memset(w->KsT, 0, nt * nt * sizeof(double));
     memset(w->MT, 0, nt * nt * sizeof(double));
-    for (size_t a = 0; a < nt; a++) {
-        double kk = w->jk[a], ms = w->jmass[a];
-        if (kk == 0 && ms == 0) continue;
+    for (size_t t = 0; t < w->ntrans; t++) {
+        double kk = w->jk[t], ms = w->jmass[t];
+        if ((kk == 0 && ms == 0) || w->tcomp[t] < 0) continue;
+        size_t a = (size_t)w->tcomp[t];
         for (size_t q2 = 0; q2 < nt; q2++) {
             double t2 = T[a + nt * q2];
             if (t2 == 0) continue;
@@ -704,9 +681,9 @@ static int identity_holds(const tf_tmm *w)
 static void basis_identity(tf_tmm *w)
 {
     w->tident = 1;
-    if (w->ntrans == 0) return;
+    if (w->ntk == 0) return;
     w->basis_om = w->plan_max;
-    size_t nt = w->ntrans;
+    size_t nt = w->ntk;
     memset(w->T, 0, nt * nt * sizeof *w->T);
     for (size_t p = 0; p < nt; p++) w->T[p + nt * p] = 1.0;
     basis_project(w);
@@ -715,7 +692,7 @@ static void basis_identity(tf_tmm *w)
 static void translation_basis(tf_tmm *w)
 {
     w->tident = 1;
-    if (w->ntrans == 0) return;
+    if (w->ntk == 0) return;
     w->basis_om = w->plan_max;
     if (identity_holds(w)) {
         basis_identity(w);
@@ -1504,7 +1481,7 @@ TMM_INLINE tf_status condense_link(tf_tmm *w, size_t l, double om, pivacc *acc, 
  * that were not condensed (lbase).  Returns the system's size. */
 static size_t number_unknowns(tf_tmm *w)
 {
-    size_t n = w->ntrans, nrot = w->nrot;
+    size_t n = w->ntk, nrot = w->nrot;
     for (size_t r = 0; r < nrot; r++) w->rotslot[r] = -2; /* -2: not seen yet */
     for (size_t l = 0; w->ron && l < w->nlink; l++) /* the run joints' rotations */
         if (w->lk[l].sup >= 0) {
@@ -1548,6 +1525,8 @@ TMM_INLINE tf_status scatter_link(tf_tmm *w, size_t l, double om, double *K, siz
         endmap *em = e ? &jb : &ja;
         long g = k->idx[3 * e + 2];
         em->idx[2] = g < 0 ? -1 : w->rotslot[(size_t)g - w->ntrans];
+        for (int i = 0; i < 2; i++)
+            if (em->idx[i] >= 0) em->idx[i] = w->tcomp[em->idx[i]];
     }
     if (w->lcond[l] == LC_FULL) {
         add_segment(K, n, w->klink[l], &ja, &jb);
@@ -1590,7 +1569,7 @@ TMM_INLINE tf_status scatter_link(tf_tmm *w, size_t l, double om, double *K, siz
  * the LDL^T (the upper one is left stale from here on). */
 static void to_basis(tf_tmm *w, double om2, double *K, size_t n)
 {
-    size_t nt = w->ntrans;
+    size_t nt = w->ntk;
     const double *T = w->T;
     double *tv = w->tvec;
     size_t *nz = w->spx;
@@ -1670,9 +1649,7 @@ static void add_points(tf_tmm *w, double om2, double *K, size_t n)
         size_t a = (size_t)w->rotslot[r];
         K[a + a * n] += w->rkt[r] - om2 * w->rinertia[r];
     }
-    size_t nt = w->ntrans;
-    for (size_t t = 0; w->ron && t < nt; t++) /* a run joint's translation: a unit row */
-        if (w->tcomp[t] < 0) K[t + t * n] = 1.0;
+    size_t nt = w->ntk;
     if (!w->tident) {
         to_basis(w, om2, K, n);
     } else {
@@ -1683,7 +1660,7 @@ static void add_points(tf_tmm *w, double om2, double *K, size_t n)
     for (size_t l = 0; l < lcount(w); l++) {
         double ke = w->lke[l];
         if (ke == 0 || lskip(w, l)) continue;
-        const double *h = w->H + l * nt;
+        const double *h = w->H + l * w->ntrans;
         size_t cnt = 0;
         for (size_t j = 0; j < nt; j++)
             if (h[j] != 0) nz[cnt++] = j;
@@ -1955,14 +1932,15 @@ static tf_status mode_run_joints(tf_tmm *w, double om)
  * condensed system), assembled at scaled omega om with trace tr. */
 static tf_status mode_expand(tf_tmm *w, double om, const double *v, const tmm_trace *tr)
 {
-    size_t nt = w->ntrans;
+    size_t nt = w->ntrans, nk = w->ntk;
     double *x = w->mode;
-    for (size_t a = 0; a < nt; a++) { /* q = T q' */
+    for (size_t t = 0; t < nt; t++) { /* q = T q'; a run joint's from mode_run_joints */
         double s = 0;
-        if (w->tident) s = v[a];
-        else
-            for (size_t q = 0; q < nt; q++) s += w->T[a + nt * q] * v[q];
-        x[a] = s;
+        long a = w->tcomp[t];
+        if (a >= 0 && w->tident) s = v[a];
+        else if (a >= 0)
+            for (size_t q = 0; q < nk; q++) s += w->T[(size_t)a + nk * q] * v[q];
+        x[t] = s;
     }
     for (size_t r = 0; r < w->m->topo->nrot; r++) x[nt + r] = w->rotslot[r] >= 0 ? v[w->rotslot[r]] : 0.0;
     for (size_t l = 0; l < lcount(w); l++) {
