@@ -67,7 +67,9 @@ typedef struct {
                            their polynomials and impedances from w->segN,
                            w->segS at soff (one per segment)                  */
     size_t soff;
-    long sup;           /* a link of a run: its run link lk[sup]; else -1     */
+    long sup;           /* a link of a run: its run link lk[sup] and its place
+                           rk in w->rlink; else -1                            */
+    size_t rk;
     size_t rfirst, rcount; /* a run link: its links at w->rlink[rfirst ..]     */
 } tmm_link;
 
@@ -368,6 +370,7 @@ static size_t take_run(tf_tmm *w, size_t l0, int e0, size_t *nr)
         w->rrev[first + cnt] = (unsigned char)s;
         w->rpos[first + cnt] = pos;
         w->lk[l].sup = (long)(w->nlink + w->nsup);
+        w->lk[l].rk = first + cnt;
         pos += w->lk[l].L;
         cnt++;
         long nx = run_next(m, l, 1 - s, &e2);
@@ -1999,6 +2002,20 @@ tf_status tf_tmm_mode(tf_tmm *w, double omega)
 static tf_status mode_state_scaled(const tf_tmm *w, size_t link, double s, double out[6])
 {
     const tmm_link *k = &w->lk[link];
+    if (w->ron && link < w->nlink && k->sup >= 0) {
+        /* a link of a run in force: the member's state there, in the
+         * link's axes (turned by pi where it runs from its end B: u, w and
+         * M change sign, as ds does) */
+        size_t q = k->rk;
+        double sc = s < 0 ? 0 : s > k->L ? k->L : s;
+        tf_status r = mode_state_scaled(w, (size_t)k->sup, w->rpos[q] + (w->rrev[q] ? k->L - sc : sc), out);
+        if (r == TF_OK && w->rrev[q]) {
+            out[0] = -out[0];
+            out[1] = -out[1];
+            out[5] = -out[5];
+        }
+        return r;
+    }
     double h = k->L / (double)k->nseg;
     if (s < 0) s = 0;
     if (s > k->L) s = k->L;
@@ -2064,7 +2081,15 @@ tf_status tf_tmm_mode_state(const tf_tmm *w, size_t link, double s_m, double sta
     return TF_OK;
 }
 
-size_t tf_tmm_mode_segments(const tf_tmm *w, size_t link) { return link < w->nlink ? w->lk[link].nseg : 0; }
+size_t tf_tmm_mode_segments(const tf_tmm *w, size_t link)
+{
+    if (link >= w->nlink) return 0;
+    const tmm_link *k = &w->lk[link];
+    if (!w->ron || k->sup < 0) return k->nseg;
+    const tmm_link *r = &w->lk[k->sup]; /* pieces of a run link's segments */
+    double n = ceil(k->L * (double)r->nseg / r->L);
+    return n >= 1 ? (size_t)n : 1;
+}
 
 tf_status tf_tmm_mode_joints(const tf_tmm *w, double *q)
 {

@@ -901,6 +901,84 @@ static void test_tmm_broken_runs_agree_with_fem(void **state)
     }
 }
 
+/* The shape of mode 12 of the 12 m cantilever as one link and as two
+ * welded links (the second written from B to A): the same at every point
+ * (within 1e-12 of the largest displacement), inside the links too, where
+ * each link of the run takes the member's state. */
+static void test_tmm_run_shape_inside_its_links_is_the_members(void **state)
+{
+    (void)state;
+    const char *one = "material, steel, 2.06e11, 7800\nsection, bar, 1.0e-3, 8.33e-7\n"
+                      "joint, J0, 0, 0\njoint, J1, 12, 0\nground, J0\n"
+                      "link, l0, J0, J1, steel, bar, fixed, fixed\n";
+    const char *two = "material, steel, 2.06e11, 7800\nsection, bar, 1.0e-3, 8.33e-7\n"
+                      "joint, J0, 0, 0\njoint, J1, 6, 0\njoint, J2, 12, 0\nground, J0\n"
+                      "link, l0, J0, J1, steel, bar, fixed, fixed\nlink, l1, J2, J1, steel, bar, fixed, fixed\n";
+    enum { NP = 21 };
+    tf_shape_point a[2 * NP - 1], b[2 * NP];
+    const char *txt[2] = { one, two };
+    tf_shape_point *out[2] = { a, b };
+    size_t np[2] = { 2 * NP - 1, NP };
+    for (int c = 0; c < 2; c++) {
+        tf_model *m = read_case(txt[c]);
+        tf_solver_opts o = { TF_METHOD_TMM, 12, 0.0, 1e-13, 0 };
+        tf_solver *s = tf_test_solver(m, &o);
+        tf_config *cf = tf_config_alloc(m);
+        tf_config_reference(m, cf);
+        double fs;
+        tf_diag d;
+        if (tf_solver_shape(s, cf, 12, np[c], out[c], &fs, &d) != TF_OK) fail_msg("shape: %s", d.msg);
+        tf_config_free(cf);
+        tf_solver_free(s);
+        tf_model_free(m);
+    }
+    for (size_t i = 0; i < 2 * NP; i++) { /* l0 from x = 0, l1 from x = 12 */
+        size_t ia = i < NP ? i : 2 * (NP - 1) - (i - NP);
+        assert_close(b[i].x, a[ia].x, 0, 1e-12);
+        assert_close(b[i].dy, a[ia].dy, 0, 1e-12);
+    }
+}
+
+/* A four-bar whose coupler is two welded links in line: the frequencies of
+ * the four-bar at every 45 degrees (the run turns with the coupler). */
+static void test_tmm_split_coupler_is_the_fourbar(void **state)
+{
+    (void)state;
+    char split[2048];
+    snprintf(split, sizeof split, "%s",
+             "material, steel, 2.06e11, 7800\nsection, rod, 1.0e-4, 8.33e-10\n"
+             "joint, O2, 0.0, 0.0\njoint, A, 0.05, 0.0, 0.02\njoint, M, 0.155, 0.05\n"
+             "joint, B, 0.26, 0.10, 0.02\njoint, O4, 0.25, 0.0\nground, O2, O4\n"
+             "link, crank, O2, A, steel, rod, fixed, pin\nlink, c1, A, M, steel, rod, pin, fixed\n"
+             "link, c2, M, B, steel, rod, fixed, pin\nlink, rocker, B, O4, steel, rod\n"
+             "drive, crank, O2\nmodes, 5\n");
+    tf_model *m4 = read_case(TF_TEST_FOURBAR), *ms = read_case(split);
+    tf_solver_opts o = { TF_METHOD_TMM, 5, 0.0, 1e-13, 0 };
+    tf_solver *s4 = tf_test_solver(m4, &o), *ss = tf_test_solver(ms, &o);
+    tf_kin *k4 = tf_test_kin(m4), *ks = tf_test_kin(ms);
+    tf_config *c4 = tf_config_alloc(m4), *cs = tf_config_alloc(ms);
+    for (int i = 0; i < 8; i++) {
+        tf_diag d;
+        double f4[5], fs[5];
+        size_t n4, ns, z4, zs;
+        if (tf_kin_at(k4, 45.0L * i, c4, &d) != TF_OK || tf_kin_at(ks, 45.0L * i, cs, &d) != TF_OK)
+            fail_msg("kin: %s", d.msg);
+        assert_int_equal(tf_solver_run(s4, c4, NULL, 0, f4, 5, &n4, &z4, &d), TF_OK);
+        assert_int_equal(tf_solver_run(ss, cs, NULL, 0, fs, 5, &ns, &zs, &d), TF_OK);
+        assert_int_equal(n4, ns);
+        assert_int_equal(z4, zs);
+        for (size_t j = 0; j < n4; j++) assert_close(fs[j], f4[j], 1e-11, 0);
+    }
+    tf_config_free(c4);
+    tf_config_free(cs);
+    tf_kin_free(k4);
+    tf_kin_free(ks);
+    tf_solver_free(s4);
+    tf_solver_free(ss);
+    tf_model_free(m4);
+    tf_model_free(ms);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -926,6 +1004,8 @@ int main(void)
         cmocka_unit_test(test_fem_welded_chain_converges_to_the_closed_form),
         cmocka_unit_test(test_tmm_welded_chain_mode_shape_is_the_cantilevers),
         cmocka_unit_test(test_tmm_broken_runs_agree_with_fem),
+        cmocka_unit_test(test_tmm_run_shape_inside_its_links_is_the_members),
+        cmocka_unit_test(test_tmm_split_coupler_is_the_fourbar),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
