@@ -1490,7 +1490,8 @@ static size_t number_unknowns(tf_tmm *w)
         if (w->lk[l].sup >= 0) {
             const tmm_link *k = &w->lk[l];
             for (int e = 0; e < 2; e++)
-                if (w->tcomp[k->idx[3 * e]] < 0) w->rotslot[(size_t)k->idx[3 * e + 2] - w->ntrans] = -1;
+                if (k->idx[3 * e] >= 0 && w->tcomp[k->idx[3 * e]] < 0)
+                    w->rotslot[(size_t)k->idx[3 * e + 2] - w->ntrans] = -1;
         }
     for (size_t l = 0; l < lcount(w); l++)
         for (int e = 0; e < 2; e++) {
