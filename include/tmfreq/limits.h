@@ -17,7 +17,7 @@
  * and its factorisation costs its size cubed at every frequency
  * evaluation: a continuous beam of 100 links (300 joint unknowns) takes
  * 0.8 s for 6 modes, of 200 links (600) 100 s; a 12 m cantilever cut into
- * 200 welded links (3 joint unknowns counted) 2 s. */
+ * 200 welded links (3 joint unknowns counted) 1 s. */
 enum { TF_LIMIT_LINKS = 200 };
 enum { TF_LIMIT_JOINTS = 400 };
 enum { TF_LIMIT_JOINT_UNKNOWNS = 300 };
