@@ -87,8 +87,9 @@ static void usage_line(FILE *fp)
 }
 
 static const char *help_text =
-    "tmfreq " TF_VERSION " - in-plane natural frequencies of elastic planar linkages\n"
-    "and frames by the transfer matrix method, with a finite element cross-check.\n"
+    "tmfreq " TF_VERSION " - natural frequencies of elastic planar linkages and frames,\n"
+    "in their plane and out of it, by the transfer matrix method, with a finite\n"
+    "element cross-check.\n"
     "\n"
     "usage: tmfreq COMMAND CASE [options]     (CASE '-' reads standard input)\n"
     "\n"
