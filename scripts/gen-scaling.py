@@ -66,6 +66,8 @@ def write(path, rows):
 
 
 def main():
+    if len(sys.argv) > 2 or (len(sys.argv) == 2 and sys.argv[1].startswith("-")):
+        sys.exit(__doc__.strip())
     out = sys.argv[1] if len(sys.argv) > 1 else "bench-out/scaling"
     os.makedirs(out, exist_ok=True)
     for n in (4, 8, 16, 32, 64):
