@@ -12,6 +12,7 @@
 #include <gsl/gsl_roots.h>
 
 #include "oop.h"
+#include "speed.h"
 #include "tmfreq/kinematics.h"
 
 #define CAMPBELL_GRID 24        /* speeds sampled between the ends          */
@@ -49,10 +50,12 @@ struct tf_campbell {
     double *work;           /* nm: one solve's frequencies                       */
     tf_oop *oop;            /* TF_SWEEP_OUT: the out-of-plane solves             */
     double *wout, *wmer;    /* TF_SWEEP_OUT: nm each, out of plane and merged    */
+    double *npl, *n0, *n1;  /* TF_SWEEP_OUT: 3 per link, the preload and its parts */
     tf_status err;          /* first failure inside a GSL callback                */
     tf_track *trk;          /* track: the tracker of the sampled sweeps           */
     int noted;              /* track: the first tracked sweep has been run        */
     double prev_ang;        /* track: the last sampled row's angle, deg           */
+    double alo, ahi;        /* the reachable crank range, deg (alo > ahi: full)   */
     tf_diag *d;
 };
 
@@ -79,6 +82,7 @@ void tf_campbell_free(tf_campbell *c)
     tf_oop_free(c->oop);
     free(c->wout);
     free(c->wmer);
+    free(c->npl); free(c->n0); free(c->n1);
     tf_track_free(c->trk);
     tf_kin_free(c->kin);
     tf_config_free(c->cfg);
@@ -117,7 +121,12 @@ tf_status tf_campbell_alloc(const tf_model *m, const tf_campbell_opts *o, tf_swe
     }
     if (st == TF_OK && o->planes & TF_SWEEP_OUT) {
         st = tf_oop_alloc(m, nm, &c->oop, d);
-        if (st == TF_OK && (!(c->wout = malloc(nm * sizeof *c->wout)) || !(c->wmer = malloc(nm * sizeof *c->wmer))))
+        size_t np = 3 * (m->nlink ? m->nlink : 1);
+        c->npl = malloc(np * sizeof *c->npl);
+        c->n0 = malloc(np * sizeof *c->n0);
+        c->n1 = malloc(np * sizeof *c->n1);
+        if (st == TF_OK && (!(c->wout = malloc(nm * sizeof *c->wout)) || !(c->wmer = malloc(nm * sizeof *c->wmer)) ||
+                            !c->npl || !c->n0 || !c->n1))
             st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory for the critical speeds");
     }
     if (st == TF_OK) {
@@ -139,6 +148,14 @@ tf_status tf_campbell_alloc(const tf_model *m, const tf_campbell_opts *o, tf_swe
         return st;
     }
     for (size_t i = 0; i < c->nang; i++) c->ang[i] = (double)tf_sweep_angle(sw, i);
+    int full = 1;
+    tf_diag dr = { 0, "" };
+    c->alo = 1.0;
+    c->ahi = 0.0;
+    if (tf_kin_range(c->kin, &full, &c->alo, &c->ahi, &dr) != TF_OK || full || !(c->ahi > c->alo)) {
+        c->alo = 1.0;
+        c->ahi = 0.0;
+    }
     *out = c;
     return TF_OK;
 }
@@ -184,11 +201,18 @@ static tf_status freq_at(tf_campbell *c, double a, size_t k, const double *g, si
 /* freq_at over the planes of the sweep (TF_SWEEP_OUT): mode k of the
  * lowest k + 1 of each plane selected, merged as the sweep merges them (an
  * in-plane one first where equal); no guesses (the samples' modes are of
- * either plane). */
+ * either plane).  With a preload (the solver's speed, gravity, loads) the
+ * out-of-plane problem carries the configuration's axial forces from the
+ * in-plane static solution, as the sweep's samples do. */
 static tf_status freq_at_planes(tf_campbell *c, double a, size_t k, double *f)
 {
     tf_status st = tf_kin_step(c->kin, a, c->cfg, c->d);
     size_t nin = 0, nout = 0, nz = 0;
+    double rpm = tf_solver_speed(c->sol);
+    if (st == TF_OK && (rpm > 0 || tf_speed_has_static(c->m))) {
+        st = tf_solver_preload(c->sol, c->cfg, c->npl, c->d);
+        if (st == TF_OK) st = tf_oop_set_preload(c->oop, c->npl, rpm, c->d);
+    }
     if (st == TF_OK && c->o.planes & TF_SWEEP_IN) st = tf_solver_set_modes(c->sol, k + 1);
     if (st == TF_OK && c->o.planes & TF_SWEEP_IN)
         st = tf_solver_run(c->sol, c->cfg, NULL, 0, c->work, c->nm, &nin, &nz, c->d);
@@ -263,14 +287,22 @@ static tf_status refine_extreme(tf_campbell *c, const cycle *y, size_t k, size_t
                          fx, ax);
 }
 
+/* 1 when the angles x - h .. x + h lie in the reachable crank range. */
+static int reachable(const tf_campbell *c, double x, double h)
+{
+    return c->alo > c->ahi || (x - h >= c->alo && x + h <= c->ahi);
+}
+
 /* The extreme of mode k at speed rpm near angle a0 (where it was at a
  * nearby speed): sgn f_k at a0 - h, a0, a0 + h (h: the sample spacing),
  * moved by h towards the better side until bracketed (at most 4 moves),
- * then Brent.  *ok = 0 when no bracket was found. */
+ * then Brent, all within the reachable crank range.  *ok = 0 when no
+ * bracket was found. */
 static tf_status local_extreme(tf_campbell *c, size_t k, double sgn, double rpm, double a0, double h, double *fx,
                                double *ax, int *ok)
 {
     *ok = 0;
+    if (!reachable(c, a0, h)) return TF_OK;
     double speed = c->o.frozen ? 0.0 : rpm;
     tf_status st = tf_solver_set_speed(c->sol, speed, c->d);
     double x = a0, v[3];
@@ -280,6 +312,7 @@ static tf_status local_extreme(tf_campbell *c, size_t k, double sgn, double rpm,
     }
     for (int mv = 0; st == TF_OK && mv < 4 && !(v[1] < v[0] && v[1] < v[2]); mv++) {
         double dir = v[0] < v[2] ? -1.0 : 1.0;
+        if (!reachable(c, x + dir * h, h)) break;
         x += dir * h;
         if (dir < 0) { v[2] = v[1]; v[1] = v[0]; }
         else { v[0] = v[1]; v[1] = v[2]; }
@@ -392,6 +425,25 @@ static tf_status extremes(tf_campbell *c, double rpm)
 
 /* ---- the lowest buckling speed over the cycle -------------------------------- */
 
+/* The lowest buckling speed of configuration c->cfg below cap (rpm), in
+ * plane and, with TF_SWEEP_OUT, out of plane (searched below the in-plane
+ * one): the lower of the two. */
+static tf_status buckle_below(tf_campbell *c, double cap, double *rpm, int *found, tf_diag *d)
+{
+    tf_status st = tf_solver_buckling_below(c->sol, c->cfg, CAMPBELL_BUCKLE_RTOL, cap, rpm, found, d);
+    if (st != TF_OK || !c->oop) return st;
+    double ro = 0;
+    int fo = 0;
+    st = tf_solver_preload_parts(c->sol, c->cfg, c->n0, c->n1, d);
+    if (st == TF_OK)
+        st = tf_oop_buckling_below(c->oop, c->cfg, c->n0, c->n1, CAMPBELL_BUCKLE_RTOL, *found ? *rpm : cap, &ro, &fo, d);
+    if (st == TF_OK && fo && (!*found || ro < *rpm)) {
+        *rpm = ro;
+        *found = 1;
+    }
+    return st;
+}
+
 typedef struct { tf_campbell *c; } buck_ctx;
 
 static double buck_fn(double a, void *vp)
@@ -401,7 +453,7 @@ static double buck_fn(double a, void *vp)
     int found = 0;
     if (c->err != TF_OK) return 0;
     tf_status st = tf_kin_at(c->kin, a, c->cfg, c->d);
-    if (st == TF_OK) st = tf_solver_buckling_rpm(c->sol, c->cfg, CAMPBELL_BUCKLE_RTOL, &rpm, &found, c->d);
+    if (st == TF_OK) st = buckle_below(c, HUGE_VAL, &rpm, &found, c->d);
     if (st != TF_OK) c->err = st;
     return found ? rpm : HUGE_VAL;
 }
@@ -415,7 +467,7 @@ static tf_status uncapped(tf_campbell *c, double *v, size_t jbest, tf_diag *d)
         int f = 0;
         double r = 0;
         tf_status st = tf_kin_at(c->kin, c->ang[j], c->cfg, d);
-        if (st == TF_OK) st = tf_solver_buckling_rpm(c->sol, c->cfg, CAMPBELL_BUCKLE_RTOL, &r, &f, d);
+        if (st == TF_OK) st = buckle_below(c, HUGE_VAL, &r, &f, d);
         if (st != TF_OK) return st;
         v[j] = f ? r : HUGE_VAL;
     }
@@ -437,7 +489,7 @@ tf_status tf_campbell_buckling(tf_campbell *c, tf_campbell_row_fn row, void *ctx
         int f = 0;
         double r = 0;
         st = i == 0 ? tf_kin_at(c->kin, c->ang[i], c->cfg, d) : tf_kin_step(c->kin, c->ang[i], c->cfg, d);
-        if (st == TF_OK) st = tf_solver_buckling_below(c->sol, c->cfg, CAMPBELL_BUCKLE_RTOL, cap, &r, &f, d);
+        if (st == TF_OK) st = buckle_below(c, cap, &r, &f, d);
         if (st != TF_OK) break;
         v[i] = f ? r : HUGE_VAL;
         if (v[i] < cap) cap = v[i]; /* only a lower one matters now */

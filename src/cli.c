@@ -2052,13 +2052,14 @@ static int critical_work(const opts *o, const tf_model *m, const tf_sweep *sw)
 }
 
 /* The planes of critical (TF_SWEEP_IN | TF_SWEEP_OUT) by the rule of
- * freq, the preload being that of the speeds (not --frozen), gravity and
- * the loads; -1 after a usage error. */
+ * freq: both planes carry the preload of the speeds (not --frozen),
+ * gravity and the loads, but --track keeps to the plane under it; -1
+ * after a usage error. */
 static int critical_planes(const opts *o, const tf_model *m)
 {
     int pre = (!o->frozen && m->drive.present) || m->has_gravity;
     for (size_t j = 0; j < m->njoint; j++) pre |= m->joint[j].has_load;
-    int plane = plane_rule(o, m, pre);
+    int plane = plane_rule(o, m, pre && o->track);
     if (plane < 0) return -1;
     if (plane & PLANE_OUT) note_torsion_g(o, m);
     return (plane & PLANE_IN ? TF_SWEEP_IN : 0) | (plane & PLANE_OUT ? TF_SWEEP_OUT : 0);

@@ -230,13 +230,65 @@ for args in "shape --mode 1" "energy --modes 1" "sweep --from 0 --to 10 --step 1
        cmp -s "$out" "$tmpd/pin"; then ok "$args with a preload: in plane, with a note"
     else bad "$args preload" "rc $rc $(e)"; fi
 done
-run "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --harmonics 1
-"$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --harmonics 1 --plane in > "$tmpd/cin" 2>/dev/null
-if [ "$rc" -eq 0 ] && grep -q 'out-of-plane modes not computed: critical does not carry the preload out of the plane' "$err" &&
+# ---- critical with the preload of the speeds, out of the plane: each band
+# of mode 1 against independent sweeps at single speeds (1 deg steps): in
+# the middle of a band k n / 60 lies between min and max of f1 over the
+# cycle, 1 % outside its ends it does not, and at an end k n / 60 is the
+# extreme of a 0.1 deg sweep within 1e-6 (the upper end of the first
+# harmonic excepted: the bands stop at the buckling speed there)
+run "$TMFREQ" critical cases/fourbar.csv --rpm 0:30000 --modes 1 --harmonics 3 --plane out
+cp "$out" "$tmpd/cpre"
+nin=0; nend=0; nbad=0; nrow=$(($(wc -l < "$tmpd/cpre") - 1))
+while IFS=, read -r k h lo hi; do
+    [ "$k" = mode ] && continue
+    for where in in below above; do
+        case $where in
+            in) n=$(awk -v a="$lo" -v b="$hi" 'BEGIN { printf "%.6f", (a + b) / 2 }') ;;
+            below) n=$(awk -v a="$lo" 'BEGIN { printf "%.6f", a * 0.99 }') ;;
+            above) [ "$h" -eq 1 ] && continue; n=$(awk -v b="$hi" 'BEGIN { printf "%.6f", b * 1.01 }') ;;
+        esac
+        r=$("$TMFREQ" sweep cases/fourbar.csv --rpm "$n" --plane out --modes 1 --step 1 2>/dev/null |
+            awk -F, -v n="$n" -v h="$h" 'NR > 1 { if (m == "" || $2 < m) m = $2; if ($2 > x) x = $2 }
+                END { w = h * n / 60; print (m != "" && w >= m && w <= x) ? "in" : "out" }')
+        nin=$((nin + 1))
+        if [ "$where" = in ] && [ "$r" != in ]; then nbad=$((nbad + 1)); fi
+        if [ "$where" != in ] && [ "$r" != out ]; then nbad=$((nbad + 1)); fi
+    done
+    for end in lo hi; do # at an end 60 min f1 / k (lo) or 60 max f1 / k (hi) is the speed (0.1 deg sweep)
+        [ "$end" = hi ] && [ "$h" -eq 1 ] && continue
+        n=$lo; [ "$end" = hi ] && n=$hi
+        r=$("$TMFREQ" sweep cases/fourbar.csv --rpm "$n" --plane out --modes 1 --step 0.1 2>/dev/null |
+            awk -F, -v n="$n" -v h="$h" -v e="$end" 'NR > 1 { if (m == "" || $2 < m) m = $2; if ($2 > x) x = $2 }
+                END { v = 60 * (e == "lo" ? m : x) / h; d = (v - n) / n; print (d * d < 1e-12) ? "ok" : "no" }')
+        nend=$((nend + 1))
+        [ "$r" = ok ] || nbad=$((nbad + 1))
+    done
+done < "$tmpd/cpre"
+if [ "$rc" -eq 0 ] && [ "$nrow" -ge 3 ] && [ "$nbad" -eq 0 ] && ! grep -q 'not computed' "$err"; then
+    ok "critical --plane out with the speeds' preload: $nrow bands of mode 1 agree with $nin single-speed sweeps, $nend ends within 1e-6 of 0.1 deg sweeps"
+else bad "critical preload out" "rc $rc rows $nrow, $nbad of $nin speeds disagree $(e)"; fi
+# the bands stop at the lower buckling speed of the planes: in plane here
+# (as `buckling` says); with Iy / 4 out of plane (a thinner strip) below
+# it, where freq --plane out at the critical angle buckles 1e-4 above it
+bk=$(sed -n 's/.*lowest buckling speed \([0-9.e+]*\) rpm.*/\1/p' "$("$TMFREQ" buckling cases/fourbar.csv > /dev/null 2> "$tmpd/bk"; echo "$tmpd/bk")")
+top=$(awk -F, 'NR > 1 && $4 > t { t = $4 } END { printf "%.15g", t }' "$tmpd/cpre")
+sed 's/^section, rod, 1.0e-4, 8.33e-10, , 8.33e-10,/section, rod, 1.0e-4, 8.33e-10, , 2.0825e-10,/' cases/fourbar.csv > "$tmpd/thin.csv"
+run "$TMFREQ" critical "$tmpd/thin.csv" --rpm 0:30000 --modes 2 --harmonics 2
+tb=$(sed -n 's/.*lowest buckling speed, \([0-9.e+]*\) rpm (crank angle \([0-9.e+-]*\) deg.*/\1 \2/p' "$err")
+set -- $tb
+ttop=$(awk -F, 'NR > 1 && $4 > t { t = $4 } END { printf "%.15g", t }' "$out")
+"$TMFREQ" freq "$tmpd/thin.csv" --angle "$2" --rpm "$(awk -v r="$1" 'BEGIN { printf "%.10g", r * 0.9999 }')" --plane out > /dev/null 2>&1
+r1=$?
+"$TMFREQ" freq "$tmpd/thin.csv" --angle "$2" --rpm "$(awk -v r="$1" 'BEGIN { printf "%.10g", r * 1.0001 }')" --plane out > /dev/null 2>&1
+r2=$?
+if [ -n "$bk" ] && close "$top" "$bk" 1e-8 && [ -n "$tb" ] && close "$ttop" "$1" 1e-8 &&
+   awk -v a="$1" -v b="$bk" 'BEGIN { exit !(a < 0.8 * b) }' && [ "$r1" -eq 0 ] && [ "$r2" -eq 5 ]; then
+    ok "critical with the preload: the bands stop at the lowest buckling speed of both planes ($bk rpm in plane; $1 rpm out of plane with Iy / 4)"
+else bad "critical buckling limit" "top $top buckling $bk; thin $tb top $ttop, freq rc $r1 $r2"; fi
+run "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --harmonics 1 --track
+"$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --harmonics 1 --track --plane in > "$tmpd/cin" 2>/dev/null
+if [ "$rc" -eq 0 ] && grep -q 'out-of-plane modes not computed: --track does not carry the preload out of the plane' "$err" &&
    cmp -s "$out" "$tmpd/cin"; then
-    ok "critical with the preload of the speeds: in plane, with a note (the out-of-plane problem carries none)"
-else bad "critical preload" "rc $rc $(e)"; fi
-run "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --plane both
-if [ "$rc" -eq 1 ] && grep -q 'does not carry the preload' "$err"; then ok "critical --plane both with the speeds' preload: a usage error"
-else bad "critical plane preload" "rc $rc $(e)"; fi
+    ok "critical --track with the preload of the speeds: in plane, with a note"
+else bad "critical track preload" "rc $rc $(e)"; fi
 summary
