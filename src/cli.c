@@ -135,7 +135,7 @@ static const char *help_text =
     "                   both), compare adds a column plane, buckling takes the\n"
     "                   lower of the planes, shape adds dz,twist, energy lists\n"
     "                   EIy, GJ, rhoIp, tilt_k, tilt_k2, critical their bands\n"
-    "                   (--frozen: no preload out of plane)\n"
+    "                   (at speed: the preload in both planes)\n"
     "  --version        print the version\n"
     "\n"
     "exit status: 0 ok, 1 usage error, 2 bad case (FILE:LINE: message),\n"
