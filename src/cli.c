@@ -1017,16 +1017,15 @@ static int preloaded(const opts *o, const tf_model *m)
 /* The planes freq, sweep, compare, buckling, shape and energy compute:
  * --plane, else both when every section that a link uses has
  * out-of-plane data (in plane only, with a note: sweep with --method fem,
- * and under a preload shape, energy and sweep --track, whose out-of-plane
- * solves do not carry it), else in plane, with a note when some of them
- * have the data (none: nothing said, the output of the in-plane tool).
- * -1 after a usage error. */
+ * and under a preload energy and sweep --track, whose out-of-plane solves
+ * do not carry it), else in plane, with a note when some of them have the
+ * data (none: nothing said, the output of the in-plane tool).  -1 after a
+ * usage error. */
 static int plane_rule(const opts *o, const tf_model *m, int pre);
 
 static int freq_plane(const opts *o, const tf_model *m)
 {
-    int no_oop_pre = strcmp(o->cmd, "shape") == 0 || strcmp(o->cmd, "energy") == 0 ||
-                     (strcmp(o->cmd, "sweep") == 0 && o->track);
+    int no_oop_pre = strcmp(o->cmd, "energy") == 0 || (strcmp(o->cmd, "sweep") == 0 && o->track);
     return plane_rule(o, m, no_oop_pre && preloaded(o, m));
 }
 
@@ -1095,26 +1094,36 @@ static void note_torsion_g(const opts *o, const tf_model *m)
 
 static int place(const opts *o, const tf_model *m, tf_kin *kin, tf_config *cfg, notes *nt);
 
-/* The out-of-plane frequencies of cfg at the chosen speed, by --method:
- * with a preload (speed, gravity, loads) its axial forces from the
- * in-plane static solution, which must not buckle in plane either. */
+/* The preload (speed, gravity, loads) of cfg at the chosen speed on w:
+ * its axial forces from the in-plane static solution, which must not
+ * buckle in plane either, into np (3 per link). */
+static tf_status oop_preload(const opts *o, const tf_model *m, const tf_config *cfg, tf_solver_opts so, tf_oop *w,
+                             double *np, tf_diag *d)
+{
+    tf_solver *sol = NULL;
+    so.method = TF_METHOD_TMM;
+    so.nmodes = 1;
+    so.fmax_hz = 0;
+    tf_status st = tf_solver_alloc(m, &so, &sol, d);
+    if (st == TF_OK) st = tf_solver_set_speed(sol, chosen_rpm(o, m), d);
+    if (st == TF_OK) st = tf_solver_check(sol, cfg, d);
+    if (st == TF_OK) st = tf_solver_preload(sol, cfg, np, d);
+    if (st == TF_OK) st = tf_oop_set_preload(w, np, chosen_rpm(o, m), d);
+    tf_solver_free(sol);
+    return st;
+}
+
+/* The out-of-plane frequencies of cfg at the chosen speed, by --method,
+ * with the preload of oop_preload. */
 static tf_status oop_at_speed(const opts *o, const tf_model *m, const tf_config *cfg, tf_solver_opts so, double *out,
                               size_t cap, size_t *n, size_t *nz, tf_diag *d)
 {
     tf_oop *w = NULL;
-    tf_solver *sol = NULL;
     double *np = NULL;
     tf_status st = tf_oop_alloc(m, 0, &w, d);
     if (st == TF_OK && preloaded(o, m)) {
-        so.method = TF_METHOD_TMM;
-        so.nmodes = 1;
-        so.fmax_hz = 0;
         if (!(np = malloc(3 * m->nlink * sizeof *np))) st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory");
-        if (st == TF_OK) st = tf_solver_alloc(m, &so, &sol, d);
-        if (st == TF_OK) st = tf_solver_set_speed(sol, chosen_rpm(o, m), d);
-        if (st == TF_OK) st = tf_solver_check(sol, cfg, d);
-        if (st == TF_OK) st = tf_solver_preload(sol, cfg, np, d);
-        if (st == TF_OK) st = tf_oop_set_preload(w, np, chosen_rpm(o, m), d);
+        if (st == TF_OK) st = oop_preload(o, m, cfg, so, w, np, d);
     }
     so = solver_opts(o, m);
     double ro = 0.0;
@@ -1124,7 +1133,6 @@ static tf_status oop_at_speed(const opts *o, const tf_model *m, const tf_config 
     } else if (st == TF_OK) {
         st = tf_oop_run(w, cfg, so.nmodes, so.fmax_hz, o->tol, NULL, 0, out, cap, n, nz, d);
     }
-    tf_solver_free(sol);
     tf_oop_free(w);
     free(np);
     return st;
@@ -1529,16 +1537,22 @@ static int planes_lowest(const opts *o, const tf_model *m, int plane, const tf_c
     so.fmax_hz = 0;
     *nin = *nout = 0;
     tf_status st = TF_OK;
+    int pre = preloaded(o, m);
+    long line = pre ? preload_line(m) : 0;
     if (plane & PLANE_IN) {
         st = tf_solver_alloc(m, &so, sk, &d);
+        if (st == TF_OK && pre) st = tf_solver_set_speed(*sk, chosen_rpm(o, m), &d);
         if (st == TF_OK) st = tf_solver_run(*sk, cfg, NULL, 0, fin, k, nin, &nz, &d);
-        if (st != TF_OK) return report(o, st, &d, 0, "in plane");
+        if (st != TF_OK) return report(o, st, &d, line, "in plane");
     }
     if (!(plane & PLANE_OUT)) return 0;
     note_torsion_g(o, m);
-    st = tf_oop_alloc(m, 0, ow, &d);
+    double *np = pre ? malloc(3 * m->nlink * sizeof *np) : NULL;
+    st = pre && !np ? tf_diag_set(&d, TF_ERR_NOMEM, 0, "out of memory") : tf_oop_alloc(m, 0, ow, &d);
+    if (st == TF_OK && pre) st = oop_preload(o, m, cfg, so, *ow, np, &d);
+    free(np);
     if (st == TF_OK) st = tf_oop_run(*ow, cfg, k, 0, o->tol, NULL, 0, fout, k, nout, &nz, &d);
-    return st == TF_OK ? 0 : report(o, st, &d, 0, "out of plane");
+    return st == TF_OK ? 0 : report(o, st, &d, line, "out of plane");
 }
 
 /* The plane and the rank within it of mode `mode` (1-based) of the merged

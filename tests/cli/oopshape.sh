@@ -221,7 +221,27 @@ run "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:40000 --frozen --modes 3 --track
 if [ "$rc" -eq 0 ] && [ "$(wc -l < "$out")" -eq 4 ] && [ "$(sed -n 2p "$out" | cut -d, -f1,2)" = "1,1" ]; then
     ok "critical --frozen --track over both planes: a band per tracked mode"
 else bad "critical track both" "rc $rc $(o) $(e)"; fi
-for args in "shape --mode 1" "energy --modes 1" "sweep --from 0 --to 10 --step 10 --track"; do
+# shape with the preload of a speed out of the plane: the square four-bar's
+# mode 1 at 15000 rpm is out of the plane at the frequency of freq --plane
+# out (the same root) and within 1e-5 of the finite elements' (compare);
+# its mode 2 is in plane, the shape of shape --plane in's mode 1
+run "$TMFREQ" shape cases/fourbar.csv --mode 1 --rpm 15000
+f1=$(sed -n 's/.*mode 1: \([0-9.e+]*\) Hz (out of plane).*/\1/p' "$err")
+cp "$out" "$tmpd/shp1"
+"$TMFREQ" shape cases/fourbar.csv --mode 1 --rpm 0 > "$tmpd/shp0" 2>/dev/null
+fo=$("$TMFREQ" freq cases/fourbar.csv --rpm 15000 --plane out --modes 1 2>/dev/null | awk -F, 'NR == 2 { print $2 }')
+ff=$("$TMFREQ" compare cases/fourbar.csv --rpm 15000 --modes 1 --from 0 --to 0 --step 5 --plane out 2>/dev/null | awk -F, 'NR == 2 { print $4 }')
+if [ "$rc" -eq 0 ] && [ -n "$f1" ] && close "$f1" "$fo" 1e-11 && close "$f1" "$ff" 1e-5 &&
+   ! grep -q 'not computed' "$err" && ! cmp -s "$tmpd/shp1" "$tmpd/shp0" &&
+   awk -F, 'NR > 1 && ($7 * $7 + $8 * $8 > 0) { n++ } END { exit !(n > 0) }' "$tmpd/shp1"; then
+    ok "shape --rpm out of the plane: $f1 Hz, freq --plane out's, FEM $ff"
+else bad "shape preload out" "rc $rc f1 $f1 freq $fo fem $ff $(e)"; fi
+run "$TMFREQ" shape cases/fourbar.csv --mode 2 --rpm 15000
+"$TMFREQ" shape cases/fourbar.csv --mode 1 --rpm 15000 --plane in 2>/dev/null > "$tmpd/shpin"
+if [ "$rc" -eq 0 ] && grep -q '(in plane)' "$err" && cut -d, -f1-6 "$out" | tail -n +2 | cmp -s - "$(tail -n +2 "$tmpd/shpin" > "$tmpd/shpin2"; echo "$tmpd/shpin2")"; then
+    ok "shape --rpm over both planes: the in-plane mode 2 is shape --plane in's mode 1"
+else bad "shape preload in" "rc $rc $(e)"; fi
+for args in "energy --modes 1" "sweep --from 0 --to 10 --step 10 --track"; do
     # shellcheck disable=SC2086
     run "$TMFREQ" $args "$tmpd/sq.csv" --rpm 3000
     # shellcheck disable=SC2086

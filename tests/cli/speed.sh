@@ -113,8 +113,8 @@ if [ "$rc" -eq 0 ] && awk -v l="$low" -v m="$min" 'BEGIN { exit !(l > 0 && l <= 
 else bad "buckling lowest" "rc $rc, $low $min, $(e)"; fi
 
 # ---- mode shapes at speed: the TMM's against the FEM's ------------------------------
-run "$TMFREQ" shape cases/aluminium_fourbar.csv --mode 1 --angle 40; cp "$out" "$tmpd/s1"; cp "$err" "$tmpd/e1"
-run "$TMFREQ" shape cases/aluminium_fourbar.csv --mode 1 --angle 40 --method fem --elements 32
+run "$TMFREQ" shape cases/aluminium_fourbar.csv --mode 1 --angle 40 --plane in; cp "$out" "$tmpd/s1"; cp "$err" "$tmpd/e1"
+run "$TMFREQ" shape cases/aluminium_fourbar.csv --mode 1 --angle 40 --method fem --elements 32 --plane in
 mac=$(paste -d, "$tmpd/s1" "$out" | awk -F, 'NR > 1 { ab += $5 * $11 + $6 * $12; aa += $5 * $5 + $6 * $6; bb += $11 * $11 + $12 * $12 }
     END { printf "%.12f", ab * ab / (aa * bb) }')
 ft=$(sed -n 's/.*mode 1: \([0-9.]*\) Hz.*/\1/p' "$tmpd/e1"); ff=$(sed -n 's/.*mode 1: \([0-9.]*\) Hz.*/\1/p' "$err")
