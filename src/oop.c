@@ -297,6 +297,15 @@ tf_status tf_oop_buckling_below(tf_oop *w, const tf_config *c, const double *n0,
         *found = st == TF_OK;
         *rpm = sqrt(0.5 * (lo + hi)) * 60.0 / (2 * TF_PI);
     }
+    if (st == TF_ERR_CASE) { /* a plan beyond TF_LIMIT_PLAN_UNKNOWNS at a trial speed */
+        tf_tmm_refusal r = tf_tmm_plan_refusal(w->tmm);
+        const tf_link *k = &m->link[r.link];
+        return tf_diag_set(d, st, k->line,
+                           "link '%s': out of the plane its preload at a trial speed needs %zu segments for a "
+                           "certified count (%zu unknowns in all, more than the limit %d): the linkage does not "
+                           "buckle out of its plane below %.6g rpm, and the buckling speed above it cannot be "
+                           "searched", k->name, r.nseg, r.n, TF_LIMIT_PLAN_UNKNOWNS, sqrt(lo) * 60.0 / (2 * TF_PI));
+    }
     if (st != TF_OK)
         return tf_diag_set(d, st, 0, "out of plane: the buckling count failed (%s): a link's compression beyond "
                            "what the transfer matrix plan can certify", tf_status_name(st));
