@@ -173,6 +173,7 @@ tf_status tf_oop_run(tf_oop *w, const tf_config *c, size_t nmodes, double fmax_h
     o.guess = ng ? w->guess : NULL;
     o.nguess = ng;
     o.guess_rel = TF_OOP_GUESS_REL;
+    o.omega_start = 1.0 / tf_tmm_time_scale(w->tmm); /* the case's own time scale, as in plane */
     tf_status st = tf_roots_find(&f, &o, hz, cap, n, &w->st, d);
     if (st == TF_ERR_CASE) return plan_refused(w, fmax_hz, d);
     for (size_t i = 0; st == TF_OK && i < *n; i++) hz[i] /= 2 * TF_PI;
