@@ -221,12 +221,8 @@ tf_status tf_oop_shape(tf_oop *w, const tf_config *c, double hz, size_t npts, tf
 tf_status tf_oop_energy(tf_oop *w, double hz, tf_energy *e, tf_diag *d)
 {
     double om = 2 * TF_PI * hz, *q = malloc((tf_tmm_joint_dofs(w->tmm) + 1) * sizeof *q);
-    size_t lo = 0, hi = 0;
-    tf_status st = q ? tf_tmm_plan(w->tmm, om * (1 + 2 * TF_OOP_MULT_REL)) : TF_ERR_NOMEM;
-    if (st == TF_OK) st = tf_tmm_eval(w->tmm, om * (1 - TF_OOP_MULT_REL), &lo, NULL, NULL);
-    if (st == TF_OK) st = tf_tmm_eval(w->tmm, om * (1 + TF_OOP_MULT_REL), &hi, NULL, NULL);
+    tf_status st = q ? tf_tmm_multiplicity(w->tmm, om, TF_OOP_MULT_REL, &e->multiplicity) : TF_ERR_NOMEM;
     e->freq_hz = hz;
-    e->multiplicity = hi > lo ? hi - lo : 1;
     e->preload = 0;
     if (st == TF_OK) st = oop_mode(w, om);
     if (st == TF_OK) st = tf_energy_tmm(w->m, w->tmm, om, NULL, q, e);

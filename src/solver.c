@@ -936,15 +936,6 @@ tf_status tf_solver_shapes(tf_solver *s, const tf_config *c, size_t npts, tf_sha
 
 /* The multiplicity of the root omega (rad/s): the count's jump across it;
  * leaves the workspace planned above omega. */
-static tf_status multiplicity(tf_tmm *w, double omega, size_t *mult)
-{
-    size_t lo = 0, hi = 0;
-    tf_status st = tf_tmm_plan(w, omega * (1 + 2 * TF_SOLVER_MULT_REL));
-    if (st == TF_OK) st = tf_tmm_eval(w, omega * (1 - TF_SOLVER_MULT_REL), &lo, NULL, NULL);
-    if (st == TF_OK) st = tf_tmm_eval(w, omega * (1 + TF_SOLVER_MULT_REL), &hi, NULL, NULL);
-    *mult = hi > lo ? hi - lo : 1;
-    return st;
-}
 
 /* FEM: the multiplicity of frequency i among the n found, those within
  * TF_SOLVER_MULT_REL of it (no count to certify it). */
@@ -997,7 +988,7 @@ static tf_status energy_tmm(tf_solver *s, const tf_config *c, size_t n, tf_energ
         double om = 2 * TF_PI * f[i];
         e[i].freq_hz = f[i];
         e[i].preload = s->pre;
-        st = multiplicity(s->tmm, om, &e[i].multiplicity);
+        st = tf_tmm_multiplicity(s->tmm, om, TF_SOLVER_MULT_REL, &e[i].multiplicity);
         if (st == TF_OK) st = tf_tmm_mode(s->tmm, om);
         if (st == TF_OK) st = tf_energy_tmm(s->m, s->tmm, om, s->pre ? s->npoly : NULL, q, &e[i]);
         if (st != TF_OK) tf_diag_set(d, st, 0, "tmm mode %zu: energies failed (%s)", i + 1, tf_status_name(st));

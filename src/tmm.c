@@ -964,6 +964,16 @@ tf_status tf_tmm_set_preload(tf_tmm *w, const double *npoly)
     return st;
 }
 
+tf_status tf_tmm_multiplicity(tf_tmm *w, double omega, double rel, size_t *mult)
+{
+    size_t lo = 0, hi = 0;
+    tf_status st = tf_tmm_plan(w, omega * (1 + 2 * rel));
+    if (st == TF_OK) st = tf_tmm_eval(w, omega * (1 - rel), &lo, NULL, NULL);
+    if (st == TF_OK) st = tf_tmm_eval(w, omega * (1 + rel), &hi, NULL, NULL);
+    *mult = hi > lo ? hi - lo : 1;
+    return st;
+}
+
 tf_status tf_tmm_buckled(tf_tmm *w, size_t *nneg)
 {
     size_t c = 0;

@@ -171,6 +171,11 @@ tf_status tf_tmm_set_preload(tf_tmm *w, const double *npoly);
  * linkage, a held structure).  The errors of tf_tmm_eval. */
 tf_status tf_tmm_buckled(tf_tmm *w, size_t *nneg);
 
+/* The multiplicity of the root at omega (rad/s): the jump of the count
+ * over omega (1 +- rel), under a plan made for omega (1 + 2 rel); 1 when it
+ * does not jump.  The errors of tf_tmm_plan and tf_tmm_eval. */
+tf_status tf_tmm_multiplicity(tf_tmm *w, double omega, double rel, size_t *mult);
+
 /* Evaluate at omega (0 <= omega <= planned maximum, rad/s): *count = number of
  * natural frequencies strictly below omega (zero-frequency modes included),
  * Delta(omega) as *sign (-1, 0, +1) and *logabs.  Any pointer may be NULL.
