@@ -111,7 +111,7 @@ demo() {
         fi
         # mode 1 where it is lowest over the sweep
         angle=$(awk -F, 'NR > 1 && $2 != "" && (m == "" || $2 + 0 < m) { m = $2 + 0; a = $1 } END { print a }' "$o-sweep.csv")
-        shape "$c" "$o-shape1" --angle "$angle"
+        shape "$c" "$o-shape1" --angle "$angle" --plane in
         rpm=$(TMFREQ=$bin sh "$here/plot-campbell.sh" --auto-rpm --case "$c") ||
             rpm=$(sh "$here/plot-campbell.sh" --auto-rpm "$o-sweep.csv")
         # a command that fails says why on stderr; the demo goes on without it
