@@ -1526,9 +1526,27 @@ static int one_open(const opts *o, const tf_model *m, one_config *c, notes *nt)
 /* ---- shape and energy over both planes (docs/out-of-plane.md) ------------------ */
 /* The lowest k frequencies of each plane asked at cfg: in plane by a
  * solver of capacity k (*sk, the caller frees it), out of plane on *ow
- * (the caller frees it); *nin, *nout found; 0 or the exit code. */
+ * (the caller frees it), or with fem (--method fem) by the finite elements
+ * (tf_oop_fem; *ro its roundoff estimate) with the preload into np (room
+ * for 3 per link, 0 without one); *nin, *nout found; 0 or the exit code. */
+static int planes_lowest_fem(const opts *o, const tf_model *m, int plane, const tf_config *cfg, size_t k, int fem,
+                             tf_solver **sk, tf_oop **ow, double *fin, size_t *nin, double *fout, size_t *nout,
+                             double *np, double *ro);
+
+/* planes_lowest_fem by the transfer matrix method out of plane. */
 static int planes_lowest(const opts *o, const tf_model *m, int plane, const tf_config *cfg, size_t k,
                          tf_solver **sk, tf_oop **ow, double *fin, size_t *nin, double *fout, size_t *nout)
+{
+    double *np = malloc(3 * m->nlink * sizeof *np), ro = 0;
+    int rc = np ? planes_lowest_fem(o, m, plane, cfg, k, 0, sk, ow, fin, nin, fout, nout, np, &ro)
+                : report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
+    free(np);
+    return rc;
+}
+
+static int planes_lowest_fem(const opts *o, const tf_model *m, int plane, const tf_config *cfg, size_t k, int fem,
+                             tf_solver **sk, tf_oop **ow, double *fin, size_t *nin, double *fout, size_t *nout,
+                             double *np, double *ro)
 {
     tf_diag d = { 0, "" };
     tf_solver_opts so = solver_opts(o, m);
@@ -1547,11 +1565,11 @@ static int planes_lowest(const opts *o, const tf_model *m, int plane, const tf_c
     }
     if (!(plane & PLANE_OUT)) return 0;
     note_torsion_g(o, m);
-    double *np = pre ? malloc(3 * m->nlink * sizeof *np) : NULL;
-    st = pre && !np ? tf_diag_set(&d, TF_ERR_NOMEM, 0, "out of memory") : tf_oop_alloc(m, 0, ow, &d);
+    memset(np, 0, 3 * m->nlink * sizeof *np);
+    st = tf_oop_alloc(m, 0, ow, &d);
     if (st == TF_OK && pre) st = oop_preload(o, m, cfg, so, *ow, np, &d);
-    free(np);
-    if (st == TF_OK) st = tf_oop_run(*ow, cfg, k, 0, o->tol, NULL, 0, fout, k, nout, &nz, &d);
+    if (st == TF_OK && fem) st = tf_oop_fem(m, cfg, so.nel, k, 0, pre ? np : NULL, fout, k, nout, ro, &d);
+    else if (st == TF_OK) st = tf_oop_run(*ow, cfg, k, 0, o->tol, NULL, 0, fout, k, nout, &nz, &d);
     return st == TF_OK ? 0 : report(o, st, &d, line, "out of plane");
 }
 
@@ -1579,11 +1597,13 @@ static int shape_planes(const opts *o, const tf_model *m, int plane, tf_shape_po
     tf_oop *ow = NULL;
     tf_diag d = { 0, "" };
     size_t k = o->mode, nin = 0, nout = 0;
-    double *fin = malloc(k * sizeof *fin), *fout = malloc(k * sizeof *fout), f = 0;
-    tf_status st = fin && fout ? tf_kin_alloc(m, &kin, &d) : TF_ERR_NOMEM;
+    int fem = o->method == TF_METHOD_FEM;
+    double *fin = malloc(k * sizeof *fin), *fout = malloc(k * sizeof *fout), f = 0, ro = 0, ro2 = 0;
+    double *np = malloc(3 * m->nlink * sizeof *np);
+    tf_status st = fin && fout && np ? tf_kin_alloc(m, &kin, &d) : TF_ERR_NOMEM;
     if (st == TF_OK && !(cfg = tf_config_alloc(m))) st = TF_ERR_NOMEM;
     int rc = st != TF_OK ? report(o, st, &d, 0, "set-up") : place(o, m, kin, cfg, nt);
-    if (!rc) rc = planes_lowest(o, m, plane, cfg, k, &sk, &ow, fin, &nin, fout, &nout);
+    if (!rc) rc = planes_lowest_fem(o, m, plane, cfg, k, fem, &sk, &ow, fin, &nin, fout, &nout, np, &ro);
     int out = 0;
     size_t r = rc ? 0 : merged_rank(k, fin, nin, fout, nout, &out);
     if (!rc && r == 0) {
@@ -1591,10 +1611,16 @@ static int shape_planes(const opts *o, const tf_model *m, int plane, tf_shape_po
         rc = EXIT_NUMERIC;
     }
     if (!rc) {
-        st = out ? tf_oop_shape(ow, cfg, f = fout[r - 1], SHAPE_POINTS, pts, &d)
-                 : tf_solver_shape(sk, cfg, r, SHAPE_POINTS, pts, &f, &d);
+        if (out && fem)
+            st = tf_oop_fem_shape(m, cfg, solver_opts(o, m).nel, r, preloaded(o, m) ? np : NULL, SHAPE_POINTS, pts,
+                                  &f, &ro2, &d);
+        else if (out)
+            st = tf_oop_shape(ow, cfg, f = fout[r - 1], SHAPE_POINTS, pts, &d);
+        else
+            st = tf_solver_shape(sk, cfg, r, SHAPE_POINTS, pts, &f, &d);
         if (st != TF_OK) rc = report(o, st, &d, 0, "mode shape");
     }
+    if (!rc && fem) note_roundoff(nt, fmax(fmax(ro, ro2), sk ? tf_solver_fem_roundoff(sk) : 0.0), cfg->crank_deg);
     if (!rc) {
         fprintf(stderr, "%s: mode %zu: %.12g Hz (%s plane)\n", o->shown, o->mode, f, out ? "out of" : "in");
         printf("link,s,x,y,dx,dy,dz,twist\n");
@@ -1610,6 +1636,7 @@ static int shape_planes(const opts *o, const tf_model *m, int plane, tf_shape_po
     tf_kin_free(kin);
     free(fin);
     free(fout);
+    free(np);
     return rc;
 }
 
@@ -2328,9 +2355,9 @@ static int check_command(opts *o, int npos, char **pos)
         return usage_error("--plane %s: only freq, sweep, compare, buckling, shape, energy and critical compute "
                            "out-of-plane modes", o->plane & PLANE_IN ? "both" : "out");
     if (o->plane & PLANE_OUT && o->method == TF_METHOD_FEM && strcmp(o->cmd, "freq") != 0 &&
-        strcmp(o->cmd, "compare") != 0)
-        return usage_error("--plane %s: %s solves out of plane by the transfer matrix method only (freq and "
-                           "compare by the finite elements too)", o->plane & PLANE_IN ? "both" : "out", o->cmd);
+        strcmp(o->cmd, "compare") != 0 && strcmp(o->cmd, "shape") != 0)
+        return usage_error("--plane %s: %s solves out of plane by the transfer matrix method only (freq, shape "
+                           "and compare by the finite elements too)", o->plane & PLANE_IN ? "both" : "out", o->cmd);
     if (strcmp(o->cmd, "energy") == 0) return check_energy(o);
     return 0;
 }

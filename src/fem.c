@@ -73,6 +73,7 @@
 #include "linalg.h"
 #include "dofmap.h"
 #include "rigid.h"
+#include "tmfreq/shape.h"
 #include "tmfreq/solver.h"
 
 /* Shift-invert steps per cluster of eigenpairs (each one LDL^T of K - sigma M). */
@@ -2074,6 +2075,67 @@ tf_status tf_fem_link_displacement(const tf_model *m, const tf_config *c,
     *dx = cs * u - sn * wv;
     *dy = sn * u + cs * wv;
     return TF_OK;
+}
+
+/* Out of plane: the displacement sampler of one mode (tf_fem_shape_oop). */
+typedef struct {
+    const tf_model *m;
+    const tf_config *c;
+    const fem_sys *s; /* its out-of-plane map and slots only, Lref = 1 */
+    const double *v;  /* the mode's vector, physical units            */
+} oop_sample_ctx;
+
+/* dz (m) and twist (rad) at arc length s_m of link, in physical units:
+ * local (twist, w, slope) = R (rx, ry, w) at both element ends (link_rot),
+ * w by the transverse shape functions on (w, slope), the twist linear. */
+static tf_status oop_sample(void *ctx, size_t link, double s_m, double *dz, double *twist)
+{
+    const oop_sample_ctx *q = ctx;
+    size_t nel = q->s->nel, idx[6];
+    double L = q->c->len[link], h = L / (double)nel, coef[6], g[6], N[4], ts = 1.0;
+    double sc = fmin(fmax(s_m, 0.0), L);
+    size_t e = (size_t)(sc / h);
+    if (e >= nel) e = nel - 1;
+    double xi = fmin(fmax((sc - (double)e * h) / h, 0.0), 1.0);
+    elem_slots_oop(q->m, q->s, link, e, idx, coef);
+    gather(idx, coef, q->v, g);
+    double cs = cos(q->c->phi[link]), sn = sin(q->c->phi[link]);
+    double t1 = cs * g[0] + sn * g[1], t2 = cs * g[3] + sn * g[4];
+    double r1 = sn * g[0] - cs * g[1], r2 = sn * g[3] - cs * g[4];
+    tf_beam b = tf_model_beam_oop(q->m, link, &ts);
+    shape_w(xi, h, shear_phi(&b, h), N);
+    *dz = N[0] * g[2] + N[1] * r1 + N[2] * g[5] + N[3] * r2;
+    *twist = (1.0 - xi) * t1 + xi * t2;
+    return TF_OK;
+}
+
+tf_status tf_fem_shape_oop(const tf_model *m, const tf_config *c, const tf_fem_opts *o, const tf_fem_result *res,
+                           size_t mode, size_t npts, tf_shape_point *pts)
+{
+    tf_status st;
+    fem_sys s;
+    size_t njd = 0, n = 0, nslot;
+    if (!o || !res || !pts)
+        return TF_ERR_INTERNAL;
+    if ((st = check_args(m, c, o->nel, NULL)) != TF_OK)
+        return st;
+    if (!res->vec || mode >= res->nfreq || !tf_model_has_oop(m))
+        return TF_ERR_INTERNAL;
+    memset(&s, 0, sizeof s);
+    s.plane = 1;
+    s.nel = o->nel;
+    s.nlink = m->nlink;
+    s.Lref = 1.0; /* slots with coefficient 1: res->vec is physical */
+    if ((st = sys_oop_map(m, &s, &njd, NULL)) == TF_OK &&
+        (st = count_dofs_n(m, njd, o->nel, &n, &nslot, NULL)) == TF_OK && n != res->ndof)
+        st = TF_ERR_INTERNAL;
+    s.int0 = njd;
+    if (st == TF_OK) {
+        oop_sample_ctx q = {m, c, &s, res->vec + n * mode};
+        st = tf_shape_sample_oop(m, c, npts, oop_sample, &q, pts);
+    }
+    sys_free(&s);
+    return st;
 }
 
 /* Element e of link l's energies at omega into a (TF_ENERGY_NLINK), from

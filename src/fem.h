@@ -124,6 +124,7 @@
 
 #include "tmfreq/kinematics.h"
 #include "tmfreq/model.h"
+#include "tmfreq/shape.h"
 
 /* Relative roundoff estimate eps*lambda_max/lambda above which a kept pair
  * is refined. */
@@ -173,7 +174,7 @@ tf_status tf_fem_solve(const tf_model *m, const tf_config *c, const tf_fem_opts 
  * every section a link uses has out-of-plane data, else TF_ERR_INTERNAL):
  * see "Out of plane" above.  res->vec is then in the out-of-plane DOFs;
  * tf_fem_link_displacement and tf_fem_link_energies take in-plane results
- * only. */
+ * only, tf_fem_shape_oop out-of-plane ones. */
 tf_status tf_fem_solve_plane(const tf_model *m, const tf_config *c, const tf_fem_opts *o, int plane,
                              tf_fem_result *res, tf_diag *d);
 
@@ -194,6 +195,22 @@ tf_status tf_fem_link_displacement(const tf_model *m, const tf_config *c,
                                    const tf_fem_opts *o, const tf_fem_result *res,
                                    size_t mode, size_t link, double s,
                                    double *dx, double *dy);
+
+/* Mode `mode` (0-based, < res->nfreq) of an out-of-plane result (res of
+ * tf_fem_solve_plane, plane 1, with m, c and o of that call and
+ * want_vectors set) sampled on every link into pts as tf_shape_sample_oop
+ * samples a transfer matrix mode (shape.h: npts >= 2 points per link, dz
+ * and twist, dx = dy = 0, one factor for the whole mode, the largest |dz|
+ * 1 and positive; a pure torsion mode by its twist).  Inside an element
+ * dz is the element's transverse interpolation of w and the slope
+ * dw/ds = -(e_n . r) (cubic Hermite; Timoshenko: the interdependent
+ * interpolation, the slope there the section rotation), the twist e_l . r
+ * linear between the nodes.  TF_ERR_INTERNAL, with no message, for
+ * arguments outside these (a mode out of range, res without vectors or of
+ * another mesh, a section without out-of-plane data); TF_ERR_NOMEM;
+ * TF_ERR_NUMERIC for a zero or non-finite shape. */
+tf_status tf_fem_shape_oop(const tf_model *m, const tf_config *c, const tf_fem_opts *o, const tf_fem_result *res,
+                           size_t mode, size_t npts, tf_shape_point *pts);
 
 /* The energies of mode `mode` (0-based) at omega (rad/s, its frequency)
  * in every link (solver.h, tf_energy: TF_ENERGY_NLINK per link into en),

@@ -309,6 +309,13 @@ tf_status tf_oop_buckling_below(tf_oop *w, const tf_config *c, const double *n0,
     return TF_OK;
 }
 
+/* TF_ERR_BUCKLED for a finite element solve at c with nb buckled modes. */
+static tf_status fem_buckled(const tf_config *c, size_t nb, tf_diag *d)
+{
+    return tf_diag_set(d, TF_ERR_BUCKLED, 0, "fem: at crank angle %.10g deg the linkage buckles out of its plane "
+                       "under its preload (%zu buckled mode%s)", c->crank_deg, nb, nb == 1 ? "" : "s");
+}
+
 tf_status tf_oop_fem(const tf_model *m, const tf_config *c, size_t nel, size_t nmodes, double fmax_hz,
                      const double *npoly, double *hz, size_t cap, size_t *n, double *roundoff, tf_diag *d)
 {
@@ -319,8 +326,7 @@ tf_status tf_oop_fem(const tf_model *m, const tf_config *c, size_t nel, size_t n
     tf_status st = tf_fem_solve_plane(m, c, &o, 1, &r, d);
     if (st != TF_OK) return st;
     if (r.nbuckled > 0)
-        st = tf_diag_set(d, TF_ERR_BUCKLED, 0, "fem: at crank angle %.10g deg the linkage buckles out of its plane "
-                         "under its preload (%zu buckled mode%s)", c->crank_deg, r.nbuckled, r.nbuckled == 1 ? "" : "s");
+        st = fem_buckled(c, r.nbuckled, d);
     else if (r.nfreq > cap) {
         st = tf_diag_set(d, TF_ERR_USAGE, 0, "fem: more than %zu out-of-plane frequencies below %.10g Hz", cap,
                          fmax_hz);
@@ -330,6 +336,31 @@ tf_status tf_oop_fem(const tf_model *m, const tf_config *c, size_t nel, size_t n
         memcpy(hz, r.freq_hz, r.nfreq * sizeof *hz);
         *n = r.nfreq;
         *roundoff = r.roundoff_rel;
+    }
+    tf_fem_result_clear(&r);
+    return st;
+}
+
+tf_status tf_oop_fem_shape(const tf_model *m, const tf_config *c, size_t nel, size_t mode, const double *npoly,
+                           size_t npts, tf_shape_point *pts, double *hz, double *roundoff, tf_diag *d)
+{
+    tf_fem_opts o = { nel, mode, 0.0, tf_oop_zero_modes(m), 1, npoly };
+    tf_fem_result r;
+    *hz = 0.0;
+    *roundoff = 0.0;
+    if (mode == 0) return tf_diag_set(d, TF_ERR_USAGE, 0, "modes are numbered from 1");
+    tf_status st = tf_fem_solve_plane(m, c, &o, 1, &r, d);
+    if (st != TF_OK) return st;
+    if (r.nbuckled > 0) {
+        st = fem_buckled(c, r.nbuckled, d);
+    } else if (r.nfreq < mode) {
+        st = tf_diag_set(d, TF_ERR_NUMERIC, 0, "fem found only %zu out-of-plane modes", r.nfreq);
+    } else {
+        *hz = r.freq_hz[mode - 1];
+        *roundoff = r.roundoff_rel;
+        st = tf_fem_shape_oop(m, c, &o, &r, mode - 1, npts, pts);
+        if (st != TF_OK)
+            tf_diag_set(d, st, 0, "fem out-of-plane mode shape %zu failed (%s)", mode, tf_status_name(st));
     }
     tf_fem_result_clear(&r);
     return st;

@@ -98,4 +98,14 @@ tf_status tf_oop_energy(tf_oop *w, double hz, tf_energy *e, tf_diag *d);
 tf_status tf_oop_fem(const tf_model *m, const tf_config *c, size_t nel, size_t nmodes, double fmax_hz,
                      const double *npoly, double *hz, size_t cap, size_t *n, double *roundoff, tf_diag *d);
 
+/* The shape of out-of-plane mode `mode` (1-based) of c by the finite
+ * element cross-check (nel elements per link, npoly as tf_oop_fem), sampled
+ * and scaled as tf_oop_shape's (fem.h tf_fem_shape_oop): npts points per
+ * link into pts, its frequency into *hz (Hz), the solve's roundoff_rel
+ * into *roundoff.  TF_ERR_USAGE for mode 0; TF_ERR_BUCKLED as tf_oop_fem;
+ * TF_ERR_NUMERIC when the model has fewer modes; the errors of
+ * tf_fem_solve_plane and the sampling. */
+tf_status tf_oop_fem_shape(const tf_model *m, const tf_config *c, size_t nel, size_t mode, const double *npoly,
+                           size_t npts, tf_shape_point *pts, double *hz, double *roundoff, tf_diag *d);
+
 #endif
