@@ -66,10 +66,44 @@ if [ "$rc" -eq 0 ] && close "$fs" "$ft" 1e-9 &&
             END { exit !(w < 1e-9 && zz < 1e-12) }' "$out"; then
     ok "round cantilever mode 5: torsion at $ft Hz, twist = sin(pi s / (2 L)) to 1e-9, |dz| < 1e-12"
 else bad "torsion shape" "rc $rc $fs $(e)"; fi
-run "$TMFREQ" shape "$tmpd/L.csv" --mode 1 --method fem --plane both
-if [ "$rc" -eq 1 ] && grep -q 'solves out of plane by the transfer matrix method only' "$err"; then
-    ok "shape --method fem --plane both: a usage error"
-else bad "fem plane" "rc $rc $(e)"; fi
+# ---- shape --method fem out of the plane: the L grillage's first mode by the
+# finite elements against the transfer matrix shape, the largest differences
+# of dz and of the twist falling from 16 to 32 elements (dz like h^4, the
+# twist like h^2: linear torsion elements; tests/test_oopfemshape.c).  At 32
+# elements the twist within 1e-5 rad, twice its linear interpolation's bound
+# h^2/8 max|phi''| = 4.6e-6 (arm a: |phi''| at most 0.42 rad/m^2 at this
+# scale, by second differences of the transfer matrix shape); dz within 1e-6
+# (cubic elements: the cantilever's shape error is 3.3 times its frequency's,
+# here 5e-9 relative: 2e-8 expected)
+"$TMFREQ" shape "$tmpd/L.csv" --mode 1 > "$tmpd/Lt" 2>/dev/null
+fem_diff() { paste -d, "$tmpd/Lt" "$1" | awk -F, 'NR > 1 { d = $7 - $15; if (d < 0) d = -d; if (d > z) z = d
+    d = $8 - $16; if (d < 0) d = -d; if (d > t) t = d } END { printf "%.6g %.6g\n", z, t }'; }
+run "$TMFREQ" shape "$tmpd/L.csv" --mode 1 --method fem --plane both --elements 16
+cp "$out" "$tmpd/Lf16"
+run "$TMFREQ" shape "$tmpd/L.csv" --mode 1 --method fem --plane out --elements 32
+"$TMFREQ" freq "$tmpd/L.csv" --method fem --elements 32 --modes 1 > "$tmpd/Lq" 2>/dev/null
+fq=$(awk -F, 'NR == 2 { printf "%.12g", $2 }' "$tmpd/Lq")
+set -- $(fem_diff "$tmpd/Lf16") $(fem_diff "$out")
+if [ "$rc" -eq 0 ] && [ "$(head -n 1 "$out")" = "link,s,x,y,dx,dy,dz,twist" ] &&
+   grep -q "mode 1: $fq Hz (out of plane)\$" "$err" &&
+   awk -v z16="$1" -v t16="$2" -v z32="$3" -v t32="$4" \
+       'BEGIN { exit !(z32 < 1e-6 && t32 < 1e-5 && z16 > 3 * z32 && t16 > 3 * t32) }'; then
+    ok "shape --method fem --plane out: the L grillage's mode 1 at $fq Hz, against the tmm: dz $1 -> $3, twist $2 -> $4"
+else bad "fem shape oop" "rc $rc ($fq) $* $(e)"; fi
+# the mode numbering of shape --method fem: that of freq --method fem over
+# the planes selected (the four-bar: out, in, out, in)
+"$TMFREQ" freq cases/fourbar.csv --method fem --modes 4 > "$tmpd/fq4" 2>/dev/null
+want=$(awk -F, 'NR > 1 { printf "%s %.12g %s;", $1, $2, $3 }' "$tmpd/fq4")
+got=""
+for k in 1 2 3 4; do
+    got="$got$("$TMFREQ" shape cases/fourbar.csv --method fem --mode $k 2>&1 >/dev/null |
+        sed -n 's/.*: mode \([0-9]*\): \([0-9.]*\) Hz (\([a-z]*\)[a-z ]* plane)$/\1 \2 \3;/p')"
+done
+run "$TMFREQ" shape cases/fourbar.csv --method fem --plane out --mode 2
+f2=$(awk -F, '$3 == "out" { n++; if (n == 2) printf "%.12g", $2 }' "$tmpd/fq4")
+if [ "$got" = "$want" ] && [ "$rc" -eq 0 ] && grep -q "mode 2: $f2 Hz (out of plane)\$" "$err"; then
+    ok "shape --method fem --mode 1..4: the modes of freq --method fem ($want), --plane out --mode 2 the second out"
+else bad "fem shape numbering" "$got vs $want; rc $rc $(e)"; fi
 sed 's/^\(section, rod, 1.0e-4, 8.33e-10\),.*$/\1/' cases/fourbar.csv > "$tmpd/nodata.csv"
 run "$TMFREQ" shape "$tmpd/nodata.csv" --mode 2 --plane out
 if [ "$rc" -eq 1 ] && grep -q "needs the out-of-plane data" "$err"; then
