@@ -1529,24 +1529,9 @@ static int one_open(const opts *o, const tf_model *m, one_config *c, notes *nt)
  * (the caller frees it), or with fem (--method fem) by the finite elements
  * (tf_oop_fem; *ro its roundoff estimate) with the preload into np (room
  * for 3 per link, 0 without one); *nin, *nout found; 0 or the exit code. */
-static int planes_lowest_fem(const opts *o, const tf_model *m, int plane, const tf_config *cfg, size_t k, int fem,
-                             tf_solver **sk, tf_oop **ow, double *fin, size_t *nin, double *fout, size_t *nout,
-                             double *np, double *ro);
-
-/* planes_lowest_fem by the transfer matrix method out of plane. */
-static int planes_lowest(const opts *o, const tf_model *m, int plane, const tf_config *cfg, size_t k,
-                         tf_solver **sk, tf_oop **ow, double *fin, size_t *nin, double *fout, size_t *nout)
-{
-    double *np = malloc(3 * m->nlink * sizeof *np), ro = 0;
-    int rc = np ? planes_lowest_fem(o, m, plane, cfg, k, 0, sk, ow, fin, nin, fout, nout, np, &ro)
-                : report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
-    free(np);
-    return rc;
-}
-
-static int planes_lowest_fem(const opts *o, const tf_model *m, int plane, const tf_config *cfg, size_t k, int fem,
-                             tf_solver **sk, tf_oop **ow, double *fin, size_t *nin, double *fout, size_t *nout,
-                             double *np, double *ro)
+static int planes_lowest(const opts *o, const tf_model *m, int plane, const tf_config *cfg, size_t k, int fem,
+                         tf_solver **sk, tf_oop **ow, double *fin, size_t *nin, double *fout, size_t *nout, double *np,
+                         double *ro)
 {
     tf_diag d = { 0, "" };
     tf_solver_opts so = solver_opts(o, m);
@@ -1603,7 +1588,7 @@ static int shape_planes(const opts *o, const tf_model *m, int plane, tf_shape_po
     tf_status st = fin && fout && np ? tf_kin_alloc(m, &kin, &d) : TF_ERR_NOMEM;
     if (st == TF_OK && !(cfg = tf_config_alloc(m))) st = TF_ERR_NOMEM;
     int rc = st != TF_OK ? report(o, st, &d, 0, "set-up") : place(o, m, kin, cfg, nt);
-    if (!rc) rc = planes_lowest_fem(o, m, plane, cfg, k, fem, &sk, &ow, fin, &nin, fout, &nout, np, &ro);
+    if (!rc) rc = planes_lowest(o, m, plane, cfg, k, fem, &sk, &ow, fin, &nin, fout, &nout, np, &ro);
     int out = 0;
     size_t r = rc ? 0 : merged_rank(k, fin, nin, fout, nout, &out);
     if (!rc && r == 0) {
@@ -1779,15 +1764,22 @@ static int energy_merge(const opts *o, const tf_model *m, int plane, const tf_co
     tf_diag d = { 0, "" };
     size_t nin = 0, nout = 0, nz = 0;
     tf_energy *ein = e + n, *eout = e + 2 * n;
-    double *fin = malloc(n * sizeof *fin), *fout = malloc(n * sizeof *fout);
+    int fem = o->method == TF_METHOD_FEM;
+    double *fin = malloc(n * sizeof *fin), *fout = malloc(n * sizeof *fout), ro = 0, ro2 = 0;
+    double *np = malloc(3 * m->nlink * sizeof *np);
     unsigned char *out = malloc(n);
-    int rc = fin && fout && out ? planes_lowest(o, m, plane, cfg, n, &sk, &ow, fin, &nin, fout, &nout)
-                                : report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
+    int rc = fin && fout && out && np
+                 ? planes_lowest(o, m, plane, cfg, n, fem, &sk, &ow, fin, &nin, fout, &nout, np, &ro)
+                 : report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
     tf_status st = TF_OK;
     if (!rc && nin) st = tf_solver_energy(sk, cfg, nin, ein, &nin, &nz, &d);
     if (!rc && st == TF_OK) note_zero(nt, nz);
-    for (size_t i = 0; !rc && st == TF_OK && i < nout; i++) st = tf_oop_energy(ow, fout[i], &eout[i], &d);
+    if (!rc && st == TF_OK && fem && nout)
+        st = tf_oop_fem_energy(m, cfg, solver_opts(o, m).nel, nout, preloaded(o, m) ? np : NULL, eout, &nout, &ro2,
+                               &d);
+    for (size_t i = 0; !rc && !fem && st == TF_OK && i < nout; i++) st = tf_oop_energy(ow, fout[i], &eout[i], &d);
     if (!rc && st != TF_OK) rc = report(o, st, &d, 0, "energy");
+    if (!rc && fem) note_roundoff(nt, fmax(fmax(ro, ro2), sk ? tf_solver_fem_roundoff(sk) : 0.0), cfg->crank_deg);
     size_t i = 0, k = 0, r = 0;
     for (; !rc && r < n && (i < nin || k < nout); r++) {
         out[r] = !(k >= nout || (i < nin && ein[i].freq_hz <= eout[k].freq_hz));
@@ -1801,6 +1793,7 @@ static int energy_merge(const opts *o, const tf_model *m, int plane, const tf_co
     tf_solver_free(sk);
     free(fin);
     free(fout);
+    free(np);
     free(out);
     return rc;
 }
@@ -2355,9 +2348,10 @@ static int check_command(opts *o, int npos, char **pos)
         return usage_error("--plane %s: only freq, sweep, compare, buckling, shape, energy and critical compute "
                            "out-of-plane modes", o->plane & PLANE_IN ? "both" : "out");
     if (o->plane & PLANE_OUT && o->method == TF_METHOD_FEM && strcmp(o->cmd, "freq") != 0 &&
-        strcmp(o->cmd, "compare") != 0 && strcmp(o->cmd, "shape") != 0)
-        return usage_error("--plane %s: %s solves out of plane by the transfer matrix method only (freq, shape "
-                           "and compare by the finite elements too)", o->plane & PLANE_IN ? "both" : "out", o->cmd);
+        strcmp(o->cmd, "compare") != 0 && strcmp(o->cmd, "shape") != 0 && strcmp(o->cmd, "energy") != 0)
+        return usage_error("--plane %s: %s solves out of plane by the transfer matrix method only (freq, shape, "
+                           "energy and compare by the finite elements too)", o->plane & PLANE_IN ? "both" : "out",
+                           o->cmd);
     if (strcmp(o->cmd, "energy") == 0) return check_energy(o);
     return 0;
 }

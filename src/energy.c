@@ -111,9 +111,7 @@ static size_t pair_joint(const tf_dofmap *map, size_t t, int *axis)
     return best;
 }
 
-/* Out of plane: the joint masses on w and the tilt springs' energies. */
-static void energy_points_oop(const tf_model *m, const tf_dofmap *map, double omega, const double *q,
-                              tf_energy *e)
+void tf_energy_points_oop(const tf_model *m, const tf_dofmap *map, double omega, const double *q, tf_energy *e)
 {
     double om2 = omega * omega;
     memset(e->joint, 0, m->njoint * TF_ENERGY_NJOINT * sizeof *e->joint);
@@ -146,7 +144,7 @@ tf_status tf_energy_tmm(const tf_model *m, const tf_tmm *w, double omega, const 
     }
     tf_status r = tf_tmm_mode_joints(w, q);
     if (r != TF_OK) return r;
-    if (tf_tmm_map(w)->plane) energy_points_oop(m, tf_tmm_map(w), omega, q, e);
+    if (tf_tmm_map(w)->plane) tf_energy_points_oop(m, tf_tmm_map(w), omega, q, e);
     else tf_energy_points(m, omega, q, e);
     tf_energy_totals(m, e);
     return TF_OK;

@@ -32,6 +32,13 @@ tf_status tf_energy_tmm(const tf_model *m, const tf_tmm *w, double omega, const 
  * first tf_dofmap n entries of a TMM or FEM mode vector). */
 void tf_energy_points(const tf_model *m, double omega, const double *q, tf_energy *e);
 
+/* Out of plane: the joints' energies (e->joint; e->drive = 0) of a mode at
+ * omega (rad/s) from its unknowns q on the out-of-plane map (dofmap.h
+ * tf_dofmap_build_oop order: rotation pairs in rad, w in m): the joint
+ * masses on w, the tilt springs to the frame and between the rotation
+ * groups' pairs and the joint's. */
+void tf_energy_points_oop(const tf_model *m, const tf_dofmap *map, double omega, const double *q, tf_energy *e);
+
 /* e->strain and e->kinetic from its link, joint and drive energies. */
 void tf_energy_totals(const tf_model *m, tf_energy *e);
 

@@ -72,6 +72,7 @@
 
 #include "linalg.h"
 #include "dofmap.h"
+#include "energy.h"
 #include "rigid.h"
 #include "tmfreq/shape.h"
 #include "tmfreq/solver.h"
@@ -2109,64 +2110,86 @@ static tf_status oop_sample(void *ctx, size_t link, double s_m, double *dz, doub
     return TF_OK;
 }
 
-tf_status tf_fem_shape_oop(const tf_model *m, const tf_config *c, const tf_fem_opts *o, const tf_fem_result *res,
-                           size_t mode, size_t npts, tf_shape_point *pts)
+/* Out of plane: the map and slots of the system of res's mesh (o->nel) in
+ * physical units (Lref = kref = 1, o->preload; no matrices), for reading
+ * mode `mode` of res.  TF_ERR_INTERNAL, with no message, for arguments
+ * that do not fit (tf_fem_shape_oop); TF_ERR_NOMEM.  On failure s is
+ * freed. */
+static tf_status oop_reader(const tf_model *m, const tf_config *c, const tf_fem_opts *o, const tf_fem_result *res,
+                            size_t mode, fem_sys *s)
 {
     tf_status st;
-    fem_sys s;
     size_t njd = 0, n = 0, nslot;
-    if (!o || !res || !pts)
+    memset(s, 0, sizeof *s);
+    if (!o || !res)
         return TF_ERR_INTERNAL;
     if ((st = check_args(m, c, o->nel, NULL)) != TF_OK)
         return st;
     if (!res->vec || mode >= res->nfreq || !tf_model_has_oop(m))
         return TF_ERR_INTERNAL;
-    memset(&s, 0, sizeof s);
-    s.plane = 1;
-    s.nel = o->nel;
-    s.nlink = m->nlink;
-    s.Lref = 1.0; /* slots with coefficient 1: res->vec is physical */
-    if ((st = sys_oop_map(m, &s, &njd, NULL)) == TF_OK &&
+    s->plane = 1;
+    s->nel = o->nel;
+    s->nlink = m->nlink;
+    s->Lref = 1.0; /* slots with coefficient 1: res->vec is physical */
+    s->kref = 1.0;
+    s->preload = o->preload;
+    if ((st = sys_oop_map(m, s, &njd, NULL)) == TF_OK &&
         (st = count_dofs_n(m, njd, o->nel, &n, &nslot, NULL)) == TF_OK && n != res->ndof)
         st = TF_ERR_INTERNAL;
-    s.int0 = njd;
-    if (st == TF_OK) {
-        oop_sample_ctx q = {m, c, &s, res->vec + n * mode};
-        st = tf_shape_sample_oop(m, c, npts, oop_sample, &q, pts);
-    }
+    s->n = n;
+    s->int0 = njd;
+    if (st != TF_OK)
+        sys_free(s);
+    return st;
+}
+
+tf_status tf_fem_shape_oop(const tf_model *m, const tf_config *c, const tf_fem_opts *o, const tf_fem_result *res,
+                           size_t mode, size_t npts, tf_shape_point *pts)
+{
+    fem_sys s;
+    tf_status st = pts ? oop_reader(m, c, o, res, mode, &s) : TF_ERR_INTERNAL;
+    if (st != TF_OK)
+        return st;
+    oop_sample_ctx q = {m, c, &s, res->vec + s.n * mode};
+    st = tf_shape_sample_oop(m, c, npts, oop_sample, &q, pts);
     sys_free(&s);
     return st;
 }
 
 /* Element e of link l's energies at omega into a (TF_ENERGY_NLINK), from
  * its global element values g; lk set up in physical units (kref = 1),
- * kab the element's bending block, ma and mr its local translational and
- * rotary mass matrices, geo: with the preload's Gauss data. */
-static void elem_energy(const fem_link *lk, size_t e, const tf_beam *b, const double kab[3], const double ma[36],
-                        const double mr[36], int geo, double om2, const double g[6], double *a)
+ * ea the axial stiffness (out of plane G J, the twist in the axial
+ * place), kab the element's bending block, ma and mr its local
+ * translational and rotary mass matrices, mt (out of plane; NULL in plane)
+ * its torsional one, geo: with the preload's Gauss data. */
+static void elem_energy(const fem_link *lk, size_t e, const tf_beam *b, double ea, const double kab[3],
+                        const double ma[36], const double mr[36], const double *mt, int geo, double om2,
+                        const double g[6], double *a)
 {
-    double st[3], loc[6];
+    double st[3], loc[6], R[9];
     strains(lk, g, st);
-    for (int k = 0; k < 2; k++) {
-        loc[3 * k] = lk->cs * g[3 * k] + lk->sn * g[3 * k + 1];
-        loc[3 * k + 1] = -lk->sn * g[3 * k] + lk->cs * g[3 * k + 1];
-        loc[3 * k + 2] = g[3 * k + 2];
+    link_rot(lk, R);
+    for (int k = 0; k < 6; k++) { /* local = R global at each end */
+        const double *r = R + 3 * (k % 3), *gk = g + 3 * (k / 3);
+        loc[k] = r[0] * gk[0] + r[1] * gk[1] + r[2] * gk[2];
     }
     /* end moments and the constant shear force of the exact static element:
      * its strain energy is int M^2/(2 EI) + Q^2 h/(2 kGA) */
     double mA = kab[0] * st[1] + kab[1] * st[2], mB = kab[1] * st[1] + kab[2] * st[2];
     double q = (mA + mB) / lk->h, shear = b->kGA > 0 ? 0.5 * q * q * lk->h / b->kGA : 0.0;
-    a[TF_ENERGY_EA] += 0.5 * b->EA / lk->h * st[0] * st[0];
+    a[TF_ENERGY_EA] += 0.5 * ea / lk->h * st[0] * st[0];
     a[TF_ENERGY_EI] += 0.5 * (st[1] * mA + st[2] * mB) - shear;
     a[TF_ENERGY_KGA] += shear;
-    double ta = 0.0, tr = 0.0;
+    double ta = 0.0, tr = 0.0, tt = 0.0;
     for (int i = 0; i < 6; i++)
         for (int j = 0; j < 6; j++) {
             ta += loc[i] * ma[i + 6 * j] * loc[j];
             tr += loc[i] * mr[i + 6 * j] * loc[j];
+            if (mt) tt += loc[i] * mt[i + 6 * j] * loc[j];
         }
     a[TF_ENERGY_RHOA] += 0.5 * om2 * ta;
     a[TF_ENERGY_RHOI] += 0.5 * om2 * tr;
+    if (mt) a[TF_ENERGY_RHOIP] += 0.5 * om2 * tt;
     if (geo) {
         double c[FEM_NGAUSS], sl[FEM_NGAUSS];
         geo_weights(lk, e, c);
@@ -2215,9 +2238,89 @@ tf_status tf_fem_link_energies(const tf_model *m, const tf_config *c, const tf_f
             double coef[6], g[6];
             elem_slots(m, nel, ntr, ntr + m->topo->nrot, l, e, 1.0, idx, coef);
             gather(idx, coef, res->vec + n * mode, g);
-            elem_energy(&lk, e, &b, kab, ma, mr, o->preload != NULL, omega * omega, g, a);
+            elem_energy(&lk, e, &b, b.EA, kab, ma, mr, NULL, o->preload != NULL, omega * omega, g, a);
         }
     }
+    return TF_OK;
+}
+
+/* Out of plane: link l's energies of the mode v (physical) at om2 =
+ * omega^2 into a (TF_ENERGY_NLINK), element by element as in plane, the
+ * twist in the axial place: G J and the torsional mass rho Ip h/6 [2 1; 1 2]
+ * (link_setup), the translational mass on w only. */
+static void link_energies_oop(const tf_model *m, const tf_config *c, const fem_sys *s, size_t l, const double *v,
+                              double om2, double *a)
+{
+    double ts = 1.0, kl[36], kab[3], ma[36], mr[36], mt[36] = {0};
+    tf_beam b = tf_model_beam_oop(m, l, &ts);
+    fem_link lk;
+    memset(&lk, 0, sizeof lk);
+    lk.h = c->len[l] / (double)s->nel;
+    lk.cs = cos(c->phi[l]);
+    lk.sn = sin(c->phi[l]);
+    lk.oop = 1;
+    lk.phi = shear_phi(&b, lk.h);
+    elem_local_k(lk.h, b.EA * ts, lk.phi, b.EI, kl, kab);
+    elem_local_m(lk.h, b.mu, 0.0, lk.phi, ma);
+    elem_local_m(lk.h, 0.0, b.rhoI, lk.phi, mr);
+    double mtw = b.mu * ts * lk.h / 6.0;
+    ma[0 + 6 * 0] = ma[3 + 6 * 3] = ma[0 + 6 * 3] = ma[3 + 6 * 0] = 0.0; /* the twist: in mt */
+    mt[0 + 6 * 0] = mt[3 + 6 * 3] = 2.0 * mtw;
+    mt[0 + 6 * 3] = mt[3 + 6 * 0] = mtw;
+    if (s->preload)
+        link_geo(s, l, &lk);
+    for (int i = 0; i < TF_ENERGY_NLINK; i++)
+        a[i] = 0.0;
+    for (size_t e = 0; e < s->nel; e++) {
+        size_t idx[6];
+        double coef[6], g[6];
+        elem_slots_oop(m, s, l, e, idx, coef);
+        gather(idx, coef, v, g);
+        elem_energy(&lk, e, &b, b.EA * ts, kab, ma, mr, mt, s->preload != NULL, om2, g, a);
+    }
+}
+
+/* Out of plane: the unknowns of the map (s->omap order) of the mode v:
+ * those with DOFs from v, a tilted free joint's own pair (massless,
+ * condensed) by the equilibrium of its springs, sum k_i (r - r_i) = 0. */
+static void oop_map_unknowns(const fem_sys *s, const double *v, double *q)
+{
+    const tf_dofmap *om = s->omap;
+    for (size_t u = 0; u < om->n; u++) {
+        if (s->jdof[u] != TF_NONE) {
+            q[u] = v[s->jdof[u]];
+            continue;
+        }
+        double num = 0.0, den = 0.0;
+        for (size_t i = 0; i < om->ncoup; i++)
+            if (om->cpl[2 * i + 1] == u) {
+                num += om->cpk[i] * v[s->jdof[om->cpl[2 * i]]];
+                den += om->cpk[i];
+            }
+        q[u] = den > 0 ? num / den : 0.0;
+    }
+}
+
+tf_status tf_fem_energy_oop(const tf_model *m, const tf_config *c, const tf_fem_opts *o, const tf_fem_result *res,
+                            size_t mode, double omega, tf_energy *e)
+{
+    fem_sys s;
+    tf_status st = e && e->link && e->joint ? oop_reader(m, c, o, res, mode, &s) : TF_ERR_INTERNAL;
+    if (st != TF_OK)
+        return st;
+    const double *v = res->vec + s.n * mode;
+    double *q = alloc_array(s.omap->n + 1, sizeof *q);
+    if (!q) {
+        sys_free(&s);
+        return TF_ERR_NOMEM;
+    }
+    for (size_t l = 0; l < m->nlink; l++)
+        link_energies_oop(m, c, &s, l, v, omega * omega, e->link + TF_ENERGY_NLINK * l);
+    oop_map_unknowns(&s, v, q);
+    tf_energy_points_oop(m, s.omap, omega, q, e);
+    tf_energy_totals(m, e);
+    free(q);
+    sys_free(&s);
     return TF_OK;
 }
 

@@ -125,6 +125,7 @@
 #include "tmfreq/kinematics.h"
 #include "tmfreq/model.h"
 #include "tmfreq/shape.h"
+#include "tmfreq/solver.h"
 
 /* Relative roundoff estimate eps*lambda_max/lambda above which a kept pair
  * is refined. */
@@ -227,6 +228,23 @@ tf_status tf_fem_shape_oop(const tf_model *m, const tf_config *c, const tf_fem_o
  * included); otherwise TF_ERR_INTERNAL. */
 tf_status tf_fem_link_energies(const tf_model *m, const tf_config *c, const tf_fem_opts *o,
                                const tf_fem_result *res, size_t mode, double omega, double *en);
+
+/* The out-of-plane counterpart: the energies of mode `mode` (0-based) of
+ * an out-of-plane result (as tf_fem_shape_oop) at omega (rad/s, its
+ * frequency) into e (its link and joint arrays and the totals: solver.h
+ * tf_energy, the out-of-plane slots; not freq_hz, multiplicity nor
+ * preload), in J at the eigenvector's scale.  Per link, element by element
+ * as tf_fem_link_energies: bending with E Iy and shear from the end moments
+ * (EI, KGA), torsion G J / (2 h) times the twist's difference squared (EA),
+ * kinetic omega^2/2 v^T M_e v split into rho A on w (RHOA), the rotary
+ * rho Iy (RHOI, Timoshenko links) and rho Ip on the twist (RHOIP), the
+ * geometric term of o->preload (PRELOAD).  The joints as the transfer
+ * matrix mode's (energy.h tf_energy_points_oop: masses on w, tilt springs),
+ * a tilted free joint's own massless pair recovered from its springs'
+ * equilibrium.  For an eigenpair the strain and kinetic totals agree to
+ * roundoff.  Errors as tf_fem_shape_oop. */
+tf_status tf_fem_energy_oop(const tf_model *m, const tf_config *c, const tf_fem_opts *o, const tf_fem_result *res,
+                            size_t mode, double omega, tf_energy *e);
 
 /* The assembled stiffness and mass matrices (n x n, column-major, full
  * symmetric storage) in the physical DOFs above: K in N/m, N and N*m/rad,

@@ -365,3 +365,30 @@ tf_status tf_oop_fem_shape(const tf_model *m, const tf_config *c, size_t nel, si
     tf_fem_result_clear(&r);
     return st;
 }
+
+tf_status tf_oop_fem_energy(const tf_model *m, const tf_config *c, size_t nel, size_t n, const double *npoly,
+                            tf_energy *e, size_t *nout, double *roundoff, tf_diag *d)
+{
+    tf_fem_opts o = { nel, n, 0.0, tf_oop_zero_modes(m), 1, npoly };
+    tf_fem_result r;
+    *nout = 0;
+    *roundoff = 0.0;
+    tf_status st = tf_fem_solve_plane(m, c, &o, 1, &r, d);
+    if (st != TF_OK) return st;
+    if (r.nbuckled > 0) st = fem_buckled(c, r.nbuckled, d);
+    else *roundoff = r.roundoff_rel;
+    for (size_t i = 0; st == TF_OK && i < r.nfreq; i++) {
+        e[i].freq_hz = r.freq_hz[i];
+        e[i].preload = npoly != NULL;
+        e[i].multiplicity = 0;
+        for (size_t j = 0; j < r.nfreq; j++)
+            if (fabs(r.freq_hz[j] - r.freq_hz[i]) <= TF_OOP_MULT_REL * r.freq_hz[i]) e[i].multiplicity++;
+        st = tf_fem_energy_oop(m, c, &o, &r, i, 2 * TF_PI * r.freq_hz[i], &e[i]);
+        if (st != TF_OK)
+            tf_diag_set(d, st, 0, "fem out-of-plane mode %zu: energies failed (%s)", i + 1, tf_status_name(st));
+        else
+            *nout = i + 1;
+    }
+    tf_fem_result_clear(&r);
+    return st;
+}

@@ -108,4 +108,14 @@ tf_status tf_oop_fem(const tf_model *m, const tf_config *c, size_t nel, size_t n
 tf_status tf_oop_fem_shape(const tf_model *m, const tf_config *c, size_t nel, size_t mode, const double *npoly,
                            size_t npts, tf_shape_point *pts, double *hz, double *roundoff, tf_diag *d);
 
+/* The energies of the n lowest out-of-plane modes of c by the finite
+ * element cross-check (nel elements per link, npoly as tf_oop_fem) into
+ * e[0 .. *nout - 1] (their link and joint arrays: fem.h tf_fem_energy_oop;
+ * freq_hz; multiplicity: the frequencies found within TF_OOP_MULT_REL
+ * relative, no count to certify it; preload: npoly != NULL); *roundoff the
+ * solve's roundoff_rel.  TF_ERR_BUCKLED as tf_oop_fem; the errors of
+ * tf_fem_solve_plane and tf_fem_energy_oop. */
+tf_status tf_oop_fem_energy(const tf_model *m, const tf_config *c, size_t nel, size_t n, const double *npoly,
+                            tf_energy *e, size_t *nout, double *roundoff, tf_diag *d);
+
 #endif
