@@ -5,7 +5,9 @@
  * clamped-free link against sin(pi s / 2L), converging like h^2 (linear
  * torsion elements); the out-of-plane modes of the bundled four-bar against
  * the transfer matrix shapes (tf_oop_shape), the difference shrinking like
- * h^2 from 16 to 32 elements; the argument errors. */
+ * h^2 from 16 to 32 elements; the out-of-plane energies (tf_oop_fem_energy)
+ * of tilted four-bars against the transfer matrix ones; the argument
+ * errors. */
 #include "testutil.h"
 
 #include <math.h>
@@ -17,6 +19,7 @@
 #include "tmfreq/config.h"
 #include "tmfreq/kinematics.h"
 #include "tmfreq/shape.h"
+#include "tmfreq/solver.h"
 
 #define NPTS 41
 
@@ -205,6 +208,112 @@ static void test_oopfemshape_fourbar_against_tmm(void **state)
     free(f32);
 }
 
+/* The four-bar of tests/test_oopfem.c (10 x 6 mm bars, 20 g pins at A
+ * and B) with tilt springs: at A from the crank's pin to the coupler (a
+ * free joint of two rotation groups: its own pair condensed by the FEM), at
+ * the ground joints to the frame; mat: the material record. */
+#define TILTED_FOURBAR(mat)                                                                        \
+    mat "rect, bar, 0.01, 0.006\n"                                                                 \
+        "joint, O2, 0.0, 0.0\njoint, A, 0.05, 0.0, 0.02\njoint, B, 0.26, 0.10, 0.02\n"             \
+        "joint, O4, 0.25, 0.0\nground, O2, O4\n"                                                   \
+        "link, crank, O2, A, steel, bar, fixed, pin\nlink, coupler, A, B, steel, bar\n"            \
+        "link, rocker, B, O4, steel, bar\ndrive, crank, O2\n"                                      \
+        "tilt, A, 2e3\ntilt, O2, 1e3\ntilt, O4, 3e3, 5e2\n"
+
+/* The largest difference of the energy shares (every link and joint
+ * item) of a and b. */
+static double share_diff(const tf_model *m, const tf_energy *a, const tf_energy *b)
+{
+    double big = 0;
+    for (size_t i = 0; i < m->nlink * TF_ENERGY_NLINK; i++) {
+        int kin = i % TF_ENERGY_NLINK >= TF_ENERGY_RHOA;
+        big = fmax(big, fabs(a->link[i] / (kin ? a->kinetic : a->strain) - b->link[i] / (kin ? b->kinetic : b->strain)));
+    }
+    for (size_t i = 0; i < m->njoint * TF_ENERGY_NJOINT; i++) {
+        int kin = i % TF_ENERGY_NJOINT <= TF_ENERGY_INERTIA;
+        big = fmax(big, fabs(a->joint[i] / (kin ? a->kinetic : a->strain) - b->joint[i] / (kin ? b->kinetic : b->strain)));
+    }
+    return big;
+}
+
+/* The out-of-plane energies of the first four modes at 0 and 70 deg by the
+ * finite elements (tf_oop_fem_energy) against the transfer matrix's
+ * (tf_oop_energy): every mode balanced (strain = kinetic to 1e-9: an
+ * eigenpair's v^T K v = omega^2 v^T M v, with the tilt springs' energy
+ * from the condensed pair - a wrong recovery of it breaks the balance),
+ * the shares' differences below 2e-5 at 32 elements and falling by more
+ * than 3 from 16 to 32 (Euler-Bernoulli links: 5e-7 there, falling like
+ * h^4 as their frequencies; Timoshenko links, with shear and rho Iy items:
+ * 8e-6, falling by about 5, the shear's h^2), the tilt items present
+ * where listed and alike. */
+static void fourbar_energies(const char *text)
+{
+    tf_model *m = read_case(text);
+    tf_config *c = tf_config_alloc(m);
+    tf_kin *k = tf_test_kin(m);
+    tf_oop *w = NULL;
+    tf_diag d;
+    size_t nl = m->nlink * TF_ENERGY_NLINK, nj = m->njoint * TF_ENERGY_NJOINT;
+    double *buf = calloc(12 * (nl + nj), sizeof *buf);
+    tf_energy e[12];
+    assert_non_null(buf);
+    for (size_t i = 0; i < 12; i++) {
+        e[i].link = buf + i * (nl + nj);
+        e[i].joint = e[i].link + nl;
+    }
+    if (tf_oop_alloc(m, 0, &w, &d) != TF_OK) fail_msg("%s", d.msg);
+    for (int a = 0; a < 2; a++) {
+        if (tf_kin_at(k, a ? 70.0 : 0.0, c, &d) != TF_OK) fail_msg("%s", d.msg);
+        double hz[4], ro;
+        size_t nf = 0, nz = 0, n16 = 0, n32 = 0;
+        if (tf_oop_run(w, c, 4, 0, 1e-13, NULL, 0, hz, 4, &nf, &nz, &d) != TF_OK) fail_msg("%s", d.msg);
+        assert_int_equal(nf, 4);
+        for (size_t i = 0; i < 4; i++)
+            if (tf_oop_energy(w, hz[i], &e[i], &d) != TF_OK) fail_msg("%s", d.msg);
+        if (tf_oop_fem_energy(m, c, 16, 4, NULL, e + 4, &n16, &ro, &d) != TF_OK ||
+            tf_oop_fem_energy(m, c, 32, 4, NULL, e + 8, &n32, &ro, &d) != TF_OK)
+            fail_msg("%s", d.msg);
+        assert_int_equal(n16, 4);
+        assert_int_equal(n32, 4);
+        for (size_t i = 0; i < 4; i++) {
+            const tf_energy *t = &e[i], *f16 = &e[4 + i], *f32 = &e[8 + i];
+            assert_close(f32->freq_hz, hz[i], 1e-4, 0); /* Timoshenko: h^2 where shear matters */
+            assert_int_equal(f32->multiplicity, 1);
+            assert_int_equal(f32->preload, 0);
+            assert_close(f16->strain, f16->kinetic, 1e-9, 0);
+            assert_close(f32->strain, f32->kinetic, 1e-9, 0);
+            double d16 = share_diff(m, t, f16), d32 = share_diff(m, t, f32);
+            if (!(d32 < 2e-5 && d16 > 3 * d32))
+                fail_msg("angle %d mode %zu: share differences %.3g at 16, %.3g at 32 elements", a ? 70 : 0, i + 1,
+                         d16, d32);
+            for (size_t j = 0; j < m->njoint; j++)
+                for (int q = TF_ENERGY_TILT; q <= TF_ENERGY_TILT2; q++) {
+                    double ft = f32->joint[TF_ENERGY_NJOINT * j + q] / f32->strain;
+                    double tt = t->joint[TF_ENERGY_NJOINT * j + q] / t->strain;
+                    assert_close(ft, tt, 0, 1e-4);
+                    assert_true((ft > 0) == tf_energy_joint_listed_oop(m, j, q));
+                }
+        }
+    }
+    tf_oop_free(w);
+    tf_kin_free(k);
+    tf_config_free(c);
+    tf_model_free(m);
+    free(buf);
+}
+
+static void test_oopfemshape_fourbar_energies(void **state)
+{
+    (void)state;
+    fourbar_energies(TILTED_FOURBAR("material, steel, 2.06e11, 7800\n"));
+}
+
+static void test_oopfemshape_fourbar_energies_timoshenko(void **state)
+{
+    (void)state;
+    fourbar_energies(TILTED_FOURBAR("material, steel, 2.06e11, 7800, 7.9e10\n"));
+}
+
 /* Argument errors: mode 0, a mode beyond those found, a result of another
  * mesh or without vectors. */
 static void test_oopfemshape_errors(void **state)
@@ -242,6 +351,8 @@ int main(void)
         cmocka_unit_test(test_oopfemshape_cantilever_bending),
         cmocka_unit_test(test_oopfemshape_cantilever_torsion),
         cmocka_unit_test(test_oopfemshape_fourbar_against_tmm),
+        cmocka_unit_test(test_oopfemshape_fourbar_energies),
+        cmocka_unit_test(test_oopfemshape_fourbar_energies_timoshenko),
         cmocka_unit_test(test_oopfemshape_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,7 +1,8 @@
 #!/bin/sh
 # shape and energy over both planes (docs/out-of-plane.md): the columns
 # dz,twist, the mode numbering over the merged list, the scaling, the
-# in-plane modes unchanged, a torsion mode's twist against its sine; the
+# in-plane modes unchanged, a torsion mode's twist against its sine, the
+# finite element shapes and energies against the transfer matrix's; the
 # out-of-plane energies' d ln f / d ln p against central differences of the
 # frequencies of modified cases, and the merged listing; sweep --track over
 # both planes through a crossing of an in-plane and an out-of-plane mode;
@@ -192,10 +193,25 @@ got=$(awk -F, 'NR > 1 && !($1 in s) { s[$1] = 1; print $1 "," $2 "," (($4 == "EI
 if [ "$rc" -eq 0 ] && [ "$got" = "$(tail -n +2 "$tmpd/fq")" ]; then
     ok "energy over both planes: modes, frequencies and planes those of freq, digit for digit"
 else bad "energy both" "$got"; fi
-run "$TMFREQ" energy "$tmpd/base.csv" --method fem --plane out
-if [ "$rc" -eq 1 ] && grep -q 'solves out of plane by the transfer matrix method only' "$err"; then
-    ok "energy --method fem --plane out: a usage error (out of plane by the transfer matrix only)"
-else bad "energy fem" "rc $rc $(e)"; fi
+# energy --method fem out of the plane: the same rows as the transfer
+# matrix's, the frequencies those of freq --method fem, the shares within
+# 2e-5 of the transfer matrix's at 32 elements (tests/test_oopfemshape.c:
+# 5e-7 there for Euler-Bernoulli links, converging like h^4)
+run "$TMFREQ" energy "$tmpd/base.csv" --method fem --plane out --elements 32
+"$TMFREQ" freq "$tmpd/base.csv" --method fem --plane out --elements 32 > "$tmpd/fq" 2>/dev/null
+got=$(awk -F, 'NR > 1 && !($1 in s) { s[$1] = 1; print $1 "," $2 ",out" }' "$out")
+if [ "$rc" -eq 0 ] && [ "$got" = "$(tail -n +2 "$tmpd/fq")" ] &&
+   [ "$(cut -d, -f1,3,4 "$out")" = "$(cut -d, -f1,3,4 "$tmpd/energy.csv")" ] &&
+   paste -d, "$tmpd/energy.csv" "$out" | awk -F, 'NR > 1 { d = $5 - $11; if (d < 0) d = -d; if (d > w) w = d }
+        END { exit !(w < 2e-5) }'; then
+    ok "energy --method fem --plane out: the items of the tmm, frequencies of freq --method fem, shares within 2e-5"
+else bad "energy fem" "rc $rc $(o) $(e)"; fi
+run "$TMFREQ" energy "$tmpd/base.csv" --method fem --modes 5
+"$TMFREQ" freq "$tmpd/base.csv" --method fem --modes 5 > "$tmpd/fq" 2>/dev/null
+got=$(awk -F, 'NR > 1 && !($1 in s) { s[$1] = 1; print $1 "," $2 "," (($4 == "EI" || $4 == "EA") ? "in" : "out") }' "$out")
+if [ "$rc" -eq 0 ] && [ "$got" = "$(tail -n +2 "$tmpd/fq")" ]; then
+    ok "energy --method fem over both planes: modes, frequencies and planes those of freq --method fem"
+else bad "energy fem both" "$got"; fi
 # ---- --track over both planes: the square four-bar's second out-of-plane
 # mode (647 -> 724 Hz) and its second in-plane one (988 -> 643 Hz) cross
 # between 70 and 80 deg; tracked, column 3 stays the out-of-plane mode and
