@@ -105,6 +105,14 @@ if gp sh scripts/plot-shape.sh --case "$tmpd/L.csv" --log "$tmpd/s.log" "$tmpd/s
 else
     bad "plot-shape out of plane" "$(grep '^set title' "$tmpd/gp.txt" 2>/dev/null) $(head -c 200 "$tmpd/gp.err")"
 fi
+# the same mode by the finite elements (shape --method fem: the same columns)
+"$TMFREQ" shape "$tmpd/L.csv" --mode 1 --method fem --elements 16 > "$tmpd/s.csv" 2> "$tmpd/s.log"
+if gp sh scripts/plot-shape.sh --case "$tmpd/L.csv" --log "$tmpd/s.log" "$tmpd/s.csv" "$tmpd/x.png" T &&
+   grep -q "mode 1, 119.191 Hz" "$tmpd/gp.txt" && grep -q 'dz drawn along the diagonal' "$tmpd/gp.txt"; then
+    ok "plot-shape of an out-of-plane finite element mode: dz in an oblique view"
+else
+    bad "plot-shape fem out of plane" "$(grep '^set title' "$tmpd/gp.txt" 2>/dev/null) $(head -c 200 "$tmpd/gp.err")"
+fi
 
 # Campbell: the speed range, one colour per harmonic, labels apart
 rpm=$(sh scripts/plot-campbell.sh --auto-rpm "$tmpd/fb.csv")
