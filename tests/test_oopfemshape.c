@@ -314,8 +314,9 @@ static void test_oopfemshape_fourbar_energies_timoshenko(void **state)
     fourbar_energies(TILTED_FOURBAR("material, steel, 2.06e11, 7800, 7.9e10\n"));
 }
 
-/* Argument errors: mode 0, a mode beyond those found, a result of another
- * mesh or without vectors. */
+/* Argument errors of the shapes and the energies: mode 0, a mode beyond
+ * those found, a result of another mesh or without vectors, an energy
+ * without its arrays. */
 static void test_oopfemshape_errors(void **state)
 {
     (void)state;
@@ -340,6 +341,13 @@ static void test_oopfemshape_errors(void **state)
     tf_fem_result_clear(&r);
     if (tf_fem_solve_plane(m, c, &o, 1, &r, &d) != TF_OK) fail_msg("%s", d.msg);
     assert_int_equal(tf_fem_shape_oop(m, c, &o, &r, 0, NPTS, p), TF_ERR_INTERNAL); /* no vectors */
+    double buf[TF_ENERGY_NLINK + 2 * TF_ENERGY_NJOINT];
+    tf_energy e;
+    memset(&e, 0, sizeof e);
+    assert_int_equal(tf_fem_energy_oop(m, c, &o, &r, 0, 1.0, &e), TF_ERR_INTERNAL); /* no arrays */
+    e.link = buf;
+    e.joint = buf + TF_ENERGY_NLINK;
+    assert_int_equal(tf_fem_energy_oop(m, c, &o, &r, 0, 1.0, &e), TF_ERR_INTERNAL); /* no vectors */
     tf_fem_result_clear(&r);
     tf_config_free(c);
     tf_model_free(m);
