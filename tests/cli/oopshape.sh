@@ -1,7 +1,8 @@
 #!/bin/sh
 # shape and energy over both planes (docs/out-of-plane.md): the columns
 # dz,twist, the mode numbering over the merged list, the scaling, the
-# in-plane modes unchanged, a torsion mode's twist against its sine; the
+# in-plane modes unchanged, a torsion mode's twist against its sine, the
+# finite element shapes and energies against the transfer matrix's; the
 # out-of-plane energies' d ln f / d ln p against central differences of the
 # frequencies of modified cases, and the merged listing; sweep --track over
 # both planes through a crossing of an in-plane and an out-of-plane mode;
@@ -66,10 +67,44 @@ if [ "$rc" -eq 0 ] && close "$fs" "$ft" 1e-9 &&
             END { exit !(w < 1e-9 && zz < 1e-12) }' "$out"; then
     ok "round cantilever mode 5: torsion at $ft Hz, twist = sin(pi s / (2 L)) to 1e-9, |dz| < 1e-12"
 else bad "torsion shape" "rc $rc $fs $(e)"; fi
-run "$TMFREQ" shape "$tmpd/L.csv" --mode 1 --method fem --plane both
-if [ "$rc" -eq 1 ] && grep -q 'solves out of plane by the transfer matrix method only' "$err"; then
-    ok "shape --method fem --plane both: a usage error"
-else bad "fem plane" "rc $rc $(e)"; fi
+# ---- shape --method fem out of the plane: the L grillage's first mode by the
+# finite elements against the transfer matrix shape, the largest differences
+# of dz and of the twist falling from 16 to 32 elements (dz like h^4, the
+# twist like h^2: linear torsion elements; tests/test_oopfemshape.c).  At 32
+# elements the twist within 1e-5 rad, twice its linear interpolation's bound
+# h^2/8 max|phi''| = 4.6e-6 (arm a: |phi''| at most 0.42 rad/m^2 at this
+# scale, by second differences of the transfer matrix shape); dz within 1e-6
+# (cubic elements: the cantilever's shape error is 3.3 times its frequency's,
+# here 5e-9 relative: 2e-8 expected)
+"$TMFREQ" shape "$tmpd/L.csv" --mode 1 > "$tmpd/Lt" 2>/dev/null
+fem_diff() { paste -d, "$tmpd/Lt" "$1" | awk -F, 'NR > 1 { d = $7 - $15; if (d < 0) d = -d; if (d > z) z = d
+    d = $8 - $16; if (d < 0) d = -d; if (d > t) t = d } END { printf "%.6g %.6g\n", z, t }'; }
+run "$TMFREQ" shape "$tmpd/L.csv" --mode 1 --method fem --plane both --elements 16
+cp "$out" "$tmpd/Lf16"
+run "$TMFREQ" shape "$tmpd/L.csv" --mode 1 --method fem --plane out --elements 32
+"$TMFREQ" freq "$tmpd/L.csv" --method fem --elements 32 --modes 1 > "$tmpd/Lq" 2>/dev/null
+fq=$(awk -F, 'NR == 2 { printf "%.12g", $2 }' "$tmpd/Lq")
+set -- $(fem_diff "$tmpd/Lf16") $(fem_diff "$out")
+if [ "$rc" -eq 0 ] && [ "$(head -n 1 "$out")" = "link,s,x,y,dx,dy,dz,twist" ] &&
+   grep -q "mode 1: $fq Hz (out of plane)\$" "$err" &&
+   awk -v z16="$1" -v t16="$2" -v z32="$3" -v t32="$4" \
+       'BEGIN { exit !(z32 < 1e-6 && t32 < 1e-5 && z16 > 3 * z32 && t16 > 3 * t32) }'; then
+    ok "shape --method fem --plane out: the L grillage's mode 1 at $fq Hz, against the tmm: dz $1 -> $3, twist $2 -> $4"
+else bad "fem shape oop" "rc $rc ($fq) $* $(e)"; fi
+# the mode numbering of shape --method fem: that of freq --method fem over
+# the planes selected (the four-bar: out, in, out, in)
+"$TMFREQ" freq cases/fourbar.csv --method fem --modes 4 > "$tmpd/fq4" 2>/dev/null
+want=$(awk -F, 'NR > 1 { printf "%s %.12g %s;", $1, $2, $3 }' "$tmpd/fq4")
+got=""
+for k in 1 2 3 4; do
+    got="$got$("$TMFREQ" shape cases/fourbar.csv --method fem --mode $k 2>&1 >/dev/null |
+        sed -n 's/.*: mode \([0-9]*\): \([0-9.]*\) Hz (\([a-z]*\)[a-z ]* plane)$/\1 \2 \3;/p')"
+done
+run "$TMFREQ" shape cases/fourbar.csv --method fem --plane out --mode 2
+f2=$(awk -F, '$3 == "out" { n++; if (n == 2) printf "%.12g", $2 }' "$tmpd/fq4")
+if [ "$got" = "$want" ] && [ "$rc" -eq 0 ] && grep -q "mode 2: $f2 Hz (out of plane)\$" "$err"; then
+    ok "shape --method fem --mode 1..4: the modes of freq --method fem ($want), --plane out --mode 2 the second out"
+else bad "fem shape numbering" "$got vs $want; rc $rc $(e)"; fi
 sed 's/^\(section, rod, 1.0e-4, 8.33e-10\),.*$/\1/' cases/fourbar.csv > "$tmpd/nodata.csv"
 run "$TMFREQ" shape "$tmpd/nodata.csv" --mode 2 --plane out
 if [ "$rc" -eq 1 ] && grep -q "needs the out-of-plane data" "$err"; then
@@ -158,10 +193,25 @@ got=$(awk -F, 'NR > 1 && !($1 in s) { s[$1] = 1; print $1 "," $2 "," (($4 == "EI
 if [ "$rc" -eq 0 ] && [ "$got" = "$(tail -n +2 "$tmpd/fq")" ]; then
     ok "energy over both planes: modes, frequencies and planes those of freq, digit for digit"
 else bad "energy both" "$got"; fi
-run "$TMFREQ" energy "$tmpd/base.csv" --method fem --plane out
-if [ "$rc" -eq 1 ] && grep -q 'solves out of plane by the transfer matrix method only' "$err"; then
-    ok "energy --method fem --plane out: a usage error (out of plane by the transfer matrix only)"
-else bad "energy fem" "rc $rc $(e)"; fi
+# energy --method fem out of the plane: the same rows as the transfer
+# matrix's, the frequencies those of freq --method fem, the shares within
+# 2e-5 of the transfer matrix's at 32 elements (tests/test_oopfemshape.c:
+# 5e-7 there for Euler-Bernoulli links, converging like h^4)
+run "$TMFREQ" energy "$tmpd/base.csv" --method fem --plane out --elements 32
+"$TMFREQ" freq "$tmpd/base.csv" --method fem --plane out --elements 32 > "$tmpd/fq" 2>/dev/null
+got=$(awk -F, 'NR > 1 && !($1 in s) { s[$1] = 1; print $1 "," $2 ",out" }' "$out")
+if [ "$rc" -eq 0 ] && [ "$got" = "$(tail -n +2 "$tmpd/fq")" ] &&
+   [ "$(cut -d, -f1,3,4 "$out")" = "$(cut -d, -f1,3,4 "$tmpd/energy.csv")" ] &&
+   paste -d, "$tmpd/energy.csv" "$out" | awk -F, 'NR > 1 { d = $5 - $11; if (d < 0) d = -d; if (d > w) w = d }
+        END { exit !(w < 2e-5) }'; then
+    ok "energy --method fem --plane out: the items of the tmm, frequencies of freq --method fem, shares within 2e-5"
+else bad "energy fem" "rc $rc $(o) $(e)"; fi
+run "$TMFREQ" energy "$tmpd/base.csv" --method fem --modes 5
+"$TMFREQ" freq "$tmpd/base.csv" --method fem --modes 5 > "$tmpd/fq" 2>/dev/null
+got=$(awk -F, 'NR > 1 && !($1 in s) { s[$1] = 1; print $1 "," $2 "," (($4 == "EI" || $4 == "EA") ? "in" : "out") }' "$out")
+if [ "$rc" -eq 0 ] && [ "$got" = "$(tail -n +2 "$tmpd/fq")" ]; then
+    ok "energy --method fem over both planes: modes, frequencies and planes those of freq --method fem"
+else bad "energy fem both" "$got"; fi
 # ---- --track over both planes: the square four-bar's second out-of-plane
 # mode (647 -> 724 Hz) and its second in-plane one (988 -> 643 Hz) cross
 # between 70 and 80 deg; tracked, column 3 stays the out-of-plane mode and
