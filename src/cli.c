@@ -1014,24 +1014,13 @@ static int preloaded(const opts *o, const tf_model *m)
     return 0;
 }
 
-/* The planes freq, sweep, compare, buckling, shape and energy compute:
- * --plane, else both when every section that a link uses has
- * out-of-plane data (in plane only, with a note: sweep with --method fem,
- * and under a preload energy and sweep --track, whose out-of-plane solves
- * do not carry it), else in plane, with a note when some of them have the
- * data (none: nothing said, the output of the in-plane tool).  -1 after a
- * usage error. */
-static int plane_rule(const opts *o, const tf_model *m, int pre);
-
+/* The planes freq, sweep, compare, buckling, shape, energy and critical
+ * compute: --plane, else both when every section that a link uses has
+ * out-of-plane data (in plane only, with a note: sweep with --method fem),
+ * else in plane, with a note when some of them have the data (none:
+ * nothing said, the output of the in-plane tool).  -1 after a usage
+ * error. */
 static int freq_plane(const opts *o, const tf_model *m)
-{
-    int no_oop_pre = strcmp(o->cmd, "energy") == 0 || (strcmp(o->cmd, "sweep") == 0 && o->track);
-    return plane_rule(o, m, no_oop_pre && preloaded(o, m));
-}
-
-/* The rule of freq_plane, pre: a preload is in force that the command's
- * out-of-plane solves do not carry. */
-static int plane_rule(const opts *o, const tf_model *m, int pre)
 {
     const tf_section *with = oop_section(m, 1), *without = oop_section(m, 0);
     if (o->plane & PLANE_OUT) {
@@ -1039,11 +1028,6 @@ static int plane_rule(const opts *o, const tf_model *m, int pre)
             fprintf(stderr, "%s: --plane %s needs the out-of-plane data (Iy, J) of every section a link uses: "
                     "section '%s' (line %ld) has none\n", prog, o->plane & PLANE_IN ? "both" : "out",
                     without->name, without->line);
-            return -1;
-        }
-        if (pre) {
-            fprintf(stderr, "%s: --plane %s: %s does not carry the preload of a speed, gravity or loads out of "
-                    "the plane\n", prog, o->plane & PLANE_IN ? "both" : "out", o->track ? "--track" : o->cmd);
             return -1;
         }
         return o->plane;
@@ -1055,9 +1039,6 @@ static int plane_rule(const opts *o, const tf_model *m, int pre)
     else if (o->method == TF_METHOD_FEM && strcmp(o->cmd, "sweep") == 0)
         fprintf(stderr, "%s: note: out-of-plane modes not computed: the finite element model is in plane only\n",
                 o->shown);
-    else if (pre)
-        fprintf(stderr, "%s: note: out-of-plane modes not computed: %s does not carry the preload out of the "
-                "plane\n", o->shown, o->track ? "--track" : o->cmd);
     else
         return PLANE_IN | PLANE_OUT;
     return PLANE_IN;
@@ -1758,6 +1739,11 @@ static int energy_merge(const opts *o, const tf_model *m, int plane, const tf_co
                                 : report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
     tf_status st = TF_OK;
     if (!rc && nin) st = tf_solver_energy(sk, cfg, nin, ein, &nin, &nz, &d);
+    if (!rc && st == TF_OK && sk) {
+        double g[3];
+        tf_solver_neglected(sk, g);
+        note_neglected_at(nt, cfg->crank_deg, g);
+    }
     if (!rc && st == TF_OK) note_zero(nt, nz);
     for (size_t i = 0; !rc && st == TF_OK && i < nout; i++) st = tf_oop_energy(ow, fout[i], &eout[i], &d);
     if (!rc && st != TF_OK) rc = report(o, st, &d, 0, "energy");
@@ -2067,13 +2053,10 @@ static int critical_work(const opts *o, const tf_model *m, const tf_sweep *sw)
 
 /* The planes of critical (TF_SWEEP_IN | TF_SWEEP_OUT) by the rule of
  * freq: both planes carry the preload of the speeds (not --frozen),
- * gravity and the loads, but --track keeps to the plane under it; -1
- * after a usage error. */
+ * gravity and the loads, --track too; -1 after a usage error. */
 static int critical_planes(const opts *o, const tf_model *m)
 {
-    int pre = (!o->frozen && m->drive.present) || m->has_gravity;
-    for (size_t j = 0; j < m->njoint; j++) pre |= m->joint[j].has_load;
-    int plane = plane_rule(o, m, pre && o->track);
+    int plane = freq_plane(o, m);
     if (plane < 0) return -1;
     if (plane & PLANE_OUT) note_torsion_g(o, m);
     return (plane & PLANE_IN ? TF_SWEEP_IN : 0) | (plane & PLANE_OUT ? TF_SWEEP_OUT : 0);

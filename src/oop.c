@@ -49,8 +49,9 @@ struct tf_oop {
     tf_tmm *tmm;
     const tf_model *m;
     int pre;               /* a preload is set (tf_oop_set_preload) */
+    int given;             /* a preload was given (tf_oop_set_preload with npoly), zero or not */
     double rpm;            /* its crank speed, for the messages */
-    double *np;            /* 3 nlink: the buckling search's preload */
+    double *np;            /* 3 nlink: the preload set on tmm while pre */
     size_t nzero, cap;
     double *guess;         /* cap predicted roots, rad/s */
     tf_roots_stats st;     /* of the last run */
@@ -117,8 +118,10 @@ tf_status tf_oop_set_preload(tf_oop *w, const double *npoly, double rpm, tf_diag
 {
     int any = 0;
     for (size_t i = 0; npoly && i < 3 * w->m->nlink; i++) any |= npoly[i] != 0;
+    w->given = npoly != NULL;
     if (!any && !w->pre) return TF_OK;
-    tf_status st = tf_tmm_set_preload(w->tmm, any ? npoly : NULL);
+    if (any) memcpy(w->np, npoly, 3 * w->m->nlink * sizeof *w->np);
+    tf_status st = tf_tmm_set_preload(w->tmm, any ? w->np : NULL);
     w->pre = any && st == TF_OK;
     w->rpm = rpm;
     if (st == TF_ERR_NUMERIC || st == TF_ERR_CASE)
@@ -223,9 +226,9 @@ tf_status tf_oop_energy(tf_oop *w, double hz, tf_energy *e, tf_diag *d)
     double om = 2 * TF_PI * hz, *q = malloc((tf_tmm_joint_dofs(w->tmm) + 1) * sizeof *q);
     tf_status st = q ? tf_tmm_multiplicity(w->tmm, om, TF_OOP_MULT_REL, &e->multiplicity) : TF_ERR_NOMEM;
     e->freq_hz = hz;
-    e->preload = 0;
+    e->preload = w->given || w->pre;
     if (st == TF_OK) st = oop_mode(w, om);
-    if (st == TF_OK) st = tf_energy_tmm(w->m, w->tmm, om, NULL, q, e);
+    if (st == TF_OK) st = tf_energy_tmm(w->m, w->tmm, om, w->pre ? w->np : NULL, q, e);
     free(q);
     if (st != TF_OK) return tf_diag_set(d, st, 0, "out-of-plane mode at %.10g Hz: energies failed (%s)", hz,
                                         tf_status_name(st));

@@ -84,8 +84,12 @@ tf_status tf_oop_shape(tf_oop *w, const tf_config *c, double hz, size_t npts, tf
 
 /* The energies (solver.h tf_energy, the out-of-plane slots) of the mode at
  * hz, found as tf_oop_shape's, into e (its link and joint arrays; freq_hz,
- * multiplicity: the count's jump over hz +- TF_OOP_MULT_REL relative;
- * preload 0).  TF_ERR_NOMEM; the errors of the mode. */
+ * multiplicity: the count's jump over hz +- TF_OOP_MULT_REL relative).
+ * With a preload set (tf_oop_set_preload, npoly not NULL) e->preload is 1
+ * and each link's PRELOAD slot is the geometric strain energy of the
+ * out-of-plane bending, int N(s) w'^2/2 (w' the slope of the deflected
+ * axis; N held fixed), integrated as in plane (energy.h tf_energy_tmm);
+ * else e->preload is 0.  TF_ERR_NOMEM; the errors of the mode. */
 #define TF_OOP_MULT_REL 1e-8
 tf_status tf_oop_energy(tf_oop *w, double hz, tf_energy *e, tf_diag *d);
 

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "oop.h"
+#include "speed.h"
 #include "tmfreq/kinematics.h"
 
 #define TRACK_REMAP 1e-4 /* relative: values handed over by nearness, not by rank */
@@ -25,6 +26,7 @@ struct tf_track {
     const tf_model *m;
     tf_solver *sol;          /* refinement and beside solves                    */
     tf_oop *oop;             /* out of plane too: their out-of-plane solves     */
+    double *npl;             /* 3 nlink: out of plane, the preload of the solve */
     unsigned planes;         /* TF_SWEEP_IN | TF_SWEEP_OUT                      */
     tf_kin *kin;
     tf_config *cfg;
@@ -62,6 +64,7 @@ void tf_track_free(tf_track *t)
     if (!t) return;
     tf_solver_free(t->sol);
     tf_oop_free(t->oop);
+    free(t->npl);
     tf_kin_free(t->kin);
     tf_config_free(t->cfg);
     free(t->prevf);
@@ -132,6 +135,8 @@ tf_status tf_track_set_planes(tf_track *t, unsigned planes, tf_diag *d)
     t->planes = planes;
     if (!(planes & TF_SWEEP_OUT) || t->oop) return TF_OK;
     tf_status st = tf_oop_alloc(t->m, t->nc, &t->oop, d);
+    if (st == TF_OK && !(t->npl = malloc(3 * t->m->nlink * sizeof *t->npl)))
+        st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory for the tracker");
     for (int i = 0; st == TF_OK && i <= TF_TRACK_BISECT; i++) {
         cand *c[2] = { &t->mid[i], &t->beside[i] };
         for (int k = 0; k < 2; k++)
@@ -277,12 +282,21 @@ static tf_status solve_beside(tf_track *t, double x, double y, cand *c, tf_diag 
 /* Both planes' candidates at t->cfg into c: the lowest nc of the planes
  * selected, merged (an in-plane one first where equal), with their shapes
  * and planes (the in-plane shapes computed into c->S, then moved back to
- * their merged places, each at or after its rank). */
+ * their merged places, each at or after its rank).  With a preload (a
+ * speed, gravity, loads) the out-of-plane solve carries the one of t->cfg
+ * at the solver's speed, from the in-plane static solution, as a sweep's. */
 static tf_status solve_planes(tf_track *t, cand *c, size_t *n, tf_diag *d)
 {
     size_t nin = 0, nout = 0, nz = 0, per = t->per;
+    double rpm = tf_solver_speed(t->sol);
     tf_status st = TF_OK;
     if (t->planes & TF_SWEEP_IN) st = tf_solver_run(t->sol, t->cfg, NULL, 0, c->fin, t->nc, &nin, &nz, d);
+    if (st == TF_OK && (rpm > 0 || tf_speed_has_static(t->m))) {
+        st = tf_solver_preload(t->sol, t->cfg, t->npl, d);
+        if (st == TF_OK) st = tf_oop_set_preload(t->oop, t->npl, rpm, d);
+    } else if (st == TF_OK) {
+        st = tf_oop_set_preload(t->oop, NULL, rpm, d);
+    }
     if (st == TF_OK) st = tf_oop_run(t->oop, t->cfg, t->nc, 0, t->tol, NULL, 0, c->fout,
                                      t->nc, &nout, &nz, d);
     size_t a = 0, b = 0, k = 0, used = 0;

@@ -312,8 +312,9 @@ static void test_oop_torsion_mode_twist_is_the_sine(void **state)
     tf_model_free(m);
 }
 
-/* The energies of the lowest n out-of-plane modes of m into e (buf: room). */
-static void oop_energies(const tf_model *m, size_t n, tf_energy *e, double *buf)
+/* The energies of the lowest n out-of-plane modes of m into e (buf: room),
+ * under the preload npoly (3 per link, tf_oop_set_preload; NULL: none). */
+static void oop_energies_pre(const tf_model *m, const double *npoly, size_t n, tf_energy *e, double *buf)
 {
     tf_oop *w = NULL;
     tf_diag d;
@@ -323,6 +324,7 @@ static void oop_energies(const tf_model *m, size_t n, tf_energy *e, double *buf)
     tf_config_reference(m, c);
     double f[16];
     size_t nf = 0, nz = 0, per = m->nlink * TF_ENERGY_NLINK + m->njoint * TF_ENERGY_NJOINT;
+    if (npoly && tf_oop_set_preload(w, npoly, 0.0, &d) != TF_OK) fail_msg("oop preload: %s", d.msg);
     if (tf_oop_run(w, c, n, 0, 1e-13, NULL, 0, f, n, &nf, &nz, &d) != TF_OK) fail_msg("oop run: %s", d.msg);
     assert_int_equal(nf, n);
     for (size_t i = 0; i < n; i++) {
@@ -332,6 +334,11 @@ static void oop_energies(const tf_model *m, size_t n, tf_energy *e, double *buf)
     }
     tf_config_free(c);
     tf_oop_free(w);
+}
+
+static void oop_energies(const tf_model *m, size_t n, tf_energy *e, double *buf)
+{
+    oop_energies_pre(m, NULL, n, e, buf);
 }
 
 /* Energies out of the plane: the cantilever's bending modes are all E Iy
@@ -389,6 +396,82 @@ static void test_oop_energies_closed_form_and_balance(void **state)
     free(buf);
 }
 
+/* The member as a crank on its drive (MEMBER's data, material line mat,
+ * Iy = iy) into cs. */
+static void crank_case(char *cs, size_t n, const char *mat, double iy)
+{
+    snprintf(cs, n, "%s\nsection, s, 2.0e-4, 1.7e-9, , %.17g, 4.4e-9, 9.7e-9\n"
+             "joint, O, 0.1, 0.2\njoint, B, 0.706217782649107, 0.55\nground, O\n"
+             "link, crank, O, B, steel, s, fixed, pin\ndrive, crank, O\n", mat, iy);
+}
+
+/* The rotating cantilever crank out of its plane (N(s) = rho A Omega^2
+ * (L^2 - s^2)/2, lambda = Omega sqrt(rho A L^4/(E Iy)) = 5, set directly):
+ * with the geometric term int N w'^2/2 in the strain energy (the PRELOAD
+ * slot) every mode balances its strain and kinetic energies to roundoff,
+ * Euler-Bernoulli and Timoshenko, where leaving the term out would miss by
+ * its share (above 0.1 for the first bending mode); the torsion modes have
+ * no geometric energy (N does not act on the twist).  The sensitivities at
+ * the fixed preload: d ln f / d ln N (N scaled as a whole) = share/2, and
+ * d ln f / d ln Iy (the section's Iy scaled, N the same) = the E Iy
+ * share/2 (minus the rho Iy share/2 for Timoshenko),
+ * against central differences of the frequencies (h = 1e-4, roots to
+ * 1e-13: O(h^2) + 1e-13/h, so 1e-7). */
+static void test_oop_energies_under_a_preload(void **state)
+{
+    (void)state;
+    enum { N = 6 };
+    static const char *const mat[2] = { "material, steel, 2.06e11, 7800", "material, steel, 2.06e11, 7800, 7.9e10" };
+    const double h = 1e-4, mu = RHO_ * A_, sc = sqrt(E_ * IY_ / (mu * L_ * L_ * L_ * L_)), Om = 5 * sc;
+    const double n0[3] = { 0.5 * mu * Om * Om * L_ * L_, 0.0, -0.5 * mu * Om * Om };
+    tf_energy e[N], ep[N], em[N];
+    double *buf = calloc(3 * N * (TF_ENERGY_NLINK + 2 * TF_ENERGY_NJOINT), sizeof *buf);
+    assert_non_null(buf);
+    for (int timo = 0; timo < 2; timo++) {
+        char cs[512];
+        crank_case(cs, sizeof cs, mat[timo], IY_);
+        tf_model *m = read_case(cs);
+        size_t per = TF_ENERGY_NLINK + 2 * TF_ENERGY_NJOINT;
+        oop_energies_pre(m, n0, N, e, buf);
+        double np[3], nm[3], bal = 0, dn = 0, di = 0, pre1 = e[0].link[TF_ENERGY_PRELOAD] / e[0].strain, tor = 0;
+        for (int k = 0; k < 3; k++) np[k] = n0[k] * (1 + h), nm[k] = n0[k] * (1 - h);
+        oop_energies_pre(m, np, N, ep, buf + N * per);
+        oop_energies_pre(m, nm, N, em, buf + 2 * N * per);
+        for (int i = 0; i < N; i++) {
+            const double *a = e[i].link;
+            double share = a[TF_ENERGY_PRELOAD] / e[i].strain;
+            double cd = log(ep[i].freq_hz / em[i].freq_hz) / log((1 + h) / (1 - h));
+            assert_int_equal(e[i].preload, 1);
+            bal = fmax(bal, fabs(e[i].strain - e[i].kinetic) / e[i].strain);
+            dn = fmax(dn, fabs(cd - share / 2));
+            if (a[TF_ENERGY_EA] > 0.5 * e[i].strain) tor = fmax(tor, fabs(share)); /* a torsion mode */
+        }
+        tf_model_free(m);
+        crank_case(cs, sizeof cs, mat[timo], IY_ * (1 + h));
+        m = read_case(cs);
+        oop_energies_pre(m, n0, N, ep, buf + N * per);
+        tf_model_free(m);
+        crank_case(cs, sizeof cs, mat[timo], IY_ * (1 - h));
+        m = read_case(cs);
+        oop_energies_pre(m, n0, N, em, buf + 2 * N * per);
+        tf_model_free(m);
+        for (int i = 0; i < N; i++) {
+            double cd = log(ep[i].freq_hz / em[i].freq_hz) / log((1 + h) / (1 - h));
+            const double *a = e[i].link; /* Iy scales E Iy and, Timoshenko, rho Iy */
+            di = fmax(di, fabs(cd - a[TF_ENERGY_EI] / e[i].strain / 2 + a[TF_ENERGY_RHOI] / e[i].kinetic / 2));
+        }
+        print_message("rotating cantilever out of plane (%s): balance %.3g, preload share of mode 1 %.3g, torsion "
+                      "modes' %.3g; d ln f / d ln N within %.3g, d ln f / d ln EIy within %.3g\n",
+                      timo ? "Timoshenko" : "Euler-Bernoulli", bal, pre1, tor, dn, di);
+        assert_true(bal < 1e-10);
+        assert_true(pre1 > 0.1);
+        assert_true(tor < 1e-12);
+        assert_true(dn < 1e-7);
+        assert_true(di < 1e-7);
+    }
+    free(buf);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -400,6 +483,7 @@ int main(void)
         cmocka_unit_test(test_oop_cantilever_bending_shape_closed_form),
         cmocka_unit_test(test_oop_torsion_mode_twist_is_the_sine),
         cmocka_unit_test(test_oop_energies_closed_form_and_balance),
+        cmocka_unit_test(test_oop_energies_under_a_preload),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

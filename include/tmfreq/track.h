@@ -103,8 +103,10 @@ void tf_track_free(tf_track *t); /* NULL: nothing */
  * in-plane and an out-of-plane shape is 0, so the assignment never hands
  * a column to the other plane's mode, also where the two cross exactly;
  * a frequency is taken as repeated only with one of its own plane (one
- * of the other plane leaves its shape its own).  No preload out of the
- * plane.  TF_ERR_USAGE for other planes; TF_ERR_NOMEM; the errors of
+ * of the other plane leaves its shape its own).  With a preload (the
+ * speed of tf_track_alloc or tf_track_reset, gravity, loads) the
+ * out-of-plane solves carry it as a sweep's do (sweep.h): the axial
+ * forces of each configuration's in-plane static solution.  TF_ERR_USAGE for other planes; TF_ERR_NOMEM; the errors of
  * tf_oop_alloc. */
 tf_status tf_track_set_planes(tf_track *t, unsigned planes, tf_diag *d);
 

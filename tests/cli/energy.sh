@@ -28,7 +28,7 @@ mk() {
 
 # sums FILE: "mode strain_sum kinetic_sum" of an energy output, per mode
 sums() {
-    awk -F, 'NR > 1 { if ($4 ~ /^(mass|inertia|rhoA|rhoI)$/) k[$1] += $5; else s[$1] += $5; n = $1 }
+    awk -F, 'NR > 1 { if ($4 ~ /^(mass|inertia|rhoA|rhoI|rhoIy|rhoIp)$/) k[$1] += $5; else s[$1] += $5; n = $1 }
              END { for (i = 1; i <= n; i++) print i, s[i], k[i] }' "$1"
 }
 
@@ -153,15 +153,19 @@ else bad "timo listing" "$(head -c 300 "$tmpd/energy.csv")"; fi
 
 # ---- a preload: the geometric stiffness is its own row; the inertia preload
 # grows like rpm^2, so d ln f / d ln rpm = 2 sum over the links of
-# d ln f / d ln (preload) (the sensitivities hold the preload field fixed)
+# d ln f / d ln (preload) (the sensitivities hold the preload field fixed);
+# over both planes where the case has the out-of-plane data (the bundled
+# four-bar: modes numbered as freq numbers them, out-of-plane ones with
+# their own preload rows)
 # preload NAME CASE RPM: the check at crank speed RPM
 preload() {
     run "$TMFREQ" energy "$2" --rpm "$3" --modes 3
     cp "$out" "$tmpd/pre.csv"
     check_sums "$1 at $3 rpm" "$tmpd/pre.csv"
-    "$TMFREQ" freq "$2" --plane in --modes 3 --tol 1e-14 --rpm "$(awk -v r="$3" -v h=$h 'BEGIN { printf "%.17g", r * (1 + h) }')" > "$tmpd/fp" 2>/dev/null
-    "$TMFREQ" freq "$2" --plane in --modes 3 --tol 1e-14 --rpm "$(awk -v r="$3" -v h=$h 'BEGIN { printf "%.17g", r * (1 - h) }')" > "$tmpd/fm" 2>/dev/null
-    r=$(paste -d, "$tmpd/fp" "$tmpd/fm" | awk -F, -v h=$h -v e="$tmpd/pre.csv" '
+    "$TMFREQ" freq "$2" --modes 3 --tol 1e-14 --rpm "$(awk -v r="$3" -v h=$h 'BEGIN { printf "%.17g", r * (1 + h) }')" > "$tmpd/fp" 2>/dev/null
+    "$TMFREQ" freq "$2" --modes 3 --tol 1e-14 --rpm "$(awk -v r="$3" -v h=$h 'BEGIN { printf "%.17g", r * (1 - h) }')" > "$tmpd/fm" 2>/dev/null
+    cut -d, -f1,2 "$tmpd/fm" > "$tmpd/fm2" # mode,freq_hz (and plane over both planes)
+    r=$(cut -d, -f1,2 "$tmpd/fp" | paste -d, - "$tmpd/fm2" | awk -F, -v h=$h -v e="$tmpd/pre.csv" '
         BEGIN { while ((getline line < e) > 0) { split(line, f, ","); if (f[4] == "preload") p[f[1]] += 2 * f[6] } }
         NR > 1 { d = log($2 / $4) / log((1 + h) / (1 - h)) - p[$1]; if (d < 0) d = -d; if (d > w) w = d
                  if (p[$1] > big) big = p[$1]; n++ }

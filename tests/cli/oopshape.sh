@@ -4,9 +4,9 @@
 # in-plane modes unchanged, a torsion mode's twist against its sine; the
 # out-of-plane energies' d ln f / d ln p against central differences of the
 # frequencies of modified cases, and the merged listing; sweep --track over
-# both planes through a crossing of an in-plane and an out-of-plane mode;
-# critical over both planes (the frozen model: the out-of-plane problem
-# carries no preload).
+# both planes through a crossing of an in-plane and an out-of-plane mode,
+# frozen and under the preload of a speed; energy under a preload out of
+# the plane; critical over both planes, frozen and with the preload.
 . "$(dirname "$0")/lib.sh"
 # the L-shaped welded grillage of tests/test_oop.c
 cat > "$tmpd/L.csv" <<'CASE'
@@ -241,15 +241,90 @@ run "$TMFREQ" shape cases/fourbar.csv --mode 2 --rpm 15000
 if [ "$rc" -eq 0 ] && grep -q '(in plane)' "$err" && cut -d, -f1-6 "$out" | tail -n +2 | cmp -s - "$(tail -n +2 "$tmpd/shpin" > "$tmpd/shpin2"; echo "$tmpd/shpin2")"; then
     ok "shape --rpm over both planes: the in-plane mode 2 is shape --plane in's mode 1"
 else bad "shape preload in" "rc $rc $(e)"; fi
-for args in "energy --modes 1" "sweep --from 0 --to 10 --step 10 --track"; do
-    # shellcheck disable=SC2086
-    run "$TMFREQ" $args "$tmpd/sq.csv" --rpm 3000
-    # shellcheck disable=SC2086
-    "$TMFREQ" $args "$tmpd/sq.csv" --rpm 3000 --plane in > "$tmpd/pin" 2>/dev/null
-    if [ "$rc" -eq 0 ] && grep -q 'out-of-plane modes not computed: .* does not carry the preload out of the plane' "$err" &&
-       cmp -s "$out" "$tmpd/pin"; then ok "$args with a preload: in plane, with a note"
-    else bad "$args preload" "rc $rc $(e)"; fi
+# ---- energy under the preload of a speed, out of the plane: the preload
+# is the in-plane static solution's, which Iy, J, Ip and the tilts do not
+# change, so d ln f / d ln p of those (Rayleigh at the fixed preload) is the
+# derivative of the frequency itself: against central differences (as
+# above) at 12000 rpm, where the preload rows hold up to a third of the
+# strain energy; d ln f / d ln rpm = 2 sum of the preload rows (no gravity,
+# no loads); both planes listed as freq lists them, no imbalance warning
+rpm=12000
+run "$TMFREQ" energy "$tmpd/base.csv" --plane out --rpm $rpm
+cp "$out" "$tmpd/epre.csv"
+big=$(awk -F, '$4 == "preload" { v = $5 < 0 ? -$5 : $5; if (v > b) b = v } END { printf "%.3g", b }' "$tmpd/epre.csv")
+if [ "$rc" -eq 0 ] && ! grep -q 'warning\|not computed' "$err" &&
+   awk -F, 'NR > 1 { if ($4 ~ /^(mass|rhoA|rhoIp|rhoIy)$/) k[$1] += $5; else s[$1] += $5; n = $1 }
+        END { for (i = 1; i <= n; i++) if (s[i] < 1 - 1e-8 || s[i] > 1 + 1e-8 || k[i] < 1 - 1e-8 || k[i] > 1 + 1e-8) exit 1; exit n != 4 }' "$out" &&
+   awk -v b="$big" 'BEGIN { exit !(b > 0.1) }'; then
+    ok "energy --plane out at $rpm rpm: preload rows (largest share $big), shares add up to 1, energies balanced"
+else bad "oop energy preload" "rc $rc $(o) $(e)"; fi
+worst=0; fails=
+for tok in Iy_crank J_crank Ip_crank Iy_coupler J_coupler Ip_coupler Iy_rocker J_rocker tk_A tk2_A tk_O4 tk2_O4; do
+    mk "$tok" "$(awk -v h=$h 'BEGIN { printf "%.17g", 1 + h }')" < "$tmpd/fb.tpl" > "$tmpd/p.csv"
+    mk "$tok" "$(awk -v h=$h 'BEGIN { printf "%.17g", 1 - h }')" < "$tmpd/fb.tpl" > "$tmpd/m.csv"
+    "$TMFREQ" freq "$tmpd/p.csv" --plane out --tol 1e-14 --rpm $rpm > "$tmpd/fp" 2>/dev/null
+    "$TMFREQ" freq "$tmpd/m.csv" --plane out --tol 1e-14 --rpm $rpm > "$tmpd/fm" 2>/dev/null
+    r=$(paste -d, "$tmpd/fp" "$tmpd/fm" | awk -F, -v h=$h -v p="$(params "$tok")" -v e="$tmpd/epre.csv" '
+        BEGIN { n = split(p, a, " "); for (i = 1; i < n; i += 2) want[a[i] "," a[i + 1]] = 1
+                while ((getline line < e) > 0) { split(line, f, ","); if ((f[3] "," f[4]) in want) pred[f[1]] += f[6] } }
+        NR > 1 { d = log($2 / $5) / log((1 + h) / (1 - h)) - pred[$1]; if (d < 0) d = -d
+                 if (d > w) w = d; m++ }
+        END { printf "%.3g %d", w, m }')
+    set -- $r
+    if [ "$2" -ne 4 ] || awk -v d="$1" -v t=$tol 'BEGIN { exit !(d > t) }'; then fails="$fails $tok($1, $2 modes)"; fi
+    if awk -v d="$1" -v w="$worst" 'BEGIN { exit !(d > w) }'; then worst=$1; fi
 done
+if [ -z "$fails" ]; then ok "four-bar out of plane at $rpm rpm: d ln f / d ln p of Iy, J, Ip and the tilts (12 parameters) against central differences (worst $worst)"
+else bad "oop preload central differences" "$fails"; fi
+"$TMFREQ" freq "$tmpd/base.csv" --plane out --tol 1e-14 --rpm "$(awk -v h=$h -v r=$rpm 'BEGIN { printf "%.17g", r * (1 + h) }')" > "$tmpd/fp" 2>/dev/null
+"$TMFREQ" freq "$tmpd/base.csv" --plane out --tol 1e-14 --rpm "$(awk -v h=$h -v r=$rpm 'BEGIN { printf "%.17g", r * (1 - h) }')" > "$tmpd/fm" 2>/dev/null
+r=$(paste -d, "$tmpd/fp" "$tmpd/fm" | awk -F, -v h=$h -v e="$tmpd/epre.csv" '
+    BEGIN { while ((getline line < e) > 0) { split(line, f, ","); if (f[4] == "preload") p[f[1]] += 2 * f[6] } }
+    NR > 1 { d = log($2 / $5) / log((1 + h) / (1 - h)) - p[$1]; if (d < 0) d = -d; if (d > w) w = d; n++ }
+    END { printf "%.3g %d", w, n }')
+set -- $r
+if [ "$2" -eq 4 ] && awk -v d="$1" -v t=$tol 'BEGIN { exit !(d <= t) }'; then
+    ok "four-bar out of plane at $rpm rpm: d ln f / d ln rpm = 2 sum of the preload rows (worst $1)"
+else bad "oop preload rpm" "$r"; fi
+run "$TMFREQ" energy "$tmpd/base.csv" --modes 6 --rpm $rpm
+"$TMFREQ" freq "$tmpd/base.csv" --modes 6 --rpm $rpm > "$tmpd/fq" 2>/dev/null
+got=$(awk -F, 'NR > 1 && !($1 in s) { s[$1] = 1; print $1 "," $2 "," (($4 == "EI" || $4 == "EA") ? "in" : "out") }' "$out")
+nin=$(awk -F, '$3 == "in"' "$tmpd/fq" | wc -l)
+if [ "$rc" -eq 0 ] && [ "$got" = "$(tail -n +2 "$tmpd/fq")" ] && [ "$nin" -ge 1 ] && [ "$nin" -le 5 ] &&
+   grep -q 'neglected rotating-frame terms' "$err" && ! grep -q 'not computed\|warning' "$err" &&
+   [ "$(grep -c ',preload,' "$out")" -eq 18 ]; then
+    ok "energy over both planes at $rpm rpm: modes, frequencies and planes those of freq ($nin in plane), every mode with its preload rows"
+else bad "energy both preload" "rc $rc $got $(e)"; fi
+# ---- sweep --track under the preload of a speed over both planes: the
+# square four-bar at 15000 rpm (its lowest buckling speed 19273 rpm), where
+# the preload moves the modes by up to 20 %; its second out-of-plane mode
+# and second in-plane one cross between 70 and 80 deg.  Tracked: each row
+# a permutation of the ranked sweep's (to 1e-12), column 3 the
+# out-of-plane mode and column 4 the in-plane one throughout (each its own
+# plane's preloaded sweep to 1e-9), the crossing named
+rpm=15000
+rng="--from 40 --to 90 --step 10 --rpm $rpm"
+"$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 2 --plane in > "$tmpd/pin" 2>/dev/null
+"$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 2 --plane out > "$tmpd/pout" 2>/dev/null
+"$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 4 > "$tmpd/sorted" 2>/dev/null
+"$TMFREQ" sweep "$tmpd/sq.csv" --from 40 --to 90 --step 10 --modes 4 --rpm 0 > "$tmpd/frozen" 2>/dev/null
+run "$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 4 --track --threads 1
+cp "$out" "$tmpd/trp"
+moved=$(paste -d, "$tmpd/sorted" "$tmpd/frozen" | awk -F, 'NR > 1 { for (k = 2; k <= 5; k++) { d = ($k - $(k + 5)) / $(k + 5); if (d < 0) d = -d; if (d > w) w = d } } END { printf "%.3g", w }')
+if [ "$rc" -eq 0 ] && grep -q 'track: crossing of f3 and f4 between 70 and 80 deg' "$err" && ! grep -q 'not computed' "$err" &&
+   paste -d, "$tmpd/trp" "$tmpd/sorted" | awk -F, 'NR > 1 {
+       for (k = 2; k <= 5; k++) { a[k - 1] = $k; b[k - 1] = $(k + 5) }
+       for (i = 1; i <= 4; i++) for (j = i + 1; j <= 4; j++) if (a[j] < a[i]) { t = a[i]; a[i] = a[j]; a[j] = t }
+       for (i = 1; i <= 4; i++) { d = (a[i] - b[i]) / b[i]; if (d * d > 1e-24) bad = 1 } } END { exit bad }' &&
+   paste -d, "$tmpd/trp" "$tmpd/pout" "$tmpd/pin" | awk -F, 'NR > 1 {
+       d1 = ($4 - $8) / $8; d2 = ($5 - $11) / $11; d3 = ($2 - $7) / $7; d4 = ($3 - $10) / $10
+       if (d1 * d1 > 1e-18 || d2 * d2 > 1e-18 || d3 * d3 > 1e-18 || d4 * d4 > 1e-18) bad = 1 } END { exit bad }' &&
+   ! cmp -s "$tmpd/trp" "$tmpd/sorted" && awk -v m="$moved" 'BEGIN { exit !(m > 0.05) }'; then
+    ok "sweep --track --rpm $rpm over both planes: rows permutations of the ranked sweep's, the crossing in-plane and out-of-plane modes keep their columns (each its plane's preloaded sweep), the preload moving them by up to $moved"
+else bad "track both planes preload" "rc $rc $(e) $(tail -n 3 "$tmpd/trp" | tr '\n' ' ')"; fi
+run "$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 4 --track --threads 2
+if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/trp"; then ok "sweep --track --rpm over both planes: the same rows on 1 and 2 threads"
+else bad "track threads preload" "$(e)"; fi
 # ---- critical with the preload of the speeds, out of the plane: each band
 # of mode 1 against independent sweeps at single speeds (1 deg steps): in
 # the middle of a band k n / 60 lies between min and max of f1 over the
@@ -305,10 +380,20 @@ if [ -n "$bk" ] && close "$top" "$bk" 1e-8 && [ -n "$tb" ] && close "$ttop" "$1"
    awk -v a="$1" -v b="$bk" 'BEGIN { exit !(a < 0.8 * b) }' && [ "$r1" -eq 0 ] && [ "$r2" -eq 5 ]; then
     ok "critical with the preload: the bands stop at the lowest buckling speed of both planes ($bk rpm in plane; $1 rpm out of plane with Iy / 4)"
 else bad "critical buckling limit" "top $top buckling $bk; thin $tb top $ttop, freq rc $r1 $r2"; fi
-run "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --harmonics 1 --track
-"$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --harmonics 1 --track --plane in > "$tmpd/cin" 2>/dev/null
-if [ "$rc" -eq 0 ] && grep -q 'out-of-plane modes not computed: --track does not carry the preload out of the plane' "$err" &&
-   cmp -s "$out" "$tmpd/cin"; then
-    ok "critical --track with the preload of the speeds: in plane, with a note"
-else bad "critical track preload" "rc $rc $(e)"; fi
+# critical --track with the preload of the speeds over both planes: mode 1
+# (out of the plane over the whole cycle, crossing nothing) is the
+# tracked mode 1 of --plane out, band for band, and the bands stop at the
+# lowest buckling speed of both planes, as without --track
+run "$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --harmonics 2 --modes 3 --track
+cp "$out" "$tmpd/ctr"
+"$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --harmonics 2 --modes 1 --track --plane out > "$tmpd/cout" 2>/dev/null
+"$TMFREQ" critical "$tmpd/sq.csv" --rpm 0:30000 --harmonics 2 --modes 3 --track --plane in > "$tmpd/cin" 2>/dev/null
+if [ "$rc" -eq 0 ] && ! grep -q 'not computed' "$err" && grep -q 'bands stop at the lowest buckling speed, 19272.8' "$err" &&
+   [ "$(awk -F, 'NR > 1 && $1 == 1' "$tmpd/ctr" | wc -l)" -ge 1 ] &&
+   awk -F, 'NR > 1 && $1 == 1' "$tmpd/ctr" | paste -d, - "$(awk -F, 'NR > 1' "$tmpd/cout" > "$tmpd/cout1"; echo "$tmpd/cout1")" |
+       awk -F, '{ n++; if ($2 != $6) bad = 1; for (k = 3; k <= 4; k++) { d = ($k - $(k + 4)) / $(k + 4); if (d * d > 1e-18) bad = 1 } }
+                END { exit bad || n == 0 }' &&
+   ! cmp -s "$tmpd/ctr" "$tmpd/cin"; then
+    ok "critical --track with the preload of the speeds over both planes: mode 1's bands those of --plane out's tracked mode 1, stopping at the buckling speed"
+else bad "critical track preload" "rc $rc $(o) $(e) $(tr '\n' ' ' < "$tmpd/cout")"; fi
 summary
