@@ -23,6 +23,7 @@
 #include "tmfreq/sweep.h"
 #include "tmfreq/track.h"
 
+#include "fem.h"
 #include "oop.h"
 
 #define EXIT_USAGE 1
@@ -2318,23 +2319,48 @@ static int check_command(opts *o, int npos, char **pos)
     return 0;
 }
 
+/* The most elements per link for which the finite element problem of the
+ * plane (0 in, 1 out) has at most TF_LIMIT_FEM_UNKNOWNS unknowns; 0 when
+ * it cannot be counted (the command reports the failure itself). */
+static size_t most_elements(const tf_model *m, int plane)
+{
+    size_t nj = 0, per = 3 * m->nlink; /* the joint unknowns, those of one element more per link */
+    tf_diag d = { 0, "" };
+    if (per == 0 || tf_fem_unknowns(m, 1, plane, &nj, &d) != TF_OK) return 0;
+    return nj < TF_LIMIT_FEM_UNKNOWNS ? (TF_LIMIT_FEM_UNKNOWNS - nj) / per + 1 : 1;
+}
+
 /* --elements against TF_LIMIT_FEM_UNKNOWNS when the command solves by the
- * finite element method: 0 or the exit code of a usage error. */
+ * finite element method, for each problem it solves so (compare and freq
+ * --method fem out of the plane too, with the planes of freq_plane): 0 or
+ * the exit code of a usage error. */
 static int check_elements(const opts *o, const tf_model *m)
 {
     int fem = strcmp(o->cmd, "compare") == 0 || (o->method == TF_METHOD_FEM && strcmp(o->cmd, "check") != 0 &&
                                                  strcmp(o->cmd, "buckling") != 0);
-    tf_topology t;
-    tf_diag d = { 0, "" };
-    if (!fem || tf_model_topology(m, &t, &d) != TF_OK) return 0; /* the command reports a failure itself */
-    size_t nj = t.ntrans + t.nrot, per = 3 * m->nlink;
-    size_t most = nj < TF_LIMIT_FEM_UNKNOWNS ? (TF_LIMIT_FEM_UNKNOWNS - nj) / per + 1 : 1;
-    if (o->elements <= most) return 0;
-    fprintf(stderr,
-            "%s: %s: --elements %zu: the finite element model would have more than %d unknowns (the limit of its "
-            "dense eigenproblem); this case takes at most %zu elements per link\n",
-            prog, o->shown, o->elements, TF_LIMIT_FEM_UNKNOWNS, most);
-    return EXIT_USAGE;
+    int out = (strcmp(o->cmd, "compare") == 0 || strcmp(o->cmd, "freq") == 0) &&
+              (o->plane ? (o->plane & PLANE_OUT) != 0 : tf_model_has_oop(m));
+    int in = !o->plane || (o->plane & PLANE_IN);
+    if (!fem) return 0;
+    size_t mi = in ? most_elements(m, 0) : 0, mo = out ? most_elements(m, 1) : 0;
+    if (mi > 0 && o->elements > mi && !(mo > 0 && mo < mi)) {
+        fprintf(stderr,
+                "%s: %s: --elements %zu: the finite element model would have more than %d unknowns (the limit of "
+                "its dense eigenproblem); this case takes at most %zu elements per link\n",
+                prog, o->shown, o->elements, TF_LIMIT_FEM_UNKNOWNS, mi);
+        return EXIT_USAGE;
+    }
+    if (mo > 0 && o->elements > mo) {
+        char also[80] = "";
+        if (in) snprintf(also, sizeof also, " (%zu in the plane: --plane in)", mi);
+        fprintf(stderr,
+                "%s: %s: --elements %zu: the out-of-plane finite element model would have more than %d unknowns "
+                "(the limit of its dense eigenproblem); this case takes at most %zu elements per link out of the "
+                "plane%s\n",
+                prog, o->shown, o->elements, TF_LIMIT_FEM_UNKNOWNS, mo, also);
+        return EXIT_USAGE;
+    }
+    return 0;
 }
 
 /* Read the case and run the command on it: 0 or exit code. */

@@ -1267,6 +1267,23 @@ static void elem_slots_oop(const tf_model *m, const fem_sys *s, size_t l, size_t
  * which are condensed exactly: the star of springs k_i from the joint's
  * pair to its groups' becomes springs k_i k_j / sum k between the groups'
  * pairs (s->spr, s->sprk, physical N*m/rad until sys_build scales them). */
+/* jdof[u] (om->n) = 0 for the out-of-plane joint unknowns u that a link
+ * end uses, TF_NONE for the others (a tilted joint's own pair). */
+static void oop_used(const tf_model *m, const tf_dofmap *om, size_t *jdof)
+{
+    for (size_t u = 0; u < om->n; u++)
+        jdof[u] = TF_NONE;
+    for (size_t l = 0; l < m->nlink; l++)
+        for (int e = 0; e < 2; e++) {
+            size_t u[3];
+            double C[4];
+            tf_dofmap_end(om, m, l, e, u, C);
+            for (int i = 0; i < 3; i++)
+                if (u[i] != TF_NONE)
+                    jdof[u[i]] = 0;
+        }
+}
+
 static tf_status sys_oop_map(const tf_model *m, fem_sys *s, size_t *njd, tf_diag *d)
 {
     double *ksum = NULL;
@@ -1285,17 +1302,7 @@ static tf_status sys_oop_map(const tf_model *m, fem_sys *s, size_t *njd, tf_diag
         free(ksum);
         return tf_diag_set(d, TF_ERR_NOMEM, 0, "fem: out of memory for the out-of-plane map");
     }
-    for (size_t u = 0; u < om->n; u++)
-        s->jdof[u] = TF_NONE;
-    for (size_t l = 0; l < m->nlink; l++)
-        for (int e = 0; e < 2; e++) {
-            size_t u[3];
-            double C[4];
-            tf_dofmap_end(om, m, l, e, u, C);
-            for (int i = 0; i < 3; i++)
-                if (u[i] != TF_NONE)
-                    s->jdof[u[i]] = 0;
-        }
+    oop_used(m, om, s->jdof);
     *njd = s->rot0 = 0;
     for (size_t u = 0; u < om->n; u++)
         if (s->jdof[u] != TF_NONE) {
@@ -1975,6 +1982,29 @@ tf_status tf_fem_solve(const tf_model *m, const tf_config *c, const tf_fem_opts 
                        tf_fem_result *res, tf_diag *d)
 {
     return tf_fem_solve_plane(m, c, o, 0, res, d);
+}
+
+tf_status tf_fem_unknowns(const tf_model *m, size_t nel, int plane, size_t *n, tf_diag *d)
+{
+    size_t ntr, nslot, njd = 0, *jdof = NULL;
+    tf_dofmap *om = NULL;
+    *n = 0;
+    if (nel == 0)
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "fem: no elements per link");
+    if (!plane)
+        return count_dofs(m, nel, &ntr, n, &nslot, d);
+    if (!tf_model_has_oop(m))
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "fem: a section without out-of-plane data");
+    if (tf_dofmap_build_oop(m, &om) != TF_OK || !(jdof = alloc_array(om->n, sizeof *jdof))) {
+        tf_dofmap_free(om);
+        return tf_diag_set(d, TF_ERR_NOMEM, 0, "fem: out of memory for the out-of-plane map");
+    }
+    oop_used(m, om, jdof);
+    for (size_t u = 0; u < om->n; u++)
+        njd += jdof[u] != TF_NONE;
+    free(jdof);
+    tf_dofmap_free(om);
+    return count_dofs_n(m, njd, nel, n, &nslot, d);
 }
 
 tf_status tf_fem_solve_plane(const tf_model *m, const tf_config *c, const tf_fem_opts *o, int plane,

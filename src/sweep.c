@@ -12,6 +12,7 @@
 
 #include "tmfreq/kinematics.h"
 #include "tmfreq/limits.h"
+#include "fem.h"
 #include "oop.h"
 #include "speed.h"
 
@@ -352,23 +353,32 @@ static tf_status place(tf_sweep *s, tf_sweep_fault *fault, tf_diag *d)
 }
 
 /* The finite element eigenproblems of the whole sweep against
- * TF_LIMIT_FEM_WORK: n^3 for n unknowns (the joint unknowns and 3 per
- * interior node) at every angle; TF_ERR_USAGE up front beyond it. */
+ * TF_LIMIT_FEM_WORK: n^3 for n unknowns (tf_fem_unknowns) at every angle,
+ * for each problem the sweep solves by the finite elements (in plane; out
+ * of the plane too with compare over TF_SWEEP_OUT); TF_ERR_USAGE up front
+ * beyond it. */
 static tf_status fem_work(const tf_sweep *s, tf_diag *d)
 {
     if (!s->o.compare && s->o.solver.method != TF_METHOD_FEM) return TF_OK;
-    size_t nel = s->o.solver.nel ? s->o.solver.nel : 1;
-    tf_topology t;
-    if (tf_model_topology(s->m, &t, d) != TF_OK) return TF_OK; /* the solve reports it */
-    double n = (double)(t.ntrans + t.nrot) + 3.0 * (double)s->m->nlink * (double)(nel - 1);
-    double work = (double)s->n * n * n * n;
+    size_t nel = s->o.solver.nel ? s->o.solver.nel : 1, ni = 0, no = 0;
+    int in = (s->o.planes & TF_SWEEP_IN) != 0, out = s->o.compare && (s->o.planes & TF_SWEEP_OUT);
+    if ((in && tf_fem_unknowns(s->m, nel, 0, &ni, d) != TF_OK) || (out && tf_fem_unknowns(s->m, nel, 1, &no, d) != TF_OK))
+        return TF_OK; /* the solve reports it */
+    double n = (double)ni, n2 = (double)no, per = n * n * n + n2 * n2 * n2, work = (double)s->n * per;
     if (work <= TF_LIMIT_FEM_WORK) return TF_OK;
-    double most = floor(TF_LIMIT_FEM_WORK / (n * n * n));
+    double most = floor(TF_LIMIT_FEM_WORK / per);
+    if (!out || !in)
+        return tf_diag_set(d, TF_ERR_USAGE, 0,
+                           "%zu angles x a%s finite element eigenproblem of %.0f unknowns (%zu elements per link): "
+                           "%.3g (angles x unknowns^3), more than the limit %.3g: ask at most %.0f angles (a larger "
+                           "--step) or fewer --elements",
+                           s->n, out ? "n out-of-plane" : "", out ? n2 : n, nel, work, TF_LIMIT_FEM_WORK,
+                           most < 1 ? 1 : most);
     return tf_diag_set(d, TF_ERR_USAGE, 0,
-                       "%zu angles x a finite element eigenproblem of %.0f unknowns (%zu elements per link): %.3g "
-                       "(angles x unknowns^3), more than the limit %.3g: ask at most %.0f angles (a larger --step) "
-                       "or fewer --elements",
-                       s->n, n, nel, work, TF_LIMIT_FEM_WORK, most < 1 ? 1 : most);
+                       "%zu angles x finite element eigenproblems of %.0f unknowns in the plane and %.0f out of it "
+                       "(%zu elements per link): %.3g (angles x the sum of unknowns^3), more than the limit %.3g: ask "
+                       "at most %.0f angles (a larger --step), fewer --elements or one plane (--plane)",
+                       s->n, n, n2, nel, work, TF_LIMIT_FEM_WORK, most < 1 ? 1 : most);
 }
 
 tf_status tf_sweep_check(tf_sweep *s, tf_sweep_fault *fault, tf_diag *d)

@@ -18,6 +18,7 @@
 #include "tmfreq/kinematics.h"
 #include "tmfreq/solver.h"
 #include "tmfreq/sweep.h"
+#include "fem.h"
 #include "oop.h"
 
 #define NM 4
@@ -457,6 +458,67 @@ static void test_solver_buckling_below_a_cap(void **state)
     tf_model_free(m);
 }
 
+/* The finite element size and work counted over both planes: the square
+ * four-bar with a tilt at every joint has 9 in-plane joint unknowns (A and
+ * B: translations and two pin rotations each; O4's pin) and 14 out of the
+ * plane (A and B: w and a rotation pair per pin end; a pair to the frame
+ * at O2 and at O4), then 3 per interior node in each plane: the counts of
+ * tf_fem_unknowns, the sizes of the systems that tf_fem_solve_plane
+ * solves.  With 32 elements per link (288 and 293 unknowns) a compare of
+ * 1441 angles is within TF_LIMIT_FEM_WORK in the plane alone (at most
+ * 5e10 / 288^3 = 2093 angles) and out of it alone (1987), refused up
+ * front over both (5e10 / (288^3 + 293^3) = 1019 angles at most). */
+static void test_sweep_fem_work_counts_both_planes(void **state)
+{
+    (void)state;
+    char text[2048];
+    snprintf(text, sizeof text, "%srect, sq, 0.01, 0.01\ntilt, O2, 1e3\ntilt, A, 1e3\ntilt, B, 1e3\ntilt, O4, 1e3\n",
+             fourbar);
+    for (char *p = strstr(text, "steel, rod"); p; p = strstr(p, "steel, rod")) memcpy(p, "steel, sq ", 10);
+    tf_model *m = read_model(text);
+    tf_diag d;
+    size_t ni = 0, no = 0;
+    assert_int_equal(tf_fem_unknowns(m, 32, 0, &ni, &d), TF_OK);
+    assert_int_equal(tf_fem_unknowns(m, 32, 1, &no, &d), TF_OK);
+    assert_int_equal(ni, 9 + 9 * 31);
+    assert_int_equal(no, 14 + 9 * 31);
+    tf_kin *k = NULL;
+    tf_config *c = tf_config_alloc(m);
+    assert_non_null(c);
+    assert_int_equal(tf_kin_alloc(m, &k, &d), TF_OK);
+    assert_int_equal(tf_kin_at(k, 30.0L, c, &d), TF_OK);
+    for (int plane = 0; plane < 2; plane++) {
+        tf_fem_opts fo = { 2, 2, 0.0, 0, 0, NULL };
+        tf_fem_result r;
+        size_t n = 0;
+        assert_int_equal(tf_fem_solve_plane(m, c, &fo, plane, &r, &d), TF_OK);
+        assert_int_equal(tf_fem_unknowns(m, 2, plane, &n, &d), TF_OK);
+        assert_int_equal(r.ndof, n);
+        assert_int_equal(n, plane ? 14 + 9 : 9 + 9);
+        tf_fem_result_clear(&r);
+    }
+    tf_kin_free(k);
+    tf_config_free(c);
+    static const unsigned planes[3] = { TF_SWEEP_IN, TF_SWEEP_OUT, TF_SWEEP_IN | TF_SWEEP_OUT };
+    for (int i = 0; i < 3; i++) {
+        tf_sweep_opts o = { { TF_METHOD_TMM, NM, 0.0, 1e-10, 32 }, 1, 1, 0, planes[i] };
+        tf_sweep *s = NULL;
+        tf_sweep_fault f;
+        assert_int_equal(tf_sweep_alloc(m, &o, &s, &d), TF_OK);
+        assert_int_equal(tf_sweep_set_range(s, 0.0L, 360.0L, 0.25L, &d), TF_OK);
+        tf_status st = tf_sweep_check(s, &f, &d);
+        if (i < 2) {
+            assert_int_equal(st, TF_OK);
+        } else {
+            assert_int_equal(st, TF_ERR_USAGE);
+            assert_non_null(strstr(d.msg, "288 unknowns in the plane and 293 out of it"));
+            assert_non_null(strstr(d.msg, "ask at most 1019 angles"));
+        }
+        tf_sweep_free(s);
+    }
+    tf_model_free(m);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -470,6 +532,7 @@ int main(void)
         cmocka_unit_test(test_sweep_compare_pairs_the_planes),
         cmocka_unit_test(test_solver_counts_step_at_the_roots),
         cmocka_unit_test(test_solver_buckling_below_a_cap),
+        cmocka_unit_test(test_sweep_fem_work_counts_both_planes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

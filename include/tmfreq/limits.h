@@ -64,13 +64,20 @@ enum { TF_LIMIT_MODES = 100 };
  * of axial wavelengths below the modes asked, is refused (a case error
  * naming the link), as is --fmax beyond it (a usage error). */
 enum { TF_LIMIT_PLAN_UNKNOWNS = 2000 };
-/* Finite element unknowns (3 per node of every link's mesh, --elements
- * per link): the dense eigenproblem's matrices take 8 n^2 bytes each and
- * its solution n^3 operations. */
+/* Finite element unknowns of one problem: the joint unknowns its link
+ * ends use and 3 per interior node of every link's mesh (--elements per
+ * link): the dense eigenproblem's matrices take 8 n^2 bytes each and its
+ * solution n^3 operations.  A run that solves both planes by the finite
+ * elements (compare, freq --method fem) solves two problems one after
+ * the other, the in-plane one (translations and rotations; u, w, psi per
+ * node) and the out-of-plane one (w and the rotation pairs, a tilt's
+ * rotation groups each with its own; w and two rotations per node): each
+ * must be within the limit. */
 enum { TF_LIMIT_FEM_UNKNOWNS = 1600 };
 /* The finite element eigenproblems of one sweep or compare run: angles x
- * unknowns^3, refused up front beyond it (a usage error naming the most
- * angles).  About 100 s of a 2-core machine with the reference BLAS at
+ * unknowns^3, summed over the problems solved by the finite elements (a
+ * compare over both planes: angles x (n_in^3 + n_out^3)), refused up
+ * front beyond it (a usage error naming the most angles).  About 100 s of a 2-core machine with the reference BLAS at
  * the limit: the Watt six-bar at --elements 32 (672 unknowns, 3.0e8) takes
  * 0.44 s an angle, its 73 default angles 32 s; one eigenproblem at the
  * size limit is 4.1e9, 9 s. */
