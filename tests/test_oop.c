@@ -416,7 +416,12 @@ static void crank_case(char *cs, size_t n, const char *mat, double iy)
  * d ln f / d ln Iy (the section's Iy scaled, N the same) = the E Iy
  * share/2 (minus the rho Iy share/2 for Timoshenko),
  * against central differences of the frequencies (h = 1e-4, roots to
- * 1e-13: O(h^2) + 1e-13/h, so 1e-7). */
+ * 1e-13: O(h^2) + 1e-13/h, so 1e-7).  And against an independent
+ * reference: N grows like lambda^2, so the geometric share of a bending
+ * mode is d ln omega / d ln lambda, which scripts/refs/beamcol_ref.py sens
+ * gives to 20 digits for the first three roots at lambda = 5 from the
+ * 30-digit Southwell problem (with E Iy: the roots of
+ * tests/test_oopfem.c). */
 static void test_oop_energies_under_a_preload(void **state)
 {
     (void)state;
@@ -445,6 +450,22 @@ static void test_oop_energies_under_a_preload(void **state)
             bal = fmax(bal, fabs(e[i].strain - e[i].kinetic) / e[i].strain);
             dn = fmax(dn, fabs(cd - share / 2));
             if (a[TF_ENERGY_EA] > 0.5 * e[i].strain) tor = fmax(tor, fabs(share)); /* a torsion mode */
+        }
+        static const double root[3] = { 6.4495447485686512342, 25.446080358048940773, 65.205040521861505591 };
+        static const double sens[3] = { 0.69113031980018382006, 0.25008445357657632636, 0.10439234470211916968 };
+        double dref = 0;
+        int nref = 0;
+        for (int k = 0; !timo && k < 3; k++)
+            for (int i = 0; i < N; i++)
+                if (fabs(e[i].freq_hz - root[k] * sc / (2 * TPI)) <= 1e-10 * e[i].freq_hz) {
+                    dref = fmax(dref, fabs(e[i].link[TF_ENERGY_PRELOAD] / e[i].strain - sens[k]));
+                    nref++;
+                }
+        if (!timo) {
+            print_message("Euler-Bernoulli: the geometric shares of the first 3 bending modes within %.3g of "
+                          "d ln omega / d ln lambda (mpmath)\n", dref);
+            assert_int_equal(nref, 3);
+            assert_true(dref < 1e-10);
         }
         tf_model_free(m);
         crank_case(cs, sizeof cs, mat[timo], IY_ * (1 + h));

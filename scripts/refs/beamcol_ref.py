@@ -22,6 +22,10 @@ Commands:
                              N0 = lambda^2 (1 - x^2)/2 with L = EI = mu = 1):
                              the first three roots of det[(T, M) rows x (T, M)
                              columns](L) = 0 for each lambda, 20 digits
+  beamcol_ref.py sens        d ln omega / d ln lambda of the rotating
+                             cantilever's first three roots at lambda = 5
+                             (the geometric share of their strain energy),
+                             20 digits
   beamcol_ref.py shape       the rotating cantilever's first mode at
                              lambda = 12: w(x)/w(1) at x = i/40, i = 0..40
                              (the null vector of the same determinant at the
@@ -216,6 +220,25 @@ def cmd_shape():
     print(" ".join(mp.nstr(v / w[40], 15) for v in w))
 
 
+def cmd_sens():
+    """d ln omega / d ln lambda of the rotating cantilever's first three
+    roots at lambda = 5, by implicit differentiation of det(lambda, omega)
+    = 0: -(lambda / omega) (d det / d lambda) / (d det / d omega).  The
+    preload is lambda^2 times a fixed field, so this is twice d ln omega /
+    d ln N: the share of the geometric strain energy, int N w'^2 / 2, in
+    the mode's strain energy (Rayleigh)."""
+    mp.mp.dps = 30
+    lam = mpf(5)
+    out = []
+    for g in GUESS[5]:
+        om = mp.findroot(lambda o: cantilever_det(lam, o), (mpf(g) * (1 - mpf("1e-3")), mpf(g)),
+                         solver="secant", tol=mpf("1e-40"))
+        dl = mp.diff(lambda x: cantilever_det(x, om), lam)
+        do = mp.diff(lambda x: cantilever_det(lam, x), om)
+        out.append(-(lam / om) * dl / do)
+    print(" 5, %s" % ", ".join(mp.nstr(v, 20) for v in out))
+
+
 def cmd_check(path):
     vals = [mpf(t) for t in open(path).read().replace(",", " ").split()]
     for k, (name, b, n0, n1, n2, om, h) in enumerate(cases()):
@@ -231,6 +254,8 @@ if __name__ == "__main__":
         cmd_field()
     elif len(sys.argv) >= 2 and sys.argv[1] == "cantilever":
         cmd_cantilever()
+    elif len(sys.argv) >= 2 and sys.argv[1] == "sens":
+        cmd_sens()
     elif len(sys.argv) >= 2 and sys.argv[1] == "shape":
         cmd_shape()
     elif len(sys.argv) >= 3 and sys.argv[1] == "check":
