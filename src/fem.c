@@ -1261,12 +1261,6 @@ static void elem_slots_oop(const tf_model *m, const fem_sys *s, size_t l, size_t
     }
 }
 
-/* Out of plane: the map (s->omap), the DOF of each of its unknowns in map
- * order (s->jdof; *njd of them, the pairs first: s->rot0), except the
- * unknowns no link end uses - a tilted free joint's own pair, massless -,
- * which are condensed exactly: the star of springs k_i from the joint's
- * pair to its groups' becomes springs k_i k_j / sum k between the groups'
- * pairs (s->spr, s->sprk, physical N*m/rad until sys_build scales them). */
 /* jdof[u] (om->n) = 0 for the out-of-plane joint unknowns u that a link
  * end uses, TF_NONE for the others (a tilted joint's own pair). */
 static void oop_used(const tf_model *m, const tf_dofmap *om, size_t *jdof)
@@ -1284,6 +1278,12 @@ static void oop_used(const tf_model *m, const tf_dofmap *om, size_t *jdof)
         }
 }
 
+/* Out of plane: the map (s->omap), the DOF of each of its unknowns in map
+ * order (s->jdof; *njd of them, the pairs first: s->rot0), except the
+ * unknowns no link end uses - a tilted free joint's own pair, massless -,
+ * which are condensed exactly: the star of springs k_i from the joint's
+ * pair to its groups' becomes springs k_i k_j / sum k between the groups'
+ * pairs (s->spr, s->sprk, physical N*m/rad until sys_build scales them). */
 static tf_status sys_oop_map(const tf_model *m, fem_sys *s, size_t *njd, tf_diag *d)
 {
     double *ksum = NULL;

@@ -174,6 +174,9 @@ tf_status tf_fem_solve(const tf_model *m, const tf_config *c, const tf_fem_opts 
  * see "Out of plane" above.  res->vec is then in the out-of-plane DOFs;
  * tf_fem_link_displacement and tf_fem_link_energies take in-plane results
  * only. */
+tf_status tf_fem_solve_plane(const tf_model *m, const tf_config *c, const tf_fem_opts *o, int plane,
+                             tf_fem_result *res, tf_diag *d);
+
 /* The unknowns *n of the finite element system with nel >= 1 elements per
  * link: the joint unknowns that the link ends use and 3 per interior node
  * (in plane, plane 0: the map's translations and rotations, then u, w,
@@ -183,9 +186,6 @@ tf_status tf_fem_solve(const tf_model *m, const tf_config *c, const tf_fem_opts 
  * solves.  TF_ERR_USAGE for nel = 0; TF_ERR_INTERNAL out of the plane
  * without the out-of-plane data; TF_ERR_NOMEM (also on overflow). */
 tf_status tf_fem_unknowns(const tf_model *m, size_t nel, int plane, size_t *n, tf_diag *d);
-
-tf_status tf_fem_solve_plane(const tf_model *m, const tf_config *c, const tf_fem_opts *o, int plane,
-                             tf_fem_result *res, tf_diag *d);
 
 /* Free res's arrays and zero it; NULL and a cleared result are harmless. */
 void tf_fem_result_clear(tf_fem_result *res);

@@ -362,7 +362,8 @@ static tf_status fem_work(const tf_sweep *s, tf_diag *d)
     if (!s->o.compare && s->o.solver.method != TF_METHOD_FEM) return TF_OK;
     size_t nel = s->o.solver.nel ? s->o.solver.nel : 1, ni = 0, no = 0;
     int in = (s->o.planes & TF_SWEEP_IN) != 0, out = s->o.compare && (s->o.planes & TF_SWEEP_OUT);
-    if ((in && tf_fem_unknowns(s->m, nel, 0, &ni, d) != TF_OK) || (out && tf_fem_unknowns(s->m, nel, 1, &no, d) != TF_OK))
+    if ((in && tf_fem_unknowns(s->m, nel, 0, &ni, d) != TF_OK) ||
+        (out && tf_fem_unknowns(s->m, nel, 1, &no, d) != TF_OK))
         return TF_OK; /* the solve reports it */
     double n = (double)ni, n2 = (double)no, per = n * n * n + n2 * n2 * n2, work = (double)s->n * per;
     if (work <= TF_LIMIT_FEM_WORK) return TF_OK;

@@ -77,10 +77,11 @@ enum { TF_LIMIT_FEM_UNKNOWNS = 1600 };
 /* The finite element eigenproblems of one sweep or compare run: angles x
  * unknowns^3, summed over the problems solved by the finite elements (a
  * compare over both planes: angles x (n_in^3 + n_out^3)), refused up
- * front beyond it (a usage error naming the most angles).  About 100 s of a 2-core machine with the reference BLAS at
- * the limit: the Watt six-bar at --elements 32 (672 unknowns, 3.0e8) takes
- * 0.44 s an angle, its 73 default angles 32 s; one eigenproblem at the
- * size limit is 4.1e9, 9 s. */
+ * front beyond it (a usage error naming the most angles).  About 100 s
+ * of a 2-core machine with the reference BLAS at the limit: the Watt
+ * six-bar at --elements 32 (672 unknowns, 3.0e8) takes 0.44 s an angle,
+ * its 73 default angles 32 s; one eigenproblem at the size limit is
+ * 4.1e9, 9 s. */
 #define TF_LIMIT_FEM_WORK 5e10
 /* Crank angles of one sweep, compare, buckling or critical run. */
 enum { TF_LIMIT_ANGLES = 100000 };

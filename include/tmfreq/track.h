@@ -106,8 +106,8 @@ void tf_track_free(tf_track *t); /* NULL: nothing */
  * of the other plane leaves its shape its own).  With a preload (the
  * speed of tf_track_alloc or tf_track_reset, gravity, loads) the
  * out-of-plane solves carry it as a sweep's do (sweep.h): the axial
- * forces of each configuration's in-plane static solution.  TF_ERR_USAGE for other planes; TF_ERR_NOMEM; the errors of
- * tf_oop_alloc. */
+ * forces of each configuration's in-plane static solution.  TF_ERR_USAGE
+ * for other planes; TF_ERR_NOMEM; the errors of tf_oop_alloc. */
 tf_status tf_track_set_planes(tf_track *t, unsigned planes, tf_diag *d);
 
 /* Start again (the next row is a first row) at crank speed rpm (the
