@@ -325,6 +325,27 @@ else bad "track both planes preload" "rc $rc $(e) $(tail -n 3 "$tmpd/trp" | tr '
 run "$TMFREQ" sweep "$tmpd/sq.csv" $rng --modes 4 --track --threads 2
 if [ "$rc" -eq 0 ] && cmp -s "$out" "$tmpd/trp"; then ok "sweep --track --rpm over both planes: the same rows on 1 and 2 threads"
 else bad "track threads preload" "$(e)"; fi
+# the bundled aluminium four-bar at its own 300 rpm (f1 moved by up to
+# 6 % by the preload): its first out-of-plane mode (column 4 at 0 deg)
+# crosses the third in-plane one twice over the cycle; tracked over 6
+# columns each row is a permutation of the ranked sweep's (to 1e-12) and
+# column 4 is --plane out's f1 at every angle (to 1e-9)
+c=cases/aluminium_fourbar.csv
+"$TMFREQ" sweep "$c" --modes 6 > "$tmpd/arank" 2>/dev/null
+"$TMFREQ" sweep "$c" --modes 6 --rpm 0 > "$tmpd/afroz" 2>/dev/null
+"$TMFREQ" sweep "$c" --modes 1 --plane out > "$tmpd/aout" 2>/dev/null
+run "$TMFREQ" sweep "$c" --modes 6 --track
+moved=$(paste -d, "$tmpd/arank" "$tmpd/afroz" | awk -F, 'NR > 1 { for (k = 2; k <= 7; k++) { d = ($k - $(k + 7)) / $(k + 7); if (d < 0) d = -d; if (d > w) w = d } } END { printf "%.3g", w }')
+if [ "$rc" -eq 0 ] && grep -q 'track: crossing of f3 and f4 between 5 and 10 deg' "$err" &&
+   [ "$(wc -l < "$out")" -eq "$(wc -l < "$tmpd/arank")" ] &&
+   paste -d, "$out" "$tmpd/arank" | awk -F, 'NR > 1 {
+       for (k = 2; k <= 7; k++) { a[k - 1] = $k; b[k - 1] = $(k + 7) }
+       for (i = 1; i <= 6; i++) for (j = i + 1; j <= 6; j++) if (a[j] < a[i]) { t = a[i]; a[i] = a[j]; a[j] = t }
+       for (i = 1; i <= 6; i++) { d = (a[i] - b[i]) / b[i]; if (d * d > 1e-24) bad = 1 } } END { exit bad }' &&
+   paste -d, "$out" "$tmpd/aout" | awk -F, 'NR > 1 { d = ($5 - $9) / $9; if (d * d > 1e-18) bad = 1 } END { exit bad }' &&
+   ! cmp -s "$out" "$tmpd/arank" && awk -v m="$moved" 'BEGIN { exit !(m > 0.03) }'; then
+    ok "sweep --track of $c at its 300 rpm over both planes: rows permutations of the ranked sweep's, the out-of-plane mode in its column through its crossings (the preload moving the modes by up to $moved)"
+else bad "track aluminium preload" "rc $rc $(e)"; fi
 # ---- critical with the preload of the speeds, out of the plane: each band
 # of mode 1 against independent sweeps at single speeds (1 deg steps): in
 # the middle of a band k n / 60 lies between min and max of f1 over the
