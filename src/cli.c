@@ -23,6 +23,7 @@
 #include "tmfreq/sweep.h"
 #include "tmfreq/track.h"
 
+#include "fem.h"
 #include "oop.h"
 
 #define EXIT_USAGE 1
@@ -1014,24 +1015,13 @@ static int preloaded(const opts *o, const tf_model *m)
     return 0;
 }
 
-/* The planes freq, sweep, compare, buckling, shape and energy compute:
- * --plane, else both when every section that a link uses has
- * out-of-plane data (in plane only, with a note: sweep with --method fem,
- * and under a preload energy and sweep --track, whose out-of-plane solves
- * do not carry it), else in plane, with a note when some of them have the
- * data (none: nothing said, the output of the in-plane tool).  -1 after a
- * usage error. */
-static int plane_rule(const opts *o, const tf_model *m, int pre);
-
+/* The planes freq, sweep, compare, buckling, shape, energy and critical
+ * compute: --plane, else both when every section that a link uses has
+ * out-of-plane data (in plane only, with a note: sweep with --method fem),
+ * else in plane, with a note when some of them have the data (none:
+ * nothing said, the output of the in-plane tool).  -1 after a usage
+ * error. */
 static int freq_plane(const opts *o, const tf_model *m)
-{
-    int no_oop_pre = strcmp(o->cmd, "energy") == 0 || (strcmp(o->cmd, "sweep") == 0 && o->track);
-    return plane_rule(o, m, no_oop_pre && preloaded(o, m));
-}
-
-/* The rule of freq_plane, pre: a preload is in force that the command's
- * out-of-plane solves do not carry. */
-static int plane_rule(const opts *o, const tf_model *m, int pre)
 {
     const tf_section *with = oop_section(m, 1), *without = oop_section(m, 0);
     if (o->plane & PLANE_OUT) {
@@ -1039,11 +1029,6 @@ static int plane_rule(const opts *o, const tf_model *m, int pre)
             fprintf(stderr, "%s: --plane %s needs the out-of-plane data (Iy, J) of every section a link uses: "
                     "section '%s' (line %ld) has none\n", prog, o->plane & PLANE_IN ? "both" : "out",
                     without->name, without->line);
-            return -1;
-        }
-        if (pre) {
-            fprintf(stderr, "%s: --plane %s: %s does not carry the preload of a speed, gravity or loads out of "
-                    "the plane\n", prog, o->plane & PLANE_IN ? "both" : "out", o->track ? "--track" : o->cmd);
             return -1;
         }
         return o->plane;
@@ -1055,9 +1040,6 @@ static int plane_rule(const opts *o, const tf_model *m, int pre)
     else if (o->method == TF_METHOD_FEM && strcmp(o->cmd, "sweep") == 0)
         fprintf(stderr, "%s: note: out-of-plane modes not computed: the finite element model is in plane only\n",
                 o->shown);
-    else if (pre)
-        fprintf(stderr, "%s: note: out-of-plane modes not computed: %s does not carry the preload out of the "
-                "plane\n", o->shown, o->track ? "--track" : o->cmd);
     else
         return PLANE_IN | PLANE_OUT;
     return PLANE_IN;
@@ -1773,6 +1755,11 @@ static int energy_merge(const opts *o, const tf_model *m, int plane, const tf_co
                  : report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
     tf_status st = TF_OK;
     if (!rc && nin) st = tf_solver_energy(sk, cfg, nin, ein, &nin, &nz, &d);
+    if (!rc && st == TF_OK && sk) {
+        double g[3];
+        tf_solver_neglected(sk, g);
+        note_neglected_at(nt, cfg->crank_deg, g);
+    }
     if (!rc && st == TF_OK) note_zero(nt, nz);
     if (!rc && st == TF_OK && fem && nout)
         st = tf_oop_fem_energy(m, cfg, solver_opts(o, m).nel, nout, preloaded(o, m) ? np : NULL, eout, &nout, &ro2,
@@ -2087,13 +2074,10 @@ static int critical_work(const opts *o, const tf_model *m, const tf_sweep *sw)
 
 /* The planes of critical (TF_SWEEP_IN | TF_SWEEP_OUT) by the rule of
  * freq: both planes carry the preload of the speeds (not --frozen),
- * gravity and the loads, but --track keeps to the plane under it; -1
- * after a usage error. */
+ * gravity and the loads, --track too; -1 after a usage error. */
 static int critical_planes(const opts *o, const tf_model *m)
 {
-    int pre = (!o->frozen && m->drive.present) || m->has_gravity;
-    for (size_t j = 0; j < m->njoint; j++) pre |= m->joint[j].has_load;
-    int plane = plane_rule(o, m, pre && o->track);
+    int plane = freq_plane(o, m);
     if (plane < 0) return -1;
     if (plane & PLANE_OUT) note_torsion_g(o, m);
     return (plane & PLANE_IN ? TF_SWEEP_IN : 0) | (plane & PLANE_OUT ? TF_SWEEP_OUT : 0);
@@ -2356,23 +2340,48 @@ static int check_command(opts *o, int npos, char **pos)
     return 0;
 }
 
+/* The most elements per link for which the finite element problem of the
+ * plane (0 in, 1 out) has at most TF_LIMIT_FEM_UNKNOWNS unknowns; 0 when
+ * it cannot be counted (the command reports the failure itself). */
+static size_t most_elements(const tf_model *m, int plane)
+{
+    size_t nj = 0, per = 3 * m->nlink; /* the joint unknowns, those of one element more per link */
+    tf_diag d = { 0, "" };
+    if (per == 0 || tf_fem_unknowns(m, 1, plane, &nj, &d) != TF_OK) return 0;
+    return nj < TF_LIMIT_FEM_UNKNOWNS ? (TF_LIMIT_FEM_UNKNOWNS - nj) / per + 1 : 1;
+}
+
 /* --elements against TF_LIMIT_FEM_UNKNOWNS when the command solves by the
- * finite element method: 0 or the exit code of a usage error. */
+ * finite element method, for each problem it solves so (compare and freq
+ * --method fem out of the plane too, with the planes of freq_plane): 0 or
+ * the exit code of a usage error. */
 static int check_elements(const opts *o, const tf_model *m)
 {
     int fem = strcmp(o->cmd, "compare") == 0 || (o->method == TF_METHOD_FEM && strcmp(o->cmd, "check") != 0 &&
                                                  strcmp(o->cmd, "buckling") != 0);
-    tf_topology t;
-    tf_diag d = { 0, "" };
-    if (!fem || tf_model_topology(m, &t, &d) != TF_OK) return 0; /* the command reports a failure itself */
-    size_t nj = t.ntrans + t.nrot, per = 3 * m->nlink;
-    size_t most = nj < TF_LIMIT_FEM_UNKNOWNS ? (TF_LIMIT_FEM_UNKNOWNS - nj) / per + 1 : 1;
-    if (o->elements <= most) return 0;
-    fprintf(stderr,
-            "%s: %s: --elements %zu: the finite element model would have more than %d unknowns (the limit of its "
-            "dense eigenproblem); this case takes at most %zu elements per link\n",
-            prog, o->shown, o->elements, TF_LIMIT_FEM_UNKNOWNS, most);
-    return EXIT_USAGE;
+    int out = (strcmp(o->cmd, "compare") == 0 || strcmp(o->cmd, "freq") == 0) &&
+              (o->plane ? (o->plane & PLANE_OUT) != 0 : tf_model_has_oop(m));
+    int in = !o->plane || (o->plane & PLANE_IN);
+    if (!fem) return 0;
+    size_t mi = in ? most_elements(m, 0) : 0, mo = out ? most_elements(m, 1) : 0;
+    if (mi > 0 && o->elements > mi && !(mo > 0 && mo < mi)) {
+        fprintf(stderr,
+                "%s: %s: --elements %zu: the finite element model would have more than %d unknowns (the limit of "
+                "its dense eigenproblem); this case takes at most %zu elements per link\n",
+                prog, o->shown, o->elements, TF_LIMIT_FEM_UNKNOWNS, mi);
+        return EXIT_USAGE;
+    }
+    if (mo > 0 && o->elements > mo) {
+        char also[80] = "";
+        if (in) snprintf(also, sizeof also, " (%zu in the plane: --plane in)", mi);
+        fprintf(stderr,
+                "%s: %s: --elements %zu: the out-of-plane finite element model would have more than %d unknowns "
+                "(the limit of its dense eigenproblem); this case takes at most %zu elements per link out of the "
+                "plane%s\n",
+                prog, o->shown, o->elements, TF_LIMIT_FEM_UNKNOWNS, mo, also);
+        return EXIT_USAGE;
+    }
+    return 0;
 }
 
 /* Read the case and run the command on it: 0 or exit code. */
