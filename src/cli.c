@@ -655,6 +655,8 @@ static int cmd_check(const opts *o, const tf_model *m)
     printf("unknowns:  %zu joint unknowns (%zu translations, %zu rotations) of the transfer\n"
            "           matrix system; each link adds 3 per extra segment at high frequency\n",
            t.ntrans + t.nrot, t.ntrans, t.nrot);
+    if (tf_model_check_solvable(m, &d) == TF_ERR_CASE)
+        printf("limit:     the other commands refuse the case (line %ld): %s\n", d.line, d.msg);
     int ranged = 0, full = 0;
     double lo = 0, hi = 0;
     if (m->drive.present && tf_kin_angle_determines(k)) {
@@ -2364,6 +2366,11 @@ static int run_command(const opts *o)
         if (st == TF_ERR_CASE) return case_error(o, &d, 1);
         fprintf(stderr, "%s: %s\n", prog, diag_text(&d, st));
         return exit_of(st);
+    }
+    /* every command but check solves: the joint unknowns' limit first */
+    if (strcmp(o->cmd, "check") != 0 && (st = tf_model_check_solvable(m, &d)) != TF_OK) {
+        tf_model_free(m);
+        return case_error(o, &d, 1);
     }
     print_warnings(m, o->shown);
     int rc = check_elements(o, m);

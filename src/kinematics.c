@@ -65,6 +65,7 @@
 #include "kinmotion.h"
 #include "planar.h"
 #include "linalg.h"
+#include "topo.h"
 
 #include <float.h>
 #include <math.h>
@@ -759,7 +760,9 @@ static void con_angle(kin_con *c, long double ce, long double se)
     c->s = (double)se;
 }
 
-/* Number the unknowns: (x, y) of every non-ground joint on a link. */
+/* Number the unknowns: (x, y) of every joint on a link that moves (not
+ * held: ground, or in a structure held to the ground through welded links,
+ * topo.h), in the order of their first link end. */
 static void kin_number(tf_kin *k)
 {
     const tf_model *m = k->m;
@@ -768,7 +771,7 @@ static void kin_number(tf_kin *k)
     for (l = 0; l < k->nl; ++l)
         for (e = 0; e < 2; ++e) {
             size_t jj = m->link[l].joint[e];
-            if (!m->joint[jj].ground && k->var[jj] == TF_NONE) {
+            if (!m->topo->held[jj] && k->var[jj] == TF_NONE) {
                 k->var[jj] = nv;
                 nv += 2;
             }
@@ -808,40 +811,41 @@ static void kin_joint_cons(tf_kin *k, size_t j, size_t *nc)
 {
     const tf_model *m = k->m;
     const tf_joint *jt = &m->joint[j];
-    size_t l, e, first_l = TF_NONE, first_e = 0;
+    size_t first_l = TF_NONE, first_e = 0;
     long double fx = 0.0L, fy = 0.0L;
-    for (l = 0; l < k->nl; ++l)
-        for (e = 0; e < 2; ++e) {
-            const tf_link *lk = &m->link[l];
-            kin_con *c = &k->con[*nc];
-            long double dx, dy, q;
-            if (lk->joint[e] != j || lk->end[e] != TF_END_FIXED) continue;
-            end_dir_e(m, k->Pref_e, l, e, &dx, &dy);
-            q = hypotl(dx, dy);
-            if (jt->ground && !jt->pivot) {
-                if (tf_is_crank_drive_end(m, k->has_drive, l, e)) continue;
-                if (m->joint[lk->joint[tf_other_end(e)]].ground) continue;
-                c->kind = KC_ABS;
-                c->l1 = l;
-                c->e1 = e;
-                con_angle(c, dx / q, dy / q);
-                ++*nc;
-            } else if (first_l == TF_NONE) {
-                first_l = l;
-                first_e = e;
-                fx = dx;
-                fy = dy;
-            } else {
-                long double q1 = hypotl(fx, fy);
-                c->kind = KC_REL;
-                c->l1 = first_l;
-                c->e1 = first_e;
-                c->l2 = l;
-                c->e2 = e;
-                con_angle(c, (fx * dx + fy * dy) / (q1 * q), (fx * dy - fy * dx) / (q1 * q));
-                ++*nc;
-            }
+    /* the ends at j in link, end order (topo.h) */
+    for (size_t i = m->topo->jend_start[j]; i < m->topo->jend_start[j + 1]; ++i) {
+        size_t l = m->topo->jend[i].link, e = m->topo->jend[i].end;
+        const tf_link *lk = &m->link[l];
+        kin_con *c = &k->con[*nc];
+        long double dx, dy, q;
+        if (lk->end[e] != TF_END_FIXED) continue;
+        end_dir_e(m, k->Pref_e, l, e, &dx, &dy);
+        q = hypotl(dx, dy);
+        if (jt->ground && !jt->pivot) {
+            if (tf_is_crank_drive_end(m, k->has_drive, l, e)) continue;
+            if (m->joint[lk->joint[tf_other_end(e)]].ground) continue;
+            c->kind = KC_ABS;
+            c->l1 = l;
+            c->e1 = e;
+            con_angle(c, dx / q, dy / q);
+            ++*nc;
+        } else if (first_l == TF_NONE) {
+            first_l = l;
+            first_e = e;
+            fx = dx;
+            fy = dy;
+        } else {
+            long double q1 = hypotl(fx, fy);
+            c->kind = KC_REL;
+            c->l1 = first_l;
+            c->e1 = first_e;
+            c->l2 = l;
+            c->e2 = e;
+            con_angle(c, (fx * dx + fy * dy) / (q1 * q), (fx * dy - fy * dx) / (q1 * q));
+            ++*nc;
         }
+    }
     if (jt->slider && !jt->ground && k->var[j] != TF_NONE) {
         long double c, s;
         tf_cs_deg_e(tf_model_ext(jt->guide_deg, jt->guide_deg_e), &c, &s);
@@ -872,6 +876,26 @@ static void kin_spring_cons(tf_kin *k, size_t *nc)
     }
 }
 
+/* 1 when constraint c involves a joint with unknowns. */
+static int kin_con_moves(const tf_kin *k, const kin_con *c)
+{
+    const tf_link *lk = k->m->link;
+    if (c->kind == KC_SLIDER) return k->var[c->j] != TF_NONE;
+    if (k->var[lk[c->l1].joint[0]] != TF_NONE || k->var[lk[c->l1].joint[1]] != TF_NONE) return 1;
+    return c->kind == KC_REL && (k->var[lk[c->l2].joint[0]] != TF_NONE || k->var[lk[c->l2].joint[1]] != TF_NONE);
+}
+
+/* A structure: keep (in order) the first nc constraints that involve a
+ * moving joint; the others are rows of zeros in its Jacobian.  Returns
+ * their number. */
+static size_t kin_moving_cons(tf_kin *k, size_t nc)
+{
+    size_t kept = 0;
+    for (size_t i = 0; i < nc; ++i)
+        if (kin_con_moves(k, &k->con[i])) k->con[kept++] = k->con[i];
+    return kept;
+}
+
 static tf_status kin_build(tf_kin *k)
 {
     const tf_model *m = k->m;
@@ -892,6 +916,7 @@ static tf_status kin_build(tf_kin *k)
         ++nc;
     }
     for (j = 0; j < k->nj; ++j) kin_joint_cons(k, j, &nc);
+    if (!k->has_drive) nc = kin_moving_cons(k, nc);
     k->ncon_rigid = nc;
     if (k->springs) kin_spring_cons(k, &nc);
     k->ncon = nc;
@@ -1053,7 +1078,7 @@ tf_status tf_kin_alloc(const tf_model *m, tf_kin **out, tf_diag *d)
     tf_kin *k, *ks;
     tf_status st;
     *out = NULL;
-    if (!m) return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_alloc: no model");
+    if (!m || !m->topo || !m->topo->held) return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_alloc: no finalised model");
     if (m->drive.present && !tf_drive_valid(m))
         return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_alloc: the drive of an unchecked model");
     st = kin_create(m, 0, &k, d);

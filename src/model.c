@@ -39,6 +39,7 @@ static void free_derived(tf_model *m)
     free(t->end_rot);
     free(t->rot);
     free(t->active);
+    free(t->held);
     tf_dofmap_free(t->dofs);
     free(t);
     m->topo = NULL;
@@ -90,19 +91,28 @@ tf_status tf_model_warn(tf_model *m, long line, const char *fmt, ...)
     vsnprintf(s, (size_t)n + 1, fmt, ap);
     va_end(ap);
 
-    /* Warnings are few: growing by one each time is good enough. */
-    w = realloc(m->warn, (m->nwarn + 1) * sizeof *w);
-    if (!w) {
-        free(s);
-        return TF_ERR_NOMEM;
+    /* The arrays hold a power of two of entries (one joint on no link is
+     * one warning: a case may have many): they grow when nwarn reaches
+     * one, doubling. */
+    if ((m->nwarn & (m->nwarn - 1)) == 0) {
+        size_t cap = m->nwarn ? 2 * m->nwarn : 1;
+        if (cap > SIZE_MAX / sizeof *w) {
+            free(s);
+            return TF_ERR_NOMEM;
+        }
+        w = realloc(m->warn, cap * sizeof *w);
+        if (!w) {
+            free(s);
+            return TF_ERR_NOMEM;
+        }
+        m->warn = w;
+        wl = realloc(m->warn_line, cap * sizeof *wl);
+        if (!wl) {
+            free(s);
+            return TF_ERR_NOMEM;
+        }
+        m->warn_line = wl;
     }
-    m->warn = w;
-    wl = realloc(m->warn_line, (m->nwarn + 1) * sizeof *wl);
-    if (!wl) {
-        free(s);
-        return TF_ERR_NOMEM;
-    }
-    m->warn_line = wl;
     m->warn[m->nwarn] = s;
     m->warn_line[m->nwarn] = line;
     m->nwarn++;
@@ -351,27 +361,48 @@ static tf_status check_masses(const tf_model *m, tf_diag *d)
 static tf_status check_tilts(const tf_model *m, tf_diag *d)
 {
     if (!tf_model_has_oop(m)) return TF_OK;
-    for (size_t j = 0; j < m->njoint; j++) {
+    size_t ntilt = 0;
+    for (size_t j = 0; j < m->njoint; j++)
+        ntilt += m->joint[j].has_tilt && !m->joint[j].ground && !m->joint[j].slider;
+    if (ntilt == 0) return TF_OK;
+    /* kl[j]: the largest E Iy / L, G J / L of the links at joint j */
+    double *kl = calloc(m->njoint, sizeof *kl);
+    if (!kl) return tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory while checking the tilts");
+    for (size_t l = 0; l < m->nlink; l++) {
+        const tf_material *a = &m->mat[m->link[l].mat];
+        const tf_section *sc = &m->sec[m->link[l].sec];
+        double len = tf_model_link_length(m, l), eiy = a->E * sc->Iy / len;
+        double gj = tf_model_torsion_G(m, l, NULL) * sc->J / len, k = eiy > gj ? eiy : gj;
+        for (size_t e = 0; e < 2; e++)
+            if (k > kl[m->link[l].joint[e]]) kl[m->link[l].joint[e]] = k;
+    }
+    tf_status st = TF_OK;
+    for (size_t j = 0; j < m->njoint && st == TF_OK; j++) {
         const tf_joint *jt = &m->joint[j];
         if (!jt->has_tilt || jt->ground || jt->slider) continue;
-        double kl = 0;
-        for (size_t l = 0; l < m->nlink; l++) {
-            if (m->link[l].joint[0] != j && m->link[l].joint[1] != j) continue;
-            const tf_material *a = &m->mat[m->link[l].mat];
-            const tf_section *sc = &m->sec[m->link[l].sec];
-            double len = tf_model_link_length(m, l), eiy = a->E * sc->Iy / len;
-            double gj = tf_model_torsion_G(m, l, NULL) * sc->J / len;
-            if (eiy > kl) kl = eiy;
-            if (gj > kl) kl = gj;
-        }
         double k = jt->tilt[0] > jt->tilt[1] ? jt->tilt[0] : jt->tilt[1];
-        if (kl > 0 && k > TF_LIMIT_TILT_RATIO * kl)
-            return tf_diag_set(d, TF_ERR_CASE, jt->tilt_line,
-                               "joint '%s': tilt stiffness %g N*m/rad is more than %g times the out-of-plane "
-                               "stiffness of its links (E Iy / L, G J / L: %g N*m/rad): the joint is welded out of "
-                               "plane to double precision; leave its tilt out",
-                               nm(jt->name), k, TF_LIMIT_TILT_RATIO, kl);
+        if (kl[j] > 0 && k > TF_LIMIT_TILT_RATIO * kl[j])
+            st = tf_diag_set(d, TF_ERR_CASE, jt->tilt_line,
+                             "joint '%s': tilt stiffness %g N*m/rad is more than %g times the out-of-plane "
+                             "stiffness of its links (E Iy / L, G J / L: %g N*m/rad): the joint is welded out of "
+                             "plane to double precision; leave its tilt out",
+                             nm(jt->name), k, TF_LIMIT_TILT_RATIO, kl[j]);
     }
+    free(kl);
+    return st;
+}
+
+/* The number of links and joints against the limits of dense workspaces. */
+static tf_status check_dense_sizes(const tf_model *m, tf_diag *d)
+{
+    if (m->nlink > TF_LIMIT_DENSE_LINKS)
+        return tf_diag_set(d, TF_ERR_CASE, m->link[TF_LIMIT_DENSE_LINKS].line,
+                           "link '%s': the case has %zu links, more than the limit %d",
+                           nm(m->link[TF_LIMIT_DENSE_LINKS].name), m->nlink, TF_LIMIT_DENSE_LINKS);
+    if (m->njoint > TF_LIMIT_DENSE_JOINTS)
+        return tf_diag_set(d, TF_ERR_CASE, m->joint[TF_LIMIT_DENSE_JOINTS].line,
+                           "joint '%s': the case has %zu joints, more than the limit %d",
+                           nm(m->joint[TF_LIMIT_DENSE_JOINTS].name), m->njoint, TF_LIMIT_DENSE_JOINTS);
     return TF_OK;
 }
 
@@ -386,7 +417,7 @@ static tf_status check_sizes(const tf_model *m, tf_diag *d)
         return tf_diag_set(d, TF_ERR_CASE, m->joint[TF_LIMIT_JOINTS].line,
                            "joint '%s': the case has %zu joints, more than the limit %d",
                            nm(m->joint[TF_LIMIT_JOINTS].name), m->njoint, TF_LIMIT_JOINTS);
-    return TF_OK;
+    return m->drive.present ? check_dense_sizes(m, d) : TF_OK; /* a structure: build_held counts what moves */
 }
 
 /* Sizes and scales of a model whose values and links are valid. */
@@ -729,6 +760,8 @@ static tf_status collect_warnings(tf_model *m)
     return st;
 }
 
+static tf_status build_held(tf_model *m, tf_diag *d);
+
 tf_status tf_model_finalize(tf_model *m, tf_diag *d)
 {
     tf_status st;
@@ -755,21 +788,31 @@ tf_status tf_model_finalize(tf_model *m, tf_diag *d)
         tf_diag_set(d, st, 0, "out of memory while deriving the topology");
         goto fail;
     }
-    size_t nrun = 0; /* joints inside straight runs: not in the joint system */
-    for (size_t j = 0; j < m->njoint; j++) nrun += (size_t)tf_dofmap_run_joint(m, j);
-    if (m->topo->dofs->n - 3 * nrun > TF_LIMIT_JOINT_UNKNOWNS) {
-        st = tf_diag_set(d, TF_ERR_CASE, m->link[m->nlink - 1].line,
-                         "the case has %zu joint unknowns (%zu translations, %zu rotations), more than the limit %d "
-                         "(the dense joint system's cost grows with its size cubed)",
-                         m->topo->dofs->n - 3 * nrun, m->topo->dofs->ntrans - 2 * nrun, m->topo->dofs->nrot - nrun,
-                         TF_LIMIT_JOINT_UNKNOWNS);
+    st = build_held(m, d);
+    if (st != TF_OK)
         goto fail;
-    }
+    m->topo->nrun = 0; /* joints inside straight runs: not in the joint system */
+    for (size_t j = 0; j < m->njoint; j++) m->topo->nrun += (size_t)tf_dofmap_run_joint(m, j);
     m->finalized = 1;
     return TF_OK;
 fail:
     free_derived(m);
     return st;
+}
+
+tf_status tf_model_check_solvable(const tf_model *m, tf_diag *d)
+{
+    if (!m || !m->topo || !m->topo->dofs)
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_model_check_solvable: model not finalized");
+    tf_status st = check_dense_sizes(m, d);
+    if (st != TF_OK) return st;
+    const tf_dofmap *q = m->topo->dofs;
+    size_t nrun = m->topo->nrun;
+    if (q->n - 3 * nrun <= TF_LIMIT_JOINT_UNKNOWNS) return TF_OK;
+    return tf_diag_set(d, TF_ERR_CASE, m->link[m->nlink - 1].line,
+                       "the case has %zu joint unknowns (%zu translations, %zu rotations), more than the limit %d "
+                       "(the dense joint system's cost grows with its size cubed)",
+                       q->n - 3 * nrun, q->ntrans - 2 * nrun, q->nrot - nrun, TF_LIMIT_JOINT_UNKNOWNS);
 }
 
 /* ---- topology summary ------------------------------------------------------ */
@@ -789,6 +832,57 @@ static void uf_union(size_t *p, size_t a, size_t b)
     b = uf_find(p, b);
     if (a != b)
         p[a < b ? b : a] = a < b ? a : b;
+}
+
+/* The joints that keep their reference position in the position analysis
+ * (topo.h, held) and, in a structure, the limits on what moves.  Links
+ * that cannot move: those with a fixed end clamped at a ground joint (not
+ * a pivot), those between two ground joints, and every link welded to one
+ * of them (union-find, the frame at index nlink). */
+static tf_status build_held(tf_model *m, tf_diag *d)
+{
+    size_t nl = m->nlink, nj = m->njoint, frame = nl, *body = NULL;
+    unsigned char *held = calloc(nj ? nj : 1, 1);
+    tf_status st = TF_OK;
+    if (!held || !(body = malloc((nl + 1) * sizeof *body))) {
+        st = tf_diag_set(d, TF_ERR_NOMEM, 0, "out of memory while deriving the topology");
+        goto done;
+    }
+    for (size_t j = 0; j < nj; j++) held[j] = m->joint[j].ground || !m->topo->active[j];
+    if (m->drive.present) goto done; /* every other joint moves with the crank */
+    for (size_t i = 0; i <= nl; i++) body[i] = i;
+    for (size_t l = 0; l < nl; l++)
+        if (m->joint[m->link[l].joint[0]].ground && m->joint[m->link[l].joint[1]].ground) uf_union(body, l, frame);
+    for (size_t j = 0; j < nj; j++) {
+        size_t first = TF_NONE;
+        for (size_t k = m->topo->jend_start[j]; k < m->topo->jend_start[j + 1]; k++) {
+            size_t l = m->topo->jend[k].link;
+            if (m->link[l].end[m->topo->jend[k].end] != TF_END_FIXED) continue;
+            if (m->joint[j].ground && !m->joint[j].pivot) uf_union(body, l, frame);
+            else if (first == TF_NONE) first = l;
+            else uf_union(body, first, l);
+        }
+    }
+    size_t nmove = 0, lmove = 0, root = uf_find(body, frame);
+    for (size_t l = 0; l < nl; l++)
+        if (uf_find(body, l) == root) held[m->link[l].joint[0]] = held[m->link[l].joint[1]] = 1;
+    for (size_t j = 0; j < nj && st == TF_OK; j++)
+        if (!held[j] && ++nmove > TF_LIMIT_DENSE_JOINTS)
+            st = tf_diag_set(d, TF_ERR_CASE, m->joint[j].line,
+                             "joint '%s': the case has more than %d joints not held to the ground through welded "
+                             "links, the limit of its position analysis (dense)",
+                             nm(m->joint[j].name), TF_LIMIT_DENSE_JOINTS);
+    for (size_t l = 0; l < nl && st == TF_OK; l++)
+        if ((!held[m->link[l].joint[0]] || !held[m->link[l].joint[1]]) && ++lmove > TF_LIMIT_DENSE_LINKS)
+            st = tf_diag_set(d, TF_ERR_CASE, m->link[l].line,
+                             "link '%s': the case has more than %d links not held to the ground through welded "
+                             "links, the limit of its position analysis (dense)",
+                             nm(m->link[l].name), TF_LIMIT_DENSE_LINKS);
+done:
+    free(body);
+    if (st == TF_OK) m->topo->held = held;
+    else free(held);
+    return st;
 }
 
 static size_t degree(const tf_model *m, size_t j) { return m->topo->jend_start[j + 1] - m->topo->jend_start[j]; }
@@ -861,6 +955,7 @@ static void topo_counts(const tf_model *m, tf_topology *t)
     }
     t->ntrans = m->topo->dofs->ntrans;
     t->nrot = m->topo->nrot;
+    t->nrun = m->topo->nrun;
 }
 
 /* Rigid bodies: links joined by welded (non-drive) fixed ends, the frame

@@ -184,6 +184,8 @@ tf_status tf_solver_alloc(const tf_model *m, const tf_solver_opts *o, tf_solver 
     *out = NULL;
     if (!m || !o || !m->topo || !m->topo->dofs)
         return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_solver_alloc: no finalised model or options");
+    tf_status lst = tf_model_check_solvable(m, d); /* before any allocation sized by them */
+    if (lst != TF_OK) return lst;
     gsl_set_error_handler_off(); /* GSL errors are statuses, never an abort */
     size_t ncap = o->nmodes > 0 ? o->nmodes : 1;
     if (ncap > SIZE_MAX / sizeof(double))

@@ -49,6 +49,12 @@ struct tf_topo {
     size_t *end_rot;     /* 2*nlink: rotation index of link l end e at [2l+e], or TF_NONE */
     tf_rot *rot;  size_t nrot;
     int *active;         /* njoint: 1 if the joint is on at least one link   */
+    unsigned char *held; /* njoint: 1 if the joint keeps its reference position
+                            in the position analysis: ground, on no link, or
+                            in a structure (no drive) on a link held to the
+                            ground through welded links (model.c, build_held) */
+    size_t nrun;         /* joints that only continue a straight beam
+                            (tf_dofmap_run_joint): not in the joint system   */
     tf_dofmap *dofs;     /* the joint unknowns (one map for every method)    */
 };
 

@@ -844,15 +844,15 @@ static double chain_f(int i)
     return lam * lam / (2 * TF_PI * CH_L * CH_L) * sqrt(CH_E * CH_I / (CH_RHO * CH_A));
 }
 
-/* Every one of the first six modes of chains of 64, 128 and 200 links (the
- * link limit) within 1e-10 of the uniform cantilever's closed form: the
+/* Every one of the first six modes of chains of 64, 128 and 200 links
+ * within 1e-10 of the uniform cantilever's closed form: the
  * links through joints that only continue the beam are one member (was
  * 6.7e-10, 1.1e-8 and 1.8e-7 for mode 1: each short link's rounding acted
  * like a spring of eps EI/h^3 at every joint). */
 static void test_tmm_long_welded_chain_keeps_its_digits(void **state)
 {
     (void)state;
-    static const size_t ns[3] = { 64, 128, TF_LIMIT_LINKS };
+    static const size_t ns[3] = { 64, 128, 200 };
     for (int c = 0; c < 3; c++) {
         char *txt = chain_case(ns[c], 0, 0);
         tf_model *m = read_case(txt);

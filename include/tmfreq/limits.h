@@ -8,8 +8,25 @@
 #define TMFREQ_LIMITS_H
 
 /* ---- size of a case ------------------------------------------------------ */
-/* Links and joints of one case, and its joint unknowns (2 translations per
- * moving joint, 1 per slider, 1 rotation per welded group or pinned end:
+/* Links and joints of one case.  Reading, finalising and `check` cost
+ * time and memory linear in them, about 14 microseconds and 1 kB a link
+ * (a cantilever of 10^5 welded links: 1.4 s, 105 MB; of 10^6: 9 s, 1 GB):
+ * the limits bound what a case file can ask for before the work starts. */
+enum { TF_LIMIT_LINKS = 100000 };
+enum { TF_LIMIT_JOINTS = 200000 };
+/* Links and joints of a case whose workspaces are dense in them: every
+ * command but `check` takes at most these (the transfer matrix and finite
+ * element workspaces, the position analysis), and so does `check` for a
+ * case with a drive (the position analysis's constraint Jacobian, whose
+ * rank gives the mobility and with which Newton's method continues the
+ * crank angle) and, of a structure (no drive), for its links and joints
+ * not held to the ground through welded links (a link with a `fixed` end
+ * at a ground joint, and every link welded to one, does not move, nor do
+ * their joints: the Jacobian of the others gives the mobility). */
+enum { TF_LIMIT_DENSE_LINKS = 200 };
+enum { TF_LIMIT_DENSE_JOINTS = 400 };
+/* Joint unknowns (2 translations
+ * per moving joint, 1 per slider, 1 rotation per welded group or pinned end:
  * `check` lists them), those of a joint that only continues a straight
  * beam not counted (two `fixed` ends of links of the same material and
  * section in line, nothing else at the joint: the links are assembled as
@@ -17,9 +34,9 @@
  * and its factorisation costs its size cubed at every frequency
  * evaluation: a continuous beam of 100 links (300 joint unknowns) takes
  * 0.8 s for 6 modes, of 200 links (600) 100 s; a 12 m cantilever cut into
- * 200 welded links (3 joint unknowns counted) 1 s. */
-enum { TF_LIMIT_LINKS = 200 };
-enum { TF_LIMIT_JOINTS = 400 };
+ * 200 welded links (3 joint unknowns counted) 1 s.  Every command but
+ * `check` refuses a case beyond it before its work starts
+ * (tf_model_check_solvable). */
 enum { TF_LIMIT_JOINT_UNKNOWNS = 300 };
 
 /* ---- scales a double-precision analysis can carry ------------------------- */

@@ -175,6 +175,8 @@ typedef struct {
     size_t ntrans;         /* translational unknowns (2 per free joint, 1 per slider) */
     size_t nrot;           /* rotation unknowns (welded groups, pinned ends, spring-held drive end) */
     long gruebler;         /* 3(n_body_moving) - 2 j_pin-type - ... (planar Gruebler), with the drive not counted */
+    size_t nrun;           /* joints that only continue a straight beam: their 3 unknowns
+                              (2 translations, 1 rotation) are not in the joint system */
 } tf_topology;
 
 /* Needs a finalized model (else TF_ERR_INTERNAL).  Definitions (model.c):
@@ -187,6 +189,19 @@ typedef struct {
  * a beam from ground to ground too).  A slider tip ends a chain but is not a
  * free tip (no branch). */
 tf_status tf_model_topology(const tf_model *m, tf_topology *t, tf_diag *d);
+
+/* Whether the solving commands take a finalized model: at most
+ * TF_LIMIT_DENSE_LINKS links and TF_LIMIT_DENSE_JOINTS joints (their
+ * workspaces are dense in them), and at most TF_LIMIT_JOINT_UNKNOWNS joint
+ * unknowns, those of joints that only continue a straight beam not
+ * counted (tmfreq/limits.h).  TF_OK, or TF_ERR_CASE at the record of the
+ * first link or joint beyond the limit ("link 'X': the case has N links,
+ * more than the limit ...") or at the last link's line ("the case has N
+ * joint unknowns (...), more than the limit ...").  Every solving command
+ * calls it before its work starts; tf_model_finalize does not (for a case
+ * with a drive it checks the links and joints): `check` reads and
+ * summarises structures beyond it. */
+tf_status tf_model_check_solvable(const tf_model *m, tf_diag *d);
 
 /* Sections from dimensions (m): the torsion constant of a solid h x b
  * rectangle by the exact series of Saint-Venant torsion, with a >= c the

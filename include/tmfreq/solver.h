@@ -31,7 +31,8 @@ typedef struct tf_solver tf_solver;
 /* A solver for model m (finalised; it must outlive the solver) with options
  * o (copied).  On success *out owns a new solver (tf_solver_free).  Errors:
  * TF_ERR_NOMEM (the message says for what), TF_ERR_USAGE (nmodes too large
- * to size), TF_ERR_INTERNAL (no model).  GSL: the library's only use of GSL
+ * to size), TF_ERR_CASE (more links, joints or joint unknowns than their
+ * limits: tf_model_check_solvable), TF_ERR_INTERNAL (no model).  GSL: the library's only use of GSL
  * is the root search, which works on return codes; tf_solver_alloc turns
  * GSL's default handler (which aborts) off with gsl_set_error_handler_off(),
  * a process-wide setting, so a caller needs to do nothing. */

@@ -73,19 +73,36 @@ for f in "$dir"/*.csv; do
         fi
     done <"$tmpd/runs"
 done
-# a chain of 10^4 links (once 3.1 GB in check): refused at its 201st link
+# a chain of 10^4 links (once 3.1 GB in check): freq refuses it at its
+# 201st link (the limit of the solving commands' dense workspaces); check
+# reads it (tests/cli/scale.sh)
 {
     echo "material, steel, 2.06e11, 7800"; echo "section, rod, 1.0e-4, 8.33e-10"
-    awk 'BEGIN { for (i = 0; i <= 10000; i++) printf "joint, J%d, %.4f, 0\n", i, i / 10000.0
+    awk 'BEGIN { for (i = 0; i <= 10000; i++) printf "joint, J%d, %.3f, 0\n", i, i / 1000.0
                  print "ground, J0"
                  for (i = 0; i < 10000; i++) printf "link, L%d, J%d, J%d, steel, rod, fixed, fixed\n", i, i, i + 1 }'
 } >"$tmpd/chain.csv"
+(ulimit -v "$vlimit"; exec timeout "$LIMIT_S" "$TMFREQ" freq "$tmpd/chain.csv") >"$tmpd/out" 2>"$tmpd/err" </dev/null
+rc=$?; out=$tmpd/out; err=$tmpd/err
+if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && grep -q "chain.csv:10205: link 'L200': the case has 10000 links, more than the limit 200" "$err"; then
+    ok "hostile: freq on a chain of 10^4 links"
+else
+    bad "hostile: freq on a chain of 10^4 links" "exit $rc: $(e)"
+fi
+# a chain of 100001 links, one more than the case limit: check refuses it
+# at its 100001st link
+awk 'BEGIN { print "material, steel, 2.06e11, 7800"; print "section, bar, 1.0e-3, 8.33e-7"
+             for (i = 0; i <= 100001; i++) printf "joint, J%d, %d, 0\n", i, i
+             print "ground, J0"
+             for (i = 0; i < 100001; i++) printf "link, L%d, J%d, J%d, steel, bar, fixed, fixed\n", i, i, i + 1 }' \
+    >"$tmpd/chain.csv"
 (ulimit -v "$vlimit"; exec timeout "$LIMIT_S" "$TMFREQ" check "$tmpd/chain.csv") >"$tmpd/out" 2>"$tmpd/err" </dev/null
 rc=$?; out=$tmpd/out; err=$tmpd/err
-if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && grep -q "chain.csv:10205: link 'L200': the case has 10000 links" "$err"; then
-    ok "hostile: a chain of 10^4 links"
+if [ "$rc" -eq 2 ] && [ ! -s "$out" ] &&
+    grep -q "chain.csv:200006: link 'L100000': the case has 100001 links, more than the limit 100000" "$err"; then
+    ok "hostile: check on a chain of 100001 links (the link limit + 1)"
 else
-    bad "hostile: a chain of 10^4 links" "exit $rc: $(e)"
+    bad "hostile: check on a chain of 100001 links" "exit $rc: $(e)"
 fi
 
 # write errors: a full device, a closed pipe with SIGPIPE ignored
