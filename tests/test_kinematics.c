@@ -693,6 +693,74 @@ static void test_kin_mobility_counts(void **state)
     (void)d;
 }
 
+/* A cantilever of n welded 0.1 m links along x from the ground joint W0
+ * (clamped), then `tail` (more records), in one case text (free it). */
+static char *welded_chain(size_t n, const char *tail)
+{
+    size_t cap = 200 + 120 * n + strlen(tail), o = 0;
+    char *t = malloc(cap);
+    assert_non_null(t);
+    o += (size_t)snprintf(t + o, cap - o, "material, steel, 2.06e11, 7800\nsection, bar, 1e-4, 8.33e-10\n");
+    for (size_t i = 0; i <= n; i++) o += (size_t)snprintf(t + o, cap - o, "joint, W%zu, %g, 0\n", i, 0.1 * (double)i);
+    o += (size_t)snprintf(t + o, cap - o, "ground, W0\n");
+    for (size_t i = 0; i < n; i++)
+        o += (size_t)snprintf(t + o, cap - o, "link, w%zu, W%zu, W%zu, steel, bar, fixed, fixed\n", i, i, i + 1);
+    snprintf(t + o, cap - o, "%s", tail);
+    return t;
+}
+
+/* The mobility of a structure is that of its links not held to the ground
+ * through welded links (the others are clamped: their joints keep their
+ * positions and leave the position analysis): closed forms of pinned
+ * pendulums, a four-bar and a free body, on and off a welded frame of 300
+ * links (more than the 200 links the position analysis takes: the frame
+ * does not count). */
+static void test_kin_structure_mobility_is_that_of_its_moving_part(void **state)
+{
+    (void)state;
+    static const struct {
+        size_t n;
+        const char *tail;
+        size_t mobility;
+    } c[] = {
+        /* the welded cantilever alone */
+        { 300, "", 0 },
+        /* a double pendulum pinned at the tip: two rotations */
+        { 300, "joint, P1, 30.05, -0.08\njoint, P2, 30.1, -0.2\n"
+               "link, p1, W300, P1, steel, bar\nlink, p2, P1, P2, steel, bar\n", 2 },
+        /* a four-bar whose ground link is the frame between W100 and W103 */
+        { 300, "joint, A, 10.02, 0.1\njoint, B, 10.25, 0.14\n"
+               "link, a, W100, A, steel, bar\nlink, b, A, B, steel, bar\nlink, c, B, W103, steel, bar\n", 1 },
+        /* a welded L of two links, on no ground: a free body */
+        { 1, "joint, F0, 1, 1\njoint, F1, 1.2, 1\njoint, F2, 1.2, 1.3\n"
+             "link, f1, F0, F1, steel, bar, fixed, fixed\nlink, f2, F1, F2, steel, bar, fixed, fixed\n", 3 },
+        /* a pivot: the fixed ends at a ground joint turn together on a hinge */
+        { 1, "joint, Q0, 0, 1\njoint, Q1, 0.2, 1\njoint, Q2, 0.2, 1.3\npivot, Q0\nground, Q0\n"
+             "link, q1, Q0, Q1, steel, bar, fixed, fixed\nlink, q2, Q1, Q2, steel, bar, fixed, fixed\n", 1 },
+    };
+    for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
+        char *t = welded_chain(c[i].n, c[i].tail);
+        tf_model *m = parse(t);
+        free(t);
+        tf_kin *k = tf_test_kin(m);
+        if (tf_kin_mobility(k) != c[i].mobility)
+            fail_msg("case %zu: mobility %zu, expected %zu", i, tf_kin_mobility(k), c[i].mobility);
+        tf_kin_free(k);
+        tf_model_free(m);
+    }
+    /* 201 pinned links hanging from the frame move: beyond the limit */
+    char tail[201 * 96], *p = tail;
+    for (size_t i = 1; i <= 201; i++)
+        p += sprintf(p, "joint, H%zu, %g, -0.5\nlink, h%zu, %s%zu, H%zu, steel, bar\n", i, 0.1 * (double)i, i,
+                     "W", i, i);
+    char *t = welded_chain(300, tail);
+    tf_model *m = NULL;
+    tf_diag d = { 0, "" };
+    assert_int_equal(tf_case_read_string(t, &m, &d), TF_ERR_CASE);
+    assert_non_null(strstr(d.msg, "link 'h201': the case has more than 200 links not held to the ground"));
+    free(t);
+}
+
 static void test_kin_fivebar_has_mobility_two_and_only_its_reference(void **state)
 {
     tf_model *m = parse("material, steel, 2.06e11, 7800\nsection, rod, 1e-4, 8.33e-10\n"
@@ -910,6 +978,7 @@ int main(void)
         cmocka_unit_test(test_kin_welded_triangle_solves),
         cmocka_unit_test(test_kin_mobility_counts),
         cmocka_unit_test(test_kin_fivebar_has_mobility_two_and_only_its_reference),
+        cmocka_unit_test(test_kin_structure_mobility_is_that_of_its_moving_part),
         cmocka_unit_test(test_kin_zero_mode_counts),
         cmocka_unit_test(test_kin_no_drive_ignores_the_angle),
         cmocka_unit_test(test_kin_welded_arm_turns_with_the_coupler),
