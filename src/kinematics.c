@@ -1,6 +1,9 @@
 /* tmfreq: position analysis of a planar linkage (see kinematics.h).
  *
- * Unknowns: (x, y) of every non-ground joint on a link.  Constraints, all
+ * Unknowns: (x, y) of every non-ground joint on a link; in a structure (no
+ * drive) only of those not held to the ground through welded links
+ * (topo.h, held: the others cannot move), with only the constraints on
+ * them (a welded structure has none).  Constraints, all
  * dimensionless and of order one per unit relative error:
  *   length   (|d|^2 - L^2) / (2 L^2),        d = p_B - p_A, L reference length
  *   welded   wrap(theta_k - theta_1 - alpha_k)   at a non-ground joint, for
@@ -804,6 +807,25 @@ static void kin_scales(tf_kin *k)
     k->tol_e = KIN_POLISH_ROUND * LDBL_EPSILON * (long double)(xmax / k->Lmin);
 }
 
+/* 1 when constraint c involves a joint with unknowns. */
+static int kin_con_moves(const tf_kin *k, const kin_con *c)
+{
+    const tf_link *lk = k->m->link;
+    if (c->kind == KC_SLIDER) return k->var[c->j] != TF_NONE;
+    if (k->var[lk[c->l1].joint[0]] != TF_NONE || k->var[lk[c->l1].joint[1]] != TF_NONE) return 1;
+    return c->kind == KC_REL && (k->var[lk[c->l2].joint[0]] != TF_NONE || k->var[lk[c->l2].joint[1]] != TF_NONE);
+}
+
+/* Append constraint c at k->con[*nc] (k->con NULL: only count it); of a
+ * structure only one that involves a moving joint (the others are rows of
+ * zeros in its Jacobian). */
+static void kin_add(tf_kin *k, size_t *nc, const kin_con *c)
+{
+    if (!k->has_drive && !kin_con_moves(k, c)) return;
+    if (k->con) k->con[*nc] = *c;
+    ++*nc;
+}
+
 /* The constraints at joint j, appended at k->con[*nc]: the angles of its
  * fixed ends (clamped at a ground joint, else relative to the first fixed
  * end) and its slider line. */
@@ -817,7 +839,7 @@ static void kin_joint_cons(tf_kin *k, size_t j, size_t *nc)
     for (size_t i = m->topo->jend_start[j]; i < m->topo->jend_start[j + 1]; ++i) {
         size_t l = m->topo->jend[i].link, e = m->topo->jend[i].end;
         const tf_link *lk = &m->link[l];
-        kin_con *c = &k->con[*nc];
+        kin_con con = { 0 }, *c = &con;
         long double dx, dy, q;
         if (lk->end[e] != TF_END_FIXED) continue;
         end_dir_e(m, k->Pref_e, l, e, &dx, &dy);
@@ -829,7 +851,7 @@ static void kin_joint_cons(tf_kin *k, size_t j, size_t *nc)
             c->l1 = l;
             c->e1 = e;
             con_angle(c, dx / q, dy / q);
-            ++*nc;
+            kin_add(k, nc, c);
         } else if (first_l == TF_NONE) {
             first_l = l;
             first_e = e;
@@ -843,16 +865,17 @@ static void kin_joint_cons(tf_kin *k, size_t j, size_t *nc)
             c->l2 = l;
             c->e2 = e;
             con_angle(c, (fx * dx + fy * dy) / (q1 * q), (fx * dy - fy * dx) / (q1 * q));
-            ++*nc;
+            kin_add(k, nc, c);
         }
     }
     if (jt->slider && !jt->ground && k->var[j] != TF_NONE) {
         long double c, s;
+        kin_con con = { 0 };
         tf_cs_deg_e(tf_model_ext(jt->guide_deg, jt->guide_deg_e), &c, &s);
-        k->con[*nc].kind = KC_SLIDER;
-        k->con[*nc].j = j;
-        con_angle(&k->con[*nc], -s, c);
-        ++*nc;
+        con.kind = KC_SLIDER;
+        con.j = j;
+        con_angle(&con, -s, c);
+        kin_add(k, nc, &con);
     }
 }
 
@@ -876,47 +899,36 @@ static void kin_spring_cons(tf_kin *k, size_t *nc)
     }
 }
 
-/* 1 when constraint c involves a joint with unknowns. */
-static int kin_con_moves(const tf_kin *k, const kin_con *c)
+/* The rigid constraints (kin_add; k->con NULL: only their number): link
+ * lengths, then joint by joint the angles and slider lines. */
+static size_t kin_rigid_cons(tf_kin *k)
 {
-    const tf_link *lk = k->m->link;
-    if (c->kind == KC_SLIDER) return k->var[c->j] != TF_NONE;
-    if (k->var[lk[c->l1].joint[0]] != TF_NONE || k->var[lk[c->l1].joint[1]] != TF_NONE) return 1;
-    return c->kind == KC_REL && (k->var[lk[c->l2].joint[0]] != TF_NONE || k->var[lk[c->l2].joint[1]] != TF_NONE);
-}
-
-/* A structure: keep (in order) the first nc constraints that involve a
- * moving joint; the others are rows of zeros in its Jacobian.  Returns
- * their number. */
-static size_t kin_moving_cons(tf_kin *k, size_t nc)
-{
-    size_t kept = 0;
-    for (size_t i = 0; i < nc; ++i)
-        if (kin_con_moves(k, &k->con[i])) k->con[kept++] = k->con[i];
-    return kept;
+    const tf_model *m = k->m;
+    size_t nc = 0;
+    for (size_t l = 0; l < k->nl; ++l) {
+        const tf_link *lk = &m->link[l];
+        kin_con c = { 0 };
+        if (m->joint[lk->joint[0]].ground && m->joint[lk->joint[1]].ground) continue;
+        c.kind = KC_LEN;
+        c.l1 = l;
+        c.L = ref_length(m, l);
+        c.Le = con_length_e(k, l);
+        kin_add(k, &nc, &c);
+    }
+    for (size_t j = 0; j < k->nj; ++j) kin_joint_cons(k, j, &nc);
+    return nc;
 }
 
 static tf_status kin_build(tf_kin *k)
 {
-    const tf_model *m = k->m;
-    size_t j, l, nc = 0;
+    size_t nc;
     kin_number(k);
     kin_scales(k);
-    /* upper bound: a length per link, an angle per end, a slider per joint,
-     * two spring holds per joint */
-    k->con = calloc(3 * k->nl + 3 * k->nj + 1, sizeof *k->con);
+    /* counted first, then stored: with two spring holds per joint at most */
+    nc = kin_rigid_cons(k);
+    k->con = calloc(nc + (k->springs ? 2 * k->nj : 0) + 1, sizeof *k->con);
     if (!k->con) return TF_ERR_NOMEM;
-    for (l = 0; l < k->nl; ++l) {
-        const tf_link *lk = &m->link[l];
-        if (m->joint[lk->joint[0]].ground && m->joint[lk->joint[1]].ground) continue;
-        k->con[nc].kind = KC_LEN;
-        k->con[nc].l1 = l;
-        k->con[nc].L = ref_length(m, l);
-        k->con[nc].Le = con_length_e(k, l);
-        ++nc;
-    }
-    for (j = 0; j < k->nj; ++j) kin_joint_cons(k, j, &nc);
-    if (!k->has_drive) nc = kin_moving_cons(k, nc);
+    nc = kin_rigid_cons(k);
     k->ncon_rigid = nc;
     if (k->springs) kin_spring_cons(k, &nc);
     k->ncon = nc;

@@ -1,6 +1,8 @@
 /* tmfreq: position analysis of the linkage at a crank angle.
  *
- * Unknowns: positions of the non-ground active joints (m).  Constraints:
+ * Unknowns: positions of the non-ground active joints (m); of a structure
+ * (no drive) those not held to the ground through welded links (see
+ * tf_kin_mobility).  Constraints:
  * link lengths (from the reference configuration), fixed angles between
  * welded ends at a joint (ends welded at a ground joint keep their absolute
  * angles), slider lines (through the reference position along the guide),
@@ -40,7 +42,11 @@ void tf_kin_free(tf_kin *k);
 /* Mobility of the model without the drive (number of independent rigid
  * motions of the linkage with ground joints and sliders held, and the
  * spring holds below), from the rank of the constraint Jacobian at the
- * reference configuration. */
+ * reference configuration.  In a structure (no drive) the joints held to
+ * the ground through welded links cannot move and are no unknowns: the
+ * rank is that of the other joints' constraints (none, and no SVD, for a
+ * welded structure), at most 400 joints and 200 links (limits.h,
+ * TF_LIMIT_DENSE_JOINTS, TF_LIMIT_DENSE_LINKS). */
 size_t tf_kin_mobility(const tf_kin *k);
 
 /* Spring holds.  A support spring is elastic, not a rigid-body freedom:
