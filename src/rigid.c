@@ -17,6 +17,7 @@
 
 #include "dofmap.h"
 #include "linalg.h"
+#include "topo.h"
 
 /* One row in physical coordinates: up to two joints' (gx, gy) and one
  * rotation coefficient. */
@@ -174,6 +175,14 @@ size_t tf_rigid_rank(const double *sv, size_t n, double rtol)
     return rank;
 }
 
+int tf_rigid_none(const tf_model *m)
+{
+    if (!m || m->drive.present || !m->topo || !m->topo->held) return 0;
+    for (size_t j = 0; j < m->njoint; j++)
+        if (!m->topo->held[j]) return 0;
+    return 1;
+}
+
 tf_status tf_rigid_zero_modes(const tf_model *m, const tf_config *c, double rtol, size_t *nzero,
                               tf_diag *d)
 {
@@ -184,6 +193,7 @@ tf_status tf_rigid_zero_modes(const tf_model *m, const tf_config *c, double rtol
         return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_rigid_zero_modes: bad argument");
     *nzero = 0;
     st = tf_rigid_matrix(m, c, NULL, 0, &nrow, &n, d);
+    if (st == TF_OK && tf_rigid_none(m)) return TF_OK;
     if (st != TF_OK || n == 0) return st;
     if (nrow > SIZE_MAX / sizeof *A / n)
         return tf_diag_set(d, TF_ERR_NOMEM, 0, "rigid-motion matrix %zu x %zu: too large", nrow, n);

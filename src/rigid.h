@@ -18,12 +18,19 @@
 #include "tmfreq/config.h"
 #include "tmfreq/model.h"
 
+/* 1 when model m (finalised) has no rigid motion in any configuration: a
+ * structure (no drive) whose every joint is held to the ground through
+ * welded links (topo.h, held).  Its links then have both ends fixed, so
+ * every translation and rotation unknown of the rigid-motion constraints
+ * is zero: no zero-frequency mode, no SVD needed. */
+int tf_rigid_none(const tf_model *m);
+
 /* Number of zero-frequency modes of the model m (finalised) in
  * configuration c: the dimension of the space of rigid motions, from an SVD
  * (tf_la_svals) of tf_rigid_matrix with relative singular value threshold
  * rtol > 0 (the solver uses 1e-6: a double-precision configuration at a
- * dead centre is only determined to about 1e-7 from singular).  Allocates
- * per call.  TF_ERR_INTERNAL on bad arguments, TF_ERR_NOMEM,
+ * dead centre is only determined to about 1e-7 from singular); 0 at once
+ * where tf_rigid_none.  Allocates per call.  TF_ERR_INTERNAL on bad arguments, TF_ERR_NOMEM,
  * TF_ERR_NUMERIC when the SVD fails. */
 tf_status tf_rigid_zero_modes(const tf_model *m, const tf_config *c, double rtol, size_t *nzero,
                               tf_diag *d);

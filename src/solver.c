@@ -95,14 +95,15 @@ static tf_status eval_cb(void *ctx, double om, size_t *c, int *sg, double *l)
  * most delta = ||A - A_ref||_F from those of the last matrix factored, so
  * when every kept value stays above the threshold and every dropped one
  * below it, the count is the same and no new SVD is needed.  The answer is
- * exactly the one a new SVD would give. */
+ * exactly the one a new SVD would give.  A structure held to the ground
+ * through welded links has none (tf_rigid_none): no SVD at all. */
 static tf_status zero_count(tf_solver *s, const tf_config *c, size_t *nz, tf_diag *d)
 {
     size_t nr = 0, nc = 0;
     tf_status st = tf_rigid_matrix(s->m, c, NULL, 0, &nr, &nc, d);
     if (st != TF_OK) return st;
     *nz = 0;
-    if (nc == 0) return TF_OK;
+    if (nc == 0 || tf_rigid_none(s->m)) return TF_OK;
     size_t need = nr * nc;
     if (need > s->zcap || !s->zsv || s->zn < nc) {
         double *a = realloc(s->zA, need * sizeof *a);

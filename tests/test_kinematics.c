@@ -13,6 +13,7 @@
 
 #include "tmfreq/case.h"
 #include "tmfreq/kinematics.h"
+#include "linalg.h"
 #include "rigid.h"
 #include "tmfreq/model.h"
 
@@ -709,7 +710,8 @@ static char *welded_chain(size_t n, const char *tail)
     return t;
 }
 
-/* The mobility of a structure is that of its links not held to the ground
+/* The mobility of a structure, and its zero-frequency modes, are those of
+ * its links not held to the ground
  * through welded links (the others are clamped: their joints keep their
  * positions and leave the position analysis): closed forms of pinned
  * pendulums, a four-bar and a free body, on and off a welded frame of 300
@@ -745,6 +747,45 @@ static void test_kin_structure_mobility_is_that_of_its_moving_part(void **state)
         tf_kin *k = tf_test_kin(m);
         if (tf_kin_mobility(k) != c[i].mobility)
             fail_msg("case %zu: mobility %zu, expected %zu", i, tf_kin_mobility(k), c[i].mobility);
+        /* the zero-frequency modes are those rigid motions (the pendulums'
+         * pinned ends turn with their links), none and no SVD for the
+         * welded structure */
+        tf_config *cf = tf_config_alloc(m);
+        tf_diag d = { 0, "" };
+        size_t nz = 99;
+        assert_non_null(cf);
+        assert_int_equal(tf_kin_at(k, 0.0L, cf, &d), TF_OK);
+        assert_int_equal(tf_rigid_zero_modes(m, cf, 1e-9, &nz, &d), TF_OK);
+        assert_int_equal(nz, c[i].mobility);
+        assert_int_equal(tf_rigid_none(m), c[i].mobility == 0);
+        tf_config_free(cf);
+        tf_kin_free(k);
+        tf_model_free(m);
+    }
+    /* what tf_rigid_none skips: the SVD of a welded chain's rigid-motion
+     * constraints has full rank */
+    {
+        char *t = welded_chain(30, "");
+        tf_model *m = parse(t);
+        free(t);
+        tf_kin *k = tf_test_kin(m);
+        tf_config *cf = tf_config_alloc(m);
+        tf_diag d = { 0, "" };
+        size_t nr = 0, nc = 0;
+        assert_non_null(cf);
+        assert_int_equal(tf_kin_at(k, 0.0L, cf, &d), TF_OK);
+        assert_int_equal(tf_rigid_matrix(m, cf, NULL, 0, &nr, &nc, &d), TF_OK);
+        assert_int_equal(nc, 90);
+        double *A = malloc(nr * nc * sizeof *A), *sv = malloc(nc * sizeof *sv);
+        assert_non_null(A);
+        assert_non_null(sv);
+        assert_int_equal(tf_rigid_matrix(m, cf, A, nr * nc, &nr, &nc, &d), TF_OK);
+        assert_int_equal(tf_la_svals(nr, nc, A, nr, sv), TF_OK);
+        assert_int_equal(tf_rigid_rank(sv, nc, 1e-9), nc);
+        assert_true(tf_rigid_none(m));
+        free(A);
+        free(sv);
+        tf_config_free(cf);
         tf_kin_free(k);
         tf_model_free(m);
     }
