@@ -9,8 +9,8 @@
 
 /* ---- size of a case ------------------------------------------------------ */
 /* Links and joints of one case.  Reading, finalising and `check` cost
- * time and memory linear in them, about 15 microseconds and 1 kB a link
- * (a cantilever of 10^5 welded links: 1.7 s, 105 MB; of 10^6: 9 s, 1 GB):
+ * time and memory linear in them, about 6 microseconds and 1 kB a link
+ * (a cantilever of 10^5 welded links: 0.6 s of CPU, 89 MB; of 10^6: 8 s, 830 MB):
  * the limits bound what a case file can ask for before the work starts. */
 enum { TF_LIMIT_LINKS = 100000 };
 enum { TF_LIMIT_JOINTS = 200000 };
