@@ -1904,7 +1904,7 @@ static int buckling_rows(buckle_ctx *b, tf_sweep *sw, long line)
     double best = HUGE_VAL, best_deg = 0;
     size_t ibest = 0;
     int best_out = 0;
-    double *ang = malloc((n ? n : 1) * sizeof *ang), *val = malloc((n ? n : 1) * sizeof *val);
+    double *ang = calloc(n ? n : 1, sizeof *ang), *val = malloc((n ? n : 1) * sizeof *val);
     if (!ang || !val) {
         free(ang);
         free(val);
