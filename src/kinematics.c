@@ -1,6 +1,9 @@
 /* tmfreq: position analysis of a planar linkage (see kinematics.h).
  *
- * Unknowns: (x, y) of every non-ground joint on a link.  Constraints, all
+ * Unknowns: (x, y) of every non-ground joint on a link; in a structure (no
+ * drive) only of those not held to the ground through welded links
+ * (topo.h, held: the others cannot move), with only the constraints on
+ * them (a welded structure has none).  Constraints, all
  * dimensionless and of order one per unit relative error:
  *   length   (|d|^2 - L^2) / (2 L^2),        d = p_B - p_A, L reference length
  *   welded   wrap(theta_k - theta_1 - alpha_k)   at a non-ground joint, for
@@ -65,6 +68,7 @@
 #include "kinmotion.h"
 #include "planar.h"
 #include "linalg.h"
+#include "topo.h"
 
 #include <float.h>
 #include <math.h>
@@ -759,7 +763,9 @@ static void con_angle(kin_con *c, long double ce, long double se)
     c->s = (double)se;
 }
 
-/* Number the unknowns: (x, y) of every non-ground joint on a link. */
+/* Number the unknowns: (x, y) of every joint on a link that moves (not
+ * held: ground, or in a structure held to the ground through welded links,
+ * topo.h), in the order of their first link end. */
 static void kin_number(tf_kin *k)
 {
     const tf_model *m = k->m;
@@ -768,7 +774,7 @@ static void kin_number(tf_kin *k)
     for (l = 0; l < k->nl; ++l)
         for (e = 0; e < 2; ++e) {
             size_t jj = m->link[l].joint[e];
-            if (!m->joint[jj].ground && k->var[jj] == TF_NONE) {
+            if (!m->topo->held[jj] && k->var[jj] == TF_NONE) {
                 k->var[jj] = nv;
                 nv += 2;
             }
@@ -801,6 +807,25 @@ static void kin_scales(tf_kin *k)
     k->tol_e = KIN_POLISH_ROUND * LDBL_EPSILON * (long double)(xmax / k->Lmin);
 }
 
+/* 1 when constraint c involves a joint with unknowns. */
+static int kin_con_moves(const tf_kin *k, const kin_con *c)
+{
+    const tf_link *lk = k->m->link;
+    if (c->kind == KC_SLIDER) return k->var[c->j] != TF_NONE;
+    if (k->var[lk[c->l1].joint[0]] != TF_NONE || k->var[lk[c->l1].joint[1]] != TF_NONE) return 1;
+    return c->kind == KC_REL && (k->var[lk[c->l2].joint[0]] != TF_NONE || k->var[lk[c->l2].joint[1]] != TF_NONE);
+}
+
+/* Append constraint c at k->con[*nc] (k->con NULL: only count it); of a
+ * structure only one that involves a moving joint (the others are rows of
+ * zeros in its Jacobian). */
+static void kin_add(tf_kin *k, size_t *nc, const kin_con *c)
+{
+    if (!k->has_drive && !kin_con_moves(k, c)) return;
+    if (k->con) k->con[*nc] = *c;
+    ++*nc;
+}
+
 /* The constraints at joint j, appended at k->con[*nc]: the angles of its
  * fixed ends (clamped at a ground joint, else relative to the first fixed
  * end) and its slider line. */
@@ -808,47 +833,49 @@ static void kin_joint_cons(tf_kin *k, size_t j, size_t *nc)
 {
     const tf_model *m = k->m;
     const tf_joint *jt = &m->joint[j];
-    size_t l, e, first_l = TF_NONE, first_e = 0;
+    size_t first_l = TF_NONE, first_e = 0;
     long double fx = 0.0L, fy = 0.0L;
-    for (l = 0; l < k->nl; ++l)
-        for (e = 0; e < 2; ++e) {
-            const tf_link *lk = &m->link[l];
-            kin_con *c = &k->con[*nc];
-            long double dx, dy, q;
-            if (lk->joint[e] != j || lk->end[e] != TF_END_FIXED) continue;
-            end_dir_e(m, k->Pref_e, l, e, &dx, &dy);
-            q = hypotl(dx, dy);
-            if (jt->ground && !jt->pivot) {
-                if (tf_is_crank_drive_end(m, k->has_drive, l, e)) continue;
-                if (m->joint[lk->joint[tf_other_end(e)]].ground) continue;
-                c->kind = KC_ABS;
-                c->l1 = l;
-                c->e1 = e;
-                con_angle(c, dx / q, dy / q);
-                ++*nc;
-            } else if (first_l == TF_NONE) {
-                first_l = l;
-                first_e = e;
-                fx = dx;
-                fy = dy;
-            } else {
-                long double q1 = hypotl(fx, fy);
-                c->kind = KC_REL;
-                c->l1 = first_l;
-                c->e1 = first_e;
-                c->l2 = l;
-                c->e2 = e;
-                con_angle(c, (fx * dx + fy * dy) / (q1 * q), (fx * dy - fy * dx) / (q1 * q));
-                ++*nc;
-            }
+    /* the ends at j in link, end order (topo.h) */
+    for (size_t i = m->topo->jend_start[j]; i < m->topo->jend_start[j + 1]; ++i) {
+        size_t l = m->topo->jend[i].link, e = m->topo->jend[i].end;
+        const tf_link *lk = &m->link[l];
+        kin_con con = { 0 }, *c = &con;
+        long double dx, dy, q;
+        if (lk->end[e] != TF_END_FIXED) continue;
+        end_dir_e(m, k->Pref_e, l, e, &dx, &dy);
+        q = hypotl(dx, dy);
+        if (jt->ground && !jt->pivot) {
+            if (tf_is_crank_drive_end(m, k->has_drive, l, e)) continue;
+            if (m->joint[lk->joint[tf_other_end(e)]].ground) continue;
+            c->kind = KC_ABS;
+            c->l1 = l;
+            c->e1 = e;
+            con_angle(c, dx / q, dy / q);
+            kin_add(k, nc, c);
+        } else if (first_l == TF_NONE) {
+            first_l = l;
+            first_e = e;
+            fx = dx;
+            fy = dy;
+        } else {
+            long double q1 = hypotl(fx, fy);
+            c->kind = KC_REL;
+            c->l1 = first_l;
+            c->e1 = first_e;
+            c->l2 = l;
+            c->e2 = e;
+            con_angle(c, (fx * dx + fy * dy) / (q1 * q), (fx * dy - fy * dx) / (q1 * q));
+            kin_add(k, nc, c);
         }
+    }
     if (jt->slider && !jt->ground && k->var[j] != TF_NONE) {
         long double c, s;
+        kin_con con = { 0 };
         tf_cs_deg_e(tf_model_ext(jt->guide_deg, jt->guide_deg_e), &c, &s);
-        k->con[*nc].kind = KC_SLIDER;
-        k->con[*nc].j = j;
-        con_angle(&k->con[*nc], -s, c);
-        ++*nc;
+        con.kind = KC_SLIDER;
+        con.j = j;
+        con_angle(&con, -s, c);
+        kin_add(k, nc, &con);
     }
 }
 
@@ -872,26 +899,36 @@ static void kin_spring_cons(tf_kin *k, size_t *nc)
     }
 }
 
-static tf_status kin_build(tf_kin *k)
+/* The rigid constraints (kin_add; k->con NULL: only their number): link
+ * lengths, then joint by joint the angles and slider lines. */
+static size_t kin_rigid_cons(tf_kin *k)
 {
     const tf_model *m = k->m;
-    size_t j, l, nc = 0;
+    size_t nc = 0;
+    for (size_t l = 0; l < k->nl; ++l) {
+        const tf_link *lk = &m->link[l];
+        kin_con c = { 0 };
+        if (m->joint[lk->joint[0]].ground && m->joint[lk->joint[1]].ground) continue;
+        c.kind = KC_LEN;
+        c.l1 = l;
+        c.L = ref_length(m, l);
+        c.Le = con_length_e(k, l);
+        kin_add(k, &nc, &c);
+    }
+    for (size_t j = 0; j < k->nj; ++j) kin_joint_cons(k, j, &nc);
+    return nc;
+}
+
+static tf_status kin_build(tf_kin *k)
+{
+    size_t nc;
     kin_number(k);
     kin_scales(k);
-    /* upper bound: a length per link, an angle per end, a slider per joint,
-     * two spring holds per joint */
-    k->con = calloc(3 * k->nl + 3 * k->nj + 1, sizeof *k->con);
+    /* counted first, then stored: with two spring holds per joint at most */
+    nc = kin_rigid_cons(k);
+    k->con = calloc(nc + (k->springs ? 2 * k->nj : 0) + 1, sizeof *k->con);
     if (!k->con) return TF_ERR_NOMEM;
-    for (l = 0; l < k->nl; ++l) {
-        const tf_link *lk = &m->link[l];
-        if (m->joint[lk->joint[0]].ground && m->joint[lk->joint[1]].ground) continue;
-        k->con[nc].kind = KC_LEN;
-        k->con[nc].l1 = l;
-        k->con[nc].L = ref_length(m, l);
-        k->con[nc].Le = con_length_e(k, l);
-        ++nc;
-    }
-    for (j = 0; j < k->nj; ++j) kin_joint_cons(k, j, &nc);
+    nc = kin_rigid_cons(k);
     k->ncon_rigid = nc;
     if (k->springs) kin_spring_cons(k, &nc);
     k->ncon = nc;
@@ -1053,7 +1090,7 @@ tf_status tf_kin_alloc(const tf_model *m, tf_kin **out, tf_diag *d)
     tf_kin *k, *ks;
     tf_status st;
     *out = NULL;
-    if (!m) return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_alloc: no model");
+    if (!m || !m->topo || !m->topo->held) return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_alloc: no finalised model");
     if (m->drive.present && !tf_drive_valid(m))
         return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_kin_alloc: the drive of an unchecked model");
     st = kin_create(m, 0, &k, d);

@@ -95,14 +95,15 @@ static tf_status eval_cb(void *ctx, double om, size_t *c, int *sg, double *l)
  * most delta = ||A - A_ref||_F from those of the last matrix factored, so
  * when every kept value stays above the threshold and every dropped one
  * below it, the count is the same and no new SVD is needed.  The answer is
- * exactly the one a new SVD would give. */
+ * exactly the one a new SVD would give.  A structure held to the ground
+ * through welded links has none (tf_rigid_none): no SVD at all. */
 static tf_status zero_count(tf_solver *s, const tf_config *c, size_t *nz, tf_diag *d)
 {
     size_t nr = 0, nc = 0;
     tf_status st = tf_rigid_matrix(s->m, c, NULL, 0, &nr, &nc, d);
     if (st != TF_OK) return st;
     *nz = 0;
-    if (nc == 0) return TF_OK;
+    if (nc == 0 || tf_rigid_none(s->m)) return TF_OK;
     size_t need = nr * nc;
     if (need > s->zcap || !s->zsv || s->zn < nc) {
         double *a = realloc(s->zA, need * sizeof *a);
@@ -184,6 +185,8 @@ tf_status tf_solver_alloc(const tf_model *m, const tf_solver_opts *o, tf_solver 
     *out = NULL;
     if (!m || !o || !m->topo || !m->topo->dofs)
         return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_solver_alloc: no finalised model or options");
+    tf_status lst = tf_model_check_solvable(m, d); /* before any allocation sized by them */
+    if (lst != TF_OK) return lst;
     gsl_set_error_handler_off(); /* GSL errors are statuses, never an abort */
     size_t ncap = o->nmodes > 0 ? o->nmodes : 1;
     if (ncap > SIZE_MAX / sizeof(double))
