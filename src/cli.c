@@ -717,8 +717,8 @@ static void note_roundoff(notes *nt, double q, double angle)
     if (q > TF_FEM_ROUNDOFF_WARN && !nt->roundoff_warned) {
         char b[64];
         fprintf(stderr,
-                "%s: warning: %sfem: the dense eigensolver's roundoff is %.3g times "
-                "the lowest mode's eigenvalue (a mesh too fine or too graded for --elements %zu): "
+                "%s: warning: %sfem: the eigensolver's roundoff is %.3g times "
+                "a mode's eigenvalue (a mesh too fine for --elements %zu): "
                 "the finite element frequencies may be wrong; use fewer elements\n",
                 nt->o->shown, at_angle(nt->m, angle, ": ", b, sizeof b), q, nt->o->elements);
         nt->roundoff_warned = 1;
@@ -2349,7 +2349,7 @@ static int check_elements(const opts *o, const tf_model *m)
     if (o->elements <= most) return 0;
     fprintf(stderr,
             "%s: %s: --elements %zu: the finite element model would have more than %d unknowns (the limit of its "
-            "dense eigenproblem); this case takes at most %zu elements per link\n",
+            "banded eigenproblem); this case takes at most %zu elements per link\n",
             prog, o->shown, o->elements, TF_LIMIT_FEM_UNKNOWNS, most);
     return EXIT_USAGE;
 }

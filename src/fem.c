@@ -50,10 +50,11 @@
  * it.  A new element with the same six slots (X, Y, theta at each end) is
  * a new link_setup; one with other slots also a new elem_slots.
  *
- * Eigenproblem: dense dsygvx (tf_la_sygvx) for the lowest pairs, then
- * refinement against roundoff (see fem.h): Rayleigh-Ritz in the strain
- * energy form and block shift-invert steps with a banded LU of K - sigma M,
- * the DOFs renumbered by reverse Cuthill-McKee for a small bandwidth.
+ * Eigenproblem (see fem.h): the DOFs renumbered by reverse Cuthill-McKee
+ * for a small bandwidth, K and M assembled in band storage; the eigenvalues
+ * of the transformed problem M v = mu (K - sigma M) v (dsbgvx, values
+ * only), then per cluster block inverse iteration with a banded LU of
+ * K - theta M and Rayleigh-Ritz in the strain energy form.
  *
  * Out of plane (fem.h) the same element on the slots (rx, ry, w) at each
  * end: local (twist, w, slope) = R (rx, ry, w) with R = [c s 0; 0 0 1;
@@ -65,6 +66,7 @@
 #include "const.h"
 
 #include <float.h>
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -73,19 +75,26 @@
 #include "linalg.h"
 #include "dofmap.h"
 #include "rigid.h"
+#include "tmfreq/config.h"
 #include "tmfreq/solver.h"
 
-/* Shift-invert steps per cluster of eigenpairs (each one LDL^T of K - sigma M). */
-#define FEM_REFINE_STEPS 2
-/* A refined value may move from the dense solver's by at most this many
- * times its absolute roundoff level eps*lambda_max (guards against a step
- * that converges to a neighbouring eigenvalue). */
+/* Block inverse iteration steps per cluster of eigenpairs (one band LU of
+ * K - theta M each cluster); they stop earlier once the values settle. */
+#define FEM_INVIT_STEPS 4
+/* A Ritz value of inverse iteration may move from the transformed
+ * problem's by at most this many times its roundoff estimate (plus half
+ * the cluster width FEM_CLUSTER_REL): farther, the iteration has found a
+ * neighbouring eigenvalue. */
 #define FEM_REFINE_GUARD 64.0
-/* A kept eigenvalue at or below FEM_ZERO_REL * lambda_max (after refinement)
- * is a zero-frequency mode: refined, those come out near eps^2 * lambda_max
- * (1e-31); an elastic mode that low would have a roundoff estimate
- * eps * lambda_max / lambda above 2e6, far beyond what refinement recovers. */
-#define FEM_ZERO_REL 1e-22
+/* Shifts tried (each 4 times lower) until K + K_g - sigma M is positive
+ * definite. */
+#define FEM_SHIFT_TRIES 40
+/* A refined eigenvalue at or below FEM_ZERO_REL times its rounding level
+ * aerr = eps |v|^T |K| |v| (cluster_vectors) is a zero-frequency mode: its
+ * strains vanish to the roundoff of v, so refined it comes out near
+ * eps aerr; an elastic mode that low would have a roundoff estimate
+ * aerr / lambda above 1e8, far beyond what refinement recovers. */
+#define FEM_ZERO_REL 1e-8
 /* Consecutive eigenvalues closer than this (relative), or within the
  * roundoff level, are refined together as one cluster. */
 #define FEM_CLUSTER_REL 1e-6
@@ -150,6 +159,8 @@ typedef struct {
     double *sprk;     /* nspr: their stiffnesses / (Lref^2 kref)           */
     size_t *iperm;    /* n: position of each DOF in the band ordering      */
     size_t bw;        /* half bandwidth of K and M in that ordering        */
+    double lam0;      /* min over the links of EI / (rho A L^4), scaled:
+                       * the scale of the lowest elastic eigenvalues       */
 } fem_sys;
 
 /* A linear combination sum_k c[k] X_k of the system's matrices. */
@@ -697,14 +708,17 @@ static void sys_scatter(const fem_sys *s, fem_target *t)
 
 /* Assembly of a combination of the matrices into dense (perm == NULL:
  * A[r + lda c]) or LAPACK band storage (rows and columns in the band order
- * perm, A(r, c) at A[2 bw + r - c + lda c], lda = 3 bw + 1, for dgbtrf). */
+ * perm, A(r, c) at A[off + r - c + lda c]: off = 2 bw, lda = 3 bw + 1 for
+ * dgbtrf, both triangles; off = bw, lda = bw + 1 for the symmetric upper
+ * band storage of dsbgvx, upper = 1: r <= c only). */
 typedef struct {
     fem_target base;
     fem_comb c;
     double *A;
     size_t lda;
     const size_t *perm;
-    size_t bw;
+    size_t off;
+    int upper;
     double E[36];  /* the current link's combined element matrix (K, M)  */
     double Ee[36]; /* the current element's, with its G                  */
 } asm_target;
@@ -761,7 +775,9 @@ static void asm_elem_band(fem_target *t, const fem_link *lk, size_t e, const siz
             if (ix[i] == TF_NONE)
                 continue;
             size_t ri = a->perm[ix[i]];
-            a->A[2 * a->bw + ri - cj + a->lda * cj] += cf[i] * cf[j] * E[i + 6 * j];
+            if (a->upper && ri > cj)
+                continue;
+            a->A[a->off + ri - cj + a->lda * cj] += cf[i] * cf[j] * E[i + 6 * j];
         }
     }
 }
@@ -770,32 +786,37 @@ static void asm_lumped_band(fem_target *t, const fem_sys *s)
 {
     asm_target *a = (asm_target *)t;
     for (size_t i = 0; i < s->n; i++)
-        a->A[2 * a->bw + a->lda * a->perm[i]] += lumped_comb(s, &a->c, i);
+        a->A[a->off + a->lda * a->perm[i]] += lumped_comb(s, &a->c, i);
 }
 
-/* Entry (i, j) of the storage (dense, or band in the order perm). */
+/* Entry (i, j) of the storage (dense, or band in the order perm), or NULL
+ * for the lower triangle of an upper band storage. */
 static double *asm_at(asm_target *a, size_t i, size_t j)
 {
     if (!a->perm)
         return &a->A[i + a->lda * j];
     size_t ri = a->perm[i], cj = a->perm[j];
-    return &a->A[2 * a->bw + ri - cj + a->lda * cj];
+    if (a->upper && ri > cj)
+        return NULL;
+    return &a->A[a->off + ri - cj + a->lda * cj];
 }
 
 static void asm_spring(fem_target *t, size_t i, size_t j, double k)
 {
     asm_target *a = (asm_target *)t;
-    double v = a->c.c[FEM_K] * k;
+    double v = a->c.c[FEM_K] * k, *p;
     *asm_at(a, i, i) += v;
     *asm_at(a, j, j) += v;
-    *asm_at(a, i, j) -= v;
-    *asm_at(a, j, i) -= v;
+    if ((p = asm_at(a, i, j)))
+        *p -= v;
+    if ((p = asm_at(a, j, i)))
+        *p -= v;
 }
 
 /* A = c (scaled), n x n, lda = n. */
 static void sys_assemble(const fem_sys *s, const fem_comb *c, double *A)
 {
-    asm_target a = {{asm_link, asm_elem_dense, asm_lumped_dense, asm_spring}, *c, A, s->n, NULL, 0, {0}, {0}};
+    asm_target a = {{asm_link, asm_elem_dense, asm_lumped_dense, asm_spring}, *c, A, s->n, NULL, 0, 0, {0}, {0}};
     memset(A, 0, s->n * s->n * sizeof *A);
     sys_scatter(s, &a.base);
 }
@@ -804,8 +825,18 @@ static void sys_assemble(const fem_sys *s, const fem_comb *c, double *A)
  * ordering (iperm). */
 static void sys_assemble_band(const fem_sys *s, const fem_comb *c, double *AB, size_t ldab)
 {
+    asm_target a = {{asm_link, asm_elem_band, asm_lumped_band, asm_spring}, *c, AB, ldab, s->iperm, 2 * s->bw,
+                    0, {0}, {0}};
+    memset(AB, 0, ldab * s->n * sizeof *AB);
+    sys_scatter(s, &a.base);
+}
+
+/* AB = c (scaled) in LAPACK's symmetric upper band storage, ldab = bw + 1,
+ * in the band ordering (iperm): (r, c), r <= c, at AB[bw + r - c + ldab c]. */
+static void sys_assemble_sband(const fem_sys *s, const fem_comb *c, double *AB, size_t ldab)
+{
     asm_target a = {{asm_link, asm_elem_band, asm_lumped_band, asm_spring}, *c, AB, ldab, s->iperm, s->bw,
-                    {0}, {0}};
+                    1, {0}, {0}};
     memset(AB, 0, ldab * s->n * sizeof *AB);
     sys_scatter(s, &a.base);
 }
@@ -953,6 +984,47 @@ static double sys_energy(const fem_sys *s, const double *a, const double *b)
     return f.acc;
 }
 
+/* |v|^T |K [+ G]| |v| (scaled), the absolute values of the element
+ * entries as assembled (and of the lumped terms and springs): eps times it
+ * bounds what the rounding of the assembled entries changes in v^T K v. */
+typedef struct {
+    asm_target a;
+    const double *v;
+    double acc;
+} abs_target;
+
+static void abs_elem(fem_target *t, const fem_link *lk, size_t e, const size_t ix[6], const double cf[6])
+{
+    abs_target *b = (abs_target *)t;
+    const double *E = asm_entries(&b->a, lk, e);
+    for (int j = 0; j < 6; j++)
+        for (int i = 0; ix[j] != TF_NONE && i < 6; i++)
+            if (ix[i] != TF_NONE)
+                b->acc += fabs(cf[i] * cf[j] * E[i + 6 * j] * b->v[ix[i]] * b->v[ix[j]]);
+}
+
+static void abs_lumped(fem_target *t, const fem_sys *s)
+{
+    abs_target *b = (abs_target *)t;
+    for (size_t i = 0; i < s->n; i++)
+        b->acc += fabs(lumped_comb(s, &b->a.c, i)) * b->v[i] * b->v[i];
+}
+
+static void abs_spring(fem_target *t, size_t i, size_t j, double k)
+{
+    abs_target *b = (abs_target *)t;
+    double x = fabs(b->v[i]) + fabs(b->v[j]);
+    b->acc += fabs(k) * x * x;
+}
+
+static double sys_abs_energy(const fem_sys *s, const double *v)
+{
+    abs_target b = {{{asm_link, abs_elem, abs_lumped, abs_spring}, sys_stiffness(s), NULL, 0, NULL, 0, 0, {0}, {0}},
+                    v, 0.0};
+    sys_scatter(s, &b.a.base);
+    return b.acc;
+}
+
 /* The DOF graph (DOFs coupled by an element), in compressed rows: pass 0
  * counts each DOF's neighbours into start[i + 1], pass 1 fills adj. */
 typedef struct {
@@ -1079,6 +1151,16 @@ static tf_status count_dofs(const tf_model *m, size_t nel, size_t *ntr, size_t *
     return count_dofs_n(m, m->topo->dofs->ntrans + m->topo->nrot, nel, n, nslot, d);
 }
 
+/* The banded eigensolver's LAPACK int indexes the n DOFs: TF_ERR_NOMEM
+ * beyond it, before anything is allocated. */
+static tf_status index_range(size_t n, tf_diag *d)
+{
+    if (n > (size_t)INT_MAX)
+        return tf_diag_set(d, TF_ERR_NOMEM, 0,
+                           "fem: %zu DOFs exceed the index range of the banded eigensolver (fewer elements)", n);
+    return TF_OK;
+}
+
 /* n x n doubles: TF_ERR_NOMEM when the byte count overflows size_t. */
 static tf_status dense_size(size_t n, size_t *nn, tf_diag *d)
 {
@@ -1177,11 +1259,11 @@ cleanup:
 }
 
 /* Reference scales Lref (largest link length, m), kref = max EI / Lref^3
- * (N/m), mref = max rho A * Lref (kg); TF_ERR_INTERNAL for a link without
+ * (N/m), mref = max rho A * Lref (kg), and lam0; TF_ERR_INTERNAL for a link without
  * positive finite EA, EI, rho A. */
 static tf_status sys_scales(const tf_model *m, const tf_config *c, fem_sys *s, tf_diag *d)
 {
-    double Lref = 0.0, EImax = 0.0, mumax = 0.0;
+    double Lref = 0.0, EImax = 0.0, mumax = 0.0, lam0 = HUGE_VAL;
     for (size_t l = 0; l < m->nlink; l++) {
         double ts = 1.0; /* out of plane (EA: torsion, EI: E Iy) */
         tf_beam b = s->plane ? tf_model_beam_oop(m, l, &ts) : tf_model_beam(m, l);
@@ -1192,10 +1274,13 @@ static tf_status sys_scales(const tf_model *m, const tf_config *c, fem_sys *s, t
         if (c->len[l] > Lref) Lref = c->len[l];
         if (b.EI > EImax) EImax = b.EI;
         if (b.mu > mumax) mumax = b.mu;
+        double L2 = c->len[l] * c->len[l], q = b.EI / (b.mu * L2 * L2);
+        if (q < lam0) lam0 = q;
     }
     s->Lref = Lref;
     s->kref = EImax / (Lref * Lref * Lref);
     s->mref = mumax * Lref;
+    s->lam0 = lam0 * (s->mref / s->kref);
     return TF_OK;
 }
 
@@ -1442,10 +1527,10 @@ static void small_jacobi(size_t p, double *A, double *th, double *Q)
     }
 }
 
-/* Scratch for refinement. */
+/* Scratch of inverse iteration. */
 typedef struct {
     double *kv, *mv, *t; /* n each                           */
-    double *Y, *W;       /* n x FEM_CLUSTER_MAX each         */
+    double *W;           /* n x FEM_CLUSTER_MAX              */
 } fem_scr;
 
 /* M-orthonormalise the p columns of Y (modified Gram-Schmidt, twice).
@@ -1515,124 +1600,122 @@ static double rayleigh_ritz(const fem_sys *s, size_t p, const double *Y, double 
     return worst;
 }
 
-/* Largest residual of the pairs (lam[j], V[:, j]), M-normalised vectors. */
-static double pair_residual(const fem_sys *s, size_t p, const double *V, const double *lam,
-                            fem_scr *w)
+/* A deterministic start block for inverse iteration: p columns of n
+ * pseudo-random values in [-1, 1) (a fixed linear congruential sequence,
+ * so that every run computes the same numbers). */
+static void start_block(size_t n, size_t p, double *Y)
+{
+    uint64_t x = 0x9E3779B97F4A7C15u;
+    for (size_t k = 0; k < n * p; k++) {
+        x = x * 6364136223846793005u + 1442695040888963407u;
+        Y[k] = (double)(x >> 11) * (2.0 / 9007199254740992.0) - 1.0;
+    }
+}
+
+/* Y = (K [+ G] - theta M)^-1 M Y, column by column, with the band LU
+ * factors in AB (band order). */
+static tf_status invit_step(const fem_sys *s, size_t p, double *Y, const double *AB, size_t ldab,
+                            const int *ipiv, fem_scr *w)
 {
     size_t n = s->n;
-    double worst = 0.0;
     for (size_t j = 0; j < p; j++) {
-        const double *v = V + n * j;
-        sys_kv(s, v, w->kv);
-        sys_mv(s, v, w->mv);
-        double rn = 0.0, mn = 0.0;
-        for (size_t k = 0; k < n; k++) {
-            double r = w->kv[k] - lam[j] * w->mv[k];
-            rn += r * r;
-            mn += w->mv[k] * w->mv[k];
-        }
-        double r = (mn > 0 && isfinite(rn)) ? sqrt(rn / mn) : HUGE_VAL;
-        if (r > worst) worst = r;
-    }
-    return worst;
-}
-
-/* Keep candidate (th, W) for the cluster (lam, V) when its residual is below
- * *best, or at the roundoff level tolmove (two residuals there differ by
- * chance, and the candidate's values, from the strain-energy form, are the
- * better ones: a free body's rigid modes come out at eps^2 lambda_max
- * instead of the dense solver's eps lambda_max), and every value stays
- * within tolmove of the dense solver's lam0. */
-static int accept(const fem_sys *s, size_t p, double res, double *best, const double *th,
-                  const double *W, const double *lam0, double tolmove, double *lam, double *V)
-{
-    if (!(res >= 0) || !(res < *best || res <= tolmove))
-        return 0;
-    for (size_t j = 0; j < p; j++)
-        if (!(fabs(th[j] - lam0[j]) <= tolmove))
-            return 0;
-    *best = res;
-    memcpy(lam, th, p * sizeof *lam);
-    memcpy(V, W, s->n * p * sizeof *V);
-    return 1;
-}
-
-/* Refine a cluster of p <= FEM_CLUSTER_MAX eigenpairs (lam, V) of the
- * scaled problem in place: Rayleigh-Ritz on the dense solver's vectors,
- * then block shift-invert steps Y = (K - sigma M)^-1 M V with Rayleigh-Ritz
- * (for p = 1: the Rayleigh quotient and inverse iteration).  A candidate is
- * kept only when the largest residual drops and no value moves more than
- * tolmove from the dense solver's, so refinement never makes it worse;
- * the vectors stay M-orthonormal (repeated eigenvalues keep independent
- * vectors).  AB: band scratch, ldab x n with ldab = 3 bw + 1; ipiv: n. */
-static tf_status refine_cluster(const fem_sys *s, size_t p, double *lam, double *V,
-                                double tolmove, double *AB, size_t ldab, int *ipiv, fem_scr *w)
-{
-    size_t n = s->n;
-    double lam0[FEM_CLUSTER_MAX], th[FEM_CLUSTER_MAX];
-    memcpy(lam0, lam, p * sizeof *lam0);
-    double best = pair_residual(s, p, V, lam, w);
-
-    /* Rayleigh-Ritz on the dense solver's own vectors (energy form) */
-    memcpy(w->Y, V, n * p * sizeof *V);
-    if (m_orthonormalise(s, p, w->Y, w->mv)) {
-        double r = rayleigh_ritz(s, p, w->Y, w->W, th, w);
-        accept(s, p, r, &best, th, w->W, lam0, tolmove, lam, V);
-    }
-    for (int it = 0; it < FEM_REFINE_STEPS; it++) {
-        int singular;
-        double sigma = 0.0;
-        for (size_t j = 0; j < p; j++)
-            sigma += lam[j] / (double)p;
-        fem_comb shifted = sys_stiffness(s);
-        shifted.c[FEM_M] = -sigma;
-        sys_assemble_band(s, &shifted, AB, ldab);
-        tf_status st = tf_la_band_lu(n, s->bw, s->bw, AB, ldab, ipiv, &singular);
+        double *y = Y + n * j;
+        sys_mv(s, y, w->kv);
+        for (size_t i = 0; i < n; i++)
+            w->t[s->iperm[i]] = w->kv[i];
+        tf_status st = tf_la_band_solve(n, s->bw, s->bw, AB, ldab, ipiv, w->t);
         if (st != TF_OK)
             return st;
-        if (singular)
-            break; /* shift exactly singular: sigma is an eigenvalue to roundoff */
-        int ok = 1;
-        for (size_t j = 0; j < p && ok; j++) {
-            double *y = w->Y + n * j;
-            sys_mv(s, V + n * j, w->kv);
-            for (size_t i = 0; i < n; i++)
-                w->t[s->iperm[i]] = w->kv[i];
-            ok = tf_la_band_solve(n, s->bw, s->bw, AB, ldab, ipiv, w->t) == TF_OK;
-            for (size_t i = 0; i < n; i++)
-                y[i] = w->t[s->iperm[i]];
-        }
-        if (!ok || !m_orthonormalise(s, p, w->Y, w->mv))
-            break;
-        double r = rayleigh_ritz(s, p, w->Y, w->W, th, w);
-        double prev[FEM_CLUSTER_MAX], moved = 0.0;
-        memcpy(prev, lam, p * sizeof *prev);
-        if (!accept(s, p, r, &best, th, w->W, lam0, tolmove, lam, V))
-            break;
-        for (size_t j = 0; j < p; j++)
-            if (fabs(lam[j] - prev[j]) > moved * fabs(lam[j]))
-                moved = fabs(lam[j] - prev[j]) / fabs(lam[j]);
-        if (moved <= 16.0 * DBL_EPSILON)
-            break; /* values settled to working precision: another step buys nothing */
+        for (size_t i = 0; i < n; i++)
+            y[i] = w->t[s->iperm[i]];
     }
+    return TF_OK;
+}
+
+/* The eigenvectors of a cluster of p <= FEM_CLUSTER_MAX eigenvalues lam
+ * (scaled, from the transformed problem), by block inverse iteration from
+ * start_block with the banded LU of K [+ G] - theta M at their mean theta
+ * (one factorisation), Rayleigh-Ritz in the strain energy form after each
+ * step, until the values settle to working precision (at most
+ * FEM_INVIT_STEPS steps).  lam is replaced by the Ritz values, V (n x p)
+ * receives the M-orthonormal Ritz vectors, aerr[j] the rounding level of
+ * the assembled matrices along them, eps |v|^T |K| |v|.  TF_ERR_NUMERIC
+ * when a Ritz value lands more than tol[j] + FEM_REFINE_GUARD aerr[j] from
+ * lam[j] (the iteration found another eigenvalue) or the block loses rank.
+ * AB: ldab x n band scratch (ldab = 3 bw + 1); ipiv: n. */
+static tf_status cluster_vectors(const fem_sys *s, size_t p, double *lam, double *V,
+                                 const double *tol, double *aerr, double *AB, size_t ldab, int *ipiv,
+                                 fem_scr *w)
+{
+    size_t n = s->n;
+    double th[FEM_CLUSTER_MAX], prev[FEM_CLUSTER_MAX], theta = 0.0;
+    int singular;
+    for (size_t j = 0; j < p; j++)
+        theta += lam[j] / (double)p;
+    fem_comb shifted = sys_stiffness(s);
+    shifted.c[FEM_M] = -theta;
+    sys_assemble_band(s, &shifted, AB, ldab);
+    tf_status st0 = tf_la_band_lu(n, s->bw, s->bw, AB, ldab, ipiv, &singular);
+    if (st0 != TF_OK)
+        return st0;
+    if (singular) {
+        /* theta is an eigenvalue of the assembled pencil to roundoff (a
+         * bar's rigid motion at 0, where theta M is below the rounding of
+         * K): as in LAPACK's dstein, an exactly zero pivot of U becomes eps
+         * times the largest, so that the solve amplifies that null
+         * direction instead of dividing by zero */
+        double big = 0.0;
+        for (size_t j = 0; j < n; j++)
+            if (fabs(AB[2 * s->bw + ldab * j]) > big) big = fabs(AB[2 * s->bw + ldab * j]);
+        for (size_t j = 0; j < n; j++)
+            if (AB[2 * s->bw + ldab * j] == 0.0)
+                AB[2 * s->bw + ldab * j] = DBL_EPSILON * (big > 0 ? big : 1.0);
+    }
+    start_block(n, p, V);
+    for (int it = 0; it < FEM_INVIT_STEPS; it++) {
+        tf_status st = invit_step(s, p, V, AB, ldab, ipiv, w);
+        if (st != TF_OK)
+            return st;
+        if (!m_orthonormalise(s, p, V, w->mv) || rayleigh_ritz(s, p, V, w->W, th, w) < 0)
+            return TF_ERR_NUMERIC;
+        memcpy(V, w->W, n * p * sizeof *V);
+        double moved = it == 0 ? HUGE_VAL : 0.0;
+        for (size_t j = 0; it > 0 && j < p; j++)
+            if (fabs(th[j] - prev[j]) > moved * fabs(th[j]))
+                moved = fabs(th[j] - prev[j]) / fabs(th[j]);
+        memcpy(prev, th, p * sizeof *prev);
+        if (moved <= 16.0 * DBL_EPSILON)
+            break; /* settled: another step buys nothing */
+    }
+    for (size_t j = 0; j < p; j++) {
+        aerr[j] = DBL_EPSILON * sys_abs_energy(s, V + n * j);
+        if (!(fabs(th[j] - lam[j]) <= tol[j] + FEM_REFINE_GUARD * aerr[j]))
+            return TF_ERR_NUMERIC;
+    }
+    memcpy(lam, th, p * sizeof *lam);
     return TF_OK;
 }
 
 /* ---- the solve, step by step ---------------------------------------------- */
 
-/* The arrays of one solve. */
+/* The arrays of one solve (memory O(n bw), no n x n matrix). */
 typedef struct {
-    double *K, *M;   /* n x n dense, scaled                               */
-    double *w;       /* n: eigenvalues of the scaled problem, ascending   */
-    double *Z;       /* n x ncol: their eigenvectors, M-orthonormal        */
-    size_t *order;   /* ncol: the kept pairs by ascending eigenvalue       */
-    double *AB;      /* ldab x n: band scratch of K - sigma M              */
+    double *SA, *SB; /* ldsb x n upper band storage: M and K [+ G] - sigma M */
+    size_t ldsb;     /* bw + 1                                            */
+    double *mu;      /* n: eigenvalues of M x = mu (K [+ G] - sigma M) x  */
+    double *w;       /* n: eigenvalues lambda = sigma + 1/mu (scaled),
+                      * ascending                                         */
+    double *aerr;    /* n: rounding level of the assembled matrices along
+                      * each refined vector (cluster_vectors)             */
+    double *Z;       /* n x mfound: their eigenvectors, M-orthonormal      */
+    size_t *order;   /* mfound: the kept pairs by ascending eigenvalue     */
+    double *AB;      /* ldab x n: band LU scratch of K - theta M           */
     size_t ldab;     /* 3 bw + 1                                           */
     int *ipiv;       /* n                                                  */
-    double *work;    /* lwork: LDL^T workspace                             */
-    size_t lwork;
-    fem_scr scr;     /* refinement vectors                                 */
-    size_t mfound;   /* pairs the dense solver returned                    */
+    double tol[FEM_CLUSTER_MAX]; /* guards of cluster_vectors             */
+    fem_scr scr;     /* inverse iteration vectors                          */
+    size_t mfound;   /* eigenvalues the transformed problem returned       */
+    double sigma;    /* the shift (scaled), below every eigenvalue         */
     double lmax;     /* lower bound of the largest eigenvalue: max K_ii/M_ii */
     size_t nbuck;    /* buckled modes: negative eigenvalues of K + G       */
     size_t skip;     /* nbuck + o->nzero: the lowest pairs not reported     */
@@ -1640,62 +1723,107 @@ typedef struct {
 
 static void work_free(fem_work *w)
 {
-    free(w->K);
-    free(w->M);
+    free(w->SA);
+    free(w->SB);
+    free(w->mu);
     free(w->w);
+    free(w->aerr);
     free(w->Z);
     free(w->order);
     free(w->AB);
     free(w->ipiv);
-    free(w->work);
     free(w->scr.kv);
     free(w->scr.mv);
     free(w->scr.t);
-    free(w->scr.Y);
     free(w->scr.W);
     memset(w, 0, sizeof *w);
 }
 
-/* Everything but the eigenvectors.  TF_ERR_NOMEM when the band storage
- * overflows size_t (the dense size was checked by solve_check) or an
- * allocation fails. */
+tf_status tf_fem_solve_cost(size_t n, size_t bw, size_t nvec, double *work, double *bytes)
+{
+    double dn = (double)n, db = (double)bw, dv = (double)nvec;
+    if (!work || !bytes)
+        return TF_ERR_INTERNAL;
+    /* transformed eigenvalues (dsbgvx): reduction and tridiagonalisation
+     * ~6 n^2 bw, split Cholesky n bw^2; per wanted vector a band LU
+     * ~2 n bw^2 and a few band solves */
+    *work = 6.0 * dn * dn * db + dn * db * db + dv * (2.0 * dn * db * db + 24.0 * dn * db);
+    /* two symmetric bands, the LU band, the vectors and 8 scratch columns */
+    *bytes = sizeof(double) * dn * (2.0 * (db + 1.0) + 3.0 * db + 1.0 + dv + 3.0 + FEM_CLUSTER_MAX);
+    return TF_OK;
+}
+
+tf_status tf_fem_cost(const tf_model *m, size_t nel, int plane, size_t nvec, size_t *n, double *work,
+                      double *bytes, tf_diag *d)
+{
+    tf_status st;
+    fem_sys s;
+    size_t ntr, nslot;
+    if (!m || !n || !work || !bytes)
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "fem: NULL argument");
+    if (!m->topo || !m->topo->dofs || (plane && !tf_model_has_oop(m)))
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "fem: model not finalised or without out-of-plane data");
+    if (nel == 0)
+        return tf_diag_set(d, TF_ERR_USAGE, 0, "fem: the number of elements per link must be at least 1");
+    if ((st = count_dofs(m, nel, &ntr, n, &nslot, d)) != TF_OK || (st = index_range(*n, d)) != TF_OK)
+        return st;
+    tf_config *c = tf_config_alloc(m);
+    if (!c)
+        return tf_diag_set(d, TF_ERR_NOMEM, 0, "fem: out of memory for a configuration");
+    tf_config_reference(m, c);
+    if ((st = check_args(m, c, nel, d)) == TF_OK && (st = sys_build(m, c, nel, NULL, plane, &s, d)) == TF_OK) {
+        *n = s.n;
+        st = tf_fem_solve_cost(s.n, s.bw, nvec < s.n ? nvec : s.n, work, bytes);
+        sys_free(&s);
+    }
+    tf_config_free(c);
+    return st;
+}
+
+/* Everything but the eigenvectors.  TF_ERR_NOMEM when a band storage
+ * overflows size_t or an allocation fails. */
 static tf_status work_alloc(const fem_sys *s, fem_work *w, tf_diag *d)
 {
-    size_t n = s->n, nn = n * n, nblk, nab;
-    w->ldab = 3 * s->bw + 1; /* bw < n and n * n fits: no overflow */
-    if (!mul_ok(w->ldab, n, &nab) || nab > SIZE_MAX / sizeof(double))
+    size_t n = s->n, nab, nsb, nblk;
+    w->ldab = 3 * s->bw + 1; /* bw < n: no overflow */
+    w->ldsb = s->bw + 1;
+    if (!mul_ok(w->ldab, n, &nab) || nab > SIZE_MAX / sizeof(double) || !mul_ok(w->ldsb, n, &nsb) ||
+        !mul_ok(n, FEM_CLUSTER_MAX, &nblk) || nblk > SIZE_MAX / sizeof(double))
         return tf_diag_set(d, TF_ERR_NOMEM, 0,
                            "fem: the band storage (%zu x %zu) overflows size_t (fewer elements)",
                            w->ldab, n);
-    nblk = n * FEM_CLUSTER_MAX; /* <= n * n for n >= FEM_CLUSTER_MAX, else small */
-    w->lwork = tf_la_ldlt_lwork(n);
-    w->K = alloc_array(nn, sizeof *w->K);
-    w->M = alloc_array(nn, sizeof *w->M);
+    w->SA = alloc_array(nsb, sizeof *w->SA);
+    w->SB = alloc_array(nsb, sizeof *w->SB);
+    w->mu = alloc_array(n, sizeof *w->mu);
     w->w = alloc_array(n, sizeof *w->w);
+    w->aerr = alloc_array(n, sizeof *w->aerr);
     w->AB = alloc_array(nab, sizeof *w->AB);
     w->ipiv = alloc_array(n, sizeof *w->ipiv);
-    w->work = alloc_array(w->lwork, sizeof *w->work);
     w->scr.kv = alloc_array(n, sizeof *w->scr.kv);
     w->scr.mv = alloc_array(n, sizeof *w->scr.mv);
     w->scr.t = alloc_array(n, sizeof *w->scr.t);
-    w->scr.Y = alloc_array(nblk, sizeof *w->scr.Y);
     w->scr.W = alloc_array(nblk, sizeof *w->scr.W);
-    if (!w->K || !w->M || !w->w || !w->AB || !w->ipiv || !w->work || !w->scr.kv || !w->scr.mv ||
-        !w->scr.t || !w->scr.Y || !w->scr.W)
+    if (!w->SA || !w->SB || !w->mu || !w->w || !w->aerr || !w->AB || !w->ipiv || !w->scr.kv || !w->scr.mv ||
+        !w->scr.t || !w->scr.W)
         return tf_diag_set(d, TF_ERR_NOMEM, 0,
-                           "fem: out of memory for the matrices of %zu DOFs (%.3g MB)", n,
-                           (2.0 * (double)nn + (double)nab) * sizeof(double) / 1e6);
+                           "fem: out of memory for the band matrices of %zu DOFs (%.3g MB)", n,
+                           (2.0 * (double)nsb + (double)nab) * sizeof(double) / 1e6);
     return TF_OK;
 }
 
 /* The eigenvectors of the ncol lowest pairs (ncol <= n). */
 static tf_status work_alloc_vectors(const fem_sys *s, fem_work *w, size_t ncol, tf_diag *d)
 {
-    w->Z = alloc_array(s->n * ncol, sizeof *w->Z); /* <= n * n */
+    size_t nz;
+    if (!mul_ok(s->n, ncol, &nz) || nz > SIZE_MAX / sizeof(double))
+        return tf_diag_set(d, TF_ERR_NOMEM, 0, "fem: %zu eigenvectors of %zu DOFs overflow size_t",
+                           ncol, s->n);
+    w->Z = alloc_array(nz, sizeof *w->Z);
     w->order = alloc_array(ncol, sizeof *w->order);
     if (!w->Z || !w->order)
         return tf_diag_set(d, TF_ERR_NOMEM, 0,
-                           "fem: out of memory for %zu eigenvectors of %zu DOFs", ncol, s->n);
+                           "fem: out of memory for %zu eigenvectors of %zu DOFs (%.3g MB)", ncol,
+                           s->n, (double)nz * sizeof(double) / 1e6);
     return TF_OK;
 }
 
@@ -1704,7 +1832,6 @@ static tf_status solve_check(const tf_model *m, const tf_config *c, const tf_fem
                              tf_diag *d)
 {
     tf_status st;
-    size_t ntr, n = 0, nslot, nn = 0;
     if ((st = check_args(m, c, o->nel, d)) != TF_OK)
         return st;
     if (o->nmodes == 0 && !(o->fmax_hz > 0))
@@ -1716,141 +1843,150 @@ static tf_status solve_check(const tf_model *m, const tf_config *c, const tf_fem
             if (!isfinite(o->preload[k]))
                 return tf_diag_set(d, TF_ERR_INTERNAL, 0, "fem: the preload of link %s is not finite",
                                    link_name(m, k / 3));
-    if (plane) /* the out-of-plane map is built first: tf_fem_solve checks the size */
-        return tf_model_has_oop(m) ? TF_OK
-                                   : tf_diag_set(d, TF_ERR_INTERNAL, 0, "fem: a section without out-of-plane data");
+    if (plane && !tf_model_has_oop(m))
+        return tf_diag_set(d, TF_ERR_INTERNAL, 0, "fem: a section without out-of-plane data");
+    /* the in-plane count (out of plane it is about the same: 3 per node) */
+    size_t ntr, n, nslot;
     if ((st = count_dofs(m, o->nel, &ntr, &n, &nslot, d)) != TF_OK)
         return st;
-    return dense_size(n, &nn, d);
+    return index_range(n, d);
 }
 
-/* The largest K_ii / M_ii of the dense K and M: a lower bound of the
- * largest eigenvalue. */
-static double diag_ratio_max(size_t n, const double *K, const double *M)
+/* SA = M, SB = K [+ G] - sigma M in upper band storage; the first time
+ * (w->lmax == 0) also w->lmax = max K_ii / M_ii. */
+static void band_pencil(const fem_sys *s, fem_work *w)
 {
-    double lmax = 0.0;
-    for (size_t i = 0; i < n; i++) {
-        double q = K[i + n * i] / M[i + n * i];
-        if (q > lmax) lmax = q;
-    }
-    return lmax;
-}
-
-/* w->nbuck, the buckled modes: the negative eigenvalues of K + G (LDL^T
- * inertia; with zero modes to skip, of K + G + delta M, delta =
- * TF_FEM_BUCKLE_REL lambda_max, so that their roundoff is not counted);
- * w->skip = w->nbuck + o->nzero.  Without a preload nothing is computed. */
-static tf_status count_buckled(const fem_sys *s, const tf_fem_opts *o, fem_work *w, tf_diag *d)
-{
-    size_t n = s->n, nneg;
-    int sign;
-    double logabs;
+    size_t n = s->n, ld = w->ldsb, bw = s->bw;
     fem_comb kc = sys_stiffness(s);
-    w->nbuck = 0;
-    w->skip = o->nzero;
-    if (!s->geo)
-        return TF_OK;
-    sys_assemble(s, &kc, w->K);
-    if (o->nzero > 0) {
-        sys_assemble(s, &FEM_MASS, w->M);
-        double delta = TF_FEM_BUCKLE_REL * diag_ratio_max(n, w->K, w->M);
-        for (size_t i = 0; i < n * n; i++)
-            w->K[i] += delta * w->M[i];
-    }
-    tf_status st =
-        tf_la_ldlt_inertia(n, w->K, n, w->ipiv, w->work, w->lwork, &nneg, &sign, &logabs);
-    if (st != TF_OK)
-        return tf_diag_set(d, st, 0, "fem: LDL^T factorisation of K + K_g (%zu DOFs) failed: %s",
-                           n, tf_status_name(st));
-    w->nbuck = nneg;
-    w->skip = nneg + o->nzero; /* both < n + n, no overflow: n * n fits */
-    return TF_OK;
+    sys_assemble_sband(s, &FEM_MASS, w->SA, ld);
+    sys_assemble_sband(s, &kc, w->SB, ld);
+    if (w->lmax == 0.0)
+        for (size_t j = 0; j < n; j++) {
+            double q = w->SB[bw + ld * j] / w->SA[bw + ld * j];
+            if (q > w->lmax) w->lmax = q;
+        }
+    for (size_t k = 0; k < ld * n; k++)
+        w->SB[k] -= w->sigma * w->SA[k];
 }
 
-/* How many lowest eigenpairs to compute (*iu, 1-based index of the last):
- * w->skip + o->nmodes, or for a frequency limit the Sturm count below it
- * (the inertia of K - lambda_f M, factorised in K's storage) plus one spare,
- * since roundoff at the limit is settled after refinement. */
-static tf_status count_wanted(const fem_sys *s, const tf_fem_opts *o, fem_work *w, size_t *iu,
-                              tf_diag *d)
+/* The lowest eigenvalues lambda of (K [+ G]) v = lambda M v into
+ * w->w[0..w->mfound), ascending, through the transformed problem
+ * M v = mu (K [+ G] - sigma M) v, mu = 1 / (lambda - sigma): its largest mu
+ * are the lowest lambda, each computed to about eps mu_max absolute, so the
+ * lowest modes are the best-conditioned however fine or graded the mesh
+ * (the largest eigenvalues, of the shortest elements, become the smallest
+ * mu).  r > 0: the r lowest; r == 0: every one below lam_hi.  sigma starts
+ * at -s->lam0 and is moved down (times 4) while K [+ G] - sigma M is not
+ * positive definite (a buckled preload). */
+static tf_status band_eigenvalues(const fem_sys *s, fem_work *w, size_t r, double lam_hi, tf_diag *d)
 {
     size_t n = s->n;
-    if (!(o->fmax_hz > 0)) {
-        *iu = w->skip + o->nmodes;
-        if (*iu < w->skip || *iu > n)
-            *iu = n;
+    w->sigma = -s->lam0;
+    for (int attempt = 0; attempt < FEM_SHIFT_TRIES; attempt++, w->sigma *= 4.0) {
+        int notpd;
+        size_t m = 0;
+        band_pencil(s, w);
+        tf_status st = r > 0 ? tf_la_sbgv_values(n, s->bw, w->SA, w->SB, w->ldsb, n - r + 1, n, 0.0,
+                                                 0.0, w->mu, &m, &notpd)
+                             : tf_la_sbgv_values(n, s->bw, w->SA, w->SB, w->ldsb, 0, 0,
+                                                 1.0 / (lam_hi - w->sigma), DBL_MAX, w->mu, &m, &notpd);
+        if (st != TF_OK)
+            return tf_diag_set(d, st, 0, "fem: banded generalized eigenproblem (dsbgvx) failed on %zu DOFs: %s",
+                               n, tf_status_name(st));
+        if (notpd)
+            continue;
+        for (size_t k = 0; k < m; k++)
+            w->w[k] = w->sigma + 1.0 / w->mu[m - 1 - k];
+        w->mfound = m;
         return TF_OK;
     }
-    double lam_scale = s->kref / s->mref; /* lambda_physical / lambda_scaled, 1/s^2 */
-    double wf = 2.0 * TF_PI * o->fmax_hz;
-    size_t nneg;
-    int sign;
-    double logabs;
-    fem_comb shifted = sys_stiffness(s);
-    shifted.c[FEM_M] = -(wf * wf) / lam_scale;
-    sys_assemble(s, &shifted, w->K);
-    tf_status st =
-        tf_la_ldlt_inertia(n, w->K, n, w->ipiv, w->work, w->lwork, &nneg, &sign, &logabs);
-    if (st != TF_OK)
-        return tf_diag_set(d, st, 0, "fem: LDL^T factorisation of K - lambda M (%zu DOFs) failed: %s",
-                           n, tf_status_name(st));
-    *iu = nneg + 1;
-    if (*iu > n)
-        *iu = n;
-    return TF_OK;
+    return tf_diag_set(d, TF_ERR_NUMERIC, 0,
+                       "fem: K + K_g - sigma M is not positive definite for any shift down to %g "
+                       "rad^2/s^2: the preload is not bounded by the mass", w->sigma * (s->kref / s->mref));
 }
 
-/* Assemble K and M, estimate lambda_max, and solve for the iu lowest pairs. */
-static tf_status dense_solve(const fem_sys *s, fem_work *w, size_t iu, tf_diag *d)
+/* Absolute roundoff of w->w[k] from the transformed problem:
+ * eps mu_max / mu_k^2 = eps (lambda_k - sigma)^2 / (lambda_0 - sigma). */
+static double eig_err(const fem_work *w, size_t k)
 {
-    size_t n = s->n;
-    fem_comb kc = sys_stiffness(s);
-    sys_assemble(s, &kc, w->K);
-    sys_assemble(s, &FEM_MASS, w->M);
-    w->lmax = diag_ratio_max(n, w->K, w->M);
-    w->mfound = 0;
-    tf_status st = tf_la_sygvx(n, w->K, w->M, n, 1, iu, 0.0, 0.0, w->w, w->Z, n, &w->mfound);
-    if (st != TF_OK)
-        return tf_diag_set(d, st, 0, "fem: generalized eigenproblem (dsygvx) failed on %zu DOFs: %s",
-                           n, tf_status_name(st));
-    return TF_OK;
+    double a = w->w[k] - w->sigma, b = w->w[0] - w->sigma;
+    return DBL_EPSILON * a * a / b;
+}
+
+/* The eigenvalues the solve needs: w->nbuck (the negative eigenvalues of
+ * K + G; with zero modes to skip, those below -TF_FEM_BUCKLE_REL
+ * lambda_max, so that roundoff on the zero modes is not counted), w->skip
+ * = w->nbuck + o->nzero, then the o->nmodes lowest after them, or every
+ * one below the frequency limit (plus those within 1e-8 above it: the
+ * limit is settled after refinement). */
+static tf_status solve_eigenvalues(const fem_sys *s, const tf_fem_opts *o, fem_work *w, tf_diag *d)
+{
+    size_t n = s->n, r = 0;
+    double lam_hi = 0.0;
+    if (o->fmax_hz > 0) {
+        double wf = 2.0 * TF_PI * o->fmax_hz;
+        lam_hi = wf * wf / (s->kref / s->mref) * (1.0 + 1e-8);
+    } else {
+        r = o->nzero + o->nmodes;
+        if (r < o->nzero || r > n) r = n;
+    }
+    for (;;) {
+        tf_status st = band_eigenvalues(s, w, r, lam_hi, d);
+        if (st != TF_OK)
+            return st;
+        double below = o->nzero > 0 ? -TF_FEM_BUCKLE_REL * w->lmax : 0.0;
+        w->nbuck = 0;
+        while (s->geo && w->nbuck < w->mfound && w->w[w->nbuck] < below)
+            w->nbuck++;
+        w->skip = w->nbuck + o->nzero; /* both <= n */
+        /* the buckled ones took places of the wanted: ask for more */
+        if (r == 0 || r == n || w->skip + o->nmodes <= r)
+            return TF_OK;
+        r = w->skip + o->nmodes < n ? w->skip + o->nmodes : n;
+    }
 }
 
 /* End (exclusive) of the cluster of (nearly) equal eigenvalues from k0. */
-static size_t cluster_end(const double *lam, size_t k0, size_t kend, double tolmove)
+static size_t cluster_end(const fem_work *w, size_t k0, size_t kend)
 {
+    const double *lam = w->w;
     size_t k1;
     for (k1 = k0 + 1; k1 < kend && k1 - k0 < FEM_CLUSTER_MAX; k1++)
-        if (!(lam[k1] - lam[k1 - 1] <= FEM_CLUSTER_REL * fabs(lam[k1]) + 2.0 * tolmove))
+        if (!(lam[k1] - lam[k1 - 1] <=
+              FEM_CLUSTER_REL * fabs(lam[k1]) + FEM_REFINE_GUARD * (eig_err(w, k1) + eig_err(w, k1 - 1))))
             break;
     return k1;
 }
 
-/* Refine the kept pairs where roundoff is significant, in clusters of
- * (nearly) equal eigenvalues so that their vectors stay independent; a kept
- * value must then be elastic. */
+/* The vectors of the pairs k0..k1-1 (cluster_vectors), their values
+ * replaced by the Ritz values. */
+static tf_status vectors_of(const fem_sys *s, fem_work *w, size_t k0, size_t k1, tf_diag *d)
+{
+    for (size_t k = k0; k < k1; k++)
+        w->tol[k - k0] = FEM_REFINE_GUARD * eig_err(w, k) + 0.5 * FEM_CLUSTER_REL * fabs(w->w[k]);
+    tf_status st = cluster_vectors(s, k1 - k0, w->w + k0, w->Z + s->n * k0, w->tol, w->aerr + k0,
+                                   w->AB, w->ldab, w->ipiv, &w->scr);
+    if (st != TF_OK)
+        return tf_diag_set(d, st, 0, "fem: inverse iteration on eigenvalues %zu to %zu failed: %s",
+                           k0 + 1, k1, tf_status_name(st));
+    return TF_OK;
+}
+
+/* The vectors and refined values of the kept pairs, in clusters of (nearly)
+ * equal eigenvalues so that their vectors stay independent; a kept value
+ * must then be elastic. */
 static tf_status refine_kept(const fem_sys *s, const tf_fem_opts *o, fem_work *w, tf_diag *d)
 {
     double *lam = w->w;
-    double roundoff = DBL_EPSILON * w->lmax; /* absolute error level of lam[k] */
-    double tolmove = FEM_REFINE_GUARD * roundoff;
     for (size_t k0 = w->skip, k1; k0 < w->mfound; k0 = k1) {
-        int need = 0;
-        k1 = cluster_end(lam, k0, w->mfound, tolmove);
+        k1 = cluster_end(w, k0, w->mfound);
+        tf_status st = vectors_of(s, w, k0, k1, d);
+        if (st != TF_OK)
+            return st;
+        /* A zero-frequency mode refines to ~eps aerr (its strains vanish
+         * to roundoff); an elastic one stays far above. */
         for (size_t k = k0; k < k1; k++)
-            if (!(lam[k] > 0) || roundoff > TF_FEM_REFINE_REL * lam[k])
-                need = 1;
-        if (need) {
-            tf_status st = refine_cluster(s, k1 - k0, lam + k0, w->Z + s->n * k0, tolmove, w->AB,
-                                          w->ldab, w->ipiv, &w->scr);
-            if (st != TF_OK)
-                return tf_diag_set(d, st, 0, "fem: refinement of eigenvalues %zu to %zu failed: %s",
-                                   k0 + 1, k1, tf_status_name(st));
-        }
-        /* A zero-frequency mode refines to ~eps^2 lambda_max (its strains
-         * vanish to roundoff); an elastic one stays far above. */
-        for (size_t k = k0; k < k1; k++)
-            if (!(lam[k] > FEM_ZERO_REL * w->lmax) || !isfinite(lam[k]))
+            if (!(lam[k] > FEM_ZERO_REL * w->aerr[k]) || !isfinite(lam[k]))
                 return tf_diag_set(d, TF_ERR_NUMERIC, 0,
                                    "fem: eigenvalue %zu (after %zu zero modes) is zero to roundoff "
                                    "(%g rad^2/s^2): more zero-frequency modes than expected",
@@ -1865,22 +2001,20 @@ static tf_status refine_kept(const fem_sys *s, const tf_fem_opts *o, fem_work *w
 static tf_status check_skipped(const fem_sys *s, const tf_fem_opts *o, fem_work *w, tf_diag *d)
 {
     double *lam = w->w;
-    double tolmove = FEM_REFINE_GUARD * (DBL_EPSILON * w->lmax);
     if (o->nzero == 0)
         return TF_OK;
     size_t k1 = w->skip, k0 = k1 - 1;
     while (k0 > w->nbuck && k1 - k0 < FEM_CLUSTER_MAX &&
-           lam[k0] - lam[k0 - 1] <= FEM_CLUSTER_REL * fabs(lam[k0]) + 2.0 * tolmove)
+           lam[k0] - lam[k0 - 1] <= FEM_CLUSTER_REL * fabs(lam[k0]) +
+                                       FEM_REFINE_GUARD * (eig_err(w, k0) + eig_err(w, k0 - 1)))
         k0--;
-    tf_status st = refine_cluster(s, k1 - k0, lam + k0, w->Z + s->n * k0, tolmove, w->AB, w->ldab,
-                                  w->ipiv, &w->scr);
+    tf_status st = vectors_of(s, w, k0, k1, d);
     if (st != TF_OK)
-        return tf_diag_set(d, st, 0, "fem: refinement of eigenvalues %zu to %zu failed: %s", k0 + 1,
-                           k1, tf_status_name(st));
+        return st;
     /* with a preload a zero mode's refined value is polluted by the
      * (possibly negative, near) geometric terms: the counting threshold */
-    double tol = (s->geo ? TF_FEM_BUCKLE_REL : FEM_ZERO_REL) * w->lmax;
-    for (size_t k = k0; k < k1; k++)
+    for (size_t k = k0; k < k1; k++) {
+        double tol = s->geo ? TF_FEM_BUCKLE_REL * w->lmax : FEM_ZERO_REL * w->aerr[k];
         if (lam[k] > tol)
             return tf_diag_set(d, TF_ERR_NUMERIC, 0,
                                "fem: eigenvalue %zu of the %zu skipped as zero-frequency modes "
@@ -1892,6 +2026,7 @@ static tf_status check_skipped(const fem_sys *s, const tf_fem_opts *o, fem_work 
                                "is negative (%g rad^2/s^2): a buckled mode too close to zero to "
                                "count, or fewer zero modes than expected",
                                k + 1, o->nzero, lam[k] * (s->kref / s->mref));
+    }
     return TF_OK;
 }
 
@@ -1952,11 +2087,11 @@ static tf_status fill_result(const fem_sys *s, const tf_fem_opts *o, const fem_w
         }
     }
     res->nfreq = nout;
-    /* the dense solver's roundoff relative to the kept eigenvalues */
-    double roundoff = DBL_EPSILON * w->lmax;
+    /* the transformed problem's roundoff relative to the kept eigenvalues */
     res->roundoff_rel = 0.0;
     for (size_t i = 0; i < nout; i++) {
-        double q = roundoff / w->w[w->order[i]];
+        size_t k = w->order[i];
+        double q = (eig_err(w, k) + w->aerr[k]) / w->w[k];
         if (q > res->roundoff_rel) res->roundoff_rel = q;
     }
     return TF_OK;
@@ -1983,7 +2118,7 @@ tf_status tf_fem_solve_plane(const tf_model *m, const tf_config *c, const tf_fem
     tf_status st;
     fem_sys s;
     fem_work w;
-    size_t iu = 0, nout, nn;
+    size_t nout;
     if (!res || !o)
         return tf_diag_set(d, TF_ERR_INTERNAL, 0, "fem: NULL argument");
     memset(res, 0, sizeof *res);
@@ -1991,23 +2126,15 @@ tf_status tf_fem_solve_plane(const tf_model *m, const tf_config *c, const tf_fem
         return st;
     if ((st = sys_build(m, c, o->nel, o->preload, plane, &s, d)) != TF_OK)
         return st;
-    if (plane && (st = dense_size(s.n, &nn, d)) != TF_OK) {
-        sys_free(&s);
-        return st;
-    }
     memset(&w, 0, sizeof w);
     res->ndof = s.n;
     if (s.n == 0 || o->nzero >= s.n)
         goto done; /* nothing elastic to solve for */
     if ((st = work_alloc(&s, &w, d)) != TF_OK)
         goto done;
-    if ((st = count_buckled(&s, o, &w, d)) != TF_OK || w.skip >= s.n)
+    if ((st = solve_eigenvalues(&s, o, &w, d)) != TF_OK || w.mfound <= w.skip)
         goto done;
-    if ((st = count_wanted(&s, o, &w, &iu, d)) != TF_OK || iu <= w.skip)
-        goto done;
-    if ((st = work_alloc_vectors(&s, &w, iu, d)) != TF_OK)
-        goto done;
-    if ((st = dense_solve(&s, &w, iu, d)) != TF_OK || w.mfound <= w.skip)
+    if ((st = work_alloc_vectors(&s, &w, w.mfound, d)) != TF_OK)
         goto done;
     if ((st = refine_kept(&s, o, &w, d)) != TF_OK || (st = check_skipped(&s, o, &w, d)) != TF_OK)
         goto done;

@@ -24,30 +24,49 @@
  *      (ux, uy, theta), m, m, rad; Timoshenko: theta is the section
  *      rotation psi.
  *
- * Eigenproblem.  K v = lambda M v, lambda = omega^2 (rad^2/s^2), solved for
- * the lowest pairs by LAPACK's dense dsygvx on matrices scaled to O(1)
- * (rotations times the largest link length Lref, K / (max EI / Lref^3),
- * M / (max rho A * Lref)); results are returned in physical units.
+ * Eigenproblem.  K v = lambda M v, lambda = omega^2 (rad^2/s^2), on
+ * matrices scaled to O(1) (rotations times the largest link length Lref,
+ * K / (max EI / Lref^3), M / (max rho A * Lref)); results are returned in
+ * physical units.  The DOFs are ordered by reverse Cuthill-McKee over the
+ * element connectivity (a chain or a ladder of links gets a constant half
+ * bandwidth bw, a grid about sqrt(n)) and K and M are assembled in LAPACK
+ * band storage: memory O(n bw), no n x n matrix.
+ *   1. Eigenvalues: the transformed problem M v = mu (K - sigma M) v,
+ *      mu = 1 / (lambda - sigma), by LAPACK's dsbgvx (values only; about
+ *      6 n^2 bw operations).  Its largest mu are the lowest lambda and are
+ *      computed to eps mu_max absolute, so the lowest modes are the
+ *      best-conditioned however fine or graded the mesh (the eigenvalues
+ *      of the shortest elements, which swamp a direct solve as eps
+ *      lambda_max, become the smallest mu).  sigma = -lam0, lam0 the
+ *      smallest EI / (rho A L^4) of the links: below every eigenvalue (K -
+ *      sigma M is positive definite, a mechanism's zero modes included) and
+ *      at the scale of the lowest elastic ones, whose bending eigenvalues are
+ *      (beta L)^4 EI / (rho A L^4) with beta L from 1.875 up, so that the
+ *      wanted lambda map to mu within a factor of their own spread of the
+ *      largest (absolute error about eps (lambda - sigma)^2 / (lambda_0 -
+ *      sigma), lambda_0 the lowest eigenvalue: eps lambda for lambda near
+ *      -sigma).  With a buckled preload sigma is moved down until
+ *      K + K_g - sigma M is positive definite.  For --fmax, every mu above
+ *      1 / (lambda_f - sigma).
+ *   2. Vectors and refinement: each cluster of (nearly) equal eigenvalues
+ *      by block inverse iteration with one banded LU of K - theta M at its
+ *      mean (about 2 n bw^2 operations) and Rayleigh-Ritz in the
+ *      strain-energy form of K (accurate where the assembled K is not: a
+ *      slender link's axial stiffness, a short link's EI/h^3, rounded
+ *      entry by entry, change v^T K v by about eps |v|^T |K| |v|; the
+ *      strain form does not), until the values settle (at most 4 steps).
+ *      The Ritz values are returned; each must lie within 64 times the
+ *      roundoff of its transformed value (plus half FEM_CLUSTER_REL of
+ *      it), else the iteration found a neighbour: TF_ERR_NUMERIC.
  * The lowest o->nzero eigenvalues are the configuration's zero-frequency
  * modes (tf_kin_zero_modes) and are skipped after a check that they are
- * zero.  res->vec holds the eigenvectors normalised to v^T M v = 1 (so in
- * m/sqrt(kg) and rad/sqrt(kg)), sign fixed so that the component of largest
- * magnitude (rotations weighed by Lref) is positive.
- *
- * Refinement against roundoff.  A dense solver loses about
- * eps*lambda_max/lambda of relative accuracy (slender, finely meshed links:
- * 1e-3 is possible).  Where that estimate (lambda_max from the largest
- * K_ii/M_ii) exceeds TF_FEM_REFINE_REL - in practice almost always - the
- * kept eigenpairs are refined, clusters of (nearly) equal eigenvalues
- * together: Rayleigh-Ritz with the strain-energy form of K (accurate where
- * K v is not), then up to two block shift-invert steps with a banded LU of
- * K - sigma M (DOFs in reverse Cuthill-McKee order, O(n bw^2), negligible
- * beside dsygvx).  A step is kept only when the largest eigen-residual of
- * the cluster drops, so refinement never makes a value worse; vectors stay
- * M-orthonormal.  A kept eigenvalue at or below 1e-22 lambda_max after
- * refinement is a zero mode: refined, those come out near eps^2 lambda_max
- * (1e-31), while an elastic one that low would have a roundoff_rel above
- * 2e6.
+ * zero: a refined eigenvalue at or below 1e-8 eps |v|^T |K| |v| is a zero
+ * mode (refined, those come out near eps^2 |v|^T |K| |v|; an elastic one
+ * that low would have a roundoff_rel above 1e8).  res->vec holds the
+ * eigenvectors normalised to v^T M v = 1 (so in m/sqrt(kg) and
+ * rad/sqrt(kg)), sign fixed so that the component of largest magnitude
+ * (rotations weighed by Lref) is positive; a repeated eigenvalue's vectors
+ * are one basis of its eigenspace.
  *
  * Preload (o->preload, optional).  Link l carries the axial force
  * N_l(s) = n0 + n1 s + n2 s^2 (N, tension positive, s = arc length from end
@@ -108,12 +127,16 @@
  *                    finite);
  *   TF_ERR_NOMEM     a size overflows size_t, checked before anything is
  *                    allocated: the DOF count, the element table (6 nlink
- *                    nel entries), the dense n x n matrices (n*n doubles,
- *                    which also keeps n within LAPACK's int), the band
- *                    storage ((3 bw + 1) x n doubles); or an allocation
- *                    fails (the message names what and how large);
- *   TF_ERR_NUMERIC   LAPACK reports a failure (eig.h); or o->nzero
- *                    disagrees with the model:
+ *                    nel entries), a DOF count beyond LAPACK's int (the
+ *                    banded eigensolver's index range), the band storage
+ *                    ((3 bw + 1) x n doubles), the eigenvectors; and
+ *                    tf_fem_matrices' dense n x n matrices; or an
+ *                    allocation fails (the message names what and how
+ *                    large);
+ *   TF_ERR_NUMERIC   LAPACK reports a failure; inverse iteration finds
+ *                    another eigenvalue than the transformed problem's
+ *                    (see above); a preload not bounded below by any
+ *                    shift; or o->nzero disagrees with the model:
  *                    a kept eigenvalue is zero to roundoff after
  *                    refinement, or the highest skipped one is not.
  */
@@ -124,10 +147,6 @@
 
 #include "tmfreq/kinematics.h"
 #include "tmfreq/model.h"
-
-/* Relative roundoff estimate eps*lambda_max/lambda above which a kept pair
- * is refined. */
-#define TF_FEM_REFINE_REL 1e-12
 
 /* With zero modes to skip, an eigenvalue of K + K_g counts as buckled below
  * -TF_FEM_BUCKLE_REL lambda_max (the zero modes' roundoff in LDL^T is a
@@ -149,12 +168,15 @@ typedef struct {
     double *freq_hz;     /* ascending, Hz                                   */
     size_t ndof;         /* size of the eigenproblem                        */
     double *vec;         /* ndof x nfreq column-major, or NULL              */
-    double roundoff_rel; /* eps * lambda_max / lambda over the returned
-                          * modes (largest): the dense solver's roundoff
-                          * relative to them.  Refinement recovers values
-                          * up to about 10; above it (a mesh too fine or too
-                          * graded, e.g. a 1 mm link meshed like a 1 m one)
-                          * the values may be wrong: the CLI warns. */
+    double roundoff_rel; /* the roundoff of the eigenproblem relative to
+                          * the returned modes (largest over them): the
+                          * transformed problem's, eps (lambda - sigma)^2 /
+                          * (lambda_0 - sigma), plus the assembled
+                          * matrices' eps |v|^T |K| |v|, over lambda (an
+                          * upper bound of the error before refinement;
+                          * it grows like nel^4).  Refinement recovers
+                          * values up to about 10; above it (a mesh too
+                          * fine) the values may be wrong: the CLI warns. */
     size_t nbuckled;     /* negative eigenvalues of K + K_g (buckled
                           * modes; 0 without a preload)                    */
 } tf_fem_result;
@@ -176,6 +198,22 @@ tf_status tf_fem_solve(const tf_model *m, const tf_config *c, const tf_fem_opts 
  * only. */
 tf_status tf_fem_solve_plane(const tf_model *m, const tf_config *c, const tf_fem_opts *o, int plane,
                              tf_fem_result *res, tf_diag *d);
+
+/* The estimated cost of one eigenproblem of n unknowns with half
+ * bandwidth bw and nvec wanted modes (the skipped zero and buckled ones
+ * included): *work in floating-point operations (the banded reduction and
+ * tridiagonalisation of the transformed problem, about 6 n^2 bw, plus per
+ * vector a band LU and its solves, about 2 n bw^2), *bytes the memory of
+ * its arrays (O(n bw + n nvec)).  TF_ERR_INTERNAL for NULL outputs. */
+tf_status tf_fem_solve_cost(size_t n, size_t bw, size_t nvec, double *work, double *bytes);
+
+/* The same for one eigenproblem of m with nel elements per link in plane
+ * 0 or 1 (the DOFs and the band ordering built on the case's reference
+ * configuration, O(n); the bandwidth does not depend on the
+ * configuration), nvec modes: *n its DOFs.  Errors as tf_fem_solve
+ * (TF_ERR_NOMEM: a DOF count beyond the eigensolver's index range). */
+tf_status tf_fem_cost(const tf_model *m, size_t nel, int plane, size_t nvec, size_t *n, double *work,
+                      double *bytes, tf_diag *d);
 
 /* Free res's arrays and zero it; NULL and a cleared result are harmless. */
 void tf_fem_result_clear(tf_fem_result *res);

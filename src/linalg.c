@@ -75,59 +75,32 @@ tf_status tf_la_ldlt_inertia(size_t n, double *A, size_t lda, int *ipiv,
     return TF_OK;
 }
 
-tf_status tf_la_sygvx(size_t n, double *K, double *M, size_t ld,
-                       size_t il, size_t iu, double vl, double vu,
-                       double *w, double *Z, size_t ldz, size_t *m)
+tf_status tf_la_sbgv_values(size_t n, size_t kd, double *A, double *B, size_t ldab, size_t il,
+                             size_t iu, double vl, double vu, double *mu, size_t *m, int *notpd)
 {
-    if (!K || !M || !w || !m || n == 0 || ld < n || !fits_int(n) || !fits_int(ld) ||
-        (Z && (ldz < n || !fits_int(ldz))))
+    if (!A || !B || !mu || !m || !notpd || n == 0 || kd >= n || ldab < kd + 1 || !fits_int(n) ||
+        !fits_int(ldab) || (il == 0 && !(vl < vu)) || (il != 0 && (iu < il || iu > n)))
         return TF_ERR_INTERNAL;
-    char range;
-    if (il == 0) {
-        if (!(vl < vu))
-            return TF_ERR_INTERNAL;
-        range = 'V';
-    } else {
-        if (iu < il || iu > n)
-            return TF_ERR_INTERNAL;
-        range = 'I';
-    }
-    lapack_int mfound = 0;
-    lapack_int *ifail = NULL;
-    double dummy_z = 0.0;
-    lapack_int info;
-    {
-        /* ifail: n ints; LAPACKE_dsygvx allocates its own work arrays. */
-        lapack_int ifail_stack[64];
-        lapack_int *ifail_heap = NULL;
-        if (n <= 64) {
-            ifail = ifail_stack;
-        } else {
-            ifail_heap = malloc(n * sizeof *ifail_heap);
-            if (!ifail_heap) return TF_ERR_NOMEM;
-            ifail = ifail_heap;
-        }
-        info = LAPACKE_dsygvx(LAPACK_COL_MAJOR, 1, Z ? 'V' : 'N', range, 'U',
-                              (lapack_int)n, K, (lapack_int)ld, M, (lapack_int)ld,
-                              vl, vu, (lapack_int)(il ? il : 1), (lapack_int)(il ? iu : 1),
-                              2.0 * DBL_MIN, &mfound, w, Z ? Z : &dummy_z,
-                              Z ? (lapack_int)ldz : 1, ifail);
-        free(ifail_heap);
-    }
+    *m = 0;
+    *notpd = 0;
+    lapack_int mfound = 0, info, *ifail = malloc(n * sizeof *ifail);
+    double q = 0.0, z = 0.0;
+    if (!ifail)
+        return TF_ERR_NOMEM;
+    info = LAPACKE_dsbgvx(LAPACK_COL_MAJOR, 'N', il ? 'I' : 'V', 'U', (lapack_int)n, (lapack_int)kd,
+                          (lapack_int)kd, A, (lapack_int)ldab, B, (lapack_int)ldab, &q, 1, vl, vu,
+                          (lapack_int)(il ? il : 1), (lapack_int)(il ? iu : 1), 2.0 * DBL_MIN, &mfound,
+                          mu, &z, 1, ifail);
+    free(ifail);
     if (info < 0)
         return TF_ERR_INTERNAL;
-    if (info > 0)
-        return TF_ERR_NUMERIC; /* 1..n: no convergence; > n: M not positive definite */
-    *m = (size_t)mfound;
-    if (Z) {
-        for (size_t j = 0; j < *m; j++) {
-            double *z = Z + j * ldz, big = 0.0;
-            for (size_t i = 0; i < n; i++)
-                if (fabs(z[i]) > fabs(big)) big = z[i];
-            if (big < 0)
-                for (size_t i = 0; i < n; i++) z[i] = -z[i];
-        }
+    if (info > (lapack_int)n) { /* dpbstf: B not positive definite */
+        *notpd = 1;
+        return TF_OK;
     }
+    if (info > 0)
+        return TF_ERR_NUMERIC;
+    *m = (size_t)mfound;
     return TF_OK;
 }
 

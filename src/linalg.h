@@ -55,14 +55,18 @@ size_t tf_la_lsq_lwork(size_t m, size_t n);
 tf_status tf_la_jacobi_svd(size_t m, size_t n, double *A, size_t lda, double *sv, double *V,
                             size_t ldv);
 
-/* Generalized symmetric-definite eigenproblem K v = lambda M v (dsygvx),
- * eigenvalues with indices il..iu (1-based, ascending), or all in
- * (vl, vu] when il == 0.  K and M are overwritten.  Eigenvectors (if Z is
- * not NULL) are M-normalised, ldz >= n, sign fixed so that the largest
- * component is positive.  *m = number found. */
-tf_status tf_la_sygvx(size_t n, double *K, double *M, size_t ld,
-                       size_t il, size_t iu, double vl, double vu,
-                       double *w, double *Z, size_t ldz, size_t *m);
+/* Eigenvalues of the banded generalized symmetric-definite problem
+ * A x = mu B x (LAPACK dsbgvx, no eigenvectors: O(n kd) memory; the
+ * reduction costs about 6 n^2 kd operations, its split Cholesky factor
+ * n kd^2), A and B n x n with kd superdiagonals in LAPACK upper band
+ * storage: entry (i, j), i <= j <= i + kd, at AB[kd + i - j + ldab j],
+ * ldab >= kd + 1.  The eigenvalues with indices il..iu (1-based,
+ * ascending), or all in (vl, vu] when il == 0, into mu (n doubles,
+ * ascending); *m = number found.  A and B are overwritten.  *notpd = 1
+ * (and TF_OK, *m = 0) when B is not positive definite; TF_ERR_NUMERIC
+ * when the tridiagonal eigenvalue solver fails. */
+tf_status tf_la_sbgv_values(size_t n, size_t kd, double *A, double *B, size_t ldab, size_t il,
+                             size_t iu, double vl, double vu, double *mu, size_t *m, int *notpd);
 
 /* Solve A x = b with the LDL^T factors that tf_la_ldlt_inertia left in A
  * and ipiv (dsytrs, same uplo); b (n doubles) is overwritten by x.  Only

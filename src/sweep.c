@@ -12,6 +12,7 @@
 
 #include "tmfreq/kinematics.h"
 #include "tmfreq/limits.h"
+#include "fem.h"
 #include "oop.h"
 #include "speed.h"
 
@@ -352,23 +353,26 @@ static tf_status place(tf_sweep *s, tf_sweep_fault *fault, tf_diag *d)
 }
 
 /* The finite element eigenproblems of the whole sweep against
- * TF_LIMIT_FEM_WORK: n^3 for n unknowns (the joint unknowns and 3 per
- * interior node) at every angle; TF_ERR_USAGE up front beyond it. */
+ * TF_LIMIT_FEM_WORK: the floating-point operations of one banded
+ * eigenproblem (tf_fem_cost: the in-plane problem on the case's reference
+ * configuration, its lowest modes and 3 zero modes at most) at every
+ * angle; TF_ERR_USAGE up front beyond it. */
 static tf_status fem_work(const tf_sweep *s, tf_diag *d)
 {
     if (!s->o.compare && s->o.solver.method != TF_METHOD_FEM) return TF_OK;
-    size_t nel = s->o.solver.nel ? s->o.solver.nel : 1;
-    tf_topology t;
-    if (tf_model_topology(s->m, &t, d) != TF_OK) return TF_OK; /* the solve reports it */
-    double n = (double)(t.ntrans + t.nrot) + 3.0 * (double)s->m->nlink * (double)(nel - 1);
-    double work = (double)s->n * n * n * n;
+    size_t nel = s->o.solver.nel ? s->o.solver.nel : 1, n = 0;
+    double one = 0.0, bytes = 0.0;
+    tf_diag d1 = { 0, "" };
+    if (tf_fem_cost(s->m, nel, 0, s->o.solver.nmodes + 3, &n, &one, &bytes, &d1) != TF_OK)
+        return TF_OK; /* the solve reports it */
+    double work = (double)s->n * one;
     if (work <= TF_LIMIT_FEM_WORK) return TF_OK;
-    double most = floor(TF_LIMIT_FEM_WORK / (n * n * n));
+    double most = floor(TF_LIMIT_FEM_WORK / one);
     return tf_diag_set(d, TF_ERR_USAGE, 0,
-                       "%zu angles x a finite element eigenproblem of %.0f unknowns (%zu elements per link): %.3g "
-                       "(angles x unknowns^3), more than the limit %.3g: ask at most %.0f angles (a larger --step) "
+                       "%zu angles x a finite element eigenproblem of %zu unknowns (%zu elements per link, %.3g "
+                       "operations): %.3g, more than the limit %.3g: ask at most %.0f angles (a larger --step) "
                        "or fewer --elements",
-                       s->n, n, nel, work, TF_LIMIT_FEM_WORK, most < 1 ? 1 : most);
+                       s->n, n, nel, one, work, TF_LIMIT_FEM_WORK, most < 1 ? 1 : most);
 }
 
 tf_status tf_sweep_check(tf_sweep *s, tf_sweep_fault *fault, tf_diag *d)

@@ -76,6 +76,44 @@ static void test_compare_richardson_agrees_with_tmm_fourbar(void **state) { (voi
 static void test_compare_richardson_agrees_with_tmm_slider_crank(void **state) { (void)state; richardson(TF_SRC("cases/slider_crank.csv"), 123.0); }
 static void test_compare_richardson_agrees_with_tmm_branched(void **state) { (void)state; richardson(TF_SRC("cases/fourbar_arm.csv"), 123.0); }
 
+/* A graded linkage (tests/fixtures/graded_fourbar.csv: a 1 mm crank, a 1 m
+ * coupler and rocker): with the same --elements on every link the crank's
+ * elements are 1000 times shorter, their eigenvalues 1e12 times the rod's,
+ * so a solver whose error is eps times the largest eigenvalue loses the
+ * lowest modes (eps 1e12 (32)^4 / 10 is about 20 times the first).  The
+ * finite elements must converge to the transfer matrix frequencies like
+ * the bending elements' h^4 (these six modes bend the coupler and the
+ * rocker; their axial h^2 part is below 1 % of the gap): the relative gap
+ * falls by 14 to 18 per halving (16 by the rate; measured 15.5 to 16.0)
+ * from 8 to 16 and 16 to 32 elements, from above, and at 32 elements it is
+ * within 1.25 times the h^4 prediction from 8 elements, gap8 / 256 (at most
+ * 5.2e-6 here), far above the transfer matrix's 1e-13. */
+static void test_compare_graded_fourbar_converges_like_h4(void **state)
+{
+    (void)state;
+    setup s = place(TF_SRC("tests/fixtures/graded_fourbar.csv"), 60.0);
+    double t[NM], f[3][NM];
+    const size_t nel[3] = {8, 16, 32};
+    freqs(&s, TF_METHOD_TMM, 0, t);
+    for (int k = 0; k < 3; k++)
+        freqs(&s, TF_METHOD_FEM, nel[k], f[k]);
+    for (size_t i = 0; i < NM; i++) {
+        double g[3];
+        for (int k = 0; k < 3; k++)
+            g[k] = (f[k][i] - t[i]) / t[i];
+        assert_true(g[2] > 0 && g[1] > g[2] && g[0] > g[1]);
+        for (int k = 0; k < 2; k++) {
+            double r = g[k] / g[k + 1];
+            if (!(r > 14.0 && r < 18.0))
+                fail_msg("graded four-bar mode %zu: gap ratio %zu->%zu elements = %.4g", i + 1, nel[k],
+                         nel[k + 1], r);
+        }
+        assert_true(g[2] <= 1.25 * g[0] / 256.0);
+    }
+    tf_config_free(s.c);
+    tf_model_free(s.m);
+}
+
 static void gap32(const char *path, double angle)
 {
     setup s = place(path, angle);
@@ -113,6 +151,7 @@ int main(void)
         cmocka_unit_test(test_compare_richardson_agrees_with_tmm_slider_crank),
         cmocka_unit_test(test_compare_richardson_agrees_with_tmm_branched),
         cmocka_unit_test(test_compare_32_elements_within_1e4_every_bundled_linkage),
+        cmocka_unit_test(test_compare_graded_fourbar_converges_like_h4),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1044,11 +1044,15 @@ static void test_fem_refuses_sizes_that_overflow_before_allocating(void **state)
     FAILS_WITH(tf_fem_solve(f.m, f.c, &o, &r, &d), TF_ERR_NOMEM);
     assert_non_null(strstr(d.msg, "DOF count"));
     assert_int_equal(r.nfreq, 0);
-    /* a DOF count that fits, but not n x n doubles: about 3 nlink 2^31 DOFs
-     * on 64 bits (2^15 on 32) */
-    o.nel = (size_t)1 << (sizeof(size_t) * 4 - 1);
+    /* a DOF count that fits size_t, but not the eigensolver's int: 9 nel
+     * DOFs, above 2^31 (refused before the system's tables, 18 nel slots,
+     * are allocated) */
+    o.nel = (size_t)INT_MAX / 8;
     FAILS_WITH(tf_fem_solve(f.m, f.c, &o, &r, &d), TF_ERR_NOMEM);
-    assert_non_null(strstr(d.msg, "dense"));
+    assert_non_null(strstr(d.msg, "index range"));
+    /* the dense matrices of tf_fem_matrices: about 3 nlink 2^31 DOFs on 64
+     * bits (2^15 on 32), n x n doubles overflow */
+    o.nel = (size_t)1 << (sizeof(size_t) * 4 - 1);
     FAILS_WITH(tf_fem_matrices(f.m, f.c, o.nel, &n, &K, &M, &d), TF_ERR_NOMEM);
     assert_non_null(strstr(d.msg, "dense"));
     assert_int_equal(n, 0);

@@ -65,16 +65,22 @@ enum { TF_LIMIT_MODES = 100 };
  * naming the link), as is --fmax beyond it (a usage error). */
 enum { TF_LIMIT_PLAN_UNKNOWNS = 2000 };
 /* Finite element unknowns (3 per node of every link's mesh, --elements
- * per link): the dense eigenproblem's matrices take 8 n^2 bytes each and
- * its solution n^3 operations. */
-enum { TF_LIMIT_FEM_UNKNOWNS = 1600 };
+ * per link): the banded eigenproblem (src/fem.c, tf_fem_cost) takes
+ * 8 n (5 bw + nvec + 12) bytes for half bandwidth bw (a chain of links
+ * about 6, a portal ladder about 15, an 8 x 8 grid about 55) and nvec
+ * modes, and about 6 n^2 bw operations: at the limit 2.4e10 bw, about
+ * 2 minutes of a 2-core machine with the reference BLAS for a ladder, and
+ * 40 MB. */
+enum { TF_LIMIT_FEM_UNKNOWNS = 20000 };
 /* The finite element eigenproblems of one sweep or compare run: angles x
- * unknowns^3, refused up front beyond it (a usage error naming the most
- * angles).  About 100 s of a 2-core machine with the reference BLAS at
- * the limit: the Watt six-bar at --elements 32 (672 unknowns, 3.0e8) takes
- * 0.44 s an angle, its 73 default angles 32 s; one eigenproblem at the
- * size limit is 4.1e9, 9 s. */
-#define TF_LIMIT_FEM_WORK 5e10
+ * the operations of one eigenproblem (tf_fem_cost: 6 n^2 bw for the
+ * banded reduction of the transformed problem and its tridiagonal, plus
+ * per wanted mode a band LU, 2 n bw^2), refused up front beyond it (a
+ * usage error naming the most angles).  Measured at about 1e9 operations
+ * a second (2-core machine, reference BLAS): the limit is about 100 s.
+ * The Watt six-bar at --elements 32 (672 unknowns, 2.7e7) takes 0.03 s an
+ * angle; a 32-storey portal ladder at 8 (2208 unknowns, 4.2e8) 0.5 s. */
+#define TF_LIMIT_FEM_WORK 1e11
 /* Crank angles of one sweep, compare, buckling or critical run. */
 enum { TF_LIMIT_ANGLES = 100000 };
 /* critical: modes x harmonics x angles of one run, twice that without

@@ -20,14 +20,17 @@ for c in fourbar slider_crank fourbar_arm watt_sixbar stephenson_sixbar nongrash
         bad "compare $c" "rc $rc, rows $rows (want $((nang * nm))), $nbad out of bounds (worst $worst)"
     fi
 done
-# A finite element value below the transfer matrix one (impossible for
-# consistent mass unless roundoff has taken over: a 1 mm crank meshed as
-# finely as a 1 m rod) is flagged on stderr; a sound mesh is not.
+# A graded mesh (a 1 mm crank meshed like its 1 m rod: the crank's element
+# eigenvalues 1e12 times the rod's) keeps its lowest modes: every finite
+# element value lies above the transfer matrix one (consistent mass
+# converges from above), nothing is flagged, the first within 1e-7.
 run "$TMFREQ" compare cases/extreme/tiny_crank.csv --elements 32 --modes 12
-if [ "$rc" -eq 0 ] && grep -q "warning: .*fem is .* below tmm" "$err"; then
-    ok "compare warns when fem falls below tmm (graded mesh, roundoff)"
+neg=$(awk -F, 'NR > 1 && $5 < 0' "$out" | wc -l)
+first=$(awk -F, 'NR == 2 { print ($5 < 1e-7) }' "$out")
+if [ "$rc" -eq 0 ] && ! grep -q "below tmm\|roundoff" "$err" && [ "$neg" -eq 0 ] && [ "$first" = 1 ]; then
+    ok "compare: a graded mesh converges from above, no roundoff (1 mm crank, 1 m rod, 32 elements)"
 else
-    bad "compare below warning" "rc $rc: $(head -c 300 "$err")"
+    bad "compare graded mesh" "rc $rc, $neg below tmm, first within 1e-7: $first: $(head -c 300 "$err")"
 fi
 run "$TMFREQ" compare cases/fourbar.csv --elements 8
 if [ "$rc" -eq 0 ] && ! grep -q "below tmm" "$err"; then
@@ -36,10 +39,12 @@ else
     bad "compare no warning" "rc $rc"
 fi
 # --method fem alone cannot compare, but it knows its own roundoff level
-# (eps * lambda_max against its modes) and warns when it is not small.
-run "$TMFREQ" freq cases/extreme/tiny_crank.csv --method fem --elements 32 --modes 3
-if [ "$rc" -eq 0 ] && grep -q "warning: .*fem: the dense eigensolver's roundoff" "$err"; then
-    ok "fem warns about its roundoff on a graded mesh"
+# (eps |v|^T |K| |v| against each mode's eigenvalue) and warns when it is
+# not small: a 3 m wire of 1 mm square section cut into 2048 elements
+# (each 1.5 mm long, its axial stiffness 1e14 times the mode's).
+run "$TMFREQ" freq cases/extreme/slender_cantilever.csv --method fem --elements 2048 --modes 1
+if [ "$rc" -eq 0 ] && grep -q "warning: .*fem: the eigensolver's roundoff" "$err"; then
+    ok "fem warns about its roundoff on a mesh too fine"
 else
     bad "fem roundoff warning" "rc $rc: $(head -c 300 "$err")"
 fi
