@@ -1029,6 +1029,32 @@ static void test_fem_rejects_bad_requests(void **state)
     unload(&f);
 }
 
+/* The banded eigenproblem's memory is O(n bw): on the four-bar (a closed
+ * loop, whose reverse Cuthill-McKee order keeps a half bandwidth of a few
+ * nodes at any mesh) doubling the elements doubles the unknowns and the
+ * bytes (within 10 %: the constant terms), and the operations grow like
+ * n^2 (the banded reduction, 6 n^2 bw): 4 times per doubling. */
+static void test_fem_cost_grows_like_a_band(void **state)
+{
+    (void)state;
+    fx f = load(FOURBAR);
+    tf_diag d;
+    size_t n[4];
+    double w[4], b[4];
+    for (int k = 0; k < 4; k++) {
+        assert_int_equal(tf_fem_cost(f.m, (size_t)16 << k, 0, 6, &n[k], &w[k], &b[k], &d), TF_OK);
+        if (k == 0)
+            continue;
+        assert_close((double)n[k] / (double)n[k - 1], 2.0, 0.02, 0);
+        assert_close(b[k] / b[k - 1], 2.0, 0.1, 0);
+        assert_close(w[k] / w[k - 1], 4.0, 0.1, 0);
+    }
+    /* 128 elements a link: 1152 unknowns in 0.41 MB (dense K and M: 21 MB) */
+    assert_int_equal(n[3], 1152);
+    assert_true(b[3] < 1e6);
+    unload(&f);
+}
+
 /* Sizes beyond size_t are refused before anything is allocated (a huge
  * calloc would abort under AddressSanitizer), each with its own cause. */
 static void test_fem_refuses_sizes_that_overflow_before_allocating(void **state)
@@ -1553,6 +1579,7 @@ int main(void)
         cmocka_unit_test(test_fem_cantilever_mode_shape_matches_closed_form),
         cmocka_unit_test(test_fem_link_displacement_is_continuous_at_joints),
         cmocka_unit_test(test_fem_rejects_bad_requests),
+        cmocka_unit_test(test_fem_cost_grows_like_a_band),
         cmocka_unit_test(test_fem_refuses_sizes_that_overflow_before_allocating),
         cmocka_unit_test(test_fem_geometric_element_matches_integral_and_classical_matrix),
         cmocka_unit_test(test_fem_preloaded_pinned_column_converges_from_above_like_h4),

@@ -128,11 +128,56 @@ static void test_lsq_is_the_truncated_minimum_norm_solution(void **state)
     free(work);
 }
 
+/* The banded generalized eigenvalues (tf_la_sbgv_values): A the n x n
+ * second-difference matrix tridiag(-1, 2, -1), B = diag(b) with b_i = 2:
+ * A x = mu B x has mu_k = (2 - 2 cos(k pi / (n + 1))) / 2, k = 1..n (the
+ * eigenvectors of A are those of any multiple of I); the 3 largest by
+ * index, every one in (0.5, 1], and an indefinite B is reported. */
+static void test_sbgv_values_of_the_second_difference(void **state)
+{
+    (void)state;
+    enum { N = 40, KD = 1, LD = KD + 1 };
+    double A[LD * N], B[LD * N], mu[N];
+    size_t m = 0;
+    int notpd = 1;
+    for (int pass = 0; pass < 3; pass++) {
+        for (size_t j = 0; j < N; j++) {
+            A[KD + LD * j] = 2.0;            /* diagonal */
+            A[0 + LD * j] = j > 0 ? -1.0 : 0.0; /* superdiagonal (j-1, j) */
+            B[KD + LD * j] = 2.0;
+            B[0 + LD * j] = 0.0;
+        }
+        if (pass == 2)
+            B[KD + LD * 7] = -1.0;
+        tf_status st = pass == 0 ? tf_la_sbgv_values(N, KD, A, B, LD, N - 2, N, 0.0, 0.0, mu, &m, &notpd)
+                                 : tf_la_sbgv_values(N, KD, A, B, LD, 0, 0, 0.5, 1.0, mu, &m, &notpd);
+        assert_int_equal(st, TF_OK);
+        if (pass == 2) {
+            assert_int_equal(notpd, 1);
+            assert_int_equal(m, 0);
+            continue;
+        }
+        assert_int_equal(notpd, 0);
+        size_t k0 = pass == 0 ? N - 2 : 0, want = 0;
+        for (size_t k = 1; k <= N; k++) {
+            double e = 1.0 - cos((double)k * TF_PI / (N + 1));
+            if (pass == 1 && e > 0.5 && e <= 1.0) {
+                if (want == 0) k0 = k;
+                want++;
+            }
+        }
+        assert_int_equal(m, pass == 0 ? 3 : want);
+        for (size_t i = 0; i < m; i++)
+            assert_close(mu[i], 1.0 - cos((double)(k0 + i) * TF_PI / (N + 1)), 1e-14, 1e-15);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_svd_gives_the_factors),
         cmocka_unit_test(test_lsq_is_the_truncated_minimum_norm_solution),
+        cmocka_unit_test(test_sbgv_values_of_the_second_difference),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
