@@ -68,9 +68,9 @@ enum { TF_LIMIT_PLAN_UNKNOWNS = 2000 };
  * per link): the banded eigenproblem (src/fem.c, tf_fem_cost) takes
  * 8 n (5 bw + nvec + 12) bytes for half bandwidth bw (a chain of links
  * about 6, a portal ladder about 15, an 8 x 8 grid about 55) and nvec
- * modes, and about 6 n^2 bw operations: at the limit 2.4e10 bw, about
- * 2 minutes of a 2-core machine with the reference BLAS for a ladder, and
- * 40 MB. */
+ * modes, and about 6 n^2 bw operations: at the limit 2.4e9 bw, about
+ * 35 s of a 2-core machine with the reference BLAS and 14 MB for a portal
+ * ladder (bw 14), several minutes for a grid of links (bw about sqrt(n)). */
 enum { TF_LIMIT_FEM_UNKNOWNS = 20000 };
 /* The finite element eigenproblems of one sweep or compare run: angles x
  * the operations of one eigenproblem (tf_fem_cost: 6 n^2 bw for the

@@ -108,7 +108,7 @@ Known, accepted limits that are not flagged, and how they are avoided
   Timoshenko links; `band` uses the h^2/h^4 fit (F24) there as for axial
   modes, and `far` applies.
 - FEM roundoff on very soft modes and strongly graded meshes: when the FEM
-  prints its "dense eigensolver's roundoff" warning, its numbers may be wrong
+  prints its "eigensolver's roundoff" warning, its numbers may be wrong
   (documented, README "Honest caveats"); `band`, `upper` and `monotone`
   skip that mesh (counted as "skipped: fem roundoff") and the FEM sweep's
   `upper` and `far` tests are skipped for the whole sweep.

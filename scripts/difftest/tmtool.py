@@ -18,7 +18,7 @@ import subprocess
 import time
 
 ZERO_RE = re.compile(r"note: (\d+) zero-frequency mode")
-ROUNDOFF_RE = re.compile(r"warning: .*dense eigensolver's roundoff")
+ROUNDOFF_RE = re.compile(r"warning: .*eigensolver's roundoff")
 
 
 class Run:
