@@ -353,33 +353,36 @@ static tf_status place(tf_sweep *s, tf_sweep_fault *fault, tf_diag *d)
 }
 
 /* The finite element eigenproblems of the whole sweep against
- * TF_LIMIT_FEM_WORK: n^3 for n unknowns (tf_fem_unknowns) at every angle,
- * for each problem the sweep solves by the finite elements (in plane; out
- * of the plane too with compare over TF_SWEEP_OUT); TF_ERR_USAGE up front
- * beyond it. */
+ * TF_LIMIT_FEM_WORK: the floating-point operations of one banded
+ * eigenproblem (tf_fem_cost: on the case's reference configuration, its
+ * lowest modes and 3 zero modes at most) at every angle, for each problem
+ * the sweep solves by the finite elements (in plane; out of the plane too
+ * with compare over TF_SWEEP_OUT); TF_ERR_USAGE up front beyond it. */
 static tf_status fem_work(const tf_sweep *s, tf_diag *d)
 {
     if (!s->o.compare && s->o.solver.method != TF_METHOD_FEM) return TF_OK;
-    size_t nel = s->o.solver.nel ? s->o.solver.nel : 1, ni = 0, no = 0;
+    size_t nel = s->o.solver.nel ? s->o.solver.nel : 1, ni = 0, no = 0, nv = s->o.solver.nmodes + 3;
     int in = (s->o.planes & TF_SWEEP_IN) != 0, out = s->o.compare && (s->o.planes & TF_SWEEP_OUT);
-    if ((in && tf_fem_unknowns(s->m, nel, 0, &ni, d) != TF_OK) ||
-        (out && tf_fem_unknowns(s->m, nel, 1, &no, d) != TF_OK))
+    double wi = 0.0, wo = 0.0, bytes = 0.0;
+    tf_diag d1 = { 0, "" };
+    if ((in && tf_fem_cost(s->m, nel, 0, nv, &ni, &wi, &bytes, &d1) != TF_OK) ||
+        (out && tf_fem_cost(s->m, nel, 1, nv, &no, &wo, &bytes, &d1) != TF_OK))
         return TF_OK; /* the solve reports it */
-    double n = (double)ni, n2 = (double)no, per = n * n * n + n2 * n2 * n2, work = (double)s->n * per;
+    double per = wi + wo, work = (double)s->n * per;
     if (work <= TF_LIMIT_FEM_WORK) return TF_OK;
     double most = floor(TF_LIMIT_FEM_WORK / per);
     if (!out || !in)
         return tf_diag_set(d, TF_ERR_USAGE, 0,
-                           "%zu angles x a%s finite element eigenproblem of %.0f unknowns (%zu elements per link): "
-                           "%.3g (angles x unknowns^3), more than the limit %.3g: ask at most %.0f angles (a larger "
+                           "%zu angles x a%s finite element eigenproblem of %zu unknowns (%zu elements per link, "
+                           "%.3g operations): %.3g, more than the limit %.3g: ask at most %.0f angles (a larger "
                            "--step) or fewer --elements",
-                           s->n, out ? "n out-of-plane" : "", out ? n2 : n, nel, work, TF_LIMIT_FEM_WORK,
+                           s->n, out ? "n out-of-plane" : "", out ? no : ni, nel, per, work, TF_LIMIT_FEM_WORK,
                            most < 1 ? 1 : most);
     return tf_diag_set(d, TF_ERR_USAGE, 0,
-                       "%zu angles x finite element eigenproblems of %.0f unknowns in the plane and %.0f out of it "
-                       "(%zu elements per link): %.3g (angles x the sum of unknowns^3), more than the limit %.3g: ask "
-                       "at most %.0f angles (a larger --step), fewer --elements or one plane (--plane)",
-                       s->n, n, n2, nel, work, TF_LIMIT_FEM_WORK, most < 1 ? 1 : most);
+                       "%zu angles x finite element eigenproblems of %zu unknowns in the plane and %zu out of it "
+                       "(%zu elements per link, %.3g operations): %.3g, more than the limit %.3g: ask at most %.0f "
+                       "angles (a larger --step), fewer --elements or one plane (--plane)",
+                       s->n, ni, no, nel, per, work, TF_LIMIT_FEM_WORK, most < 1 ? 1 : most);
 }
 
 tf_status tf_sweep_check(tf_sweep *s, tf_sweep_fault *fault, tf_diag *d)

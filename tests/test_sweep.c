@@ -464,10 +464,11 @@ static void test_solver_buckling_below_a_cap(void **state)
  * plane (A and B: w and a rotation pair per pin end; a pair to the frame
  * at O2 and at O4), then 3 per interior node in each plane: the counts of
  * tf_fem_unknowns, the sizes of the systems that tf_fem_solve_plane
- * solves.  With 32 elements per link (288 and 293 unknowns) a compare of
- * 1441 angles is within TF_LIMIT_FEM_WORK in the plane alone (at most
- * 5e10 / 288^3 = 2093 angles) and out of it alone (1987), refused up
- * front over both (5e10 / (288^3 + 293^3) = 1019 angles at most). */
+ * solves.  With 256 elements per link (2304 and 2309 unknowns, each
+ * eigenproblem about 1.6e8 operations by tf_fem_cost) a compare of 451
+ * angles is within TF_LIMIT_FEM_WORK (1e11) in the plane alone (at most
+ * 614 angles) and out of it alone (611), refused up front over both (the
+ * sum of the two: 307 angles at most, for the 4 modes asked here). */
 static void test_sweep_fem_work_counts_both_planes(void **state)
 {
     (void)state;
@@ -501,18 +502,19 @@ static void test_sweep_fem_work_counts_both_planes(void **state)
     tf_config_free(c);
     static const unsigned planes[3] = { TF_SWEEP_IN, TF_SWEEP_OUT, TF_SWEEP_IN | TF_SWEEP_OUT };
     for (int i = 0; i < 3; i++) {
-        tf_sweep_opts o = { { TF_METHOD_TMM, NM, 0.0, 1e-10, 32 }, 1, 1, 0, planes[i] };
+        tf_sweep_opts o = { { TF_METHOD_TMM, NM, 0.0, 1e-10, 256 }, 1, 1, 0, planes[i] };
         tf_sweep *s = NULL;
         tf_sweep_fault f;
         assert_int_equal(tf_sweep_alloc(m, &o, &s, &d), TF_OK);
-        assert_int_equal(tf_sweep_set_range(s, 0.0L, 360.0L, 0.25L, &d), TF_OK);
+        assert_int_equal(tf_sweep_set_range(s, 0.0L, 225.0L, 0.5L, &d), TF_OK);
         tf_status st = tf_sweep_check(s, &f, &d);
         if (i < 2) {
             assert_int_equal(st, TF_OK);
         } else {
             assert_int_equal(st, TF_ERR_USAGE);
-            assert_non_null(strstr(d.msg, "288 unknowns in the plane and 293 out of it"));
-            assert_non_null(strstr(d.msg, "ask at most 1019 angles"));
+            if (!strstr(d.msg, "2304 unknowns in the plane and 2309 out of it") ||
+                !strstr(d.msg, "ask at most 307 angles"))
+                fail_msg("%s", d.msg);
         }
         tf_sweep_free(s);
     }
