@@ -32,8 +32,11 @@ BASEFLAGS += -fsanitize=$(SANITIZER) -fno-omit-frame-pointer -fno-sanitize-recov
 LDSAN     := -fsanitize=$(SANITIZER)
 endif
 LDSAN    += $(OPENMP)
-ALLCFLAGS = $(BASEFLAGS) $(shell pkg-config --cflags $(PKGS) 2>/dev/null) $(CFLAGS)
-LIBS      = $(shell pkg-config --libs $(PKGS) 2>/dev/null) -llapack -lblas -lcsv -lm
+# MUMPS, Debian's sequential build (libmumps-seq-dev): src/sparse.c
+MUMPS_CFLAGS := -I/usr/include/mumps_seq
+MUMPS_LIBS   := -ldmumps_seq -lmumps_common_seq -lmpiseq_seq -lpord_seq
+ALLCFLAGS = $(BASEFLAGS) $(shell pkg-config --cflags $(PKGS) 2>/dev/null) $(MUMPS_CFLAGS) $(CFLAGS)
+LIBS      = $(shell pkg-config --libs $(PKGS) 2>/dev/null) $(MUMPS_LIBS) -llapack -lblas -lcsv -lm
 TESTLIBS  = $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
 
 SRC      := $(filter-out src/main.c,$(wildcard src/*.c))

@@ -4,7 +4,7 @@
 # Usage: sh scripts/install-deps.sh [PACKAGE ...]
 # (with packages: those instead, e.g. clang libclang-rt-dev for make fuzz)
 set -u
-PKGS="build-essential pkg-config libgsl-dev liblapacke-dev libcmocka-dev libcsv-dev gnuplot-nox"
+PKGS="build-essential pkg-config libgsl-dev liblapacke-dev libcmocka-dev libcsv-dev libmumps-seq-dev gnuplot-nox"
 if [ $# -gt 0 ]; then PKGS="$*"; fi
 missing=""
 for p in $PKGS; do

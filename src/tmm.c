@@ -3,6 +3,7 @@
 #include "const.h"
 
 #include <float.h>
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -11,6 +12,7 @@
 #include "beam.h"
 #include "linalg.h"
 #include "dofmap.h"
+#include "sparse.h"
 #include "tmfreq/limits.h"
 
 /* Segment sizing at the planned maximum frequency.  A segment's first
@@ -165,6 +167,22 @@ struct tf_tmm {
     long *tcomp;
     size_t ntk;
     size_t *spx, *spn;  /* to_basis: positions of the nonzero entries       */
+    /* the sparse joint system (sparse.h): the factorisation asked
+     * (tf_tmm_set_factor); the plan in force has room for a dense system
+     * of dcap unknowns (w->K) and, when sp_on, for the sparse one: spcap
+     * lower-triangle triplets (spi, spj, spv), and while T is not the
+     * identity its translation block sptt (ntrans^2), its (other,
+     * translation) entries (spxo, spxp, spxv, spcap of them) gathered into
+     * rows sprow (spxcap rows of ntrans) at spslot (per unknown, -1: none);
+     * sp_last: the last factorisation was the sparse one; sp_flops: its
+     * operations (MUMPS's count) */
+    int fmode, sp_on, sp_last;
+    tf_sp *sp;
+    size_t spcap, spxcap, sptot, spnnz;
+    int *spi, *spj, *spxo, *spxp;
+    double *spv, *spxv, *sptt, *sprow;
+    long *spslot;
+    double sp_flops;
 };
 
 /* Links the assembly goes over: the model's, and with runs in force the run
@@ -187,6 +205,9 @@ void tf_tmm_free(tf_tmm *w)
     free(w->segN); free(w->segS);
     tf_dofmap_free(w->omap);
     free(w->rlink); free(w->rrev); free(w->rpos); free(w->tcomp); free(w->spx); free(w->spn);
+    tf_sp_free(w->sp);
+    free(w->spi); free(w->spj); free(w->spv); free(w->spxo); free(w->spxp); free(w->spxv);
+    free(w->sptt); free(w->sprow); free(w->spslot);
     free(w->emap); free(w->klink); free(w->lcond); free(w->lpsi); free(w->rotslot); free(w->lbase); free(w->rotpin);
     free(w);
 }
@@ -194,7 +215,7 @@ void tf_tmm_free(tf_tmm *w)
 static void end_map_joint(const tmm_link *k, int e, endmap *em);
 static void translation_basis(tf_tmm *w);
 static void basis_identity(tf_tmm *w);
-static tf_status plan_room(tf_tmm *w, size_t n);
+static tf_status plan_room(tf_tmm *w, size_t n, size_t links, int *sp);
 
 /* The workspace's arrays, sized from the model (overflow-checked). */
 static tf_status alloc_arrays(tf_tmm *w)
@@ -752,9 +773,9 @@ static size_t link_segments(const tmm_link *k, double om)
     return (size_t)ns;
 }
 
-/* Room for an n x n system (K, pivots, LAPACK workspace); on failure the
- * old room is kept. */
-static tf_status plan_room(tf_tmm *w, size_t n)
+/* Room for a dense n x n system (K, pivots, LAPACK workspace); on failure
+ * the old room is kept. */
+static tf_status dense_room(tf_tmm *w, size_t n)
 {
     if (n <= w->cap && w->K) return TF_OK;
     size_t c = n > 2 * w->cap ? n : 2 * w->cap;
@@ -773,6 +794,79 @@ static tf_status plan_room(tf_tmm *w, size_t n)
     w->lwork = lw;
     return TF_OK;
 }
+
+/* Room for the sparse system of a plan of n unknowns whose assembled links
+ * have `links` segments in all (spcap triplets: 36 per segment and 72 more
+ * per link, the point terms, and while T is not the identity its
+ * translation block and the rows of the (other, translation) entries: of
+ * the rotations and the 6 unknowns next to each link end), and the solver;
+ * on failure the old room is kept (larger, or unused). */
+static tf_status sparse_room(tf_tmm *w, size_t n, size_t links)
+{
+    size_t nt = w->ntrans, nl = w->nlink + w->nsup;
+    double xr = (double)w->nrot + 6.0 * (double)nl;
+    double cap = 36.0 * (double)links + 88.0 * (double)nl + 4.0 * (double)w->map->ncoup + (double)w->nrot +
+                 (double)nt + 0.5 * (double)nt * (double)(nt + 1) + xr * (double)nt;
+    if (cap > (double)INT_MAX || (double)n > (double)INT_MAX) return TF_ERR_NOMEM;
+    if (!w->sp) {
+        tf_status st = tf_sp_alloc(&w->sp);
+        if (st != TF_OK) return st;
+    }
+    size_t c = (size_t)cap, cx = (size_t)xr;
+    if (c > w->spcap) {
+        int *a;
+        double *v;
+        if (!(a = realloc_array(w->spi, c, 1, sizeof *a))) return TF_ERR_NOMEM;
+        w->spi = a;
+        if (!(a = realloc_array(w->spj, c, 1, sizeof *a))) return TF_ERR_NOMEM;
+        w->spj = a;
+        if (!(a = realloc_array(w->spxo, c, 1, sizeof *a))) return TF_ERR_NOMEM;
+        w->spxo = a;
+        if (!(a = realloc_array(w->spxp, c, 1, sizeof *a))) return TF_ERR_NOMEM;
+        w->spxp = a;
+        if (!(v = realloc_array(w->spv, c, 1, sizeof *v))) return TF_ERR_NOMEM;
+        w->spv = v;
+        if (!(v = realloc_array(w->spxv, c, 1, sizeof *v))) return TF_ERR_NOMEM;
+        w->spxv = v;
+        w->spcap = c;
+    }
+    if (!w->sptt && !(w->sptt = alloc_array(nt ? nt : 1, nt ? nt : 1, sizeof *w->sptt))) return TF_ERR_NOMEM;
+    if (cx > w->spxcap) {
+        double *r = realloc_array(w->sprow, cx, nt ? nt : 1, sizeof *r);
+        if (!r) return TF_ERR_NOMEM;
+        w->sprow = r;
+        w->spxcap = cx;
+    }
+    if (n > w->sptot || !w->spslot) {
+        long *sl = realloc_array(w->spslot, n ? n : 1, 1, sizeof *sl);
+        if (!sl) return TF_ERR_NOMEM;
+        for (size_t i = 0; i < n; i++) sl[i] = -1;
+        w->spslot = sl;
+        w->sptot = n;
+    }
+    return TF_OK;
+}
+
+/* Below this many unknowns of the condensed joint system the dense
+ * factorisation is used (tf_tmm_set_factor AUTO): measured crossover,
+ * docs/performance.md. */
+#define TF_TMM_SPARSE_MIN 120
+
+/* Room for the plan of n unknowns (links: its assembled segments): dense
+ * up to TF_TMM_SPARSE_MIN unknowns (all n when the dense factorisation is
+ * forced), and *sp: sparse beyond (or when forced).  The rooms only grow:
+ * on failure those of the plan in force are still there. */
+static tf_status plan_room(tf_tmm *w, size_t n, size_t links, int *sp)
+{
+    *sp = w->fmode == TF_TMM_FACTOR_SPARSE || (w->fmode == TF_TMM_FACTOR_AUTO && n > TF_TMM_SPARSE_MIN);
+    size_t dn = w->fmode == TF_TMM_FACTOR_SPARSE ? 1
+                : w->fmode == TF_TMM_FACTOR_DENSE || n <= TF_TMM_SPARSE_MIN ? n : TF_TMM_SPARSE_MIN;
+    tf_status st = dense_room(w, dn);
+    if (st == TF_OK && *sp) st = sparse_room(w, n, links);
+    return st;
+}
+
+void tf_tmm_set_factor(tf_tmm *w, int mode) { w->fmode = mode; }
 
 /* Relative slack of the preloaded segments' certificate over the plan:
  * tf_tmm_eval accepts omega up to plan_max (1 + 1e-12). */
@@ -850,9 +944,9 @@ static tf_status seg_room(tf_tmm *w, size_t n)
 /* The segments of every link at scaled om (nnext; TF_ERR_NUMERIC from
  * pre_segments), the system's size into *nout and the preloaded segments'
  * number into *npseg; the plan in force is not touched. */
-static tf_status plan_count(tf_tmm *w, double om, int ron, size_t *nout, size_t *npseg)
+static tf_status plan_count(tf_tmm *w, double om, int ron, size_t *nout, size_t *npseg, size_t *nsegs)
 {
-    size_t n = w->ndof, np = 0, most = 0;
+    size_t n = w->ndof, np = 0, most = 0, segs = 0;
     for (size_t l = 0; l < w->nlink + w->nsup; l++) {
         tmm_link *k = &w->lk[l];
         k->nnext = 1;
@@ -864,6 +958,7 @@ static tf_status plan_count(tf_tmm *w, double om, int ron, size_t *nout, size_t 
             np += ns;
         }
         k->nnext = ns;
+        segs += ns;
         if (ns > w->lk[most].nnext) most = l;
         n += 3 * (ns - 1); /* ns <= TF_TMM_MAX_SEGMENTS: no overflow */
     }
@@ -876,6 +971,7 @@ static tf_status plan_count(tf_tmm *w, double om, int ron, size_t *nout, size_t 
     }
     *nout = n;
     *npseg = np;
+    *nsegs = segs;
     return TF_OK;
 }
 
@@ -906,13 +1002,14 @@ tf_status tf_tmm_plan(tf_tmm *w, double omega_max)
 {
     double om = omega_max * w->t0;
     if (!(om >= 0) || !isfinite(om)) return TF_ERR_INTERNAL;
-    size_t n, np;
-    int ron = w->nsup > 0 && !w->plane && !w->pre_on && !w->norun;
-    tf_status st = plan_count(w, om, ron, &n, &np);
-    if (st == TF_OK) st = plan_room(w, n);
+    size_t n, np, segs;
+    int ron = w->nsup > 0 && !w->plane && !w->pre_on && !w->norun, sp = 0;
+    tf_status st = plan_count(w, om, ron, &n, &np, &segs);
+    if (st == TF_OK) st = plan_room(w, n, segs, &sp);
     if (st == TF_OK && np) st = seg_room(w, np);
     if (st != TF_OK) return st; /* the previous plan stays in force */
     w->plan_max = om;
+    w->sp_on = sp;
     n = w->ndof;
     np = 0;
     for (size_t l = 0; l < w->nlink + w->nsup; l++) {
@@ -1099,12 +1196,62 @@ static void end_map_interior2(size_t first, endmap *em)
     }
 }
 
+/* ---- the joint system's storage ------------------------------------------- *
+ *
+ * One assembly fills either storage through kadd: dense (K, column-major
+ * n x n, both triangles) or sparse (lower-triangle triplets, 1-based, for
+ * sparse.h; duplicates are summed by the factorisation).  While the
+ * stiff/soft basis T is not the identity, the sparse sink keeps the
+ * translation block dense (tt, nt x nt, both triangles, as in K) and the
+ * (other, translation) entries apart (xo, xp, xv): to_basis then works on
+ * them as on K (sparse_basis). */
+typedef struct {
+    double *K; size_t n;           /* dense; NULL: sparse                  */
+    int *ir, *jc; double *v;       /* sparse triplets, nnz of cap          */
+    size_t nnz, cap;
+    double *tt; size_t nt;         /* T not the identity: the translation block */
+    int *xo, *xp; double *xv;      /* and the (other, translation) entries */
+    size_t nx;
+    int over;                      /* more entries than cap (a sizing error) */
+} ksink;
+
+static void kadd_sparse(ksink *s, size_t i, size_t j, double v)
+{
+    if (s->tt && i < s->nt && j < s->nt) {
+        s->tt[i + j * s->nt] += v;
+        return;
+    }
+    if (i < j) return; /* the lower triangle */
+    if (s->tt && j < s->nt) {
+        if (s->nx == s->cap) { s->over = 1; return; }
+        s->xo[s->nx] = (int)i;
+        s->xp[s->nx] = (int)j;
+        s->xv[s->nx++] = v;
+        return;
+    }
+    if (s->nnz == s->cap) { s->over = 1; return; }
+    s->ir[s->nnz] = (int)i + 1;
+    s->jc[s->nnz] = (int)j + 1;
+    s->v[s->nnz++] = v;
+}
+
+/* D[i, j] += v; dense: a constant 1 when the caller is the dense
+ * instance of an inlined step (the storage's test made once per step), 0
+ * to test s->K here. */
+TMM_INLINE void kadd(ksink *s, int dense, size_t i, size_t j, double v)
+{
+    if (dense || s->K) s->K[i + j * s->n] += v;
+    else kadd_sparse(s, i, j, v);
+}
+
 /* K[idx, idx] += Bt S B for a segment between ends L and R.  Each end map
  * has the form B = [[b00 b01 0]; [b10 b11 0]; [0 0 1]] (a rotation of the
  * translations, possibly onto a slider's guide), so the 6x6 product is done
  * block by block on 3x3 blocks. */
-static void add_segment(double *K, size_t n, double S[6][6], const endmap *L, const endmap *R)
+TMM_INLINE void add_segment_to(ksink *K, int dense, double S[6][6], const endmap *L, const endmap *R)
 {
+    double *Kd = K->K;
+    size_t n = K->n;
     /* S couples u only with u (axial) and (w, psi) only with (w, psi)
      * (bending): each 3x3 block is [[a 0 0]; [0 p q]; [0 r t]]. */
     const endmap *E[2] = { L, R };
@@ -1130,31 +1277,47 @@ static void add_segment(double *K, size_t n, double S[6][6], const endmap *L, co
                 for (int j = 0; j < 3; j++) {
                     long gj = Mf->idx[j];
                     if (gj < 0) continue;
-                    K[(size_t)gi + (size_t)gj * n] += Q[i][j];
+                    if (dense) Kd[(size_t)gi + (size_t)gj * n] += Q[i][j];
+                    else kadd_sparse(K, (size_t)gi, (size_t)gj, Q[i][j]);
                 }
             }
         }
     }
 }
 
+static void add_segment_dense(ksink *K, double S[6][6], const endmap *L, const endmap *R)
+{
+    add_segment_to(K, 1, S, L, R);
+}
+static void add_segment_sparse(ksink *K, double S[6][6], const endmap *L, const endmap *R)
+{
+    add_segment_to(K, 0, S, L, R);
+}
+/* add_segment_dense (dense a constant 1) or add_segment_sparse */
+TMM_INLINE void add_segment(ksink *K, int dense, double S[6][6], const endmap *L, const endmap *R)
+{
+    if (dense) add_segment_dense(K, S, L, R);
+    else add_segment_sparse(K, S, L, R);
+}
+
 /* A link of nseg >= 2 segments, segment i of impedance S[i * sst] (sst = 0:
  * all equal), its interior sections unknowns from `base` on (3 each, link
  * axes), between end maps ja and jb. */
-static void add_chain(double *K, size_t n, double (*S)[6][6], size_t sst, size_t nseg, size_t base,
-                      const endmap *ja, const endmap *jb)
+TMM_INLINE void add_chain(ksink *K, int dense, double (*S)[6][6], size_t sst, size_t nseg, size_t base,
+                          const endmap *ja, const endmap *jb)
 {
     endmap in;
     end_map_interior(base, &in);
-    add_segment(K, n, S[0], ja, &in);
+    add_segment(K, dense, S[0], ja, &in);
     /* segments between interior sections: local unknowns, no transform */
     for (size_t sgm = 1; sgm + 1 < nseg; sgm++) {
-        double *Kb = K + (base + 3 * (sgm - 1)) * (n + 1);
+        size_t b = base + 3 * (sgm - 1);
         double (*Si)[6] = S[sgm * sst];
         for (size_t j = 0; j < 6; j++)
-            for (size_t i = 0; i < 6; i++) Kb[i + j * n] += Si[i][j];
+            for (size_t i = 0; i < 6; i++) kadd(K, dense, b + i, b + j, Si[i][j]);
     }
     end_map_interior(base + 3 * (nseg - 2), &in);
-    add_segment(K, n, S[(nseg - 1) * sst], &in, jb);
+    add_segment(K, dense, S[(nseg - 1) * sst], &in, jb);
 }
 
 /* ---- condensation of link-internal unknowns -------------------------------- *
@@ -1578,9 +1741,9 @@ TMM_INLINE void bending_only(double S[6][6], double E[6][6])
     E[0][0] = E[0][3] = E[3][0] = E[3][3] = 0;
 }
 
-/* Pass 2 for link l: scatter what is left of it into the n x n system K
+/* Pass 2 for link l: scatter what is left of it into the system K
  * (Cartesian translations). */
-TMM_INLINE tf_status scatter_link(tf_tmm *w, size_t l, double om, double *K, size_t n)
+TMM_INLINE tf_status scatter_link(tf_tmm *w, size_t l, double om, ksink *K, int dense)
 {
     const tmm_link *k = &w->lk[l];
     endmap ja = w->emap[l][0], jb = w->emap[l][1], in;
@@ -1592,36 +1755,36 @@ TMM_INLINE tf_status scatter_link(tf_tmm *w, size_t l, double om, double *K, siz
             if (em->idx[i] >= 0) em->idx[i] = w->tcomp[em->idx[i]];
     }
     if (w->lcond[l] == LC_FULL) {
-        add_segment(K, n, w->klink[l], &ja, &jb);
+        add_segment(K, dense, w->klink[l], &ja, &jb);
         return TF_OK;
     }
     double S0[1][6][6], (*S)[6][6];
     size_t sst, ns = k->nseg;
     if (!link_impedances(w, l, om, 0, S0, &S, &sst)) return TF_ERR_INTERNAL;
     if (w->lcond[l] == LC_NONE) {
-        add_chain(K, n, S, sst, ns, w->lbase[l], &ja, &jb);
+        add_chain(K, dense, S, sst, ns, w->lbase[l], &ja, &jb);
         return TF_OK;
     }
     /* LC_AXIAL: the axial remainder at the ends (its elongation part is
      * added in the basis T), the bending chain over interior unknowns
      * (w, psi) at lbase + 2 (node - 1) */
-    add_segment(K, n, w->klink[l], &ja, &jb);
+    add_segment(K, dense, w->klink[l], &ja, &jb);
     double SE[6][6], Sb[4][4];
     bending_only(S[0], SE);
     end_map_interior2(w->lbase[l], &in);
-    add_segment(K, n, SE, &ja, &in);
+    add_segment(K, dense, SE, &ja, &in);
     static const int bi[4] = { 1, 2, 4, 5 };
     for (size_t sgm = 1; sgm + 1 < ns; sgm++) {
-        double *Kb = K + (w->lbase[l] + 2 * (sgm - 1)) * (n + 1);
+        size_t b = w->lbase[l] + 2 * (sgm - 1);
         if (sgm == 1 || sst) /* the segment's bending block, local */
             for (size_t j = 0; j < 4; j++)
                 for (size_t i = 0; i < 4; i++) Sb[j][i] = S[sgm * sst][bi[i]][bi[j]];
         for (size_t j = 0; j < 4; j++)
-            for (size_t i = 0; i < 4; i++) Kb[i + j * n] += Sb[j][i];
+            for (size_t i = 0; i < 4; i++) kadd(K, dense, b + i, b + j, Sb[j][i]);
     }
     if (sst) bending_only(S[ns - 1], SE);
     end_map_interior2(w->lbase[l] + 2 * (ns - 2), &in);
-    add_segment(K, n, SE, &in, &jb);
+    add_segment(K, dense, SE, &in, &jb);
     return TF_OK;
 }
 
@@ -1692,32 +1855,79 @@ static void to_basis(tf_tmm *w, double om2, double *K, size_t n)
     }
 }
 
+/* The sparse sink's (other, translation) entries into the basis T: row o
+ * of that block becomes (T^T K_to)^T, gathered per unknown o into
+ * w->sprow, then out as triplets (o, i), i < nt. */
+static void sparse_basis_rows(tf_tmm *w, ksink *K)
+{
+    size_t nt = w->ntk, nrow = 0;
+    const double *T = w->T;
+    for (size_t e = 0; e < K->nx; e++) {
+        size_t o = (size_t)K->xo[e], p = (size_t)K->xp[e];
+        if (w->spslot[o] < 0) {
+            if (nrow == w->spxcap) { K->over = 1; break; }
+            w->spslot[o] = (long)nrow;
+            memset(w->sprow + nrow * nt, 0, nt * sizeof *w->sprow);
+            nrow++;
+        }
+        double *restrict row = w->sprow + (size_t)w->spslot[o] * nt, v = K->xv[e];
+        for (size_t i = 0; i < nt; i++) row[i] += v * T[p + nt * i];
+    }
+    for (size_t e = 0; e < K->nx; e++) {
+        size_t o = (size_t)K->xo[e];
+        if (w->spslot[o] < 0) continue;
+        const double *row = w->sprow + (size_t)w->spslot[o] * nt;
+        for (size_t i = 0; i < nt; i++) kadd_sparse(K, o, i, row[i]);
+        w->spslot[o] = -1;
+    }
+}
+
+/* The sparse sink's translation block (lower triangle of K->tt) out as
+ * triplets. */
+static void sparse_basis_block(ksink *K)
+{
+    double *tt = K->tt;
+    size_t nt = K->nt;
+    K->tt = NULL;
+    for (size_t j = 0; j < nt; j++)
+        for (size_t i = j; i < nt; i++) kadd_sparse(K, i, j, tt[i + j * nt]);
+}
+
 /* The point terms of the joint system at omega^2 = om2: rotary inertias and
  * springs of the rotations still present; springs and masses of the
  * translations, and the condensed links' elongation stiffnesses
  * sum ke h_l h_l^T (h_l = T^T g_l), in the basis T. */
-static void add_points(tf_tmm *w, double om2, double *K, size_t n)
+TMM_INLINE void add_points(tf_tmm *w, double om2, ksink *K, int dense)
 {
     /* out of plane: the tilt springs between rotation pairs, Cartesian */
     for (size_t i = 0; i < w->map->ncoup; i++) {
         size_t a = w->map->cpl[2 * i], b = w->map->cpl[2 * i + 1];
         double k = w->map->cpk[i] / (w->F0 * w->L0);
-        K[a + a * n] += k;
-        K[b + b * n] += k;
-        K[a + b * n] -= k;
-        K[b + a * n] -= k;
+        kadd(K, dense, a, a, k);
+        kadd(K, dense, b, b, k);
+        kadd(K, dense, a, b, -k);
+        kadd(K, dense, b, a, -k);
     }
     for (size_t r = 0; r < w->nrot; r++) {
         if (w->rotslot[r] < 0) continue;
         size_t a = (size_t)w->rotslot[r];
-        K[a + a * n] += w->rkt[r] - om2 * w->rinertia[r];
+        kadd(K, dense, a, a, w->rkt[r] - om2 * w->rinertia[r]);
     }
     size_t nt = w->ntk;
+    /* the translation block as a dense array: K's, or the sparse sink's
+     * (T not the identity); NULL: sparse triplets */
+    double *D = K->K ? K->K : K->tt;
+    size_t ld = K->K ? K->n : nt;
     if (!w->tident) {
-        to_basis(w, om2, K, n);
-    } else {
+        to_basis(w, om2, D, ld);
+        if (!dense) sparse_basis_rows(w, K);
+    } else if (dense) {
+        double *Kd = K->K;
+        size_t n = K->n;
         for (size_t j = 0; j < nt; j++)
-            for (size_t i = 0; i < nt; i++) K[i + j * n] += w->KsT[i + nt * j] - om2 * w->MT[i + nt * j];
+            for (size_t i = 0; i < nt; i++) Kd[i + j * n] += w->KsT[i + nt * j] - om2 * w->MT[i + nt * j];
+    } else { /* T = I: KsT and MT are diagonal */
+        for (size_t t = 0; t < nt; t++) kadd(K, 0, t, t, w->KsT[t + nt * t] - om2 * w->MT[t + nt * t]);
     }
     size_t *nz = w->spx; /* the nonzero entries of h (the same sums: a zero adds nothing) */
     for (size_t l = 0; l < lcount(w); l++) {
@@ -1730,13 +1940,51 @@ static void add_points(tf_tmm *w, double om2, double *K, size_t n)
         for (size_t q = 0; q < cnt; q++) { /* lower triangle */
             size_t j = nz[q];
             double a = ke * h[j];
-            double *restrict kj = K + j * n;
+            if (!dense && !D) {
+                for (size_t r = q; r < cnt; r++) kadd_sparse(K, nz[r], j, a * h[nz[r]]);
+                continue;
+            }
+            double *restrict kj = D + j * ld;
             for (size_t r = q; r < cnt; r++) kj[nz[r]] += a * h[nz[r]];
         }
     }
+    if (!dense && K->tt) sparse_basis_block(K);
 }
 
-/* Assemble the joint system at scaled omega om into w->K, with
+/* The storage of the joint system of n unknowns: dense (w->K, cleared)
+ * when it fits and is asked for (tf_tmm_set_factor; AUTO: up to
+ * TF_TMM_SPARSE_MIN unknowns, or a plan without sparse room), else the
+ * sparse triplets (with the translation block, cleared, while T is not the
+ * identity).  TF_ERR_INTERNAL when the plan has room for neither. */
+static tf_status sink_open(tf_tmm *w, size_t n, ksink *K)
+{
+    memset(K, 0, sizeof *K);
+    int dense = w->fmode != TF_TMM_FACTOR_SPARSE && n <= w->cap &&
+                (w->fmode == TF_TMM_FACTOR_DENSE || !w->sp_on || n <= TF_TMM_SPARSE_MIN);
+    if (dense) {
+        K->K = w->K;
+        K->n = n;
+        memset(w->K, 0, n * n * sizeof *w->K);
+        return TF_OK;
+    }
+    if (!w->sp_on) return TF_ERR_INTERNAL;
+    K->ir = w->spi;
+    K->jc = w->spj;
+    K->v = w->spv;
+    K->cap = w->spcap;
+    K->nt = w->ntk;
+    if (!w->tident) {
+        K->tt = w->sptt;
+        K->xo = w->spxo;
+        K->xp = w->spxp;
+        K->xv = w->spxv;
+        memset(K->tt, 0, K->nt * K->nt * sizeof *K->tt);
+    }
+    return TF_OK;
+}
+
+/* Assemble the joint system at scaled omega om (dense into w->K, or
+ * sparse: sink_open; w->sp_last says which, w->spnnz its triplets), with
  * link-internal unknowns condensed where that is safe: *nout = its size,
  * *j0out = the segments' own clamped-clamped count, acc = the eliminated
  * pivots; tr (NULL in tf_tmm_eval) records what a mode shape needs. */
@@ -1751,28 +1999,52 @@ static tf_status assemble_condensed(tf_tmm *w, double om, size_t *j0out, size_t 
         j0 += link_j0(&w->lk[l], om);
     }
     size_t n = number_unknowns(w);
-    double *K = w->K;
-    memset(K, 0, n * n * sizeof *K);
+    ksink K;
+    tf_status st = sink_open(w, n, &K);
+    if (st != TF_OK) return st;
+    int dense = K.K != NULL;
     for (size_t l = 0; l < lcount(w); l++) {
         if (lskip(w, l)) continue;
-        tf_status st = scatter_link(w, l, om, K, n);
+        st = dense ? scatter_link(w, l, om, &K, 1) : scatter_link(w, l, om, &K, 0);
         if (st != TF_OK) return st;
     }
-    add_points(w, om * om, K, n);
+    if (dense) add_points(w, om * om, &K, 1);
+    else add_points(w, om * om, &K, 0);
+    if (K.over) return TF_ERR_INTERNAL;
+    w->sp_last = !K.K;
+    w->spnnz = K.nnz;
     *nout = n;
     *j0out = j0;
     return TF_OK;
 }
 
-/* tf_la_ldlt_inertia of the assembled n x n joint system, its cost counted
- * against the work limit first (TF_ERR_LIMIT, nothing done, once it would
- * pass it). */
+/* Factor the assembled n x n joint system (tf_la_ldlt_inertia, or
+ * tf_sp_factor when it was assembled sparse), its cost counted against the
+ * work limit first (TF_ERR_LIMIT, nothing done, once it would pass it):
+ * n^3 / 3 dense; sparse, the operations of the last sparse factorisation
+ * as the estimate, then MUMPS's own count. */
 static tf_status factor(tf_tmm *w, size_t n, size_t *neg, int *sign, double *logabs)
 {
+    if (w->sp_last) {
+        if (w->flops + w->sp_flops > w->flops_max) return TF_ERR_LIMIT;
+        double fl = 0;
+        tf_status st = tf_sp_factor(w->sp, n, w->spnnz, w->spi, w->spj, w->spv, neg, sign, logabs, &fl);
+        if (st != TF_OK) return st;
+        w->flops += fl;
+        w->sp_flops = fl;
+        return TF_OK;
+    }
     double cost = (double)n * (double)n * (double)n / 3.0;
     if (w->flops + cost > w->flops_max) return TF_ERR_LIMIT;
     w->flops += cost;
     return tf_la_ldlt_inertia(n, w->K, n, w->ipiv, w->work, w->lwork, neg, sign, logabs);
+}
+
+/* Solve with the factors of the last factor(): b (n doubles) becomes x. */
+static tf_status solve(const tf_tmm *w, size_t n, double *b)
+{
+    if (w->sp_last) return tf_sp_solve(w->sp, b);
+    return tf_la_ldlt_solve(n, w->K, n, w->ipiv, b);
 }
 
 tf_status tf_tmm_eval(tf_tmm *w, double omega, size_t *count, int *sign, double *logabs)
@@ -1865,7 +2137,7 @@ static tf_status inverse_iteration(const tf_tmm *w, size_t n, double *v)
 {
     for (size_t i = 0; i < n; i++) v[i] = 1.0 + 0.25 * sin(1.0 + (double)i);
     for (int it = 0; it < 3; it++) {
-        tf_status st = tf_la_ldlt_solve(n, w->K, n, w->ipiv, v);
+        tf_status st = solve(w, n, v);
         if (st != TF_OK) return st;
         double big = 0;
         for (size_t i = 0; i < n; i++)
@@ -2060,7 +2332,7 @@ tf_status tf_tmm_mode(tf_tmm *w, double omega)
         if (n == 0) return TF_ERR_NUMERIC; /* no joint system left: no null vector */
         st = factor(w, n, &cnt, &sg, &lg);
         if (st != TF_OK) return st;
-        if (sg == 0 && !regularise_zero_pivots(w->K, n, w->ipiv)) continue;
+        if (sg == 0 && (w->sp_last || !regularise_zero_pivots(w->K, n, w->ipiv))) continue;
         if (inverse_iteration(w, n, w->cmode) == TF_OK) return mode_expand(w, omt, w->cmode, &tr);
     }
     return TF_ERR_NUMERIC;
@@ -2440,7 +2712,7 @@ static tf_status static_solve(tf_tmm *w, size_t nzero, const tf_loadset *q, tf_s
     }
     static_rhs(w, q, n);
     if (n > 0) {
-        st = tf_la_ldlt_solve(n, w->K, n, w->ipiv, w->srhs);
+        st = solve(w, n, w->srhs);
         if (st != TF_OK) return tf_diag_set(d, st, 0, "tmm: static solve: back-substitution failed");
     }
     static_expand(w, q, w->srhs, out);

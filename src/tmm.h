@@ -104,14 +104,26 @@ tf_status tf_tmm_alloc_oop(const tf_model *m, tf_tmm **out, tf_diag *d);
 /* Use configuration c (link directions); copies what it needs. */
 void tf_tmm_set_config(tf_tmm *w, const tf_config *c);
 
-/* The work limit (tmfreq/limits.h TF_LIMIT_WORK, the default): the dense
+/* The work limit (tmfreq/limits.h TF_LIMIT_WORK, the default): the
  * factorisations of the joint system (tf_tmm_eval, tf_tmm_buckled,
  * tf_tmm_mode, tf_tmm_static), n^3 / 3 floating-point operations each for
- * n unknowns, summed over the workspace's life; one that would take the
- * sum past flops is not made, and its function returns TF_ERR_LIMIT.
- * tf_tmm_work: the sum so far. */
+ * a dense one of n unknowns, MUMPS's count of its operations for a sparse
+ * one, summed over the workspace's life; one that would take the sum past
+ * flops (a sparse one: by the operations of the last sparse one) is not
+ * made, and its function returns TF_ERR_LIMIT.  tf_tmm_work: the sum so
+ * far. */
 void tf_tmm_set_work_limit(tf_tmm *w, double flops);
 double tf_tmm_work(const tf_tmm *w);
+
+/* How the joint system is stored and factored, from the next tf_tmm_plan
+ * on: AUTO (the default) dense (LAPACK dsytrf, Bunch-Kaufman) up to 120
+ * unknowns of the condensed system and sparse beyond (sparse.h: MUMPS,
+ * AMD ordering, 1x1 and 2x2 pivots; the same inertia and determinant, the
+ * storage and the work growing with the structure, not with its size
+ * squared and cubed); DENSE or SPARSE whatever the size (the tests compare
+ * the two). */
+enum { TF_TMM_FACTOR_AUTO = 0, TF_TMM_FACTOR_DENSE = 1, TF_TMM_FACTOR_SPARSE = 2 };
+void tf_tmm_set_factor(tf_tmm *w, int mode);
 
 /* Fix the segmentation for every omega in [0, omega_max] (rad/s).  The sign
  * of Delta is consistent only between evaluations under one plan.  Returns
