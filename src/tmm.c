@@ -1215,6 +1215,15 @@ typedef struct {
     int over;                      /* more entries than cap (a sizing error) */
 } ksink;
 
+/* The triplet (i, j, v), i >= j. */
+static void ktriplet(ksink *s, size_t i, size_t j, double v)
+{
+    if (s->nnz == s->cap) { s->over = 1; return; }
+    s->ir[s->nnz] = (int)i + 1;
+    s->jc[s->nnz] = (int)j + 1;
+    s->v[s->nnz++] = v;
+}
+
 static void kadd_sparse(ksink *s, size_t i, size_t j, double v)
 {
     if (s->tt && i < s->nt && j < s->nt) {
@@ -1229,10 +1238,7 @@ static void kadd_sparse(ksink *s, size_t i, size_t j, double v)
         s->xv[s->nx++] = v;
         return;
     }
-    if (s->nnz == s->cap) { s->over = 1; return; }
-    s->ir[s->nnz] = (int)i + 1;
-    s->jc[s->nnz] = (int)j + 1;
-    s->v[s->nnz++] = v;
+    ktriplet(s, i, j, v);
 }
 
 /* D[i, j] += v; dense: a constant 1 when the caller is the dense
@@ -1877,7 +1883,7 @@ static void sparse_basis_rows(tf_tmm *w, ksink *K)
         size_t o = (size_t)K->xo[e];
         if (w->spslot[o] < 0) continue;
         const double *row = w->sprow + (size_t)w->spslot[o] * nt;
-        for (size_t i = 0; i < nt; i++) kadd_sparse(K, o, i, row[i]);
+        for (size_t i = 0; i < nt; i++) ktriplet(K, o, i, row[i]);
         w->spslot[o] = -1;
     }
 }
@@ -1886,11 +1892,10 @@ static void sparse_basis_rows(tf_tmm *w, ksink *K)
  * triplets. */
 static void sparse_basis_block(ksink *K)
 {
-    double *tt = K->tt;
+    const double *tt = K->tt;
     size_t nt = K->nt;
-    K->tt = NULL;
     for (size_t j = 0; j < nt; j++)
-        for (size_t i = j; i < nt; i++) kadd_sparse(K, i, j, tt[i + j * nt]);
+        for (size_t i = j; i < nt; i++) ktriplet(K, i, j, tt[i + j * nt]);
 }
 
 /* The point terms of the joint system at omega^2 = om2: rotary inertias and

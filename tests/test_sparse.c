@@ -1,0 +1,421 @@
+/* Sparse symmetric indefinite factorisation (src/sparse.c, MUMPS) against
+ * matrices of known inertia and determinant and against the dense LAPACK
+ * factorisation; the transfer matrix engine's sparse and dense joint
+ * systems against each other on random linkages (counts, signs and
+ * frequencies) and against closed forms. */
+#include "testutil.h"
+
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "linalg.h"
+#include "roots.h"
+#include "sparse.h"
+#include "tmm.h"
+#include "tmfreq/case.h"
+#include "tmfreq/kinematics.h"
+#include "tmfreq/limits.h"
+
+/* ---- a small deterministic generator (splitmix64) ---------------------- */
+static uint64_t rng_next(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+}
+/* uniform in [0, 1) */
+static double urand(uint64_t *s) { return (double)(rng_next(s) >> 11) * 0x1.0p-53; }
+static double urange(uint64_t *s, double a, double b) { return a + (b - a) * urand(s); }
+
+/* The lower triangle of the dense n x n A (column-major) as triplets. */
+static size_t to_triplets(size_t n, const double *A, int *ir, int *jc, double *v)
+{
+    size_t k = 0;
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = j; i < n; i++)
+            if (A[i + j * n] != 0) {
+                ir[k] = (int)i + 1;
+                jc[k] = (int)j + 1;
+                v[k++] = A[i + j * n];
+            }
+    return k;
+}
+
+/* A = Q diag(lam) Q^T, Q a product of three random Householder
+ * reflections: its inertia and determinant are those of diag(lam). */
+static void make_spectral(size_t n, const double *lam, uint64_t *s, double *A)
+{
+    memset(A, 0, n * n * sizeof *A);
+    for (size_t i = 0; i < n; i++) A[i + i * n] = lam[i];
+    double *u = malloc(n * sizeof *u), *y = malloc(n * sizeof *y);
+    assert_non_null(u);
+    assert_non_null(y);
+    for (int r = 0; r < 3; r++) {
+        double nn = 0;
+        for (size_t i = 0; i < n; i++) {
+            u[i] = urange(s, -1, 1);
+            nn += u[i] * u[i];
+        }
+        for (size_t i = 0; i < n; i++) u[i] /= sqrt(nn);
+        /* A <- H A H, H = I - 2 u u^T: y = A u, c = u^T y,
+         * A - 2 u y^T - 2 y u^T + 4 c u u^T */
+        double c = 0;
+        for (size_t i = 0; i < n; i++) {
+            y[i] = 0;
+            for (size_t j = 0; j < n; j++) y[i] += A[i + j * n] * u[j];
+            c += u[i] * y[i];
+        }
+        for (size_t j = 0; j < n; j++)
+            for (size_t i = 0; i < n; i++)
+                A[i + j * n] += -2 * u[i] * y[j] - 2 * y[i] * u[j] + 4 * c * u[i] * u[j];
+    }
+    free(u);
+    free(y);
+}
+
+/* Dense and sparse factorisations of symmetric matrices with a known
+ * spectrum (random signs, magnitudes over four decades) give its negative
+ * count, the determinant's sign and log|det| (1e-10), twice with the same
+ * pattern (the second reuses the analysis: the spectrum negated), and the
+ * sparse solve returns x of A x = b. */
+static void test_sparse_inertia_and_determinant_of_known_spectra(void **state)
+{
+    (void)state;
+    static const size_t ns[] = { 1, 2, 3, 7, 24, 61 };
+    uint64_t s = 12345;
+    tf_sp *sp = NULL;
+    assert_int_equal(tf_sp_alloc(&sp), TF_OK);
+    for (size_t t = 0; t < sizeof ns / sizeof *ns; t++) {
+        size_t n = ns[t], nn = n * n;
+        double *A = malloc(nn * sizeof *A), *lam = malloc(n * sizeof *lam), *v = malloc(nn * sizeof *v);
+        double *work = malloc(tf_la_ldlt_lwork(n) * sizeof *work), *x = malloc(n * sizeof *x),
+               *b = malloc(n * sizeof *b);
+        int *ir = malloc(nn * sizeof *ir), *jc = malloc(nn * sizeof *jc), *ipiv = malloc(n * sizeof *ipiv);
+        assert_true(A && lam && v && work && x && b && ir && jc && ipiv);
+        for (int trial = 0; trial < 4; trial++) {
+            size_t neg = 0;
+            double logdet = 0;
+            int sg = 1;
+            for (size_t i = 0; i < n; i++) {
+                lam[i] = exp(urange(&s, -4.6, 4.6)) * (urand(&s) < 0.4 ? -1 : 1);
+                if (lam[i] < 0) { neg++; sg = -sg; }
+                logdet += log(fabs(lam[i]));
+            }
+            make_spectral(n, lam, &s, A);
+            for (int flip = 0; flip < 2; flip++) {
+                size_t nz = to_triplets(n, A, ir, jc, v), cnt = 99;
+                int sgn = 7;
+                double lg = 0, fl = -1;
+                assert_int_equal(tf_sp_factor(sp, n, nz, ir, jc, v, &cnt, &sgn, &lg, &fl), TF_OK);
+                size_t want = flip ? n - neg : neg;
+                int wsg = flip && n % 2 ? -sg : sg;
+                assert_int_equal(cnt, want);
+                assert_int_equal(sgn, wsg);
+                assert_close(lg, logdet, 1e-10, 1e-10);
+                assert_true(fl >= 0);
+                /* x0 -> b = A x0 -> solve */
+                for (size_t i = 0; i < n; i++) x[i] = urange(&s, -1, 1);
+                for (size_t i = 0; i < n; i++) {
+                    b[i] = 0;
+                    for (size_t j = 0; j < n; j++) b[i] += A[i + j * n] * x[j];
+                }
+                assert_int_equal(tf_sp_solve(sp, b), TF_OK);
+                for (size_t i = 0; i < n; i++) assert_close(b[i], x[i], 0, 1e-8);
+                /* dense */
+                double *Ad = malloc(nn * sizeof *Ad);
+                assert_non_null(Ad);
+                memcpy(Ad, A, nn * sizeof *A);
+                size_t cd;
+                int sd;
+                double ld;
+                assert_int_equal(tf_la_ldlt_inertia(n, Ad, n, ipiv, work, tf_la_ldlt_lwork(n), &cd, &sd, &ld), TF_OK);
+                assert_int_equal(cd, want);
+                assert_int_equal(sd, wsg);
+                assert_close(ld, logdet, 1e-10, 1e-10);
+                free(Ad);
+                for (size_t i = 0; i < nn; i++) A[i] = -A[i];
+            }
+        }
+        free(A); free(lam); free(v); free(work); free(x); free(b); free(ir); free(jc); free(ipiv);
+    }
+    tf_sp_free(sp);
+}
+
+/* Matrices that need 2x2 pivots (a zero diagonal) and a long tridiagonal
+ * one: the counts against Sylvester's law on independent factorisations.
+ * Saddle [[0, B], [B^T, 0]], B k x k diagonal-dominant: eigenvalues
+ * +-sigma(B), k negative, det = (-1)^k det(B)^2.  Tridiagonal with random
+ * entries: the negative count and log|det| of the recurrence
+ * d_i = a_i - b_i^2 / d_(i-1) (a Sturm sequence). */
+static void test_sparse_two_by_two_pivots_and_sturm_count(void **state)
+{
+    (void)state;
+    uint64_t s = 777;
+    tf_sp *sp = NULL;
+    assert_int_equal(tf_sp_alloc(&sp), TF_OK);
+    enum { K = 9, NT = 2000 };
+    {
+        size_t n = 2 * K, k = 0;
+        int ir[2 * K * K], jc[2 * K * K];
+        double v[2 * K * K], B[K][K], logb = 0;
+        for (size_t i = 0; i < K; i++)
+            for (size_t j = 0; j < K; j++) B[i][j] = i == j ? 0 : urange(&s, -0.1, 0.1);
+        for (size_t i = 0; i < K; i++) B[i][i] = urange(&s, 2, 3) * (i % 3 ? 1 : -1);
+        /* det B: by a dense LU of its copy (partial pivoting) */
+        double C[K][K];
+        memcpy(C, B, sizeof C);
+        int sb = 1;
+        for (size_t c = 0; c < K; c++) {
+            size_t p = c;
+            for (size_t r = c + 1; r < K; r++)
+                if (fabs(C[r][c]) > fabs(C[p][c])) p = r;
+            if (p != c) {
+                sb = -sb;
+                for (size_t j = 0; j < K; j++) { double t = C[c][j]; C[c][j] = C[p][j]; C[p][j] = t; }
+            }
+            logb += log(fabs(C[c][c]));
+            for (size_t r = c + 1; r < K; r++) {
+                double f = C[r][c] / C[c][c];
+                for (size_t j = c; j < K; j++) C[r][j] -= f * C[c][j];
+            }
+        }
+        (void)sb;
+        /* lower triangle: rows K.. (the B^T block's rows), columns 0..K-1 */
+        for (size_t j = 0; j < K; j++)
+            for (size_t i = 0; i < K; i++) {
+                ir[k] = (int)(K + i) + 1;
+                jc[k] = (int)j + 1;
+                v[k++] = B[j][i];
+            }
+        size_t cnt;
+        int sg;
+        double lg, fl;
+        assert_int_equal(tf_sp_factor(sp, n, k, ir, jc, v, &cnt, &sg, &lg, &fl), TF_OK);
+        assert_int_equal(cnt, K);
+        assert_int_equal(sg, K % 2 ? -1 : 1);
+        assert_close(lg, 2 * logb, 1e-12, 1e-12);
+    }
+    {
+        int *ir = malloc(2 * NT * sizeof *ir), *jc = malloc(2 * NT * sizeof *jc);
+        double *v = malloc(2 * NT * sizeof *v);
+        assert_true(ir && jc && v);
+        for (int trial = 0; trial < 3; trial++) {
+            size_t k = 0, neg = 0;
+            double d = 0, logd = 0;
+            int sgn = 1;
+            for (size_t i = 0; i < NT; i++) {
+                double a = urange(&s, -1, 1), b = i ? urange(&s, -1, 1) : 0;
+                ir[k] = jc[k] = (int)i + 1;
+                v[k++] = a;
+                if (i) {
+                    ir[k] = (int)i + 1;
+                    jc[k] = (int)i;
+                    v[k++] = b;
+                }
+                d = i ? a - b * b / d : a;
+                if (d < 0) { neg++; sgn = -sgn; }
+                logd += log(fabs(d));
+            }
+            size_t cnt;
+            int sg;
+            double lg, fl;
+            assert_int_equal(tf_sp_factor(sp, NT, k, ir, jc, v, &cnt, &sg, &lg, &fl), TF_OK);
+            assert_int_equal(cnt, neg);
+            assert_int_equal(sg, sgn);
+            assert_close(lg, logd, 1e-8, 1e-8);
+        }
+        free(ir); free(jc); free(v);
+    }
+    tf_sp_free(sp);
+}
+
+/* ---- random linkages ------------------------------------------------------ */
+#define SECTION "section, s, %.17g, %.17g, , %.17g, %.17g\n"
+
+static const char *endtype(uint64_t *s) { return urand(s) < 0.5 ? "pin" : "fixed"; }
+
+/* A four-bar of random proportions at a random crank angle, random end
+ * types and joint masses, driven at its crank; *slender: a section whose
+ * axial stiffness is 1e8 times the bending one (the stiff/soft basis T is
+ * not the identity). */
+static char *random_fourbar(uint64_t *s, int slender)
+{
+    char *buf = malloc(4096);
+    assert_non_null(buf);
+    double xa, ya, xb, yb, d = 0.25;
+    for (;;) {
+        double a = urange(s, 0.03, 0.08), b = urange(s, 0.18, 0.32), c = urange(s, 0.12, 0.25);
+        double th = urange(s, 0, 2 * TF_PI);
+        xa = a * cos(th);
+        ya = a * sin(th);
+        double dx = d - xa, dy = -ya, r = sqrt(dx * dx + dy * dy);
+        if (r >= b + c || r <= fabs(b - c)) continue;
+        double p = (b * b - c * c + r * r) / (2 * r), h = sqrt(b * b - p * p);
+        xb = xa + p * dx / r - h * dy / r;
+        yb = ya + p * dy / r + h * dx / r;
+        break;
+    }
+    double A = 1e-4, I = slender ? 1e-4 * 0.25 * 0.25 / 1e8 : 8.3e-10;
+    snprintf(buf, 4096,
+             "material, steel, 2.06e11, 7800\n" SECTION
+             "joint, O2, 0, 0\njoint, A, %.17g, %.17g, %.17g\njoint, B, %.17g, %.17g, %.17g\n"
+             "joint, O4, %.17g, 0\nground, O2, O4\n"
+             "link, crank, O2, A, steel, s, fixed, %s\n"
+             "link, coupler, A, B, steel, s, %s, %s\n"
+             "link, rocker, B, O4, steel, s, %s, %s\n"
+             "drive, crank, O2\n",
+             A, I, I * urange(s, 0.5, 2), 2 * I * urange(s, 0.8, 1.2), xa, ya, urange(s, 0, 0.05), xb, yb,
+             urange(s, 0, 0.05), d, endtype(s), endtype(s), endtype(s), endtype(s), endtype(s));
+    return buf;
+}
+
+/* A portal ladder of k storeys with random storey heights, bay width,
+ * random beam end types and floor masses, both feet clamped. */
+static char *random_ladder(uint64_t *s, size_t k, int slender)
+{
+    size_t cap = 400 + 220 * (5 * k + 4), p = 0;
+    char *buf = malloc(cap);
+    assert_non_null(buf);
+    double A = 1e-2, I = slender ? 1e-10 : 1e-4 * urange(s, 0.5, 2), wdt = urange(s, 3, 8), y = 0;
+    p += (size_t)snprintf(buf + p, cap - p, "material, steel, 2.06e11, 7800\n" SECTION, A, I, I, 2 * I);
+    for (size_t i = 0; i <= k; i++) {
+        double m = i ? urange(s, 0, 500) : 0;
+        p += (size_t)snprintf(buf + p, cap - p, "joint, L%zu, 0, %.17g, %.17g\njoint, R%zu, %.17g, %.17g\n", i, y, m,
+                              i, wdt, y);
+        y += urange(s, 2.5, 4);
+    }
+    p += (size_t)snprintf(buf + p, cap - p, "ground, L0, R0\n");
+    for (size_t i = 0; i < k; i++) {
+        p += (size_t)snprintf(buf + p, cap - p,
+                              "link, cl%zu, L%zu, L%zu, steel, s, fixed, fixed\n"
+                              "link, cr%zu, R%zu, R%zu, steel, s, fixed, fixed\n"
+                              "link, b%zu, L%zu, R%zu, steel, s, %s, %s\n",
+                              i, i, i + 1, i, i, i + 1, i, i + 1, i + 1, endtype(s), "fixed");
+    }
+    assert_true(p < cap);
+    return buf;
+}
+
+static char *read_text(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    char *buf = malloc(1 << 16);
+    assert_non_null(buf);
+    size_t n = fread(buf, 1, (1 << 16) - 1, f);
+    buf[n] = 0;
+    fclose(f);
+    return buf;
+}
+
+static tf_status plan_cb(void *ctx, double om) { return tf_tmm_plan(ctx, om); }
+static tf_status eval_cb(void *ctx, double om, size_t *c, int *sg, double *l)
+{
+    return tf_tmm_eval(ctx, om, c, sg, l);
+}
+
+/* A workspace for m in plane (oop = 0) or out of it, factoring as asked,
+ * set to the reference configuration c. */
+static tf_tmm *workspace(const tf_model *m, int oop, int mode, const tf_config *c)
+{
+    tf_tmm *w = NULL;
+    tf_diag d;
+    tf_status st = oop ? tf_tmm_alloc_oop(m, &w, &d) : tf_tmm_alloc(m, &w, &d);
+    if (st != TF_OK) fail_msg("tmm: %s", d.msg);
+    tf_tmm_set_factor(w, mode);
+    tf_tmm_set_config(w, c);
+    return w;
+}
+
+/* The lowest nm natural frequencies (rad/s) of workspace w, tolerance
+ * 1e-13, zero-frequency modes (the count just above 0) left out. */
+static void lowest(tf_tmm *w, size_t nm, double *om)
+{
+    size_t nz = 0;
+    assert_int_equal(tf_tmm_plan(w, 1e-3), TF_OK);
+    assert_int_equal(tf_tmm_eval(w, 1e-6, &nz, NULL, NULL), TF_OK);
+    tf_freqfun f = { w, plan_cb, eval_cb };
+    tf_roots_opts o = { nm, 0.0, 1e-13, nz, 0.0, NULL, 0, 0.0, 0 };
+    size_t nf = 0;
+    tf_diag d;
+    if (tf_roots_find(&f, &o, om, nm, &nf, NULL, &d) != TF_OK) fail_msg("roots: %s", d.msg);
+    assert_int_equal(nf, nm);
+}
+
+/* Dense and sparse give the same count and determinant sign at 24 random
+ * omegas below 1.3 times the 8th frequency, and the same 8 frequencies to
+ * 1e-12 relative. */
+static void compare_paths(const char *text, int oop, uint64_t *s)
+{
+    tf_model *m = NULL;
+    tf_diag d;
+    if (tf_case_read_string(text, &m, &d) != TF_OK) fail_msg("case: line %ld: %s\n%s", d.line, d.msg, text);
+    tf_config *c = tf_config_alloc(m);
+    assert_non_null(c);
+    tf_config_reference(m, c);
+    tf_tmm *wd = workspace(m, oop, TF_TMM_FACTOR_DENSE, c), *ws = workspace(m, oop, TF_TMM_FACTOR_SPARSE, c);
+    enum { NM = 8 };
+    double fd[NM], fs[NM];
+    lowest(wd, NM, fd);
+    lowest(ws, NM, fs);
+    for (size_t i = 0; i < NM; i++) assert_close(fs[i], fd[i], 1e-12, 0);
+    double top = 1.3 * fd[NM - 1];
+    assert_int_equal(tf_tmm_plan(wd, top), TF_OK);
+    assert_int_equal(tf_tmm_plan(ws, top), TF_OK);
+    for (int i = 0; i < 24; i++) {
+        double om = top * urand(s);
+        size_t cd, cs;
+        int sd, ss;
+        double ld, ls;
+        assert_int_equal(tf_tmm_eval(wd, om, &cd, &sd, &ld), TF_OK);
+        assert_int_equal(tf_tmm_eval(ws, om, &cs, &ss, &ls), TF_OK);
+        if (cd != cs || sd != ss)
+            fail_msg("omega %.17g: dense count %zu sign %d, sparse %zu %d\n%s", om, cd, sd, cs, ss, text);
+        assert_close(ls, ld, 1e-9, 1e-9);
+    }
+    tf_tmm_free(wd);
+    tf_tmm_free(ws);
+    tf_config_free(c);
+    tf_model_free(m);
+}
+
+static void test_sparse_and_dense_agree_on_random_linkages(void **state)
+{
+    (void)state;
+    uint64_t s = 2026;
+    for (int t = 0; t < 6; t++) {
+        char *txt = random_fourbar(&s, t >= 4);
+        compare_paths(txt, 0, &s);
+        compare_paths(txt, 1, &s);
+        free(txt);
+    }
+    for (int t = 0; t < 4; t++) {
+        char *txt = random_ladder(&s, 2 + (size_t)t * 3, t == 3);
+        compare_paths(txt, 0, &s);
+        compare_paths(txt, 1, &s);
+        free(txt);
+    }
+    static const char *six[] = { "cases/watt_sixbar.csv", "cases/stephenson_sixbar.csv", "cases/slider_crank.csv",
+                                 "cases/fourbar_arm.csv" };
+    for (size_t i = 0; i < sizeof six / sizeof *six; i++) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/%s", TF_SOURCE_DIR, six[i]);
+        char *txt = read_text(path);
+        compare_paths(txt, 0, &s);
+        if (strstr(txt, "slider") == NULL) compare_paths(txt, 1, &s);
+        free(txt);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_sparse_inertia_and_determinant_of_known_spectra),
+        cmocka_unit_test(test_sparse_two_by_two_pivots_and_sturm_count),
+        cmocka_unit_test(test_sparse_and_dense_agree_on_random_linkages),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
