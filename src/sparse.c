@@ -50,6 +50,9 @@ tf_status tf_sp_alloc(tf_sp **out)
     quiet(&s->id);
     s->id.ICNTL(7) = 0;  /* AMD ordering */
     s->id.ICNTL(33) = 1; /* the determinant */
+    /* ICNTL(8) stays MUMPS's automatic scaling: without it the segment
+     * chains' threshold pivoting delays pivots and the fronts grow (30
+     * times the operations on a pinned beam of 333 segments) */
     *out = s;
     return TF_OK;
 }

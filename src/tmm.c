@@ -850,7 +850,7 @@ static tf_status sparse_room(tf_tmm *w, size_t n, size_t links)
 /* Below this many unknowns of the condensed joint system the dense
  * factorisation is used (tf_tmm_set_factor AUTO): measured crossover,
  * docs/performance.md. */
-#define TF_TMM_SPARSE_MIN 120
+#define TF_TMM_SPARSE_MIN 100
 
 /* Room for the plan of n unknowns (links: its assembled segments): dense
  * up to TF_TMM_SPARSE_MIN unknowns (all n when the dense factorisation is

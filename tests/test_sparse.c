@@ -347,8 +347,8 @@ static void lowest(tf_tmm *w, size_t nm, double *om)
 
 /* Dense and sparse give the same count and determinant sign at 24 random
  * omegas below 1.3 times the 8th frequency, and the same 8 frequencies to
- * 1e-12 relative. */
-static void compare_paths(const char *text, int oop, uint64_t *s)
+ * rtol relative. */
+static void compare_paths(const char *text, int oop, uint64_t *s, double rtol)
 {
     tf_model *m = NULL;
     tf_diag d;
@@ -361,7 +361,7 @@ static void compare_paths(const char *text, int oop, uint64_t *s)
     double fd[NM], fs[NM];
     lowest(wd, NM, fd);
     lowest(ws, NM, fs);
-    for (size_t i = 0; i < NM; i++) assert_close(fs[i], fd[i], 1e-12, 0);
+    for (size_t i = 0; i < NM; i++) assert_close(fs[i], fd[i], rtol, 0);
     double top = 1.3 * fd[NM - 1];
     assert_int_equal(tf_tmm_plan(wd, top), TF_OK);
     assert_int_equal(tf_tmm_plan(ws, top), TF_OK);
@@ -388,14 +388,14 @@ static void test_sparse_and_dense_agree_on_random_linkages(void **state)
     uint64_t s = 2026;
     for (int t = 0; t < 6; t++) {
         char *txt = random_fourbar(&s, t >= 4);
-        compare_paths(txt, 0, &s);
-        compare_paths(txt, 1, &s);
+        compare_paths(txt, 0, &s, 1e-12);
+        compare_paths(txt, 1, &s, 1e-12);
         free(txt);
     }
     for (int t = 0; t < 4; t++) {
         char *txt = random_ladder(&s, 2 + (size_t)t * 3, t == 3);
-        compare_paths(txt, 0, &s);
-        compare_paths(txt, 1, &s);
+        compare_paths(txt, 0, &s, 1e-12);
+        compare_paths(txt, 1, &s, 1e-12);
         free(txt);
     }
     static const char *six[] = { "cases/watt_sixbar.csv", "cases/stephenson_sixbar.csv", "cases/slider_crank.csv",
@@ -404,10 +404,108 @@ static void test_sparse_and_dense_agree_on_random_linkages(void **state)
         char path[512];
         snprintf(path, sizeof path, "%s/%s", TF_SOURCE_DIR, six[i]);
         char *txt = read_text(path);
-        compare_paths(txt, 0, &s);
-        if (strstr(txt, "slider") == NULL) compare_paths(txt, 1, &s);
+        compare_paths(txt, 0, &s, 1e-12);
+        if (strstr(txt, "slider") == NULL) compare_paths(txt, 1, &s, 1e-12);
         free(txt);
     }
+}
+
+/* The mode shape from the sparse factors (MUMPS solves in the inverse
+ * iteration) is the dense one's: the joint vectors of the first 4 modes of
+ * a ladder and a four-bar parallel to 1e-8. */
+static void test_sparse_mode_shapes_are_the_dense_ones(void **state)
+{
+    (void)state;
+    uint64_t s = 99;
+    for (int t = 0; t < 2; t++) {
+        char *txt = t ? random_fourbar(&s, 0) : random_ladder(&s, 5, 0);
+        tf_model *m = NULL;
+        tf_diag d;
+        if (tf_case_read_string(txt, &m, &d) != TF_OK) fail_msg("case: %s", d.msg);
+        tf_config *c = tf_config_alloc(m);
+        tf_config_reference(m, c);
+        tf_tmm *wd = workspace(m, 0, TF_TMM_FACTOR_DENSE, c), *ws = workspace(m, 0, TF_TMM_FACTOR_SPARSE, c);
+        double om[4];
+        lowest(wd, 4, om);
+        size_t n = tf_tmm_joint_dofs(wd);
+        double *qd = malloc(n * sizeof *qd), *qs = malloc(n * sizeof *qs);
+        assert_true(qd && qs);
+        for (int i = 0; i < 4; i++) {
+            assert_int_equal(tf_tmm_plan(wd, om[i] * 1.01), TF_OK);
+            assert_int_equal(tf_tmm_plan(ws, om[i] * 1.01), TF_OK);
+            assert_int_equal(tf_tmm_mode(wd, om[i]), TF_OK);
+            assert_int_equal(tf_tmm_mode(ws, om[i]), TF_OK);
+            assert_int_equal(tf_tmm_mode_joints(wd, qd), TF_OK);
+            assert_int_equal(tf_tmm_mode_joints(ws, qs), TF_OK);
+            double dd = 0, ss = 0, ds = 0;
+            for (size_t k = 0; k < n; k++) {
+                dd += qd[k] * qd[k];
+                ss += qs[k] * qs[k];
+                ds += qd[k] * qs[k];
+            }
+            assert_true(dd > 0 && ss > 0);
+            assert_close(fabs(ds) / sqrt(dd * ss), 1.0, 1e-8, 0);
+        }
+        free(qd);
+        free(qs);
+        tf_tmm_free(wd);
+        tf_tmm_free(ws);
+        tf_config_free(c);
+        tf_model_free(m);
+        free(txt);
+    }
+}
+
+/* The welded chain of TF_LIMIT_LINKS links (a 12 m cantilever: steel bar,
+ * root clamped) factored sparse: its first six frequencies within 1e-10 of
+ * the closed form lambda_i^2 / (2 pi L^2) sqrt(EI / rho A), lambda_i the
+ * roots of 1 + cos cosh = 0 (to 20 digits, Blevins table 8-1). */
+static void test_sparse_long_welded_chain_is_the_cantilever(void **state)
+{
+    (void)state;
+    static const double lam[6] = { 1.8751040687119611664, 4.6940911329741745764, 7.8547574382376125649,
+                                   10.995540734875466991, 14.137168391046470581, 17.278759532088236334 };
+    const double E = 2.06e11, rho = 7800, A = 1e-3, I = 8.33e-7, L = 12;
+    size_t n = TF_LIMIT_LINKS, cap = 200 + 120 * (2 * n + 2), p = 0;
+    char *buf = malloc(cap);
+    assert_non_null(buf);
+    p += (size_t)snprintf(buf + p, cap - p, "material, steel, %.17g, %.17g\nsection, bar, %.17g, %.17g\n", E, rho, A, I);
+    for (size_t k = 0; k <= n; k++)
+        p += (size_t)snprintf(buf + p, cap - p, "joint, J%zu, %.17g, 0\n", k, L * (double)k / (double)n);
+    p += (size_t)snprintf(buf + p, cap - p, "ground, J0\n");
+    for (size_t k = 0; k < n; k++)
+        p += (size_t)snprintf(buf + p, cap - p, "link, l%zu, J%zu, J%zu, steel, bar, fixed, fixed\n", k, k, k + 1);
+    assert_true(p < cap);
+    tf_model *m = NULL;
+    tf_diag d;
+    if (tf_case_read_string(buf, &m, &d) != TF_OK) fail_msg("case: %s", d.msg);
+    tf_config *c = tf_config_alloc(m);
+    tf_config_reference(m, c);
+    tf_tmm *w = workspace(m, 0, TF_TMM_FACTOR_SPARSE, c);
+    double om[6];
+    lowest(w, 6, om);
+    for (int i = 0; i < 6; i++) {
+        double f = lam[i] * lam[i] / (2 * TF_PI * L * L) * sqrt(E * I / (rho * A));
+        assert_close(om[i] / (2 * TF_PI), f, 1e-10, 0);
+    }
+    tf_tmm_free(w);
+    tf_config_free(c);
+    tf_model_free(m);
+    free(buf);
+}
+
+/* A ladder of 48 storeys (144 links, 288 joint unknowns, its stiff/soft
+ * basis T not the identity) has the same 8 lowest frequencies dense and
+ * sparse and the same counts.  To 5e-12: its sway modes are 1e-5 of the
+ * stiffnesses' spread (the basis T), and the two paths sum T^T K T in
+ * different orders (1.1e-12 measured on mode 1). */
+static void test_sparse_tall_ladder_agrees_with_dense(void **state)
+{
+    (void)state;
+    uint64_t s = 4242;
+    char *txt = random_ladder(&s, 48, 0);
+    compare_paths(txt, 0, &s, 5e-12);
+    free(txt);
 }
 
 int main(void)
@@ -416,6 +514,9 @@ int main(void)
         cmocka_unit_test(test_sparse_inertia_and_determinant_of_known_spectra),
         cmocka_unit_test(test_sparse_two_by_two_pivots_and_sturm_count),
         cmocka_unit_test(test_sparse_and_dense_agree_on_random_linkages),
+        cmocka_unit_test(test_sparse_mode_shapes_are_the_dense_ones),
+        cmocka_unit_test(test_sparse_long_welded_chain_is_the_cantilever),
+        cmocka_unit_test(test_sparse_tall_ladder_agrees_with_dense),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

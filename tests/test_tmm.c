@@ -684,16 +684,18 @@ static void test_tmm_plan_beyond_the_size_limit_is_refused_and_named(void **stat
     tf_tmm *w = tmm_for(m);
     size_t ndof = tf_tmm_joint_dofs(w);
     double c = sqrt(E_ / RHO_), r = sqrt(I_ / A_);
-    double om_ok = 2.5 * 600.5 * c / L_, om_big = 2.5 * 700.5 * c / L_;
+    /* segments of a plan just within the limit and of one 100 beyond it */
+    size_t nok = (TF_LIMIT_PLAN_UNKNOWNS - ndof) / 3 - 50, nbig = nok + 100;
+    double om_ok = 2.5 * ((double)nok + 0.5) * c / L_, om_big = 2.5 * ((double)nbig + 0.5) * c / L_;
     /* bending asks fewer: beta L / 4 = sqrt(k L * L / r) / 4 */
-    assert_true(sqrt(2.5 * 700.5 * L_ / r) / 4 < 600);
-    assert_true(ndof + 3 * 600 <= TF_LIMIT_PLAN_UNKNOWNS && ndof + 3 * 700 > TF_LIMIT_PLAN_UNKNOWNS);
+    assert_true(sqrt(2.5 * ((double)nbig + 0.5) * L_ / r) / 4 < (double)nok);
+    assert_true(ndof + 3 * nok <= TF_LIMIT_PLAN_UNKNOWNS && ndof + 3 * nbig > TF_LIMIT_PLAN_UNKNOWNS);
     assert_int_equal(tf_tmm_plan(w, om_ok), TF_OK);
     assert_int_equal(tf_tmm_plan(w, om_big), TF_ERR_CASE);
     tf_tmm_refusal rf = tf_tmm_plan_refusal(w);
     assert_int_equal(rf.link, 0);
-    assert_int_equal(rf.nseg, 701);
-    assert_int_equal(rf.n, ndof + 3 * 700);
+    assert_int_equal(rf.nseg, nbig + 1);
+    assert_int_equal(rf.n, ndof + 3 * nbig);
     assert_true(fabs(rf.omega - om_big) <= 1e-12 * om_big);
     /* the previous plan is in force: evaluations up to it, none beyond */
     assert_true(fabs(tf_tmm_plan_max(w) - om_ok) <= 1e-12 * om_ok);

@@ -13,14 +13,17 @@
  * `check` lists them), those of a joint that only continues a straight
  * beam not counted (two `fixed` ends of links of the same material and
  * section in line, nothing else at the joint: the links are assembled as
- * one member, docs/method.md): the transfer matrix joint system is dense,
- * and its factorisation costs its size cubed at every frequency
- * evaluation: a continuous beam of 100 links (300 joint unknowns) takes
- * 0.8 s for 6 modes, of 200 links (600) 100 s; a 12 m cantilever cut into
- * 200 welded links (3 joint unknowns counted) 1 s. */
+ * one member, docs/method.md); a 12 m cantilever cut into 200 welded links
+ * (3 joint unknowns counted) takes 1 s for 6 modes. */
 enum { TF_LIMIT_LINKS = 200 };
 enum { TF_LIMIT_JOINTS = 400 };
-enum { TF_LIMIT_JOINT_UNKNOWNS = 300 };
+/* Joint unknowns (as counted above): beyond 100 unknowns of the condensed
+ * joint system it is stored and factored sparse (MUMPS), but the stiff/soft
+ * basis of the joint translations is still dense: about 12 nt^2 doubles
+ * for nt translations (140 MB at the limit) and, where the stiffnesses
+ * spread over 1e5, O(nt^3) per evaluation (a 64-storey ladder, 384
+ * unknowns: 2.7 s for 6 modes). */
+enum { TF_LIMIT_JOINT_UNKNOWNS = 1200 };
 
 /* ---- scales a double-precision analysis can carry ------------------------- */
 /* Slenderness L / r of every link, r = sqrt(I / A) its radius of gyration:
@@ -81,15 +84,17 @@ enum { TF_LIMIT_ANGLES = 100000 };
  * --frozen (the inertia preload and the buckling scan): the 5 modes of
  * cases/fourbar.csv over its 73 sweep angles, 730, take about 4 s. */
 enum { TF_LIMIT_CRITICAL_WORK = 1500 };
-/* Work of one run's dense factorisations of the transfer matrix system
- * (n^3 / 3 floating-point operations each for n unknowns, summed per solver
- * workspace: one per thread of a sweep).  The sizes above bound one
+/* Work of one run's factorisations of the transfer matrix system (n^3 / 3
+ * floating-point operations each for a dense one of n unknowns, MUMPS's
+ * own count for a sparse one, summed per solver workspace: one per thread
+ * of a sweep; a sparse one is refused when the last sparse one's count
+ * would take the sum past the limit).  The sizes above bound one
  * factorisation; this bounds how many a run may make where its systems
  * are large: a run that reaches it stops with exit status 3 and says so
  * (TF_ERR_LIMIT), instead of running for hours.  About 10 s on a 2-core
  * machine with the reference BLAS; the bundled cases need at most 1.8e9
  * for any command (100 modes of cases/extreme/stubby_cantilever.csv). */
 #define TF_LIMIT_WORK 1e10
-#define TF_LIMIT_WORK_TEXT "the run reached its work limit, 1e10 floating-point operations of dense factorisation (docs/reliability.md, Limits)"
+#define TF_LIMIT_WORK_TEXT "the run reached its work limit, 1e10 floating-point operations of factorisation (docs/reliability.md, Limits)"
 
 #endif
