@@ -848,19 +848,23 @@ static tf_status sparse_room(tf_tmm *w, size_t n, size_t links)
 }
 
 /* Below this many unknowns of the condensed joint system the dense
- * factorisation is used (tf_tmm_set_factor AUTO): measured crossover,
+ * factorisation is used (tf_tmm_set_factor AUTO), and below
+ * TF_TMM_DENSE_BASIS while the stiff/soft basis T is not the identity (its
+ * translation block is dense then): measured crossovers,
  * docs/performance.md. */
 #define TF_TMM_SPARSE_MIN 100
+#define TF_TMM_DENSE_BASIS 400
 
 /* Room for the plan of n unknowns (links: its assembled segments): dense
- * up to TF_TMM_SPARSE_MIN unknowns (all n when the dense factorisation is
- * forced), and *sp: sparse beyond (or when forced).  The rooms only grow:
+ * up to TF_TMM_SPARSE_MIN unknowns, or TF_TMM_DENSE_BASIS with joint
+ * translations (all n when the dense factorisation is forced), and *sp:
+ * sparse beyond (or when forced).  The rooms only grow:
  * on failure those of the plan in force are still there. */
 static tf_status plan_room(tf_tmm *w, size_t n, size_t links, int *sp)
 {
     *sp = w->fmode == TF_TMM_FACTOR_SPARSE || (w->fmode == TF_TMM_FACTOR_AUTO && n > TF_TMM_SPARSE_MIN);
-    size_t dn = w->fmode == TF_TMM_FACTOR_SPARSE ? 1
-                : w->fmode == TF_TMM_FACTOR_DENSE || n <= TF_TMM_SPARSE_MIN ? n : TF_TMM_SPARSE_MIN;
+    size_t dmax = w->ntrans ? TF_TMM_DENSE_BASIS : TF_TMM_SPARSE_MIN;
+    size_t dn = w->fmode == TF_TMM_FACTOR_SPARSE ? 1 : w->fmode == TF_TMM_FACTOR_DENSE || n <= dmax ? n : dmax;
     tf_status st = dense_room(w, dn);
     if (st == TF_OK && *sp) st = sparse_room(w, n, links);
     return st;
@@ -1958,14 +1962,16 @@ TMM_INLINE void add_points(tf_tmm *w, double om2, ksink *K, int dense)
 
 /* The storage of the joint system of n unknowns: dense (w->K, cleared)
  * when it fits and is asked for (tf_tmm_set_factor; AUTO: up to
- * TF_TMM_SPARSE_MIN unknowns, or a plan without sparse room), else the
+ * TF_TMM_SPARSE_MIN unknowns, TF_TMM_DENSE_BASIS while T is not the
+ * identity, or a plan without sparse room), else the
  * sparse triplets (with the translation block, cleared, while T is not the
  * identity).  TF_ERR_INTERNAL when the plan has room for neither. */
 static tf_status sink_open(tf_tmm *w, size_t n, ksink *K)
 {
     memset(K, 0, sizeof *K);
     int dense = w->fmode != TF_TMM_FACTOR_SPARSE && n <= w->cap &&
-                (w->fmode == TF_TMM_FACTOR_DENSE || !w->sp_on || n <= TF_TMM_SPARSE_MIN);
+                (w->fmode == TF_TMM_FACTOR_DENSE || !w->sp_on || n <= TF_TMM_SPARSE_MIN ||
+                 (!w->tident && n <= TF_TMM_DENSE_BASIS));
     if (dense) {
         K->K = w->K;
         K->n = n;

@@ -117,7 +117,8 @@ double tf_tmm_work(const tf_tmm *w);
 
 /* How the joint system is stored and factored, from the next tf_tmm_plan
  * on: AUTO (the default) dense (LAPACK dsytrf, Bunch-Kaufman) up to 100
- * unknowns of the condensed system and sparse beyond (sparse.h: MUMPS,
+ * unknowns of the condensed system (400 while the stiff/soft basis is not
+ * the identity: its translation block is dense) and sparse beyond (sparse.h: MUMPS,
  * AMD ordering, 1x1 and 2x2 pivots; the same inertia and determinant, the
  * storage and the work growing with the structure, not with its size
  * squared and cubed); DENSE or SPARSE whatever the size (the tests compare
