@@ -68,8 +68,7 @@ void tf_sp_free(tf_sp *s)
     free(s);
 }
 
-/* Keep the pattern (irn, jcn) as the one to analyse. */
-static tf_status keep_pattern(tf_sp *s, size_t n, size_t nnz, const int *irn, const int *jcn)
+tf_status tf_sp_reserve(tf_sp *s, size_t nnz)
 {
     if (nnz > s->cap) {
         size_t c = nnz > 2 * s->cap ? nnz : 2 * s->cap;
@@ -82,6 +81,14 @@ static tf_status keep_pattern(tf_sp *s, size_t n, size_t nnz, const int *irn, co
         s->jcn = a;
         s->cap = c;
     }
+    return TF_OK;
+}
+
+/* Keep the pattern (irn, jcn) as the one to analyse. */
+static tf_status keep_pattern(tf_sp *s, size_t n, size_t nnz, const int *irn, const int *jcn)
+{
+    tf_status st = tf_sp_reserve(s, nnz);
+    if (st != TF_OK) return st;
     memcpy(s->irn, irn, nnz * sizeof *irn);
     memcpy(s->jcn, jcn, nnz * sizeof *jcn);
     s->n = n;

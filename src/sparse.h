@@ -23,6 +23,10 @@ typedef struct tf_sp tf_sp;
 tf_status tf_sp_alloc(tf_sp **out);
 void tf_sp_free(tf_sp *s); /* NULL is harmless */
 
+/* Room for patterns of nnz triplets (so that tf_sp_factor allocates
+ * nothing of its own up to that size; TF_ERR_NOMEM). */
+tf_status tf_sp_reserve(tf_sp *s, size_t nnz);
+
 /* Factor the n x n matrix of the nnz triplets (irn, jcn, a; a is
  * not changed).  *nneg = negative eigenvalues, *sign (-1, +1; 0 when MUMPS finds
  * the matrix numerically singular, then *logabs = -inf and *nneg the

@@ -812,6 +812,7 @@ static tf_status sparse_room(tf_tmm *w, size_t n, size_t links)
         tf_status st = tf_sp_alloc(&w->sp);
         if (st != TF_OK) return st;
     }
+    if (tf_sp_reserve(w->sp, (size_t)cap) != TF_OK) return TF_ERR_NOMEM;
     size_t c = (size_t)cap, cx = (size_t)xr;
     if (c > w->spcap) {
         int *a;

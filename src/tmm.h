@@ -34,7 +34,8 @@
  * inertia or spring) are eliminated link by link, each pivot under a growth
  * test (an update at most 64 times the entries it updates); a link whose
  * pivots fail keeps its unknowns.  The rest, the joint system, is factored
- * as L D L^T with Bunch-Kaufman pivoting (LAPACK dsytrf).  Delta(omega) is
+ * as L D L^T with Bunch-Kaufman pivoting (LAPACK dsytrf), or beyond 100
+ * unknowns sparse (sparse.h, MUMPS; tf_tmm_set_factor).  Delta(omega) is
  * the product of the eliminated pivots and the joint system's determinant,
  * and s{D} the number of negative ones among both: those of the full D.
  * By Wittrick and Williams (1971) the number of natural frequencies below
@@ -140,7 +141,7 @@ void tf_tmm_set_factor(tf_tmm *w, int mode);
 tf_status tf_tmm_plan(tf_tmm *w, double omega_max);
 
 /* A plan whose system would have more than TF_LIMIT_PLAN_UNKNOWNS unknowns
- * (tmfreq/limits.h: it is stored dense) is refused by tf_tmm_plan with
+ * (tmfreq/limits.h) is refused by tf_tmm_plan with
  * TF_ERR_CASE; this says which: the link with the most segments, their
  * number, the plan's unknowns and its omega_max (rad/s). */
 typedef struct {

@@ -55,14 +55,14 @@ enum { TF_LIMIT_JOINT_UNKNOWNS = 1200 };
 /* ---- size of a run --------------------------------------------------------- */
 /* Natural frequencies per configuration: the `modes` record, --modes, the
  * number listed below --fmax, shape --mode K.  The root search's cost grows
- * faster than the cube of the count (about 0.2 s for 100 modes of the
- * bundled six-bars, 5 s for 200, minutes for 400). */
+ * with the count (in plane, cases/fourbar.csv: 0.16 s for 100 modes, and
+ * with this limit lifted 1.9 s for 300, 27 s for 1000). */
 enum { TF_LIMIT_MODES = 100 };
 /* Unknowns of a transfer matrix plan (joint unknowns and 3 per interior
- * section of the links' segments): the system is stored dense (8 n^2
- * bytes, 32 MB at the limit) and, where a link's interior cannot be
- * condensed, factored dense (n^3 / 3 operations per evaluation).  The
- * bundled cases need at most 474 for 100 modes.  A frequency range whose
+ * section of the links' segments): beyond 100 unknowns of its condensed
+ * system it is stored and factored sparse, in memory and time that grow
+ * with the plan (a link's interior that cannot be condensed is a banded
+ * chain of segments).  The bundled cases need at most 474 for 100 modes.  A frequency range whose
  * plan needs more, for instance a link whose slenderness puts thousands
  * of axial wavelengths below the modes asked, is refused (a case error
  * naming the link), as is --fmax beyond it (a usage error). */
