@@ -70,6 +70,7 @@ one() {
 
 one check check $c
 one freq-tmm freq $c
+one freq-sparse freq $c --plane in --modes 60   # the sparse joint system (MUMPS)
 one freq-fem freq $c --method fem --elements 4
 one sweep sweep $c --from 0 --to 20 --step 10 --threads 1
 one sweep-fmax sweep $c --fmax 3000 --from 0 --to 20 --step 10 --threads 1
