@@ -16,6 +16,15 @@
 
 _Static_assert(sizeof(MUMPS_INT) == sizeof(int), "MUMPS_INT is an int (the 32-bit integer build)");
 
+/* Every call of MUMPS, one thread at a time: its sequential build is not
+ * safe for instances used by concurrent threads (a threaded sweep crashed
+ * in it).  OpenMP is how the project runs threads. */
+static void call_mumps(DMUMPS_STRUC_C *id)
+{
+#pragma omp critical(tf_mumps)
+    dmumps_c(id);
+}
+
 struct tf_sp {
     DMUMPS_STRUC_C id;
     int *irn, *jcn;     /* the pattern analysed (1-based), room for cap */
@@ -42,7 +51,7 @@ tf_status tf_sp_alloc(tf_sp **out)
     s->id.par = 1;
     s->id.sym = 2;
     s->id.job = -1;
-    dmumps_c(&s->id);
+    call_mumps(&s->id);
     if (s->id.INFOG(1) < 0) {
         free(s);
         return TF_ERR_NOMEM;
@@ -62,7 +71,7 @@ void tf_sp_free(tf_sp *s)
     if (!s) return;
     s->id.job = -2;
     quiet(&s->id);
-    dmumps_c(&s->id);
+    call_mumps(&s->id);
     free(s->irn);
     free(s->jcn);
     free(s);
@@ -108,7 +117,7 @@ static tf_status run(tf_sp *s, int job)
     s->id.ICNTL(14) = 20;
     for (int attempt = 0;; attempt++) {
         s->id.job = job;
-        dmumps_c(&s->id);
+        call_mumps(&s->id);
         int e = s->id.INFOG(1);
         if (e >= 0 || e == -10) return TF_OK;
         if (e == -13 || e == -19 || (short_of_space(e) && attempt >= 4)) return TF_ERR_NOMEM;
@@ -163,7 +172,7 @@ tf_status tf_sp_solve(tf_sp *s, double *b)
     s->id.ICNTL(20) = 0; /* dense right-hand side */
     s->id.ICNTL(21) = 0; /* centralised solution, in rhs */
     s->id.job = 3;
-    dmumps_c(&s->id);
+    call_mumps(&s->id);
     if (s->id.INFOG(1) < 0) return s->id.INFOG(1) == -13 ? TF_ERR_NOMEM : TF_ERR_NUMERIC;
     for (size_t i = 0; i < s->n; i++)
         if (!isfinite(b[i])) return TF_ERR_NUMERIC;
