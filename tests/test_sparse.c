@@ -508,6 +508,40 @@ static void test_sparse_tall_ladder_agrees_with_dense(void **state)
     free(txt);
 }
 
+/* The work limit with sparse factorisations: each adds MUMPS's count of its
+ * operations (positive, far below the dense n^3 / 3 on a long chain of
+ * segments), and one that the last one's count would take past the limit
+ * is refused (TF_ERR_LIMIT, nothing counted). */
+static void test_sparse_work_is_counted_against_the_limit(void **state)
+{
+    (void)state;
+    uint64_t s = 5;
+    char *txt = random_ladder(&s, 8, 0);
+    tf_model *m = NULL;
+    tf_diag d;
+    if (tf_case_read_string(txt, &m, &d) != TF_OK) fail_msg("case: %s", d.msg);
+    tf_config *c = tf_config_alloc(m);
+    tf_config_reference(m, c);
+    tf_tmm *w = workspace(m, 0, TF_TMM_FACTOR_SPARSE, c);
+    assert_int_equal(tf_tmm_plan(w, 2 * TF_PI * 200.0), TF_OK);
+    size_t n1 = 0, n2 = 0;
+    assert_int_equal(tf_tmm_eval(w, 2 * TF_PI * 100.0, &n1, NULL, NULL), TF_OK);
+    double w1 = tf_tmm_work(w);
+    size_t nj = tf_tmm_joint_dofs(w);
+    assert_true(w1 > 0 && w1 < (double)nj * nj * nj / 3.0);
+    tf_tmm_set_work_limit(w, 2 * w1 - 1e-6 * w1);
+    assert_int_equal(tf_tmm_eval(w, 2 * TF_PI * 100.0, &n2, NULL, NULL), TF_ERR_LIMIT);
+    assert_true(tf_tmm_work(w) == w1);
+    tf_tmm_set_work_limit(w, 2 * w1);
+    assert_int_equal(tf_tmm_eval(w, 2 * TF_PI * 100.0, &n2, NULL, NULL), TF_OK);
+    assert_int_equal(n2, n1);
+    assert_true(tf_tmm_work(w) == 2 * w1);
+    tf_tmm_free(w);
+    tf_config_free(c);
+    tf_model_free(m);
+    free(txt);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -517,6 +551,7 @@ int main(void)
         cmocka_unit_test(test_sparse_mode_shapes_are_the_dense_ones),
         cmocka_unit_test(test_sparse_long_welded_chain_is_the_cantilever),
         cmocka_unit_test(test_sparse_tall_ladder_agrees_with_dense),
+        cmocka_unit_test(test_sparse_work_is_counted_against_the_limit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
