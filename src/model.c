@@ -811,7 +811,7 @@ tf_status tf_model_check_solvable(const tf_model *m, tf_diag *d)
     if (q->n - 3 * nrun <= TF_LIMIT_JOINT_UNKNOWNS) return TF_OK;
     return tf_diag_set(d, TF_ERR_CASE, m->link[m->nlink - 1].line,
                        "the case has %zu joint unknowns (%zu translations, %zu rotations), more than the limit %d "
-                       "(the dense joint system's cost grows with its size cubed)",
+                       "(the stiff/soft basis of the joint translations is dense)",
                        q->n - 3 * nrun, q->ntrans - 2 * nrun, q->nrot - nrun, TF_LIMIT_JOINT_UNKNOWNS);
 }
 

@@ -34,7 +34,8 @@
  * inertia or spring) are eliminated link by link, each pivot under a growth
  * test (an update at most 64 times the entries it updates); a link whose
  * pivots fail keeps its unknowns.  The rest, the joint system, is factored
- * as L D L^T with Bunch-Kaufman pivoting (LAPACK dsytrf).  Delta(omega) is
+ * as L D L^T with Bunch-Kaufman pivoting (LAPACK dsytrf), or beyond 100
+ * unknowns sparse (sparse.h, MUMPS; tf_tmm_set_factor).  Delta(omega) is
  * the product of the eliminated pivots and the joint system's determinant,
  * and s{D} the number of negative ones among both: those of the full D.
  * By Wittrick and Williams (1971) the number of natural frequencies below
@@ -104,14 +105,27 @@ tf_status tf_tmm_alloc_oop(const tf_model *m, tf_tmm **out, tf_diag *d);
 /* Use configuration c (link directions); copies what it needs. */
 void tf_tmm_set_config(tf_tmm *w, const tf_config *c);
 
-/* The work limit (tmfreq/limits.h TF_LIMIT_WORK, the default): the dense
+/* The work limit (tmfreq/limits.h TF_LIMIT_WORK, the default): the
  * factorisations of the joint system (tf_tmm_eval, tf_tmm_buckled,
  * tf_tmm_mode, tf_tmm_static), n^3 / 3 floating-point operations each for
- * n unknowns, summed over the workspace's life; one that would take the
- * sum past flops is not made, and its function returns TF_ERR_LIMIT.
- * tf_tmm_work: the sum so far. */
+ * a dense one of n unknowns, MUMPS's count of its operations for a sparse
+ * one, summed over the workspace's life; one that would take the sum past
+ * flops (a sparse one: by the operations of the last sparse one) is not
+ * made, and its function returns TF_ERR_LIMIT.  tf_tmm_work: the sum so
+ * far. */
 void tf_tmm_set_work_limit(tf_tmm *w, double flops);
 double tf_tmm_work(const tf_tmm *w);
+
+/* How the joint system is stored and factored, from the next tf_tmm_plan
+ * on: AUTO (the default) dense (LAPACK dsytrf, Bunch-Kaufman) up to 100
+ * unknowns of the condensed system (400 while the stiff/soft basis is not
+ * the identity: its translation block is dense) and sparse beyond (sparse.h: MUMPS,
+ * AMD ordering, 1x1 and 2x2 pivots; the same inertia and determinant, the
+ * storage and the work growing with the structure, not with its size
+ * squared and cubed); DENSE or SPARSE whatever the size (the tests compare
+ * the two). */
+enum { TF_TMM_FACTOR_AUTO = 0, TF_TMM_FACTOR_DENSE = 1, TF_TMM_FACTOR_SPARSE = 2 };
+void tf_tmm_set_factor(tf_tmm *w, int mode);
 
 /* Fix the segmentation for every omega in [0, omega_max] (rad/s).  The sign
  * of Delta is consistent only between evaluations under one plan.  Returns
@@ -127,7 +141,7 @@ double tf_tmm_work(const tf_tmm *w);
 tf_status tf_tmm_plan(tf_tmm *w, double omega_max);
 
 /* A plan whose system would have more than TF_LIMIT_PLAN_UNKNOWNS unknowns
- * (tmfreq/limits.h: it is stored dense) is refused by tf_tmm_plan with
+ * (tmfreq/limits.h) is refused by tf_tmm_plan with
  * TF_ERR_CASE; this says which: the link with the most segments, their
  * number, the plan's unknowns and its omega_max (rad/s). */
 typedef struct {

@@ -30,14 +30,16 @@ enum { TF_LIMIT_DENSE_JOINTS = 400 };
  * `check` lists them), those of a joint that only continues a straight
  * beam not counted (two `fixed` ends of links of the same material and
  * section in line, nothing else at the joint: the links are assembled as
- * one member, docs/method.md): the transfer matrix joint system is dense,
- * and its factorisation costs its size cubed at every frequency
- * evaluation: a continuous beam of 100 links (300 joint unknowns) takes
- * 0.8 s for 6 modes, of 200 links (600) 100 s; a 12 m cantilever cut into
- * 200 welded links (3 joint unknowns counted) 1 s.  Every command but
- * `check` refuses a case beyond it before its work starts
+ * one member, docs/method.md).  Beyond 100 unknowns of the condensed
+ * joint system it is stored and factored sparse (MUMPS), but the stiff/soft
+ * basis of the joint translations is still dense: about 12 nt^2 doubles
+ * for nt translations (140 MB at the limit) and, where the stiffnesses
+ * spread over 1e5, O(nt^3) per evaluation (a 64-storey ladder, 384
+ * unknowns: 2.7 s for 6 modes); a 12 m cantilever cut into 200 welded
+ * links (3 joint unknowns counted) takes 1 s for 6 modes.  Every command
+ * but `check` refuses a case beyond it before its work starts
  * (tf_model_check_solvable). */
-enum { TF_LIMIT_JOINT_UNKNOWNS = 300 };
+enum { TF_LIMIT_JOINT_UNKNOWNS = 1200 };
 
 /* ---- scales a double-precision analysis can carry ------------------------- */
 /* Slenderness L / r of every link, r = sqrt(I / A) its radius of gyration:
@@ -69,14 +71,14 @@ enum { TF_LIMIT_JOINT_UNKNOWNS = 300 };
 /* ---- size of a run --------------------------------------------------------- */
 /* Natural frequencies per configuration: the `modes` record, --modes, the
  * number listed below --fmax, shape --mode K.  The root search's cost grows
- * faster than the cube of the count (about 0.2 s for 100 modes of the
- * bundled six-bars, 5 s for 200, minutes for 400). */
+ * with the count (in plane, cases/fourbar.csv: 0.16 s for 100 modes, and
+ * with this limit lifted 1.9 s for 300, 27 s for 1000). */
 enum { TF_LIMIT_MODES = 100 };
 /* Unknowns of a transfer matrix plan (joint unknowns and 3 per interior
- * section of the links' segments): the system is stored dense (8 n^2
- * bytes, 32 MB at the limit) and, where a link's interior cannot be
- * condensed, factored dense (n^3 / 3 operations per evaluation).  The
- * bundled cases need at most 474 for 100 modes.  A frequency range whose
+ * section of the links' segments): beyond 100 unknowns of its condensed
+ * system it is stored and factored sparse, in memory and time that grow
+ * with the plan (a link's interior that cannot be condensed is a banded
+ * chain of segments).  The bundled cases need at most 474 for 100 modes.  A frequency range whose
  * plan needs more, for instance a link whose slenderness puts thousands
  * of axial wavelengths below the modes asked, is refused (a case error
  * naming the link), as is --fmax beyond it (a usage error). */
@@ -112,15 +114,17 @@ enum { TF_LIMIT_ANGLES = 100000 };
  * --frozen (the inertia preload and the buckling scan): the 5 modes of
  * cases/fourbar.csv over its 73 sweep angles, 730, take about 4 s. */
 enum { TF_LIMIT_CRITICAL_WORK = 1500 };
-/* Work of one run's dense factorisations of the transfer matrix system
- * (n^3 / 3 floating-point operations each for n unknowns, summed per solver
- * workspace: one per thread of a sweep).  The sizes above bound one
+/* Work of one run's factorisations of the transfer matrix system (n^3 / 3
+ * floating-point operations each for a dense one of n unknowns, MUMPS's
+ * own count for a sparse one, summed per solver workspace: one per thread
+ * of a sweep; a sparse one is refused when the last sparse one's count
+ * would take the sum past the limit).  The sizes above bound one
  * factorisation; this bounds how many a run may make where its systems
  * are large: a run that reaches it stops with exit status 3 and says so
  * (TF_ERR_LIMIT), instead of running for hours.  About 10 s on a 2-core
  * machine with the reference BLAS; the bundled cases need at most 1.8e9
  * for any command (100 modes of cases/extreme/stubby_cantilever.csv). */
 #define TF_LIMIT_WORK 1e10
-#define TF_LIMIT_WORK_TEXT "the run reached its work limit, 1e10 floating-point operations of dense factorisation (docs/reliability.md, Limits)"
+#define TF_LIMIT_WORK_TEXT "the run reached its work limit, 1e10 floating-point operations of factorisation (docs/reliability.md, Limits)"
 
 #endif

@@ -91,9 +91,9 @@ else
     bad "check: a grid of $N x $N bays" "exit $rc: $(e) $(o)"
 fi
 
-# a ladder of 64 storeys: 192 links, within their limit, but 384 joint
-# unknowns, more than theirs
-n=64
+# a ladder of 67 storeys: 201 links, one more than the limit of the
+# solving commands (their joint unknowns, 402, are within theirs)
+n=67
 awk -v n=$n 'BEGIN {
     print "material, steel, 2.06e11, 7800"; print "section, col, 1.0e-2, 1.0e-4"
     for (k = 0; k <= n; k++) printf "joint, L%d, 0, %d\njoint, R%d, 6, %d\n", k, 3 * k, k, 3 * k
@@ -105,11 +105,11 @@ awk -v n=$n 'BEGIN {
     }
 }' >"$tmpd/ladder.csv"
 last=$(grep -n '^link' "$tmpd/ladder.csv" | tail -n 1 | cut -d: -f1)
-msg="the case has $((6 * n)) joint unknowns ($((4 * n)) translations, $((2 * n)) rotations), more than the limit 300"
+msg="link 'b$n': the case has $((3 * n)) links, more than the limit 200"
 bounded "$TMFREQ" check "$tmpd/ladder.csv"
 if [ "$rc" -eq 0 ] && [ "$(field links)" = "$((3 * n))" ] &&
-    [ "$(field limit)" = "the other commands refuse the case (line $last): $msg (the dense joint system's cost grows with its size cubed)" ]; then
-    ok "check: a ladder of $n storeys names the joint unknowns' limit of the other commands"
+    [ "$(field limit)" = "the other commands refuse the case (line $last): $msg" ]; then
+    ok "check: a ladder of $n storeys names the links' limit of the other commands"
 else
     bad "check: a ladder of $n storeys" "exit $rc: $(e) $(o)"
 fi
@@ -117,7 +117,7 @@ for c in "freq" "compare" "buckling" "freq --method fem"; do
     # shellcheck disable=SC2086
     bounded "$TMFREQ" $c "$tmpd/ladder.csv"
     if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && grep -q "ladder.csv:$last: $msg" "$err"; then
-        ok "$c: a ladder of $n storeys beyond the joint unknowns' limit, refused up front"
+        ok "$c: a ladder of $n storeys beyond the links' limit, refused up front"
     else
         bad "$c: a ladder of $n storeys" "exit $rc: $(e)"
     fi
