@@ -7,7 +7,8 @@
 # openseespy; a benchmark peer only) every case is also solved by OpenSees
 # in the same run (scripts/opensees-scaling.py: 8 consistent-mass elastic
 # beam-columns per link, banded ARPACK): its CPU time (model building and
-# eigen solve, median of 3), tmfreq's time over it, and the largest
+# eigen solve, median of 3), tmfreq's time over it (empty below 0.02 s, near GNU
+# time's 10 ms resolution), and the largest
 # relative difference of the six frequencies (the elements' discretisation
 # error: OpenSees above the exact values).
 #   sh scripts/bench-scaling.sh [BUILD_DIR] [OUTDIR]
@@ -60,7 +61,7 @@ for fam in ladder chain grid; do
                 ot="$ot $(cut -d, -f1 "$out/ops")"
             done
             os=$(printf '%s\n' $ot | sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }')
-            ratio=$(awk -v a="$t" -v b="$os" 'BEGIN { if (b > 0 && a != 999 && b != 999) printf "%.2f", a / b }')
+            ratio=$(awk -v a="$t" -v b="$os" 'BEGIN { if (a >= 0.02 && b > 0 && a != 999 && b != 999) printf "%.2f", a / b }')
             od=$(awk -F, -v ofs="$(cut -d, -f2- "$out/ops" | tr ',' ' ')" 'BEGIN { split(ofs, f, " ") }
                 NR >= 2 && NR <= 7 && f[NR - 1] != "" { d = (f[NR - 1] - $2) / $2; if (d < 0) d = -d; if (d > w) w = d }
                 END { if (w != "") printf "%.2g", w }' "$out/res")
