@@ -432,16 +432,9 @@ static tf_status buckle_below(tf_campbell *c, double cap, double *rpm, int *foun
 {
     tf_status st = tf_solver_buckling_below(c->sol, c->cfg, CAMPBELL_BUCKLE_RTOL, cap, rpm, found, d);
     if (st != TF_OK || !c->oop) return st;
-    double ro = 0;
-    int fo = 0;
-    st = tf_solver_preload_parts(c->sol, c->cfg, c->n0, c->n1, d);
-    if (st == TF_OK)
-        st = tf_oop_buckling_below(c->oop, c->cfg, c->n0, c->n1, CAMPBELL_BUCKLE_RTOL, *found ? *rpm : cap, &ro, &fo, d);
-    if (st == TF_OK && fo && (!*found || ro < *rpm)) {
-        *rpm = ro;
-        *found = 1;
-    }
-    return st;
+    int from_oop;
+    return tf_oop_buckling_lower(c->oop, c->sol, c->cfg, c->n0, c->n1, CAMPBELL_BUCKLE_RTOL, cap, rpm, found, &from_oop,
+                                 d);
 }
 
 typedef struct { tf_campbell *c; } buck_ctx;

@@ -1857,16 +1857,7 @@ static tf_status buckle_planes(buckle_ctx *b, double *rpm, int *found, int *out,
     *rpm = 0;
     if (b->plane & PLANE_IN) st = tf_solver_buckling_rpm(b->sol, b->cfg, BUCKLE_RTOL, rpm, found, d);
     if (st != TF_OK || !(b->plane & PLANE_OUT)) return st;
-    double ro = 0;
-    int fo = 0;
-    st = tf_solver_preload_parts(b->sol, b->cfg, b->n0, b->n1, d);
-    if (st == TF_OK)
-        st = tf_oop_buckling_below(b->oop, b->cfg, b->n0, b->n1, BUCKLE_RTOL, *found ? *rpm : HUGE_VAL, &ro, &fo, d);
-    if (st == TF_OK && fo && (!*found || ro < *rpm)) {
-        *rpm = ro;
-        *found = *out = 1;
-    }
-    return st;
+    return tf_oop_buckling_lower(b->oop, b->sol, b->cfg, b->n0, b->n1, BUCKLE_RTOL, HUGE_VAL, rpm, found, out, d);
 }
 
 /* Buckling speed at crank angle a, reached from the reference (a fresh

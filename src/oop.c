@@ -395,3 +395,18 @@ tf_status tf_oop_fem_energy(const tf_model *m, const tf_config *c, size_t nel, s
     tf_fem_result_clear(&r);
     return st;
 }
+
+tf_status tf_oop_buckling_lower(tf_oop *w, tf_solver *s, const tf_config *c, double *n0, double *n1, double rtol,
+                                double rpm_cap, double *rpm, int *found, int *from_oop, tf_diag *d)
+{
+    double ro = 0;
+    int fo = 0;
+    *from_oop = 0;
+    tf_status st = tf_solver_preload_parts(s, c, n0, n1, d);
+    if (st == TF_OK) st = tf_oop_buckling_below(w, c, n0, n1, rtol, *found ? *rpm : rpm_cap, &ro, &fo, d);
+    if (st == TF_OK && fo && (!*found || ro < *rpm)) {
+        *rpm = ro;
+        *found = *from_oop = 1;
+    }
+    return st;
+}

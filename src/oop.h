@@ -71,6 +71,16 @@ tf_status tf_oop_buckled(tf_oop *w, const tf_config *c, tf_diag *d);
 tf_status tf_oop_buckling_below(tf_oop *w, const tf_config *c, const double *n0, const double *n1, double rtol,
                                 double rpm_cap, double *rpm, int *found, tf_diag *d);
 
+/* The lower of the two planes' buckling speeds of configuration c.  On
+ * entry *rpm and *found are the in-plane result (tf_solver_buckling_rpm or
+ * _below of solver s; *found 0: none, or none below rpm_cap); the
+ * out-of-plane search (tf_oop_buckling_below with the preload parts of s,
+ * up to the in-plane speed when there is one, else rpm_cap) lowers them
+ * where it buckles first, and then sets *from_oop to 1 (else 0).  n0, n1:
+ * the caller's room for the preload parts (3 per link each). */
+tf_status tf_oop_buckling_lower(tf_oop *w, tf_solver *s, const tf_config *c, double *n0, double *n1, double rtol,
+                                double rpm_cap, double *rpm, int *found, int *from_oop, tf_diag *d);
+
 /* Evaluations of the frequency function by the last tf_oop_run. */
 size_t tf_oop_evals(const tf_oop *w);
 

@@ -1215,25 +1215,36 @@ static const double REF_TIMO_ABOVE[36] = {
     0.0, 4.335190289700302e-9, 6.6673631039433812e-7, 0.0, -3.1469081552276111e+1, 4.3238123873053231e-1,
 };
 
+/* The four beam-column cases of the 40-digit references above: member,
+ * preload (n0, n1, n2), omega, segment length, reference matrix. */
+typedef struct {
+    tf_beam b;
+    double n[3], omega, h;
+    const double *ref;
+} pre_ref_case;
+
+static void pre_ref_cases(pre_ref_case cs[4])
+{
+    const tf_beam b = eb_member(), t = timo_member();
+    const pre_ref_case c[4] = {{b, {-1.37e4, 6.3e4, -4.9e4}, 1146.5486755650317364, 0.731, REF_EB_MIXED},
+                               {b, {3.9e4, -2.2e4, 1.1e5}, 344.79975779218956484, 0.731, REF_EB_TENSION},
+                               {t, {-3.3e5, 5.1e6, -7.7e6}, 14789.368775283070915, 0.231, REF_TIMO_BELOW},
+                               {t, {2.9e6, -3.1e8, 4.3e9}, 384523.58815735984378, 0.01848, REF_TIMO_ABOVE}};
+    memcpy(cs, c, sizeof c);
+}
+
 static void test_beam_pre_matches_40_digit_references(void **state)
 {
     (void)state;
-    tf_beam b = eb_member(), t = timo_member();
-    struct {
-        const tf_beam *b;
-        double n[3], omega, h;
-        const double *ref;
-    } cs[4] = {{&b, {-1.37e4, 6.3e4, -4.9e4}, 1146.5486755650317364, 0.731, REF_EB_MIXED},
-               {&b, {3.9e4, -2.2e4, 1.1e5}, 344.79975779218956484, 0.731, REF_EB_TENSION},
-               {&t, {-3.3e5, 5.1e6, -7.7e6}, 14789.368775283070915, 0.231, REF_TIMO_BELOW},
-               {&t, {2.9e6, -3.1e8, 4.3e9}, 384523.58815735984378, 0.01848, REF_TIMO_ABOVE}};
+    pre_ref_case cs[4];
+    pre_ref_cases(cs);
     for (int k = 0; k < 4; k++) {
         double F[36], F1[36], F2[36], S[36], n2[3];
-        tf_beam_field_pre(cs[k].b, cs[k].n, cs[k].omega, cs[k].h, F);
+        tf_beam_field_pre(&cs[k].b, cs[k].n, cs[k].omega, cs[k].h, F);
         /* the entries' scale |F(h/2; n shifted)| |F(h/2; n)| */
-        tf_beam_field_pre(cs[k].b, cs[k].n, cs[k].omega, 0.5 * cs[k].h, F1);
+        tf_beam_field_pre(&cs[k].b, cs[k].n, cs[k].omega, 0.5 * cs[k].h, F1);
         tf_beam_pre_shift(cs[k].n, 0.5 * cs[k].h, n2);
-        tf_beam_field_pre(cs[k].b, n2, cs[k].omega, 0.5 * cs[k].h, F2);
+        tf_beam_field_pre(&cs[k].b, n2, cs[k].omega, 0.5 * cs[k].h, F2);
         absmul6(F2, F1, S);
         /* measured: every entry within 1.2e-15 of itself, 9.6e-16 of the scale */
         assert_mat_close(F, cs[k].ref, S, 1e-13, "beam-column vs 40-digit reference");
@@ -1246,25 +1257,18 @@ static void test_beam_pre_matches_40_digit_references(void **state)
 static void test_beam_pre_pair_matches_40_digit_references(void **state)
 {
     (void)state;
-    tf_beam b = eb_member(), t = timo_member();
-    struct {
-        const tf_beam *b;
-        double n[3], omega, h;
-        const double *ref;
-    } cs[4] = {{&b, {-1.37e4, 6.3e4, -4.9e4}, 1146.5486755650317364, 0.731, REF_EB_MIXED},
-               {&b, {3.9e4, -2.2e4, 1.1e5}, 344.79975779218956484, 0.731, REF_EB_TENSION},
-               {&t, {-3.3e5, 5.1e6, -7.7e6}, 14789.368775283070915, 0.231, REF_TIMO_BELOW},
-               {&t, {2.9e6, -3.1e8, 4.3e9}, 384523.58815735984378, 0.01848, REF_TIMO_ABOVE}};
+    pre_ref_case cs[4];
+    pre_ref_cases(cs);
     for (int k = 0; k < 4; k++) {
         double F[36], G[36], X[36], F1[36], F2[36], S[36], n2[3], nb[3];
-        tf_beam_field_pre(cs[k].b, cs[k].n, cs[k].omega, 0.5 * cs[k].h, F1);
+        tf_beam_field_pre(&cs[k].b, cs[k].n, cs[k].omega, 0.5 * cs[k].h, F1);
         tf_beam_pre_shift(cs[k].n, 0.5 * cs[k].h, n2);
-        tf_beam_field_pre(cs[k].b, n2, cs[k].omega, 0.5 * cs[k].h, F2);
+        tf_beam_field_pre(&cs[k].b, n2, cs[k].omega, 0.5 * cs[k].h, F2);
         absmul6(F2, F1, S);
-        tf_beam_field_pre2(cs[k].b, cs[k].n, cs[k].omega, cs[k].h, F, X);
+        tf_beam_field_pre2(&cs[k].b, cs[k].n, cs[k].omega, cs[k].h, F, X);
         assert_mat_close(F, cs[k].ref, S, 1e-13, "first of a pair vs 40-digit reference");
         tf_beam_pre_shift(cs[k].n, -cs[k].h, nb);
-        tf_beam_field_pre2(cs[k].b, nb, cs[k].omega, cs[k].h, X, G);
+        tf_beam_field_pre2(&cs[k].b, nb, cs[k].omega, cs[k].h, X, G);
         assert_mat_close(G, cs[k].ref, S, 1e-13, "second of a pair vs 40-digit reference");
     }
 }

@@ -172,19 +172,8 @@ def cantilever_sol(lam, om):
 
 
 def cantilever_det(lam, om):
-    b = dict(EA=mpf(1), EI=mpf(1), mu=mpf(1), kGA=mpf(0), rhoI=mpf(0))
-    n = (lam * lam / 2, mpf(0), -lam * lam / 2)
-    f6 = col_rhs(b, n, om)
-
-    def f4(x, y):  # bending only, columns T and M
-        out = []
-        for c in range(2):
-            w, psi, T, M = y[4 * c:4 * c + 4]
-            d = f6(x, [0, w, psi, 0, T, M])
-            out += [d[1], d[2], d[4], d[5]]
-        return out
-    sol = mp.odefun(f4, 0, [0, 0, 1, 0, 0, 0, 0, 1])
-    y = sol(mpf(1))
+    """The frequency determinant: the tip's (T, M) of the two solutions."""
+    y = cantilever_sol(lam, om)(mpf(1))
     return y[2] * y[7] - y[6] * y[3]
 
 
