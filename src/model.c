@@ -804,14 +804,19 @@ tf_status tf_model_check_solvable(const tf_model *m, tf_diag *d)
 {
     if (!m || !m->topo || !m->topo->dofs)
         return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_model_check_solvable: model not finalized");
-    tf_status st = check_dense_sizes(m, d);
-    if (st != TF_OK) return st;
+    if (m->nlink > TF_LIMIT_SOLVE_LINKS)
+        return tf_diag_set(d, TF_ERR_CASE, m->link[TF_LIMIT_SOLVE_LINKS].line,
+                           "link '%s': the case has %zu links, more than the limit %d of the solving commands",
+                           nm(m->link[TF_LIMIT_SOLVE_LINKS].name), m->nlink, TF_LIMIT_SOLVE_LINKS);
+    if (m->njoint > TF_LIMIT_SOLVE_JOINTS)
+        return tf_diag_set(d, TF_ERR_CASE, m->joint[TF_LIMIT_SOLVE_JOINTS].line,
+                           "joint '%s': the case has %zu joints, more than the limit %d of the solving commands",
+                           nm(m->joint[TF_LIMIT_SOLVE_JOINTS].name), m->njoint, TF_LIMIT_SOLVE_JOINTS);
     const tf_dofmap *q = m->topo->dofs;
     size_t nrun = m->topo->nrun;
     if (q->n - 3 * nrun <= TF_LIMIT_JOINT_UNKNOWNS) return TF_OK;
     return tf_diag_set(d, TF_ERR_CASE, m->link[m->nlink - 1].line,
-                       "the case has %zu joint unknowns (%zu translations, %zu rotations), more than the limit %d "
-                       "(the stiff/soft basis of the joint translations is dense)",
+                       "the case has %zu joint unknowns (%zu translations, %zu rotations), more than the limit %d",
                        q->n - 3 * nrun, q->ntrans - 2 * nrun, q->nrot - nrun, TF_LIMIT_JOINT_UNKNOWNS);
 }
 

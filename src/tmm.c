@@ -75,6 +75,14 @@ typedef struct {
     size_t rfirst, rcount; /* a run link: its links at w->rlink[rfirst ..]     */
 } tmm_link;
 
+/* Below this many unknowns of the condensed joint system the dense
+ * factorisation is used (tf_tmm_set_factor AUTO), and below
+ * TF_TMM_DENSE_BASIS while the stiff/soft basis T is not the identity (its
+ * translation block is dense then): measured crossovers,
+ * docs/performance.md. */
+#define TF_TMM_SPARSE_MIN 100
+#define TF_TMM_DENSE_BASIS 400
+
 struct tf_tmm {
     const tf_model *m;
     int plane;          /* 0: in plane; 1: out of plane (tf_tmm_alloc_oop)   */
@@ -133,6 +141,18 @@ struct tf_tmm {
                            plan of an earlier configuration (a sweep's output
                            must not depend on which angles a thread did before) */
     double *lke;        /* per condensed link: its elongation stiffness (tf_tmm_eval) */
+    /* the mixed form of the elongations (instead of the basis T, for
+     * joint systems too big for a dense one; basis_free): mixed says it is
+     * in force (T is then the identity and never made: T, H, KsT, MT and
+     * their copies are not allocated while tbasis is 0); per link the
+     * unknown of its axial force (lmix, -1: none) in this evaluation's
+     * system; the number of those whose diagonal is negative (mixneg) and
+     * the log of |their diagonal product| (mixlog): the determinant and
+     * count of the block of the force unknowns, taken out in factor() */
+    int mixed, tbasis;
+    long *lmix;
+    size_t mixneg;
+    double mixlog;
     /* tf_tmm_static: per link its fixed-end forces (6, local, scaled), the
      * right-hand side / solution of the joint system (ndof), every joint
      * unknown (ndof), the moment on each rotation entry (nrot, scaled) */
@@ -178,7 +198,7 @@ struct tf_tmm {
      * operations (MUMPS's count) */
     int fmode, sp_on, sp_last;
     tf_sp *sp;
-    size_t spcap, spxcap, sptot, spnnz;
+    size_t spcap, spxcap, sptot, spnnz, spttn;
     int *spi, *spj, *spxo, *spxp;
     double *spv, *spxv, *sptt, *sprow;
     long *spslot;
@@ -188,6 +208,8 @@ struct tf_tmm {
 /* Links the assembly goes over: the model's, and with runs in force the run
  * links; lskip: a model link assembled as part of its run. */
 static size_t lcount(const tf_tmm *w) { return w->ron ? w->nlink + w->nsup : w->nlink; }
+/* The most axial force unknowns of the mixed form (one per link). */
+static size_t mix_max(const tf_tmm *w) { return w->mixed ? w->nlink + w->nsup : 0; }
 static int lskip(const tf_tmm *w, size_t l) { return w->ron && l < w->nlink && w->lk[l].sup >= 0; }
 
 void tf_tmm_free(tf_tmm *w)
@@ -204,7 +226,7 @@ void tf_tmm_free(tf_tmm *w)
     free(w->sfix); free(w->srhs); free(w->sx); free(w->srot);
     free(w->segN); free(w->segS);
     tf_dofmap_free(w->omap);
-    free(w->rlink); free(w->rrev); free(w->rpos); free(w->tcomp); free(w->spx); free(w->spn);
+    free(w->rlink); free(w->rrev); free(w->rpos); free(w->tcomp); free(w->spx); free(w->spn); free(w->lmix);
     tf_sp_free(w->sp);
     free(w->spi); free(w->spj); free(w->spv); free(w->spxo); free(w->spxp); free(w->spxv);
     free(w->sptt); free(w->sprow); free(w->spslot);
@@ -228,7 +250,7 @@ static tf_status alloc_arrays(tf_tmm *w)
     w->rrev = alloc_array(m->nlink, 1, sizeof *w->rrev);
     w->rpos = alloc_array(m->nlink, 1, sizeof *w->rpos);
     w->tcomp = alloc_array(nt, 1, sizeof *w->tcomp);
-    w->spx = alloc_array(nt, nt, sizeof *w->spx);
+    w->spx = alloc_array(nt, 1, sizeof *w->spx); /* nt^2 with the basis (basis_arrays) */
     w->spn = alloc_array(nt + 1, 1, sizeof *w->spn);
     w->jmass = calloc(nt, sizeof(double));
     w->jk = calloc(nt, sizeof(double));
@@ -242,7 +264,29 @@ static tf_status alloc_arrays(tf_tmm *w)
     w->rotslot = alloc_array(nr, 1, sizeof *w->rotslot);
     w->rotpin = calloc(nr, sizeof *w->rotpin);
     w->lke = calloc(nl, sizeof(double));
+    w->lmix = alloc_array(nl, 1, sizeof *w->lmix);
     w->svld = 2 * nl + nt; /* nl and nt are counts of model objects: no overflow */
+    w->kpre = alloc_array(nl, 36, sizeof(double));
+    w->sfix = alloc_array(nl, 6, sizeof(double));
+    w->srhs = alloc_array(w->ndof + nl + 1, 1, sizeof(double)); /* and the axial force unknowns */
+    w->sx = alloc_array(w->ndof + 1, 1, sizeof(double));
+    w->srot = alloc_array(nr, 1, sizeof(double));
+    if (!w->lk || !w->jmass || !w->jk || !w->rinertia || !w->rkt || !w->emap || !w->klink ||
+        !w->lcond || !w->lpsi || !w->lbase || !w->rotslot || !w->rotpin || !w->lke || !w->lmix || !w->kpre ||
+        !w->sfix || !w->srhs || !w->sx || !w->srot || !w->rlink || !w->rrev || !w->rpos || !w->tcomp || !w->spx ||
+        !w->spn)
+        return TF_ERR_NOMEM;
+    return TF_OK;
+}
+
+/* The stiff/soft basis's arrays (nt^2 and nlink nt doubles), once. */
+static tf_status basis_arrays(tf_tmm *w)
+{
+    if (w->tbasis) return TF_OK;
+    size_t nl = w->m->nlink + w->m->nlink / 2, nt = w->ntrans ? w->ntrans : 1;
+    size_t *x = realloc_array(w->spx, nt, nt, sizeof *x);
+    if (!x) return TF_ERR_NOMEM;
+    w->spx = x;
     w->T = alloc_array(nt, nt, sizeof(double));
     w->H = alloc_array(nl, nt, sizeof(double));
     w->KsT = alloc_array(nt, nt, sizeof(double));
@@ -254,16 +298,10 @@ static tf_status alloc_arrays(tf_tmm *w)
     w->Tsv = alloc_array(nt, nt, sizeof(double));
     w->tvec = alloc_array(nt + 1, nt, sizeof(double)); /* a vector, then an nt x nt block */
     w->svA = alloc_array(w->svld, nt, sizeof(double));
-    w->kpre = alloc_array(nl, 36, sizeof(double));
-    w->sfix = alloc_array(nl, 6, sizeof(double));
-    w->srhs = alloc_array(w->ndof + 1, 1, sizeof(double));
-    w->sx = alloc_array(w->ndof + 1, 1, sizeof(double));
-    w->srot = alloc_array(nr, 1, sizeof(double));
-    if (!w->lk || !w->jmass || !w->jk || !w->rinertia || !w->rkt || !w->emap || !w->klink ||
-        !w->lcond || !w->lpsi || !w->lbase || !w->rotslot || !w->rotpin || !w->lke || !w->T ||
-        !w->H || !w->KsT || !w->MT || !w->Tk || !w->Hk || !w->KsTk || !w->MTk || !w->Tsv || !w->tvec || !w->svA || !w->kpre || !w->sfix || !w->srhs ||
-        !w->sx || !w->srot || !w->rlink || !w->rrev || !w->rpos || !w->tcomp || !w->spx || !w->spn)
-        return TF_ERR_NOMEM;
+    if (!w->T || !w->H || !w->KsT || !w->MT || !w->Tk || !w->Hk || !w->KsTk || !w->MTk || !w->Tsv || !w->tvec ||
+        !w->svA)
+        return TF_ERR_NOMEM; /* what was allocated is freed by tf_tmm_free */
+    w->tbasis = 1;
     return TF_OK;
 }
 
@@ -485,6 +523,11 @@ static tf_status alloc_plane(const tf_model *m, int plane, tf_tmm **out, tf_diag
     w->ntrans = w->map->ntrans;
     w->ndof = w->ntrans + w->nrot;
     tf_status st = alloc_arrays(w);
+    /* the basis T for a joint system that a dense factorisation can take
+     * (its translations and rotations, before any condensation, at most
+     * TF_TMM_SPARSE_MIN), else the mixed form (basis_free) */
+    w->mixed = w->ntrans + w->nrot > TF_TMM_SPARSE_MIN;
+    if (st == TF_OK && !w->mixed) st = basis_arrays(w);
     if (st != TF_OK) {
         size_t n = w->map->n; /* the map may be w's own (out of plane): read it first */
         tf_tmm_free(w);
@@ -709,7 +752,7 @@ static int identity_holds(const tf_tmm *w)
 static void basis_identity(tf_tmm *w)
 {
     w->tident = 1;
-    if (w->ntk == 0) return;
+    if (w->ntk == 0 || w->mixed) return;
     w->basis_om = w->plan_max;
     size_t nt = w->ntk;
     memset(w->T, 0, nt * nt * sizeof *w->T);
@@ -720,7 +763,7 @@ static void basis_identity(tf_tmm *w)
 static void translation_basis(tf_tmm *w)
 {
     w->tident = 1;
-    if (w->ntk == 0) return;
+    if (w->ntk == 0 || w->mixed) return;
     w->basis_om = w->plan_max;
     if (identity_holds(w)) {
         basis_identity(w);
@@ -805,7 +848,7 @@ static tf_status sparse_room(tf_tmm *w, size_t n, size_t links)
 {
     size_t nt = w->ntrans, nl = w->nlink + w->nsup;
     double xr = (double)w->nrot + 6.0 * (double)nl;
-    double cap = 36.0 * (double)links + 88.0 * (double)nl + 4.0 * (double)w->map->ncoup + (double)w->nrot +
+    double cap = 36.0 * (double)links + 94.0 * (double)nl + 4.0 * (double)w->map->ncoup + (double)w->nrot +
                  (double)nt + 0.5 * (double)nt * (double)(nt + 1) + xr * (double)nt;
     if (cap > (double)INT_MAX || (double)n > (double)INT_MAX) return TF_ERR_NOMEM;
     if (!w->sp) {
@@ -831,7 +874,13 @@ static tf_status sparse_room(tf_tmm *w, size_t n, size_t links)
         w->spxv = v;
         w->spcap = c;
     }
-    if (!w->sptt && !(w->sptt = alloc_array(nt ? nt : 1, nt ? nt : 1, sizeof *w->sptt))) return TF_ERR_NOMEM;
+    if (w->mixed) nt = 0, cx = 0; /* T is the identity: no dense translation block */
+    if (!w->sptt || w->spttn < nt) {
+        double *tt = realloc_array(w->sptt, nt ? nt : 1, nt ? nt : 1, sizeof *tt);
+        if (!tt) return TF_ERR_NOMEM;
+        w->sptt = tt;
+        w->spttn = nt;
+    }
     if (cx > w->spxcap) {
         double *r = realloc_array(w->sprow, cx, nt ? nt : 1, sizeof *r);
         if (!r) return TF_ERR_NOMEM;
@@ -848,13 +897,6 @@ static tf_status sparse_room(tf_tmm *w, size_t n, size_t links)
     return TF_OK;
 }
 
-/* Below this many unknowns of the condensed joint system the dense
- * factorisation is used (tf_tmm_set_factor AUTO), and below
- * TF_TMM_DENSE_BASIS while the stiff/soft basis T is not the identity (its
- * translation block is dense then): measured crossovers,
- * docs/performance.md. */
-#define TF_TMM_SPARSE_MIN 100
-#define TF_TMM_DENSE_BASIS 400
 
 /* Room for the plan of n unknowns (links: its assembled segments): dense
  * up to TF_TMM_SPARSE_MIN unknowns, or TF_TMM_DENSE_BASIS with joint
@@ -864,14 +906,31 @@ static tf_status sparse_room(tf_tmm *w, size_t n, size_t links)
 static tf_status plan_room(tf_tmm *w, size_t n, size_t links, int *sp)
 {
     *sp = w->fmode == TF_TMM_FACTOR_SPARSE || (w->fmode == TF_TMM_FACTOR_AUTO && n > TF_TMM_SPARSE_MIN);
-    size_t dmax = w->ntrans ? TF_TMM_DENSE_BASIS : TF_TMM_SPARSE_MIN;
+    size_t dmax = w->ntrans && !w->mixed ? TF_TMM_DENSE_BASIS : TF_TMM_SPARSE_MIN;
     size_t dn = w->fmode == TF_TMM_FACTOR_SPARSE ? 1 : w->fmode == TF_TMM_FACTOR_DENSE || n <= dmax ? n : dmax;
     tf_status st = dense_room(w, dn);
     if (st == TF_OK && *sp) st = sparse_room(w, n, links);
     return st;
 }
 
-void tf_tmm_set_factor(tf_tmm *w, int mode) { w->fmode = mode; }
+tf_status tf_tmm_set_factor(tf_tmm *w, int mode)
+{
+    int mixed = mode == TF_TMM_FACTOR_MIXED ||
+                (mode == TF_TMM_FACTOR_AUTO && w->ntrans + w->nrot > TF_TMM_SPARSE_MIN);
+    if (!mixed) {
+        tf_status st = basis_arrays(w);
+        if (st != TF_OK) return st;
+    }
+    w->fmode = mode == TF_TMM_FACTOR_MIXED ? TF_TMM_FACTOR_SPARSE : mode;
+    if (mixed != w->mixed) {
+        w->mixed = mixed;
+        w->sv_ok = w->tsv_ok = 0;
+        if (w->has_config && !w->has_mass) translation_basis(w);
+        else if (w->has_config) w->basis_stale = 1;
+        else basis_identity(w);
+    }
+    return TF_OK;
+}
 
 /* Relative slack of the preloaded segments' certificate over the plan:
  * tf_tmm_eval accepts omega up to plan_max (1 + 1e-12). */
@@ -1010,7 +1069,7 @@ tf_status tf_tmm_plan(tf_tmm *w, double omega_max)
     size_t n, np, segs;
     int ron = w->nsup > 0 && !w->plane && !w->pre_on && !w->norun, sp = 0;
     tf_status st = plan_count(w, om, ron, &n, &np, &segs);
-    if (st == TF_OK) st = plan_room(w, n, segs, &sp);
+    if (st == TF_OK) st = plan_room(w, n + mix_max(w), segs, &sp);
     if (st == TF_OK && np) st = seg_room(w, np);
     if (st != TF_OK) return st; /* the previous plan stays in force */
     w->plan_max = om;
@@ -1703,7 +1762,8 @@ TMM_INLINE tf_status condense_link(tf_tmm *w, size_t l, double om, pivacc *acc, 
     /* pinned-pinned: its transverse block without cancellation, where the
      * stiffness scales are far apart (see TF_TMM_SPREAD; the closed form
      * is the unloaded member's) */
-    if (!w->tident && !k->oop && w->lpsi[l][0] && w->lpsi[l][1] && k->b.kGA == 0 && k->b.rhoI == 0 && !k->pseg) {
+    if ((!w->tident || w->mixed) && !k->oop && w->lpsi[l][0] && w->lpsi[l][1] && k->b.kGA == 0 && k->b.rhoI == 0 &&
+        !k->pseg) {
         double daa, dab;
         pinned_member(&k->b, om, k->L, &daa, &dab);
         w->klink[l][1][1] = w->klink[l][4][4] = daa;
@@ -1711,6 +1771,21 @@ TMM_INLINE tf_status condense_link(tf_tmm *w, size_t l, double om, pivacc *acc, 
     }
     return TF_OK;
 }
+
+/* The mixed form (docs/method.md, "Stiff links"): a link's elongation
+ * stiffness ke enters the joint system not as ke g g^T (g . q its
+ * elongation) but through an unknown p of its own, the axial force over
+ * the link's bending scale s (mix_scale), with the rows
+ *     [ ...   s g ] [q]
+ *     [ s g^T -s^2/ke ] [p]:
+ * eliminating p gives back ke g g^T exactly (Haynsworth: the count and
+ * the determinant of the whole are those of the joint system plus those
+ * of the diagonal -s^2/ke, which factor() takes out), while every entry
+ * stays at the scale of the soft motions: a stiff link puts no error of
+ * eps ke into them, and no dense basis is needed (the system keeps the
+ * sparsity of the structure). */
+#define TF_TMM_MIX_RATIO 64.0
+static double mix_scale(const tmm_link *k) { return k->b.EI / (k->L * k->L * k->L); }
 
 /* Number the unknowns of the joint system: translations, rotations still
  * present (rotslot; -1 for an eliminated pin), interior sections of links
@@ -1741,6 +1816,20 @@ static size_t number_unknowns(tf_tmm *w)
         if (lskip(w, l)) continue;
         if (w->lcond[l] == LC_NONE) n += 3 * (w->lk[l].nseg - 1);
         else if (w->lcond[l] == LC_AXIAL) n += 2 * (w->lk[l].nseg - 1);
+    }
+    /* the mixed form: an axial force unknown for each link whose
+     * elongation stiffness is over TF_TMM_MIX_RATIO times its bending
+     * scale (mix_scale), last */
+    w->mixneg = 0;
+    w->mixlog = 0;
+    for (size_t l = 0; l < lcount(w); l++) {
+        w->lmix[l] = -1;
+        if (!w->mixed || lskip(w, l)) continue;
+        double ke = w->lke[l], sc = mix_scale(&w->lk[l]);
+        if (!(ke > TF_TMM_MIX_RATIO * sc)) continue;
+        w->lmix[l] = (long)n++;
+        w->mixneg++;
+        w->mixlog += 2 * log(sc) - log(ke);
     }
     return n;
 }
@@ -1903,6 +1992,55 @@ static void sparse_basis_block(ksink *K)
         for (size_t i = j; i < nt; i++) ktriplet(K, i, j, tt[i + j * nt]);
 }
 
+/* Link l's elongation row g (g . q = e_l . (u_B - u_A), q the joint
+ * system's translations): its nonzero entries, at most 4, into idx, g;
+ * returns their number. */
+static size_t elong_row(const tf_tmm *w, size_t l, size_t idx[4], double g[4])
+{
+    size_t c = 0;
+    for (int e = 0; e < 2; e++) {
+        const endmap *em = &w->emap[l][e];
+        for (int j = 0; j < 2; j++) {
+            if (em->idx[j] < 0 || w->tcomp[em->idx[j]] < 0) continue;
+            double v = e ? em->B[0][j] : -em->B[0][j];
+            if (v == 0) continue;
+            idx[c] = (size_t)w->tcomp[em->idx[j]];
+            g[c++] = v;
+        }
+    }
+    return c;
+}
+
+/* add_points in the mixed form (T the identity): the springs and masses
+ * on the diagonal, each condensed link's elongation stiffness as ke g g^T
+ * or, for a stiff one, through its axial force unknown (number_unknowns). */
+static void add_points_mixed(tf_tmm *w, double om2, ksink *K, int dense)
+{
+    for (size_t t = 0; t < w->ntrans; t++) {
+        double v = w->jk[t] - om2 * w->jmass[t];
+        if (v != 0 && w->tcomp[t] >= 0) kadd(K, dense, (size_t)w->tcomp[t], (size_t)w->tcomp[t], v);
+    }
+    for (size_t l = 0; l < lcount(w); l++) {
+        double ke = w->lke[l];
+        if (ke == 0 || lskip(w, l)) continue;
+        size_t idx[4];
+        double g[4];
+        size_t c = elong_row(w, l, idx, g);
+        if (w->lmix[l] >= 0) {
+            size_t p = (size_t)w->lmix[l];
+            double sc = mix_scale(&w->lk[l]);
+            kadd(K, dense, p, p, -sc * sc / ke);
+            for (size_t a = 0; a < c; a++) {
+                kadd(K, dense, p, idx[a], sc * g[a]);
+                kadd(K, dense, idx[a], p, sc * g[a]);
+            }
+            continue;
+        }
+        for (size_t a = 0; a < c; a++)
+            for (size_t b = 0; b < c; b++) kadd(K, dense, idx[a], idx[b], ke * g[a] * g[b]);
+    }
+}
+
 /* The point terms of the joint system at omega^2 = om2: rotary inertias and
  * springs of the rotations still present; springs and masses of the
  * translations, and the condensed links' elongation stiffnesses
@@ -1924,6 +2062,10 @@ TMM_INLINE void add_points(tf_tmm *w, double om2, ksink *K, int dense)
         kadd(K, dense, a, a, w->rkt[r] - om2 * w->rinertia[r]);
     }
     size_t nt = w->ntk;
+    if (w->mixed) {
+        add_points_mixed(w, om2, K, dense);
+        return;
+    }
     /* the translation block as a dense array: K's, or the sparse sink's
      * (T not the identity); NULL: sparse triplets */
     double *D = K->K ? K->K : K->tt;
@@ -2035,7 +2177,7 @@ static tf_status assemble_condensed(tf_tmm *w, double om, size_t *j0out, size_t 
  * work limit first (TF_ERR_LIMIT, nothing done, once it would pass it):
  * n^3 / 3 dense; sparse, the operations of the last sparse factorisation
  * as the estimate, then MUMPS's own count. */
-static tf_status factor(tf_tmm *w, size_t n, size_t *neg, int *sign, double *logabs)
+static tf_status factor_whole(tf_tmm *w, size_t n, size_t *neg, int *sign, double *logabs)
 {
     if (w->sp_last) {
         if (w->flops + w->sp_flops > w->flops_max) return TF_ERR_LIMIT;
@@ -2050,6 +2192,20 @@ static tf_status factor(tf_tmm *w, size_t n, size_t *neg, int *sign, double *log
     if (w->flops + cost > w->flops_max) return TF_ERR_LIMIT;
     w->flops += cost;
     return tf_la_ldlt_inertia(n, w->K, n, w->ipiv, w->work, w->lwork, neg, sign, logabs);
+}
+
+/* ... and the count and determinant of the joint system proper: those of
+ * the mixed form's axial force block (mixneg negative diagonal entries,
+ * log |product| mixlog) taken out. */
+static tf_status factor(tf_tmm *w, size_t n, size_t *neg, int *sign, double *logabs)
+{
+    tf_status st = factor_whole(w, n, neg, sign, logabs);
+    if (st != TF_OK || !w->mixneg) return st;
+    if (*neg < w->mixneg) return TF_ERR_NUMERIC; /* cannot be: the force block's own pivots */
+    *neg -= w->mixneg;
+    if (w->mixneg & 1) *sign = -*sign;
+    *logabs -= w->mixlog;
+    return TF_OK;
 }
 
 /* Solve with the factors of the last factor(): b (n doubles) becomes x. */
@@ -2105,7 +2261,7 @@ tf_status tf_tmm_eval(tf_tmm *w, double omega, size_t *count, int *sign, double 
  * tf_tmm_eval). */
 static tf_status mode_buffers(tf_tmm *w)
 {
-    size_t n = w->ntot, nsec = (w->ntot - w->ndof) / 3;
+    size_t n = w->ntot + mix_max(w), nsec = (w->ntot - w->ndof) / 3;
     if (w->modecap >= n && w->mode) return TF_OK;
     double *p = realloc_array(w->mode, n ? n : 1, 1, sizeof *p);
     if (!p) return TF_ERR_NOMEM;
@@ -2762,7 +2918,7 @@ tf_status tf_tmm_static_n(tf_tmm *w, const tf_config *c, size_t nzero, const tf_
     /* the stiff/soft basis whatever the spread: when the default basis is
      * the identity (a spread below TF_TMM_SPREAD), it is kept aside and the
      * forced one made; otherwise the default one is that basis already */
-    int forced = w->tident && w->ntrans > 0;
+    int forced = w->tident && w->ntrans > 0 && !w->mixed; /* the mixed form needs no basis */
     size_t nt = w->ntrans, nl = w->nlink;
     if (forced) {
         memcpy(w->Tk, w->T, nt * nt * sizeof *w->T);

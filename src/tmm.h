@@ -117,15 +117,21 @@ void tf_tmm_set_work_limit(tf_tmm *w, double flops);
 double tf_tmm_work(const tf_tmm *w);
 
 /* How the joint system is stored and factored, from the next tf_tmm_plan
- * on: AUTO (the default) dense (LAPACK dsytrf, Bunch-Kaufman) up to 100
- * unknowns of the condensed system (400 while the stiff/soft basis is not
- * the identity: its translation block is dense) and sparse beyond (sparse.h: MUMPS,
- * AMD ordering, 1x1 and 2x2 pivots; the same inertia and determinant, the
- * storage and the work growing with the structure, not with its size
- * squared and cubed); DENSE or SPARSE whatever the size (the tests compare
- * the two). */
-enum { TF_TMM_FACTOR_AUTO = 0, TF_TMM_FACTOR_DENSE = 1, TF_TMM_FACTOR_SPARSE = 2 };
-void tf_tmm_set_factor(tf_tmm *w, int mode);
+ * on, and how its stiff elongations are kept apart from the soft motions.
+ * AUTO (the default): a joint system of at most 100 translations and
+ * rotations (before any condensation) takes the stiff/soft basis T where
+ * the stiffnesses spread, and is factored dense (LAPACK dsytrf,
+ * Bunch-Kaufman) up to 100 unknowns of the condensed system (400 while T
+ * is not the identity: its translation block is dense) and sparse beyond
+ * (sparse.h: MUMPS, AMD ordering, 1x1 and 2x2 pivots; the same inertia and
+ * determinant); a bigger one takes the mixed form (each stiff link's axial
+ * force an unknown of its own, docs/method.md), dense up to 100 unknowns
+ * and sparse beyond, in memory and work that grow with the structure.
+ * DENSE or SPARSE: that storage whatever the size, with the basis T;
+ * MIXED: sparse, in the mixed form (the tests compare the three).
+ * TF_ERR_NOMEM when the basis's arrays (nt^2 doubles) do not fit. */
+enum { TF_TMM_FACTOR_AUTO = 0, TF_TMM_FACTOR_DENSE = 1, TF_TMM_FACTOR_SPARSE = 2, TF_TMM_FACTOR_MIXED = 3 };
+tf_status tf_tmm_set_factor(tf_tmm *w, int mode);
 
 /* Fix the segmentation for every omega in [0, omega_max] (rad/s).  The sign
  * of Delta is consistent only between evaluations under one plan.  Returns

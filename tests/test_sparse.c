@@ -325,7 +325,7 @@ static tf_tmm *workspace(const tf_model *m, int oop, int mode, const tf_config *
     tf_diag d;
     tf_status st = oop ? tf_tmm_alloc_oop(m, &w, &d) : tf_tmm_alloc(m, &w, &d);
     if (st != TF_OK) fail_msg("tmm: %s", d.msg);
-    tf_tmm_set_factor(w, mode);
+    assert_int_equal(tf_tmm_set_factor(w, mode), TF_OK);
     tf_tmm_set_config(w, c);
     return w;
 }
@@ -345,10 +345,11 @@ static void lowest(tf_tmm *w, size_t nm, double *om)
     assert_int_equal(nf, nm);
 }
 
-/* Dense and sparse give the same count and determinant sign at 24 random
- * omegas below 1.3 times the 8th frequency, and the same 8 frequencies to
- * rtol relative. */
-static void compare_paths(const char *text, int oop, uint64_t *s, double rtol)
+/* Dense and sparse (each with the basis T), or dense and the mixed form
+ * (mixed), give the same count and determinant sign at 24 random omegas
+ * below 1.3 times the 8th frequency, and the same 8 frequencies to rtol
+ * relative. */
+static void compare_two(const char *text, int oop, uint64_t *s, double rtol, int mixed)
 {
     tf_model *m = NULL;
     tf_diag d;
@@ -356,7 +357,8 @@ static void compare_paths(const char *text, int oop, uint64_t *s, double rtol)
     tf_config *c = tf_config_alloc(m);
     assert_non_null(c);
     tf_config_reference(m, c);
-    tf_tmm *wd = workspace(m, oop, TF_TMM_FACTOR_DENSE, c), *ws = workspace(m, oop, TF_TMM_FACTOR_SPARSE, c);
+    tf_tmm *wd = workspace(m, oop, TF_TMM_FACTOR_DENSE, c),
+           *ws = workspace(m, oop, mixed ? TF_TMM_FACTOR_MIXED : TF_TMM_FACTOR_SPARSE, c);
     enum { NM = 8 };
     double fd[NM], fs[NM];
     lowest(wd, NM, fd);
@@ -373,13 +375,20 @@ static void compare_paths(const char *text, int oop, uint64_t *s, double rtol)
         assert_int_equal(tf_tmm_eval(wd, om, &cd, &sd, &ld), TF_OK);
         assert_int_equal(tf_tmm_eval(ws, om, &cs, &ss, &ls), TF_OK);
         if (cd != cs || sd != ss)
-            fail_msg("omega %.17g: dense count %zu sign %d, sparse %zu %d\n%s", om, cd, sd, cs, ss, text);
+            fail_msg("omega %.17g: dense count %zu sign %d, %s %zu %d\n%s", om, cd, sd, mixed ? "mixed" : "sparse", cs,
+                     ss, text);
         assert_close(ls, ld, 1e-9, 1e-9);
     }
     tf_tmm_free(wd);
     tf_tmm_free(ws);
     tf_config_free(c);
     tf_model_free(m);
+}
+
+static void compare_paths(const char *text, int oop, uint64_t *s, double rtol)
+{
+    compare_two(text, oop, s, rtol, 0);
+    compare_two(text, oop, s, rtol, 1);
 }
 
 static void test_sparse_and_dense_agree_on_random_linkages(void **state)
@@ -411,20 +420,22 @@ static void test_sparse_and_dense_agree_on_random_linkages(void **state)
 }
 
 /* The mode shape from the sparse factors (MUMPS solves in the inverse
- * iteration) is the dense one's: the joint vectors of the first 4 modes of
- * a ladder and a four-bar parallel to 1e-8. */
+ * iteration), with the basis T or in the mixed form, is the dense one's:
+ * the joint vectors of the first 4 modes of a ladder and a four-bar
+ * parallel to 1e-8. */
 static void test_sparse_mode_shapes_are_the_dense_ones(void **state)
 {
     (void)state;
     uint64_t s = 99;
-    for (int t = 0; t < 2; t++) {
-        char *txt = t ? random_fourbar(&s, 0) : random_ladder(&s, 5, 0);
+    for (int t = 0; t < 4; t++) {
+        char *txt = t & 1 ? random_fourbar(&s, 0) : random_ladder(&s, 5, 0);
         tf_model *m = NULL;
         tf_diag d;
         if (tf_case_read_string(txt, &m, &d) != TF_OK) fail_msg("case: %s", d.msg);
         tf_config *c = tf_config_alloc(m);
         tf_config_reference(m, c);
-        tf_tmm *wd = workspace(m, 0, TF_TMM_FACTOR_DENSE, c), *ws = workspace(m, 0, TF_TMM_FACTOR_SPARSE, c);
+        tf_tmm *wd = workspace(m, 0, TF_TMM_FACTOR_DENSE, c),
+               *ws = workspace(m, 0, t < 2 ? TF_TMM_FACTOR_SPARSE : TF_TMM_FACTOR_MIXED, c);
         double om[4];
         lowest(wd, 4, om);
         size_t n = tf_tmm_joint_dofs(wd);
@@ -456,42 +467,46 @@ static void test_sparse_mode_shapes_are_the_dense_ones(void **state)
     }
 }
 
-/* The welded chain of TF_LIMIT_DENSE_LINKS links (a 12 m cantilever: steel bar,
+/* The welded chain of 256 and of 400 links (a 12 m cantilever: steel bar,
  * root clamped) factored sparse: its first six frequencies within 1e-10 of
  * the closed form lambda_i^2 / (2 pi L^2) sqrt(EI / rho A), lambda_i the
- * roots of 1 + cos cosh = 0 (to 20 digits, Blevins table 8-1). */
+ * roots of 1 + cos cosh = 0 (to 20 digits, Blevins table 8-1).  (Its
+ * joints only continue one straight beam: it is assembled as one member,
+ * whatever the number of links.) */
 static void test_sparse_long_welded_chain_is_the_cantilever(void **state)
 {
     (void)state;
     static const double lam[6] = { 1.8751040687119611664, 4.6940911329741745764, 7.8547574382376125649,
                                    10.995540734875466991, 14.137168391046470581, 17.278759532088236334 };
     const double E = 2.06e11, rho = 7800, A = 1e-3, I = 8.33e-7, L = 12;
-    size_t n = TF_LIMIT_DENSE_LINKS, cap = 200 + 120 * (2 * n + 2), p = 0;
-    char *buf = malloc(cap);
-    assert_non_null(buf);
-    p += (size_t)snprintf(buf + p, cap - p, "material, steel, %.17g, %.17g\nsection, bar, %.17g, %.17g\n", E, rho, A, I);
-    for (size_t k = 0; k <= n; k++)
-        p += (size_t)snprintf(buf + p, cap - p, "joint, J%zu, %.17g, 0\n", k, L * (double)k / (double)n);
-    p += (size_t)snprintf(buf + p, cap - p, "ground, J0\n");
-    for (size_t k = 0; k < n; k++)
-        p += (size_t)snprintf(buf + p, cap - p, "link, l%zu, J%zu, J%zu, steel, bar, fixed, fixed\n", k, k, k + 1);
-    assert_true(p < cap);
-    tf_model *m = NULL;
-    tf_diag d;
-    if (tf_case_read_string(buf, &m, &d) != TF_OK) fail_msg("case: %s", d.msg);
-    tf_config *c = tf_config_alloc(m);
-    tf_config_reference(m, c);
-    tf_tmm *w = workspace(m, 0, TF_TMM_FACTOR_SPARSE, c);
-    double om[6];
-    lowest(w, 6, om);
-    for (int i = 0; i < 6; i++) {
-        double f = lam[i] * lam[i] / (2 * TF_PI * L * L) * sqrt(E * I / (rho * A));
-        assert_close(om[i] / (2 * TF_PI), f, 1e-10, 0);
+    for (size_t n = 256; n <= 400; n += 144) {
+        size_t cap = 200 + 120 * (2 * n + 2), p = 0;
+        char *buf = malloc(cap);
+        assert_non_null(buf);
+        p += (size_t)snprintf(buf + p, cap - p, "material, steel, %.17g, %.17g\nsection, bar, %.17g, %.17g\n", E, rho, A, I);
+        for (size_t k = 0; k <= n; k++)
+            p += (size_t)snprintf(buf + p, cap - p, "joint, J%zu, %.17g, 0\n", k, L * (double)k / (double)n);
+        p += (size_t)snprintf(buf + p, cap - p, "ground, J0\n");
+        for (size_t k = 0; k < n; k++)
+            p += (size_t)snprintf(buf + p, cap - p, "link, l%zu, J%zu, J%zu, steel, bar, fixed, fixed\n", k, k, k + 1);
+        assert_true(p < cap);
+        tf_model *m = NULL;
+        tf_diag d;
+        if (tf_case_read_string(buf, &m, &d) != TF_OK) fail_msg("case: %s", d.msg);
+        tf_config *c = tf_config_alloc(m);
+        tf_config_reference(m, c);
+        tf_tmm *w = workspace(m, 0, TF_TMM_FACTOR_SPARSE, c);
+        double om[6];
+        lowest(w, 6, om);
+        for (int i = 0; i < 6; i++) {
+            double f = lam[i] * lam[i] / (2 * TF_PI * L * L) * sqrt(E * I / (rho * A));
+            assert_close(om[i] / (2 * TF_PI), f, 1e-10, 0);
+        }
+        tf_tmm_free(w);
+        tf_config_free(c);
+        tf_model_free(m);
+        free(buf);
     }
-    tf_tmm_free(w);
-    tf_config_free(c);
-    tf_model_free(m);
-    free(buf);
 }
 
 /* A ladder of 48 storeys (144 links, 288 joint unknowns, its stiff/soft

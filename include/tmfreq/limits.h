@@ -14,32 +14,34 @@
  * the limits bound what a case file can ask for before the work starts. */
 enum { TF_LIMIT_LINKS = 100000 };
 enum { TF_LIMIT_JOINTS = 200000 };
-/* Links and joints of a case whose workspaces are dense in them: every
- * command but `check` takes at most these (the transfer matrix and finite
- * element workspaces, the position analysis), and so does `check` for a
- * case with a drive (the position analysis's constraint Jacobian, whose
- * rank gives the mobility and with which Newton's method continues the
- * crank angle) and, of a structure (no drive), for its links and joints
+/* Links and joints whose position analysis is dense in them (the
+ * constraint Jacobian, whose rank gives the mobility and with which
+ * Newton's method continues the crank angle): a case with a drive has at
+ * most these, and so has a structure (no drive) in its links and joints
  * not held to the ground through welded links (a link with a `fixed` end
  * at a ground joint, and every link welded to one, does not move, nor do
  * their joints: the Jacobian of the others gives the mobility). */
 enum { TF_LIMIT_DENSE_LINKS = 200 };
 enum { TF_LIMIT_DENSE_JOINTS = 400 };
+/* Links and joints of a case that the solving commands (every command but
+ * `check`) take: their workspaces grow linearly with them (the transfer
+ * matrix system is sparse, in the mixed form beyond 100 joint unknowns;
+ * the finite element system banded). */
+enum { TF_LIMIT_SOLVE_LINKS = 2000 };
+enum { TF_LIMIT_SOLVE_JOINTS = 4000 };
 /* Joint unknowns (2 translations
  * per moving joint, 1 per slider, 1 rotation per welded group or pinned end:
  * `check` lists them), those of a joint that only continues a straight
  * beam not counted (two `fixed` ends of links of the same material and
  * section in line, nothing else at the joint: the links are assembled as
- * one member, docs/method.md).  Beyond 100 unknowns of the condensed
- * joint system it is stored and factored sparse (MUMPS), but the stiff/soft
- * basis of the joint translations is still dense: about 12 nt^2 doubles
- * for nt translations (140 MB at the limit) and, where the stiffnesses
- * spread over 1e5, O(nt^3) per evaluation (a 64-storey ladder, 384
- * unknowns: 2.7 s for 6 modes); a 12 m cantilever cut into 200 welded
- * links (3 joint unknowns counted) takes 1 s for 6 modes.  Every command
- * but `check` refuses a case beyond it before its work starts
- * (tf_model_check_solvable). */
-enum { TF_LIMIT_JOINT_UNKNOWNS = 1200 };
+ * one member, docs/method.md).  Any transfer matrix plan holds them and
+ * its links' interior sections, so the plan limit below bounds them
+ * too; beyond 100 they are stored and factored sparse (MUMPS) in the mixed
+ * form (docs/method.md), in time and memory that grow like the structure
+ * (a 64-storey portal ladder, 384 unknowns: 0.08 s for 6 modes; 128
+ * storeys, 768: 0.2 s).  Every command but `check` refuses a case beyond
+ * it before its work starts (tf_model_check_solvable). */
+enum { TF_LIMIT_JOINT_UNKNOWNS = 2000 };
 
 /* ---- scales a double-precision analysis can carry ------------------------- */
 /* Slenderness L / r of every link, r = sqrt(I / A) its radius of gyration:

@@ -74,8 +74,8 @@ for f in "$dir"/*.csv; do
     done <"$tmpd/runs"
 done
 # a chain of 10^4 links (once 3.1 GB in check): freq refuses it at its
-# 201st link (the limit of the solving commands' dense workspaces); check
-# reads it (tests/cli/scale.sh)
+# 2001st link (the limit of the solving commands); check reads it
+# (tests/cli/scale.sh)
 {
     echo "material, steel, 2.06e11, 7800"; echo "section, rod, 1.0e-4, 8.33e-10"
     awk 'BEGIN { for (i = 0; i <= 10000; i++) printf "joint, J%d, %.3f, 0\n", i, i / 1000.0
@@ -84,7 +84,7 @@ done
 } >"$tmpd/chain.csv"
 (ulimit -v "$vlimit"; exec timeout "$LIMIT_S" "$TMFREQ" freq "$tmpd/chain.csv") >"$tmpd/out" 2>"$tmpd/err" </dev/null
 rc=$?; out=$tmpd/out; err=$tmpd/err
-if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && grep -q "chain.csv:10205: link 'L200': the case has 10000 links, more than the limit 200" "$err"; then
+if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && grep -q "chain.csv:12005: link 'L2000': the case has 10000 links, more than the limit 2000 of the solving commands" "$err"; then
     ok "hostile: freq on a chain of 10^4 links"
 else
     bad "hostile: freq on a chain of 10^4 links" "exit $rc: $(e)"

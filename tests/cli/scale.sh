@@ -47,14 +47,14 @@ chain() {
 
 n=10000
 chain $n >"$tmpd/chain.csv"
-l200=$(grep -n '^link, L200,' "$tmpd/chain.csv" | cut -d: -f1)
+l2000=$(grep -n '^link, L2000,' "$tmpd/chain.csv" | cut -d: -f1)
 bounded "$TMFREQ" check "$tmpd/chain.csv"
 if [ "$rc" -eq 0 ] && [ "$(field joints)" = "$((n + 1)) ($((n + 1)) on links, 1 ground)" ] &&
     [ "$(field links)" = "$n" ] && [ "$(field bodies)" = 0 ] && [ "$(field loops)" = 0 ] &&
     [ "$(field branches)" = 1 ] && [ "$(field chains)" = "1 between 2 junctions" ] &&
     [ "$(field mobility)" = "0 (without the drive; Kutzbach count 0)" ] &&
     field unknowns | grep -q "^$((3 * n)) joint unknowns ($((2 * n)) translations, $n rotations)" &&
-    [ "$(field limit)" = "the other commands refuse the case (line $l200): link 'L200': the case has $n links, more than the limit 200" ] &&
+    [ "$(field limit)" = "the other commands refuse the case (line $l2000): link 'L2000': the case has $n links, more than the limit 2000 of the solving commands" ] &&
     [ "$(grep -c '^            *L[0-9]* ' "$out")" -eq "$n" ]; then
     ok "check: a welded chain of $n links, within $LIMIT_KB kB"
 else
@@ -63,7 +63,7 @@ fi
 for c in "freq" "sweep" "compare" "shape --mode 1" "preload" "buckling" "energy" "critical --rpm 0:1000" "freq --method fem"; do
     # shellcheck disable=SC2086
     bounded "$TMFREQ" $c "$tmpd/chain.csv"
-    if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && grep -q "chain.csv:$l200: link 'L200': the case has $n links, more than the limit 200" "$err"; then
+    if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && grep -q "chain.csv:$l2000: link 'L2000': the case has $n links, more than the limit 2000 of the solving commands" "$err"; then
         ok "$c: a chain of $n links, refused up front"
     else
         bad "$c: a chain of $n links" "exit $rc: $(e)"
@@ -85,42 +85,54 @@ nj=$(((N + 1) * (N + 1))); nl=$((2 * N * (N + 1))); nu=$((3 * N * (N + 1)))
 if [ "$rc" -eq 0 ] && [ "$(field joints)" = "$nj ($nj on links, $((N + 1)) ground)" ] && [ "$(field links)" = "$nl" ] &&
     [ "$(field loops)" = "$((N * (N + 1)))" ] && [ "$(field mobility)" = "0 (without the drive; Kutzbach count 0)" ] &&
     field unknowns | grep -q "^$nu joint unknowns ($((2 * N * (N + 1))) translations, $((N * (N + 1))) rotations)" &&
-    [ "$(field limit)" = "the other commands refuse the case (line $(grep -n '^link, v1_29,' "$tmpd/grid.csv" | cut -d: -f1)): link 'v1_29': the case has $nl links, more than the limit 200" ]; then
+    [ "$(field limit)" = "the other commands refuse the case (line $(grep -n '^link, h14_13,' "$tmpd/grid.csv" | cut -d: -f1)): link 'h14_13': the case has $nl links, more than the limit 2000 of the solving commands" ]; then
     ok "check: a grid of $N x $N bays ($nl links), within $LIMIT_KB kB"
 else
     bad "check: a grid of $N x $N bays" "exit $rc: $(e) $(o)"
 fi
 
-# a ladder of 67 storeys: 201 links, one more than the limit of the
-# solving commands (their joint unknowns, 402, are within theirs)
-n=67
-awk -v n=$n 'BEGIN {
-    print "material, steel, 2.06e11, 7800"; print "section, col, 1.0e-2, 1.0e-4"
-    for (k = 0; k <= n; k++) printf "joint, L%d, 0, %d\njoint, R%d, 6, %d\n", k, 3 * k, k, 3 * k
-    print "ground, L0, R0"
-    for (k = 0; k < n; k++) {
-        printf "link, cl%d, L%d, L%d, steel, col, fixed, fixed\n", k, k, k + 1
-        printf "link, cr%d, R%d, R%d, steel, col, fixed, fixed\n", k, k, k + 1
-        printf "link, b%d, L%d, R%d, steel, col, fixed, fixed\n", k + 1, k + 1, k + 1
-    }
-}' >"$tmpd/ladder.csv"
-last=$(grep -n '^link' "$tmpd/ladder.csv" | tail -n 1 | cut -d: -f1)
-msg="link 'b$n': the case has $((3 * n)) links, more than the limit 200"
-bounded "$TMFREQ" check "$tmpd/ladder.csv"
-if [ "$rc" -eq 0 ] && [ "$(field links)" = "$((3 * n))" ] &&
-    [ "$(field limit)" = "the other commands refuse the case (line $last): $msg" ]; then
-    ok "check: a ladder of $n storeys names the links' limit of the other commands"
-else
-    bad "check: a ladder of $n storeys" "exit $rc: $(e) $(o)"
-fi
-for c in "freq" "compare" "buckling" "freq --method fem"; do
-    # shellcheck disable=SC2086
-    bounded "$TMFREQ" $c "$tmpd/ladder.csv"
-    if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && grep -q "ladder.csv:$last: $msg" "$err"; then
-        ok "$c: a ladder of $n storeys beyond the links' limit, refused up front"
+# ladders: of 667 storeys, 2001 links, one more than the links' limit of
+# the solving commands; of 334 storeys, 1002 links (within it) but 2004
+# joint unknowns, 4 more than theirs (reported at the last link)
+ladder() {
+    awk -v n="$1" 'BEGIN {
+        print "material, steel, 2.06e11, 7800"; print "section, col, 1.0e-2, 1.0e-4"
+        for (k = 0; k <= n; k++) printf "joint, L%d, 0, %d\njoint, R%d, 6, %d\n", k, 3 * k, k, 3 * k
+        print "ground, L0, R0"
+        for (k = 0; k < n; k++) {
+            printf "link, cl%d, L%d, L%d, steel, col, fixed, fixed\n", k, k, k + 1
+            printf "link, cr%d, R%d, R%d, steel, col, fixed, fixed\n", k, k, k + 1
+            printf "link, b%d, L%d, R%d, steel, col, fixed, fixed\n", k + 1, k + 1, k + 1
+        }
+    }'
+}
+for n in 667 334; do
+    ladder $n >"$tmpd/ladder.csv"
+    if [ $n = 667 ]; then
+        last=$(grep -n '^link' "$tmpd/ladder.csv" | sed -n 2001p | cut -d: -f1)
+        msg="link 'b$n': the case has $((3 * n)) links, more than the limit 2000 of the solving commands"
+        what="the links' limit"
     else
-        bad "$c: a ladder of $n storeys" "exit $rc: $(e)"
+        last=$(grep -n '^link' "$tmpd/ladder.csv" | tail -n 1 | cut -d: -f1)
+        msg="the case has $((6 * n)) joint unknowns ($((4 * n)) translations, $((2 * n)) rotations), more than the limit 2000"
+        what="the joint unknowns' limit"
     fi
+    bounded "$TMFREQ" check "$tmpd/ladder.csv"
+    if [ "$rc" -eq 0 ] && [ "$(field links)" = "$((3 * n))" ] &&
+        [ "$(field limit)" = "the other commands refuse the case (line $last): $msg" ]; then
+        ok "check: a ladder of $n storeys names $what of the other commands"
+    else
+        bad "check: a ladder of $n storeys" "exit $rc: $(e) $(o)"
+    fi
+    for c in "freq" "compare" "buckling" "freq --method fem"; do
+        # shellcheck disable=SC2086
+        bounded "$TMFREQ" $c "$tmpd/ladder.csv"
+        if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && grep -q "ladder.csv:$last: $msg" "$err"; then
+            ok "$c: a ladder of $n storeys beyond $what, refused up front"
+        else
+            bad "$c: a ladder of $n storeys" "exit $rc: $(e)"
+        fi
+    done
 done
 
 # a pin-jointed chain hanging from the ground: 401 joints move in its
