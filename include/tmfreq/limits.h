@@ -73,18 +73,20 @@ enum { TF_LIMIT_JOINT_UNKNOWNS = 2000 };
 /* ---- size of a run --------------------------------------------------------- */
 /* Natural frequencies per configuration: the `modes` record, --modes, the
  * number listed below --fmax, shape --mode K.  The root search's cost grows
- * with the count (in plane, cases/fourbar.csv: 0.16 s for 100 modes, and
- * with this limit lifted 1.9 s for 300, 27 s for 1000). */
-enum { TF_LIMIT_MODES = 100 };
+ * with the count (in plane, cases/fourbar.csv: 0.16 s for 100 modes, 1.9 s
+ * for 300, 18 s for 1000: the high modes' plans hold thousands of segments,
+ * within the plan limit below). */
+enum { TF_LIMIT_MODES = 1000 };
 /* Unknowns of a transfer matrix plan (joint unknowns and 3 per interior
  * section of the links' segments): beyond 100 unknowns of its condensed
  * system it is stored and factored sparse, in memory and time that grow
  * with the plan (a link's interior that cannot be condensed is a banded
- * chain of segments).  The bundled cases need at most 474 for 100 modes.  A frequency range whose
- * plan needs more, for instance a link whose slenderness puts thousands
- * of axial wavelengths below the modes asked, is refused (a case error
+ * chain of segments).  The bundled cases need at most 474 for 100 modes,
+ * cases/fourbar.csv about 3300 for 1000.  A frequency range whose plan
+ * needs more, for instance a link whose slenderness puts thousands of
+ * axial wavelengths below the modes asked, is refused (a case error
  * naming the link), as is --fmax beyond it (a usage error). */
-enum { TF_LIMIT_PLAN_UNKNOWNS = 2000 };
+enum { TF_LIMIT_PLAN_UNKNOWNS = 20000 };
 /* Finite element unknowns of one problem: the joint unknowns its link
  * ends use and 3 per interior node of every link's mesh (--elements per
  * link).  The banded eigenproblem (src/fem.c, tf_fem_cost) takes

@@ -122,10 +122,14 @@ else
 fi
 
 if [ "$nruns" -ge 20 ]; then ok "hostile/ holds $nruns runs"; else bad "hostile/" "only $nruns runs"; fi
-# a buckling search whose certified count needs more than the plan limit:
-# a case error naming the link and the speed, at once
-run timeout 20 "$TMFREQ" buckling cases/extreme/long_coupler_30.csv --from 0 --to 0 --step 1
-if [ "$rc" -eq 2 ] && grep -q "long_coupler_30.csv:20: link 'coupler': at [0-9.]* rpm, the buckling search's first trial speed, its preload needs [0-9]* segments" "$err"; then
+# a buckling search whose certified count needs more than the plan limit
+# (cases/extreme/long_coupler_30.csv with its 1 m wire coupler 10 times
+# thinner in I, L/r = 1.1e4): a case error naming the link and the speed,
+# at once
+sed 's/^section, wire, 1.0e-6, 8.3333333333333333e-14$/section, wire, 1.0e-6, 8.3333333333333333e-15/' \
+    cases/extreme/long_coupler_30.csv >"$tmpd/thin.csv"
+run timeout 20 "$TMFREQ" buckling "$tmpd/thin.csv" --from 0 --to 0 --step 1
+if [ "$rc" -eq 2 ] && grep -q "thin.csv:20: link 'coupler': at [0-9.]* rpm, the buckling search's first trial speed, its preload needs [0-9]* segments" "$err"; then
     ok "buckling beyond the plan limit: a case error naming the link"
 else bad "buckling beyond the plan limit" "exit $rc: $(e)"; fi
 summary
