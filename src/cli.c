@@ -1146,11 +1146,88 @@ static int freq_out(const opts *o, const tf_model *m, notes *nt, double *out, si
     return rc;
 }
 
+/* From this many modes on, freq over both planes first splits them
+ * between the planes by their counts (freq_split). */
+#define FREQ_SPLIT_MIN 50
+
+/* The in-plane and out-of-plane counts of cfg strictly below hz, their
+ * zero-frequency modes left out. */
+static tf_status count_both(tf_solver *s, tf_oop *w, const tf_config *cfg, double hz, size_t *cin, size_t *cout,
+                            tf_diag *d)
+{
+    size_t nz = 0;
+    tf_status st = tf_solver_count(s, cfg, &hz, 1, cin, NULL, &nz, d);
+    return st == TF_OK ? tf_oop_count(w, cfg, hz, cout, d) : st;
+}
+
+/* freq over both planes, `want` modes with no preload, by the TMM: a
+ * frequency *hz below which the two planes hold at least `want` modes in
+ * all and neither more than `want` (their Wittrick-Williams counts, no
+ * root solved; within 1e-3 of the lowest such frequency), so that each
+ * plane solves only its own modes below it, not `want` each.  Returns 0
+ * when there is none to be had (a configuration that cannot be placed, a
+ * count that fails, a plan beyond its limit): freq then solves `want` in
+ * each plane, and reports any error there. */
+static int freq_split(const opts *o, const tf_model *m, size_t want, double *hz)
+{
+    tf_kin *kin = NULL;
+    tf_config *cfg = NULL;
+    tf_solver *s = NULL;
+    tf_oop *w = NULL;
+    tf_diag d = { 0, "" };
+    tf_solver_opts so = solver_opts(o, m);
+    so.nmodes = 1;
+    so.fmax_hz = 0;
+    int ok = 0;
+    tf_status st = tf_kin_alloc(m, &kin, &d);
+    if (st == TF_OK && !(cfg = tf_config_alloc(m))) st = TF_ERR_NOMEM;
+    if (st == TF_OK && m->drive.present) {
+        long double buf;
+        long line;
+        const long double *a = chosen_angle(o, m, &buf, &line);
+        st = tf_kin_at(kin, a ? *a : tf_kin_reference_angle(kin), cfg, &d);
+    } else if (st == TF_OK) {
+        tf_config_reference(m, cfg);
+    }
+    if (st == TF_OK) st = tf_solver_alloc(m, &so, &s, &d);
+    if (st == TF_OK) st = tf_oop_alloc(m, 0, &w, &d);
+    size_t ci = 0, co = 0, a = 0, b = 0;
+    double lo = 0, hi = 1.0; /* Hz: fewer than want in all below lo (or lo = 0), at least want below hi */
+    if (st == TF_OK) st = count_both(s, w, cfg, hi, &ci, &co, &d);
+    for (int i = 0; st == TF_OK && i < 128 && ci + co < want; i++) { /* up from 1 Hz */
+        lo = hi;
+        hi *= 2;
+        st = count_both(s, w, cfg, hi, &ci, &co, &d);
+    }
+    for (int i = 0; st == TF_OK && lo == 0 && i < 128; i++) { /* or down */
+        st = count_both(s, w, cfg, hi / 2, &a, &b, &d);
+        if (st == TF_OK && a + b >= want) hi /= 2, ci = a, co = b;
+        else if (st == TF_OK) lo = hi / 2;
+    }
+    for (int i = 0; st == TF_OK && lo > 0 && i < 64 && hi - lo > 1e-3 * hi; i++) {
+        double mid = sqrt(lo * hi);
+        st = count_both(s, w, cfg, mid, &a, &b, &d);
+        if (st == TF_OK && a + b >= want) hi = mid, ci = a, co = b;
+        else if (st == TF_OK) lo = mid;
+    }
+    ok = st == TF_OK && lo > 0 && ci + co >= want && ci <= want && co <= want;
+    *hz = hi;
+    tf_oop_free(w);
+    tf_solver_free(s);
+    tf_config_free(cfg);
+    tf_kin_free(kin);
+    return ok;
+}
+
 /* freq with out-of-plane modes: the lowest modes of the planes asked, or
  * every one below --fmax, as mode,freq_hz,plane. */
 static int cmd_freq_planes(const opts *o, const tf_model *m, int plane)
 {
     size_t nout = 0, want = solver_opts(o, m).nmodes, cap = want > MAX_FREQ ? want : MAX_FREQ;
+    opts split = *o; /* the planes' own modes below a split frequency */
+    if (plane == (PLANE_IN | PLANE_OUT) && !o->has_fmax && o->method == TF_METHOD_TMM && !preloaded(o, m) &&
+        want >= FREQ_SPLIT_MIN && freq_split(o, m, want, &split.fmax))
+        split.has_fmax = 1;
     freq_collect c = { { o, m, 0, 0, 0, 0, 0 }, NULL, 0, cap };
     double *hout = NULL;
     int rc = 0;
@@ -1159,7 +1236,7 @@ static int cmd_freq_planes(const opts *o, const tf_model *m, int plane)
     if (!c.hz || !hout) rc = report(o, TF_ERR_NOMEM, NULL, 0, "set-up");
     if (!rc && plane & PLANE_IN) {
         tf_sweep *sw = NULL;
-        rc = open_sweep(o, m, 0, &sw);
+        rc = open_sweep(&split, m, 0, &sw);
         if (!rc) {
             long double a;
             long line;
@@ -1168,7 +1245,7 @@ static int cmd_freq_planes(const opts *o, const tf_model *m, int plane)
         }
         tf_sweep_free(sw);
     }
-    if (!rc) rc = freq_out(o, m, &c.nt, hout, cap, &nout);
+    if (!rc) rc = freq_out(&split, m, &c.nt, hout, cap, &nout);
     if (!rc) {
         size_t i = 0, k = 0, mode = 0;
         printf("mode,freq_hz,plane\n");

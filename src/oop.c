@@ -183,6 +183,24 @@ tf_status tf_oop_run(tf_oop *w, const tf_config *c, size_t nmodes, double fmax_h
     return st;
 }
 
+tf_status tf_oop_count(tf_oop *w, const tf_config *c, double hz, size_t *count, tf_diag *d)
+{
+    *count = 0;
+    if (!(hz > 0) || !isfinite(hz)) return tf_diag_set(d, TF_ERR_USAGE, 0, "out-of-plane count at %g Hz", hz);
+    tf_tmm_set_config(w->tmm, c);
+    double om = 2 * TF_PI * hz;
+    size_t cnt = 0;
+    tf_status st = tf_tmm_plan(w->tmm, om);
+    if (st == TF_OK) st = tf_tmm_eval(w->tmm, om, &cnt, NULL, NULL);
+    if (st != TF_OK)
+        return tf_diag_set(d, st, 0, "out-of-plane count at %.6g Hz failed (%s)", hz, tf_status_name(st));
+    if (cnt < w->nzero)
+        return tf_diag_set(d, TF_ERR_NUMERIC, 0, "out-of-plane count %zu below the %zu zero-frequency modes", cnt,
+                           w->nzero);
+    *count = cnt - w->nzero;
+    return TF_OK;
+}
+
 tf_status tf_oop_freqs(const tf_model *m, const tf_config *c, size_t nmodes, double fmax_hz, double tol,
                        double *hz, size_t cap, size_t *n, size_t *nzero, tf_diag *d)
 {

@@ -42,6 +42,12 @@ void tf_oop_free(tf_oop *w); /* NULL: nothing */
  * a relative half-width of TF_OOP_GUESS_REL (the root search's count keeps
  * them certified: a guess only places the brackets). */
 #define TF_OOP_GUESS_REL 2e-3
+
+/* The number of out-of-plane natural frequencies of c strictly below hz
+ * (> 0, Hz), its zero-frequency modes left out: the Wittrick-Williams count
+ * of the workspace's problem (with the preload set, if any), no root
+ * solved.  TF_ERR_CASE when the plan up to hz is beyond the plan limit. */
+tf_status tf_oop_count(tf_oop *w, const tf_config *c, double hz, size_t *count, tf_diag *d);
 tf_status tf_oop_run(tf_oop *w, const tf_config *c, size_t nmodes, double fmax_hz, double tol,
                      const double *guess_hz, size_t nguess, double *hz, size_t cap, size_t *n, size_t *nzero,
                      tf_diag *d);

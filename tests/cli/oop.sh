@@ -254,4 +254,22 @@ run "$TMFREQ" freq "$tmpd/strip.csv" --angle 180 --rpm "$hi" --plane out --modes
 if [ "$rc_lo" -eq 0 ] && [ "$rc" -eq 5 ] && awk -v f="$f_lo" 'BEGIN { exit !(f < 0.1) }'; then
     ok "buckling speed out of plane: freq 1e-7 below it has f1 = $f_lo Hz, 1e-7 above it buckles (exit 5)"
 else bad "buckling consistency" "rc $rc_lo $rc, f $f_lo, $(e)"; fi
+# many modes over both planes: split between the planes by their counts
+# (from 50 modes on, docs/out-of-plane.md); the same list as each plane's
+# own 120 lowest merged, frequencies to 1e-9 and the plane of every mode
+for c in cases/fourbar.csv cases/watt_sixbar.csv; do
+    run "$TMFREQ" freq "$c" --modes 120
+    rc_both=$rc; cp "$out" "$tmpd/both"
+    run "$TMFREQ" freq "$c" --modes 120 --plane in
+    awk -F, 'NR > 1 { print $2 ",in" }' "$out" >"$tmpd/merged"
+    rc_in=$rc
+    run "$TMFREQ" freq "$c" --modes 120 --plane out
+    awk -F, 'NR > 1 { print $2 ",out" }' "$out" >>"$tmpd/merged"
+    sort -t, -k1,1 -g "$tmpd/merged" | head -n 120 >"$tmpd/ms"
+    if [ "$rc_both" -eq 0 ] && [ "$rc_in" -eq 0 ] && [ "$rc" -eq 0 ] && [ "$(wc -l <"$tmpd/both")" -eq 121 ] &&
+        tail -n +2 "$tmpd/both" | cut -d, -f2,3 | paste -d, - "$tmpd/ms" |
+        awk -F, '{ d = ($1 - $3) / $3; if (d < 0) d = -d; if (d > 1e-9 || $2 != $4) bad = 1 } END { exit bad }'; then
+        ok "freq $c --modes 120 over both planes: each plane's own lowest, merged"
+    else bad "freq $c --modes 120, both planes" "rc $rc_both $rc_in $rc, $(e)"; fi
+done
 summary
