@@ -224,6 +224,15 @@ int tf_dofmap_run_joint(const tf_model *m, size_t j)
     return ax * bx + ay * by < 0 && fabs(ax * by - ay * bx) <= 1e-12 * la * lb;
 }
 
+int tf_dofmap_run_joint_oop(const tf_model *m, size_t j)
+{
+    if (!tf_dofmap_run_joint(m, j) || m->joint[j].has_tilt || !tf_model_has_oop(m)) return 0;
+    const tf_endref *a = &m->topo->jend[m->topo->jend_start[j]], *b = a + 1;
+    double ta = 1, tb = 1;
+    tf_beam ba = tf_model_beam_oop(m, a->link, &ta), bb = tf_model_beam_oop(m, b->link, &tb);
+    return ba.EA == bb.EA && ba.EI == bb.EI && ba.mu == bb.mu && ba.kGA == bb.kGA && ba.rhoI == bb.rhoI && ta == tb;
+}
+
 tf_beam tf_model_beam(const tf_model *m, size_t l)
 {
     const tf_material *mt = &m->mat[m->link[l].mat];

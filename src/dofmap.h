@@ -96,6 +96,11 @@ void tf_dofmap_end(const tf_dofmap *map, const tf_model *m, size_t l, int e, siz
  * matrix engine assembles as one (tmm.c, runs). */
 int tf_dofmap_run_joint(const tf_model *m, size_t j);
 
+/* 1 when joint j is a run joint (tf_dofmap_run_joint) out of the plane
+ * too: no tilt at j, and the two links' out-of-plane beams
+ * (tf_model_beam_oop: bending, torsion and their inertias) the same. */
+int tf_dofmap_run_joint_oop(const tf_model *m, size_t j);
+
 /* Index of rotation entry r among the joint unknowns. */
 static inline size_t tf_dofmap_rot(const tf_dofmap *map, size_t r) { return map->ntrans + r; }
 

@@ -407,11 +407,12 @@ static void set_links(tf_tmm *w)
  * apart (each carries its own loads or preload). */
 
 /* The link at the other side of joint j from link l's end e when j is a
- * run joint: *e2 its end at j; -1 otherwise. */
-static long run_next(const tf_model *m, size_t l, int e, int *e2)
+ * run joint of the plane (out of plane: tf_dofmap_run_joint_oop): *e2 its
+ * end at j; -1 otherwise. */
+static long run_next(const tf_model *m, int plane, size_t l, int e, int *e2)
 {
     size_t j = m->link[l].joint[e];
-    if (!tf_dofmap_run_joint(m, j)) return -1;
+    if (!(plane ? tf_dofmap_run_joint_oop(m, j) : tf_dofmap_run_joint(m, j))) return -1;
     const tf_endref *r = &m->topo->jend[m->topo->jend_start[j]];
     if (r->link == l) r++;
     *e2 = (int)r->end;
@@ -435,7 +436,7 @@ static size_t take_run(tf_tmm *w, size_t l0, int e0, size_t *nr)
         w->lk[l].rk = first + cnt;
         pos += w->lk[l].L;
         cnt++;
-        long nx = run_next(m, l, 1 - s, &e2);
+        long nx = run_next(m, w->plane, l, 1 - s, &e2);
         if (nx < 0 || w->lk[nx].sup >= 0) break;
         l = (size_t)nx;
         s = e2;
@@ -450,7 +451,8 @@ static size_t take_run(tf_tmm *w, size_t l0, int e0, size_t *nr)
     memset(k, 0, sizeof *k);
     k->b = w->lk[l0].b;
     k->L = pos;
-    k->ax = 1.0;
+    k->ax = w->lk[l0].ax; /* out of plane the torsion factor, its links' */
+    k->oop = w->lk[l0].oop;
     k->sup = -1;
     k->rfirst = first;
     k->rcount = cnt;
@@ -466,7 +468,7 @@ static size_t take_run(tf_tmm *w, size_t l0, int e0, size_t *nr)
     return cnt;
 }
 
-/* The runs of the model (in plane): from every link that is not in one
+/* The runs of the model: from every link that is not in one
  * yet and whose end is no run joint, walking through the run joints. */
 static void find_runs(tf_tmm *w)
 {
@@ -476,7 +478,8 @@ static void find_runs(tf_tmm *w)
     for (size_t l = 0; l < w->nlink; l++) w->lk[l].sup = -1;
     for (size_t l = 0; l < w->nlink; l++)
         for (int e = 0; e < 2 && w->lk[l].sup < 0; e++)
-            if (run_next(m, l, e, &e2) < 0 && run_next(m, l, 1 - e, &e2) >= 0) take_run(w, l, e, &nr);
+            if (run_next(m, w->plane, l, e, &e2) < 0 && run_next(m, w->plane, l, 1 - e, &e2) >= 0)
+                take_run(w, l, e, &nr);
 }
 
 /* The run links' directions in the configuration of their first links. */
@@ -536,8 +539,7 @@ static tf_status alloc_plane(const tf_model *m, int plane, tf_tmm **out, tf_diag
     set_scales(w);
     set_points(w);
     set_links(w);
-    for (size_t l = 0; l < w->nlink; l++) w->lk[l].sup = -1;
-    if (!plane) find_runs(w);
+    find_runs(w);
     run_directions(w);
     for (size_t t = 0; t < w->ntrans; t++) w->tcomp[t] = (long)t;
     w->ntk = w->ntrans;
@@ -1067,7 +1069,7 @@ tf_status tf_tmm_plan(tf_tmm *w, double omega_max)
     double om = omega_max * w->t0;
     if (!(om >= 0) || !isfinite(om)) return TF_ERR_INTERNAL;
     size_t n, np, segs;
-    int ron = w->nsup > 0 && !w->plane && !w->pre_on && !w->norun, sp = 0;
+    int ron = w->nsup > 0 && !w->pre_on && !w->norun, sp = 0;
     tf_status st = plan_count(w, om, ron, &n, &np, &segs);
     if (st == TF_OK) st = plan_room(w, n + mix_max(w), segs, &sp);
     if (st == TF_OK && np) st = seg_room(w, np);
@@ -2047,9 +2049,10 @@ static void add_points_mixed(tf_tmm *w, double om2, ksink *K, int dense)
  * sum ke h_l h_l^T (h_l = T^T g_l), in the basis T. */
 TMM_INLINE void add_points(tf_tmm *w, double om2, ksink *K, int dense)
 {
-    /* out of plane: the tilt springs between rotation pairs, Cartesian */
+    /* out of plane: the tilt springs between rotation pairs, Cartesian
+     * (at a tilted joint, never interior to a run) */
     for (size_t i = 0; i < w->map->ncoup; i++) {
-        size_t a = w->map->cpl[2 * i], b = w->map->cpl[2 * i + 1];
+        size_t a = (size_t)w->tcomp[w->map->cpl[2 * i]], b = (size_t)w->tcomp[w->map->cpl[2 * i + 1]];
         double k = w->map->cpk[i] / (w->F0 * w->L0);
         kadd(K, dense, a, a, k);
         kadd(K, dense, b, b, k);
@@ -2418,8 +2421,26 @@ static tf_status mode_interior(tf_tmm *w, size_t l, double om, const double *v, 
 
 static tf_status mode_state_scaled(const tf_tmm *w, size_t link, double s, double out[6]);
 
+/* Out of plane: the unknowns (r0, r1, w) of the joint at the start of
+ * run link lq's end e from the run link k's local displacements d in the
+ * beam's order (phi, w_z, psi_z): d in the assembly's local order
+ * (phi, psi_z, w_z) is B (r0, r1, w), B the end map of k's axes on the
+ * joint's unknowns (end_map_joint), inverted. */
+static void run_joint_oop(const tmm_link *k, const tmm_link *lq, int e, const double d[3], double *x)
+{
+    tmm_link kj = *k;
+    endmap em;
+    memcpy(kj.C[0], lq->C[e], sizeof kj.C[0]);
+    end_map_joint(&kj, 0, &em);
+    double det = em.B[0][0] * em.B[1][1] - em.B[0][1] * em.B[1][0];
+    x[lq->idx[3 * e]] = (em.B[1][1] * d[0] - em.B[0][1] * d[2]) / det;
+    x[lq->idx[3 * e + 1]] = (em.B[0][0] * d[2] - em.B[1][0] * d[0]) / det;
+    x[lq->idx[3 * e + 2]] = d[1] / em.B[2][2];
+}
+
 /* The unknowns of the run joints in w->mode: the run link's displacements
- * at their arc lengths (global translations, rotation), at scaled om. */
+ * at their arc lengths (in plane global translations and rotation; out of
+ * plane the rotation pair and w, run_joint_oop), at scaled om. */
 static tf_status mode_run_joints(tf_tmm *w, double om)
 {
     double om0 = w->mode_om;
@@ -2433,6 +2454,10 @@ static tf_status mode_run_joints(tf_tmm *w, double om)
             double st[6];
             tf_status r = mode_state_scaled(w, sl, w->rpos[k->rfirst + q], st);
             if (r != TF_OK) return r;
+            if (k->oop) {
+                run_joint_oop(k, lq, e, st, w->mode);
+                continue;
+            }
             w->mode[lq->idx[3 * e]] = k->c * st[0] - k->s * st[1];
             w->mode[lq->idx[3 * e + 1]] = k->s * st[0] + k->c * st[1];
             w->mode[lq->idx[3 * e + 2]] = st[2];
@@ -2515,15 +2540,17 @@ static tf_status mode_state_scaled(const tf_tmm *w, size_t link, double s, doubl
     const tmm_link *k = &w->lk[link];
     if (w->ron && link < w->nlink && k->sup >= 0) {
         /* a link of a run in force: the member's state there, in the
-         * link's axes (turned by pi where it runs from its end B: u, w and
-         * M change sign, as ds does) */
+         * link's axes.  Where it runs from its end B they are turned by pi
+         * about e_z (e_l and e_n change sign, e_z and ds = -ds' too): in
+         * plane u, w and M change sign; out of plane (phi = e_l . r,
+         * w_z, psi_z = dw_z/ds) the twist, the slope and the shear T
+         * (M' = -T), while w_z, the torque and M (psi' = M/EI) stay */
         size_t q = k->rk;
         double sc = s < 0 ? 0 : s > k->L ? k->L : s;
         tf_status r = mode_state_scaled(w, (size_t)k->sup, w->rpos[q] + (w->rrev[q] ? k->L - sc : sc), out);
         if (r == TF_OK && w->rrev[q]) {
-            out[0] = -out[0];
-            out[1] = -out[1];
-            out[5] = -out[5];
+            static const int flip[2][3] = { { 0, 1, 5 }, { 0, 2, 4 } };
+            for (int i = 0; i < 3; i++) out[flip[k->oop][i]] = -out[flip[k->oop][i]];
         }
         return r;
     }
