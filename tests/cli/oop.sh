@@ -254,4 +254,32 @@ run "$TMFREQ" freq "$tmpd/strip.csv" --angle 180 --rpm "$hi" --plane out --modes
 if [ "$rc_lo" -eq 0 ] && [ "$rc" -eq 5 ] && awk -v f="$f_lo" 'BEGIN { exit !(f < 0.1) }'; then
     ok "buckling speed out of plane: freq 1e-7 below it has f1 = $f_lo Hz, 1e-7 above it buckles (exit 5)"
 else bad "buckling consistency" "rc $rc_lo $rc, f $f_lo, $(e)"; fi
+# a welded chain of 256 links (a 12 m cantilever, every joint only
+# continuing the beam in and out of the plane: assembled as one member):
+# its 8 lowest out-of-plane frequencies at the closed forms (7 bending
+# lambda^2/(2 pi L^2) sqrt(E Iy/(rho A)), then torsion 1/(4 L)
+# sqrt(G J/(rho Ip)), G = E/2.6, Ip = I + Iy), and the torsion mode's twist
+# the sine of pi x/(2 L) with no dz
+awk 'BEGIN { n = 256; print "material, steel, 2.06e11, 7800"; print "section, bar, 1.0e-3, 8.33e-7, , 5.1e-7, 1.2e-6"
+             for (k = 0; k <= n; k++) printf "joint, J%d, %.17g, 0\n", k, 12 * k / n
+             print "ground, J0"; for (k = 0; k < n; k++) printf "link, l%d, J%d, J%d, steel, bar, fixed, fixed\n", k, k, k + 1 }' \
+    > "$tmpd/chain.csv"
+run "$TMFREQ" freq "$tmpd/chain.csv" --plane out --modes 8 --tol 1e-13
+worst=$(awk -F, 'BEGIN { split("1.8751040687119611 4.694091132974175 7.854757438237613 10.995540734875467 14.13716839104647 17.278759532088237 20.42035225104125", lam, " ")
+                          pi = 3.14159265358979324; E = 2.06e11; rho = 7800; L = 12
+                          for (i = 1; i <= 7; i++) ref[i] = lam[i]^2 / (2 * pi * L^2) * sqrt(E * 5.1e-7 / (rho * 1e-3))
+                          ref[8] = 1 / (4 * L) * sqrt(E / 2.6 * 1.2e-6 / (rho * (8.33e-7 + 5.1e-7))) }
+                 NR > 1 { d = $2 / ref[NR - 1] - 1; if (d < 0) d = -d; if (d > w) w = d; n++ }
+                 END { if (n != 8) print 1; else printf "%.3g\n", w }' "$out")
+if [ "$rc" -eq 0 ] && awk -v w="$worst" 'BEGIN { exit !(w < 1e-10) }'; then
+    ok "welded chain of 256 links out of plane: 8 frequencies within $worst of the closed forms"
+else bad "welded chain oop" "rc $rc, worst $worst, $(o) $(e)"; fi
+run "$TMFREQ" shape "$tmpd/chain.csv" --plane out --mode 8
+tw=$(awk -F, 'NR > 2 { a = $8 < 0 ? -$8 : $8; if (a > m) { m = a; sg = $8 < 0 ? -1 : 1 }; x[NR] = $3; t[NR] = $8; z[NR] = $7 }
+              END { for (i in x) { d = t[i] * sg / m - sin(3.14159265358979324 * x[i] / 24); if (d < 0) d = -d
+                                   if (d > w) w = d; a = z[i] < 0 ? -z[i] : z[i]; if (a > zm) zm = a }
+                    printf "%.3g %.3g\n", w, zm / m }' "$out")
+if [ "$rc" -eq 0 ] && awk -v t="$tw" 'BEGIN { split(t, a, " "); exit !(a[1] < 1e-9 && a[2] < 1e-9) }'; then
+    ok "welded chain out of plane: the torsion mode's twist is the sine, no dz (differences $tw)"
+else bad "welded chain oop shape" "rc $rc, $tw, $(e)"; fi
 summary
