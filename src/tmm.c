@@ -169,13 +169,14 @@ struct tf_tmm {
      * floating-point operations each) and its limit (tf_tmm_set_work_limit) */
     double flops, flops_max;
     /* runs (find_runs): maximal sequences of links through joints that only
-     * continue a straight uniform beam (tf_dofmap_run_joint).  Run s is
+     * continue a straight uniform beam (tf_dofmap_run_joint; out of plane
+     * tf_dofmap_run_joint_oop).  Run s is
      * the link lk[nlink + s], of the summed length, between the run's end
      * joints, its interior joints not in the joint system: rlink (nlink)
      * the links of every run in order, rrev whether each runs from its end
      * B, rpos the scaled arc length of its start along the run; runs in
-     * force under the plan (ron: in plane, no preload, not a static solve
-     * (norun)); tcomp (ntrans) the place of each translation unknown in
+     * force under the plan (ron: no preload, not a static solve (norun));
+     * tcomp (ntrans) the place of each translation unknown in
      * the joint system and in the basis (-1: interior to a run in force),
      * ntk of them (T, KsT, MT are ntk x ntk, H rows ntk long) */
     size_t nsup;
@@ -402,9 +403,12 @@ static void set_links(tf_tmm *w)
  * the plan like any link (beta h <= 4), which keeps every mode to 1e-15
  * there.  Its interior joints leave the joint system: their rotation
  * entries and translation unknowns are not numbered (tcomp), and a mode
- * gives them the member's displacements (mode_run_joints).  The
- * static solve and a preloaded or out-of-plane problem keep the links
- * apart (each carries its own loads or preload). */
+ * gives them the member's displacements (mode_run_joints).  Out of plane
+ * the run joints are those that continue the beam out of the plane too
+ * (tf_dofmap_run_joint_oop): the member is the links' out-of-plane beam,
+ * its interior joints' rotation pairs and w leave the system.  The
+ * static solve and a preloaded problem keep the links apart (each
+ * carries its own loads or preload). */
 
 /* The link at the other side of joint j from link l's end e when j is a
  * run joint of the plane (out of plane: tf_dofmap_run_joint_oop): *e2 its
