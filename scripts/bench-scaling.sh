@@ -68,6 +68,6 @@ for fam in ladder chain grid; do
         fi
         echo "$fam,$n,$links,$t,$e,$fr,$err,$os,$ratio,$od"
         prev_n=$links; prev_t=$t
-        [ "$t" = 999 ] && break
+        if [ "$t" = 999 ]; then break; fi
     done
 done

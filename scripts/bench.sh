@@ -5,7 +5,8 @@
 # does), median of repeated runs, and the frequency-function evaluations per
 # configuration (the product's own sweep object: positions, restarts every
 # 16 angles), then the cost of the running-speed preload against the frozen
-# model in the same run.
+# model in the same run, the error-against-time report and the scaling study
+# (scripts/bench-scaling.sh).
 set -eu
 build=${1:-build}
 b=$build/bench/bench_sweep
@@ -32,3 +33,7 @@ done
 # the error-against-time report (TMM tolerances, FEM meshes, memory, profile):
 # bench-out/ and the tables of docs/performance.md
 sh scripts/bench-report.sh "$build"
+# how the cost grows with the structure (generated ladders, chains, grids;
+# against OpenSeesPy in the same run when it is installed): docs/performance.md
+echo
+sh scripts/bench-scaling.sh "$build"

@@ -95,11 +95,11 @@ def main():
         for a in args[2:]:
             FAMILIES[args[1]](int(a), os.path.join(out, "%s_%s.csv" % (args[1], a)))
         return
-    for n in (4, 8, 16, 32, 64):
+    for n in (4, 8, 16, 32, 64, 128, 256):
         ladder(n, os.path.join(out, "ladder_%d.csv" % n))
-    for n in (8, 16, 32, 64, 128, 200):
+    for n in (8, 16, 32, 64, 128, 256, 400):
         chain(n, os.path.join(out, "chain_%d.csv" % n))
-    for n in (2, 4, 8, 16):
+    for n in (2, 4, 8, 16, 24):
         grid(n, os.path.join(out, "grid_%d.csv" % n))
 
 

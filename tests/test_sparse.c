@@ -523,6 +523,53 @@ static void test_sparse_tall_ladder_agrees_with_dense(void **state)
     free(txt);
 }
 
+/* The portal ladder of 32 storeys (scripts/gen-scaling.py ladder 32: two
+ * columns of welded 3 m steel links, A 1e-2, I 1e-4, a welded 6 m beam per
+ * floor, both feet clamped; 96 links, 192 joint unknowns: the mixed form
+ * by default) against the independent 60-digit solution of
+ * scripts/refs/mpref.py (exact member dynamic stiffnesses in mpmath, 22
+ * digits printed): its 3 lowest frequencies within 5e-12 in the mixed form
+ * (1.2e-12 measured on mode 1, the sway of the whole tower, whose stiffness
+ * is a small remainder of the columns' axial ones: the roundoff of a nodal
+ * formulation, growing with the storeys) and within 5e-13 with the dense
+ * basis T (4.4e-14 measured). */
+static void test_sparse_ladder_of_32_storeys_matches_the_60_digit_reference(void **state)
+{
+    (void)state;
+    static const double ref[3] = { 0.3974608143729675658920, 1.283476848542683364776, 2.396879410767085080083 };
+    enum { K = 32 };
+    size_t cap = 200 + 160 * (5 * K + 4), p = 0;
+    char *buf = malloc(cap);
+    assert_non_null(buf);
+    p += (size_t)snprintf(buf + p, cap - p, "material, steel, 2.06e11, 7800\nsection, col, 1.0e-2, 1.0e-4\n");
+    for (size_t k = 0; k <= K; k++)
+        p += (size_t)snprintf(buf + p, cap - p, "joint, L%zu, 0, %.17g\njoint, R%zu, 6, %.17g\n", k, 3.0 * (double)k,
+                              k, 3.0 * (double)k);
+    p += (size_t)snprintf(buf + p, cap - p, "ground, L0, R0\n");
+    for (size_t k = 0; k < K; k++)
+        p += (size_t)snprintf(buf + p, cap - p,
+                              "link, cl%zu, L%zu, L%zu, steel, col, fixed, fixed\n"
+                              "link, cr%zu, R%zu, R%zu, steel, col, fixed, fixed\n"
+                              "link, b%zu, L%zu, R%zu, steel, col, fixed, fixed\n",
+                              k, k, k + 1, k, k, k + 1, k + 1, k + 1, k + 1);
+    assert_true(p < cap);
+    tf_model *m = NULL;
+    tf_diag d;
+    if (tf_case_read_string(buf, &m, &d) != TF_OK) fail_msg("case: %s", d.msg);
+    tf_config *c = tf_config_alloc(m);
+    tf_config_reference(m, c);
+    for (int t = 0; t < 2; t++) {
+        tf_tmm *w = workspace(m, 0, t ? TF_TMM_FACTOR_DENSE : TF_TMM_FACTOR_AUTO, c);
+        double om[3];
+        lowest(w, 3, om);
+        for (int i = 0; i < 3; i++) assert_close(om[i] / (2 * TF_PI), ref[i], t ? 5e-13 : 5e-12, 0);
+        tf_tmm_free(w);
+    }
+    tf_config_free(c);
+    tf_model_free(m);
+    free(buf);
+}
+
 /* The work limit with sparse factorisations: each adds MUMPS's count of its
  * operations (positive, far below the dense n^3 / 3 on a long chain of
  * segments), and one that the last one's count would take past the limit
@@ -566,6 +613,7 @@ int main(void)
         cmocka_unit_test(test_sparse_mode_shapes_are_the_dense_ones),
         cmocka_unit_test(test_sparse_long_welded_chain_is_the_cantilever),
         cmocka_unit_test(test_sparse_tall_ladder_agrees_with_dense),
+        cmocka_unit_test(test_sparse_ladder_of_32_storeys_matches_the_60_digit_reference),
         cmocka_unit_test(test_sparse_work_is_counted_against_the_limit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
