@@ -973,13 +973,19 @@ static double poly_min(const double n[3], double L)
  * so at every lower frequency, omega = 0 included: no compressed segment
  * buckles clamped-clamped), then refined until every segment is certified
  * at om (1 + TF_TMM_PRE_SLACK).
- * TF_ERR_NUMERIC when more than TF_TMM_MAX_SEGMENTS would be needed. */
+ * TF_ERR_NUMERIC when no segment length certifies it; TF_ERR_CASE, *ns =
+ * TF_TMM_MAX_SEGMENTS + 1, when more than TF_TMM_MAX_SEGMENTS would be
+ * needed. */
 static tf_status pre_segments(const tmm_link *k, double om, size_t *ns)
 {
     double omc = om * (1 + TF_TMM_PRE_SLACK);
     double h = tf_beam_pre_seglen(&k->b, k->pre, k->L, omc);
     double need = ceil(k->L / h);
-    if (!(h > 0) || !(need <= TF_TMM_MAX_SEGMENTS)) return TF_ERR_NUMERIC;
+    if (!(h > 0)) return TF_ERR_NUMERIC;
+    if (!(need <= TF_TMM_MAX_SEGMENTS)) { /* far beyond the plan limit */
+        *ns = TF_TMM_MAX_SEGMENTS + 1;
+        return TF_ERR_CASE;
+    }
     size_t n = link_segments(k, om);
     if ((size_t)need > n) n = (size_t)need;
     /* a segment carrying the link's smallest preload all along certifies
@@ -987,7 +993,10 @@ static tf_status pre_segments(const tmm_link *k, double om, size_t *ns)
      * beam.h), with one test instead of n; else each is tested */
     const double nmin[3] = { poly_min(k->pre, k->L), 0.0, 0.0 };
     while (!tf_beam_pre_no_cc_below(&k->b, nmin, omc, k->L / (double)n) && !segments_certified(k, n, omc)) {
-        if (n >= TF_TMM_MAX_SEGMENTS) return TF_ERR_NUMERIC;
+        if (n >= TF_TMM_MAX_SEGMENTS) {
+            *ns = TF_TMM_MAX_SEGMENTS + 1;
+            return TF_ERR_CASE;
+        }
         n += n / 8 + 1;
         if (n > TF_TMM_MAX_SEGMENTS) n = TF_TMM_MAX_SEGMENTS;
     }
@@ -1012,7 +1021,8 @@ static tf_status seg_room(tf_tmm *w, size_t n)
 }
 
 /* The segments of every link at scaled om (nnext; TF_ERR_NUMERIC from
- * pre_segments), the system's size into *nout and the preloaded segments'
+ * pre_segments; TF_ERR_CASE and w->over beyond the plan limit, also for a
+ * link beyond TF_TMM_MAX_SEGMENTS), the system's size into *nout and the preloaded segments'
  * number into *npseg; the plan in force is not touched. */
 static tf_status plan_count(tf_tmm *w, double om, int ron, size_t *nout, size_t *npseg, size_t *nsegs)
 {
@@ -1024,6 +1034,12 @@ static tf_status plan_count(tf_tmm *w, double om, int ron, size_t *nout, size_t 
         size_t ns = link_segments(k, om);
         if (w->pre_on && k->haspre) {
             tf_status st = pre_segments(k, om, &ns);
+            if (st == TF_ERR_CASE) { /* more segments than any plan may hold */
+                w->over.link = l < w->nlink ? l : w->rlink[k->rfirst];
+                w->over.nseg = ns;
+                w->over.n = n + 3 * (ns - 1);
+                w->over.omega = om / w->t0;
+            }
             if (st != TF_OK) return st;
             np += ns;
         }

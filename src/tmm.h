@@ -139,11 +139,13 @@ tf_status tf_tmm_set_factor(tf_tmm *w, int mode);
  * TF_LIMIT_PLAN_UNKNOWNS unknowns (tf_tmm_plan_refusal says why),
  * TF_ERR_NOMEM when the system of that plan does not fit in memory,
  * TF_ERR_INTERNAL for a negative or non-finite omega_max, TF_ERR_NUMERIC
- * when a preloaded link would need more than TF_TMM_MAX_SEGMENTS (100000)
- * segments for its count to be certified up to omega_max (a case outside
- * what the engine can certify: a compression far beyond the link's
- * buckling loads, or a Timoshenko link's preload reaching -kGA/2); on
- * failure the previous plan stays in force. */
+ * when no segment length certifies a preloaded link's count up to
+ * omega_max (a Timoshenko link's preload reaching -kGA/2: a case outside
+ * what the engine can certify); a preloaded link that would need more than
+ * TF_TMM_MAX_SEGMENTS (100000) segments for it (a compression far beyond
+ * its buckling loads) is refused as beyond the plan limit (TF_ERR_CASE,
+ * tf_tmm_plan_refusal naming it with 100001 segments); on failure the
+ * previous plan stays in force. */
 tf_status tf_tmm_plan(tf_tmm *w, double omega_max);
 
 /* A plan whose system would have more than TF_LIMIT_PLAN_UNKNOWNS unknowns

@@ -517,11 +517,14 @@ static void test_tmm_pre_no_preload_is_bit_identical(void **state)
                          lga[i]);
         }
     }
-    /* a preload far beyond what a segment can carry is refused, and the
+    /* a preload far beyond what a segment can carry is refused as beyond
+     * the plan limit (link 1 would need more than 100000 segments), and the
      * workspace evaluates nothing until it is planned again */
     double big[12] = { 0 };
     big[3] = -1e30;
-    assert_int_equal(tf_tmm_set_preload(b, big), TF_ERR_NUMERIC);
+    assert_int_equal(tf_tmm_set_preload(b, big), TF_ERR_CASE);
+    assert_int_equal(tf_tmm_plan_refusal(b).link, 1);
+    assert_int_equal(tf_tmm_plan_refusal(b).nseg, 100001);
     assert_int_equal(tf_tmm_eval(b, 0.0, NULL, NULL, NULL), TF_ERR_INTERNAL);
     assert_int_equal(tf_tmm_set_preload(b, NULL), TF_OK);
     assert_int_equal(tf_tmm_eval(b, 0.0, NULL, NULL, NULL), TF_OK);

@@ -132,4 +132,13 @@ run timeout 20 "$TMFREQ" buckling "$tmpd/thin.csv" --from 0 --to 0 --step 1
 if [ "$rc" -eq 2 ] && grep -q "thin.csv:20: link 'coupler': at [0-9.]* rpm, the buckling search's first trial speed, its preload needs [0-9]* segments" "$err"; then
     ok "buckling beyond the plan limit: a case error naming the link"
 else bad "buckling beyond the plan limit" "exit $rc: $(e)"; fi
+# 1000 times thinner (L/r = 1.1e5): more than the 100000 segments of any
+# link, refused the same way (once 'buckling count failed (numerical
+# failure)', no link named)
+sed 's/^section, wire, 1.0e-6, 8.3333333333333333e-14$/section, wire, 1.0e-6, 8.3333333333333333e-17/' \
+    cases/extreme/long_coupler_30.csv >"$tmpd/thinner.csv"
+run timeout 20 "$TMFREQ" buckling "$tmpd/thinner.csv" --from 0 --to 0 --step 1
+if [ "$rc" -eq 2 ] && grep -q "thinner.csv:20: link 'coupler': at [0-9.]* rpm, the buckling search's first trial speed, its preload needs 100001 segments" "$err"; then
+    ok "buckling beyond the segments of any link: a case error naming the link"
+else bad "buckling beyond the segments of any link" "exit $rc: $(e)"; fi
 summary
