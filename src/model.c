@@ -392,18 +392,24 @@ static tf_status check_tilts(const tf_model *m, tf_diag *d)
     return st;
 }
 
-/* The number of links and joints against the limits of dense workspaces. */
+/* The number of links and joints against the limits maxl and maxj (`of`
+ * after the limit in the message: whose it is). */
+static tf_status check_counts(const tf_model *m, size_t maxl, size_t maxj, const char *of, tf_diag *d)
+{
+    if (m->nlink > maxl)
+        return tf_diag_set(d, TF_ERR_CASE, m->link[maxl].line, "link '%s': the case has %zu links, more than the limit %zu%s",
+                           nm(m->link[maxl].name), m->nlink, maxl, of);
+    if (m->njoint > maxj)
+        return tf_diag_set(d, TF_ERR_CASE, m->joint[maxj].line,
+                           "joint '%s': the case has %zu joints, more than the limit %zu%s", nm(m->joint[maxj].name),
+                           m->njoint, maxj, of);
+    return TF_OK;
+}
+
+/* ... those of the dense position analysis. */
 static tf_status check_dense_sizes(const tf_model *m, tf_diag *d)
 {
-    if (m->nlink > TF_LIMIT_DENSE_LINKS)
-        return tf_diag_set(d, TF_ERR_CASE, m->link[TF_LIMIT_DENSE_LINKS].line,
-                           "link '%s': the case has %zu links, more than the limit %d",
-                           nm(m->link[TF_LIMIT_DENSE_LINKS].name), m->nlink, TF_LIMIT_DENSE_LINKS);
-    if (m->njoint > TF_LIMIT_DENSE_JOINTS)
-        return tf_diag_set(d, TF_ERR_CASE, m->joint[TF_LIMIT_DENSE_JOINTS].line,
-                           "joint '%s': the case has %zu joints, more than the limit %d",
-                           nm(m->joint[TF_LIMIT_DENSE_JOINTS].name), m->njoint, TF_LIMIT_DENSE_JOINTS);
-    return TF_OK;
+    return check_counts(m, TF_LIMIT_DENSE_LINKS, TF_LIMIT_DENSE_JOINTS, "", d);
 }
 
 /* The number of links and joints. */
@@ -804,14 +810,8 @@ tf_status tf_model_check_solvable(const tf_model *m, tf_diag *d)
 {
     if (!m || !m->topo || !m->topo->dofs)
         return tf_diag_set(d, TF_ERR_INTERNAL, 0, "tf_model_check_solvable: model not finalized");
-    if (m->nlink > TF_LIMIT_SOLVE_LINKS)
-        return tf_diag_set(d, TF_ERR_CASE, m->link[TF_LIMIT_SOLVE_LINKS].line,
-                           "link '%s': the case has %zu links, more than the limit %d of the solving commands",
-                           nm(m->link[TF_LIMIT_SOLVE_LINKS].name), m->nlink, TF_LIMIT_SOLVE_LINKS);
-    if (m->njoint > TF_LIMIT_SOLVE_JOINTS)
-        return tf_diag_set(d, TF_ERR_CASE, m->joint[TF_LIMIT_SOLVE_JOINTS].line,
-                           "joint '%s': the case has %zu joints, more than the limit %d of the solving commands",
-                           nm(m->joint[TF_LIMIT_SOLVE_JOINTS].name), m->njoint, TF_LIMIT_SOLVE_JOINTS);
+    tf_status st = check_counts(m, TF_LIMIT_SOLVE_LINKS, TF_LIMIT_SOLVE_JOINTS, " of the solving commands", d);
+    if (st != TF_OK) return st;
     const tf_dofmap *q = m->topo->dofs;
     size_t nrun = m->topo->nrun;
     if (q->n - 3 * nrun <= TF_LIMIT_JOINT_UNKNOWNS) return TF_OK;
