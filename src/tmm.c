@@ -142,7 +142,7 @@ struct tf_tmm {
                            must not depend on which angles a thread did before) */
     double *lke;        /* per condensed link: its elongation stiffness (tf_tmm_eval) */
     /* the mixed form of the elongations (instead of the basis T, for
-     * joint systems too big for a dense one; basis_free): mixed says it is
+     * joint systems too big for a dense one; add_points_mixed): mixed says it is
      * in force (T is then the identity and never made: T, H, KsT, MT and
      * their copies are not allocated while tbasis is 0); per link the
      * unknown of its axial force (lmix, -1: none) in this evaluation's
@@ -288,20 +288,20 @@ static tf_status basis_arrays(tf_tmm *w)
     size_t *x = realloc_array(w->spx, nt, nt, sizeof *x);
     if (!x) return TF_ERR_NOMEM;
     w->spx = x;
-    w->T = alloc_array(nt, nt, sizeof(double));
-    w->H = alloc_array(nl, nt, sizeof(double));
-    w->KsT = alloc_array(nt, nt, sizeof(double));
-    w->MT = alloc_array(nt, nt, sizeof(double));
-    w->Tk = alloc_array(nt, nt, sizeof(double));
-    w->Hk = alloc_array(nl, nt, sizeof(double));
-    w->KsTk = alloc_array(nt, nt, sizeof(double));
-    w->MTk = alloc_array(nt, nt, sizeof(double));
-    w->Tsv = alloc_array(nt, nt, sizeof(double));
-    w->tvec = alloc_array(nt + 1, nt, sizeof(double)); /* a vector, then an nt x nt block */
-    w->svA = alloc_array(w->svld, nt, sizeof(double));
+    if (!w->T) w->T = alloc_array(nt, nt, sizeof(double));
+    if (!w->H) w->H = alloc_array(nl, nt, sizeof(double));
+    if (!w->KsT) w->KsT = alloc_array(nt, nt, sizeof(double));
+    if (!w->MT) w->MT = alloc_array(nt, nt, sizeof(double));
+    if (!w->Tk) w->Tk = alloc_array(nt, nt, sizeof(double));
+    if (!w->Hk) w->Hk = alloc_array(nl, nt, sizeof(double));
+    if (!w->KsTk) w->KsTk = alloc_array(nt, nt, sizeof(double));
+    if (!w->MTk) w->MTk = alloc_array(nt, nt, sizeof(double));
+    if (!w->Tsv) w->Tsv = alloc_array(nt, nt, sizeof(double));
+    if (!w->tvec) w->tvec = alloc_array(nt + 1, nt, sizeof(double)); /* a vector, then an nt x nt block */
+    if (!w->svA) w->svA = alloc_array(w->svld, nt, sizeof(double));
     if (!w->T || !w->H || !w->KsT || !w->MT || !w->Tk || !w->Hk || !w->KsTk || !w->MTk || !w->Tsv || !w->tvec ||
         !w->svA)
-        return TF_ERR_NOMEM; /* what was allocated is freed by tf_tmm_free */
+        return TF_ERR_NOMEM; /* what was allocated is kept (a retry allocates the rest), freed by tf_tmm_free */
     w->tbasis = 1;
     return TF_OK;
 }
@@ -532,7 +532,7 @@ static tf_status alloc_plane(const tf_model *m, int plane, tf_tmm **out, tf_diag
     tf_status st = alloc_arrays(w);
     /* the basis T for a joint system that a dense factorisation can take
      * (its translations and rotations, before any condensation, at most
-     * TF_TMM_SPARSE_MIN), else the mixed form (basis_free) */
+     * TF_TMM_SPARSE_MIN), else the mixed form (add_points_mixed) */
     w->mixed = w->ntrans + w->nrot > TF_TMM_SPARSE_MIN;
     if (st == TF_OK && !w->mixed) st = basis_arrays(w);
     if (st != TF_OK) {
@@ -845,17 +845,18 @@ static tf_status dense_room(tf_tmm *w, size_t n)
 }
 
 /* Room for the sparse system of a plan of n unknowns whose assembled links
- * have `links` segments in all (spcap triplets: 36 per segment and 72 more
- * per link, the point terms, and while T is not the identity its
- * translation block and the rows of the (other, translation) entries: of
- * the rotations and the 6 unknowns next to each link end), and the solver;
- * on failure the old room is kept (larger, or unused). */
+ * have `links` segments in all (spcap triplets: 36 per segment and 94 more
+ * per link, the point terms and a mixed-form axial force unknown, and,
+ * with the basis T (not the mixed form), its translation block and the
+ * rows of the (other, translation) entries: of the rotations and the 6
+ * unknowns next to each link end), and the solver; on failure the old
+ * room is kept (larger, or unused). */
 static tf_status sparse_room(tf_tmm *w, size_t n, size_t links)
 {
     size_t nt = w->ntrans, nl = w->nlink + w->nsup;
-    double xr = (double)w->nrot + 6.0 * (double)nl;
+    double xr = (double)w->nrot + 6.0 * (double)nl, nb = w->mixed ? 0.0 : (double)nt;
     double cap = 36.0 * (double)links + 94.0 * (double)nl + 4.0 * (double)w->map->ncoup + (double)w->nrot +
-                 (double)nt + 0.5 * (double)nt * (double)(nt + 1) + xr * (double)nt;
+                 (double)nt + 0.5 * nb * (nb + 1) + xr * nb;
     if (cap > (double)INT_MAX || (double)n > (double)INT_MAX) return TF_ERR_NOMEM;
     if (!w->sp) {
         tf_status st = tf_sp_alloc(&w->sp);
@@ -927,7 +928,9 @@ tf_status tf_tmm_set_factor(tf_tmm *w, int mode)
         tf_status st = basis_arrays(w);
         if (st != TF_OK) return st;
     }
-    w->fmode = mode == TF_TMM_FACTOR_MIXED ? TF_TMM_FACTOR_SPARSE : mode;
+    int fmode = mode == TF_TMM_FACTOR_MIXED ? TF_TMM_FACTOR_SPARSE : mode;
+    if (fmode == w->fmode && mixed == w->mixed) return TF_OK;
+    w->fmode = fmode;
     if (mixed != w->mixed) {
         w->mixed = mixed;
         w->sv_ok = w->tsv_ok = 0;
@@ -935,6 +938,7 @@ tf_status tf_tmm_set_factor(tf_tmm *w, int mode)
         else if (w->has_config) w->basis_stale = 1;
         else basis_identity(w);
     }
+    w->plan_max = -1.0; /* the rooms are the old mode's: no evaluation before a new plan */
     return TF_OK;
 }
 
@@ -1021,8 +1025,8 @@ static tf_status seg_room(tf_tmm *w, size_t n)
 }
 
 /* The segments of every link at scaled om (nnext; TF_ERR_NUMERIC from
- * pre_segments; TF_ERR_CASE and w->over beyond the plan limit, also for a
- * link beyond TF_TMM_MAX_SEGMENTS), the system's size into *nout and the preloaded segments'
+ * pre_segments; TF_ERR_CASE and w->over beyond the plan limit, a link
+ * beyond TF_TMM_MAX_SEGMENTS counted with one more), the system's size into *nout and the preloaded segments'
  * number into *npseg; the plan in force is not touched. */
 static tf_status plan_count(tf_tmm *w, double om, int ron, size_t *nout, size_t *npseg, size_t *nsegs)
 {
@@ -1034,19 +1038,15 @@ static tf_status plan_count(tf_tmm *w, double om, int ron, size_t *nout, size_t 
         size_t ns = link_segments(k, om);
         if (w->pre_on && k->haspre) {
             tf_status st = pre_segments(k, om, &ns);
-            if (st == TF_ERR_CASE) { /* more segments than any plan may hold */
-                w->over.link = l < w->nlink ? l : w->rlink[k->rfirst];
-                w->over.nseg = ns;
-                w->over.n = n + 3 * (ns - 1);
-                w->over.omega = om / w->t0;
-            }
-            if (st != TF_OK) return st;
+            /* TF_ERR_CASE: more segments than any link may have (ns one
+             * more), so the plan is beyond its limit below */
+            if (st != TF_OK && st != TF_ERR_CASE) return st;
             np += ns;
         }
         k->nnext = ns;
         segs += ns;
         if (ns > w->lk[most].nnext) most = l;
-        n += 3 * (ns - 1); /* ns <= TF_TMM_MAX_SEGMENTS: no overflow */
+        n += 3 * (ns - 1); /* ns <= TF_TMM_MAX_SEGMENTS + 1: no overflow */
     }
     if (n > TF_LIMIT_PLAN_UNKNOWNS) {
         w->over.link = most < w->nlink ? most : w->rlink[w->lk[most].rfirst];
@@ -1794,10 +1794,11 @@ TMM_INLINE tf_status condense_link(tf_tmm *w, size_t l, double om, pivacc *acc, 
     return TF_OK;
 }
 
-/* The mixed form (docs/method.md, "Stiff links"): a link's elongation
- * stiffness ke enters the joint system not as ke g g^T (g . q its
- * elongation) but through an unknown p of its own, the axial force over
- * the link's bending scale s (mix_scale), with the rows
+/* The mixed form (docs/method.md, "Stiff links in big structures"): a
+ * link's elongation stiffness ke enters the joint system not as ke g g^T
+ * (g . q its elongation) but through an unknown p of its own, the axial
+ * force over the link's bending scale s (mix_scale; out of plane the twist
+ * and the torque in their places), with the rows
  *     [ ...   s g ] [q]
  *     [ s g^T -s^2/ke ] [p]:
  * eliminating p gives back ke g g^T exactly (Haynsworth: the count and
@@ -1807,11 +1808,19 @@ TMM_INLINE tf_status condense_link(tf_tmm *w, size_t l, double om, pivacc *acc, 
  * eps ke into them, and no dense basis is needed (the system keeps the
  * sparsity of the structure). */
 #define TF_TMM_MIX_RATIO 64.0
-static double mix_scale(const tmm_link *k) { return k->b.EI / (k->L * k->L * k->L); }
+static double mix_scale(const tmm_link *k)
+{
+    /* in plane EI/L^3 against the translations; out of plane the
+     * "translations" are the rotation pairs and the "elongation" the
+     * twist (G J / L): EI/L against them */
+    return k->oop ? k->b.EI / k->L : k->b.EI / (k->L * k->L * k->L);
+}
 
 /* Number the unknowns of the joint system: translations, rotations still
  * present (rotslot; -1 for an eliminated pin), interior sections of links
- * that were not condensed (lbase).  Returns the system's size. */
+ * that were not condensed (lbase), and last, in the mixed form, the axial
+ * force unknowns of the stiff links (lmix; mixneg and mixlog their block's
+ * count and log-determinant).  Returns the system's size. */
 static size_t number_unknowns(tf_tmm *w)
 {
     size_t n = w->ntk, nrot = w->nrot;

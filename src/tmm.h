@@ -128,8 +128,10 @@ double tf_tmm_work(const tf_tmm *w);
  * force an unknown of its own, docs/method.md), dense up to 100 unknowns
  * and sparse beyond, in memory and work that grow with the structure.
  * DENSE or SPARSE: that storage whatever the size, with the basis T;
- * MIXED: sparse, in the mixed form (the tests compare the three).
- * TF_ERR_NOMEM when the basis's arrays (nt^2 doubles) do not fit. */
+ * MIXED: sparse, in the mixed form (the tests compare the three).  A
+ * change of mode leaves no plan in force: evaluations are refused
+ * (TF_ERR_INTERNAL) until tf_tmm_plan.  TF_ERR_NOMEM when the basis's
+ * arrays (nt^2 doubles) do not fit. */
 enum { TF_TMM_FACTOR_AUTO = 0, TF_TMM_FACTOR_DENSE = 1, TF_TMM_FACTOR_SPARSE = 2, TF_TMM_FACTOR_MIXED = 3 };
 tf_status tf_tmm_set_factor(tf_tmm *w, int mode);
 

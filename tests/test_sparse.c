@@ -570,6 +570,38 @@ static void test_sparse_ladder_of_32_storeys_matches_the_60_digit_reference(void
     free(buf);
 }
 
+/* A change of factorisation mode leaves no plan in force (the rooms were
+ * sized for the old one): an evaluation is refused until the next plan,
+ * which then gives the count of the old mode (a 64-storey ladder: the
+ * mixed form, then the basis T sparse and dense). */
+static void test_sparse_mode_change_needs_a_new_plan(void **state)
+{
+    (void)state;
+    uint64_t s = 77;
+    char *txt = random_ladder(&s, 64, 0);
+    tf_model *m = NULL;
+    tf_diag d;
+    if (tf_case_read_string(txt, &m, &d) != TF_OK) fail_msg("case: %s", d.msg);
+    tf_config *c = tf_config_alloc(m);
+    tf_config_reference(m, c);
+    tf_tmm *w = workspace(m, 0, TF_TMM_FACTOR_AUTO, c);
+    assert_int_equal(tf_tmm_plan(w, 200.0), TF_OK);
+    size_t c0 = 0, c1 = 0;
+    assert_int_equal(tf_tmm_eval(w, 150.0, &c0, NULL, NULL), TF_OK);
+    static const int modes[2] = { TF_TMM_FACTOR_SPARSE, TF_TMM_FACTOR_DENSE };
+    for (int i = 0; i < 2; i++) {
+        assert_int_equal(tf_tmm_set_factor(w, modes[i]), TF_OK);
+        assert_int_equal(tf_tmm_eval(w, 150.0, &c1, NULL, NULL), TF_ERR_INTERNAL);
+        assert_int_equal(tf_tmm_plan(w, 200.0), TF_OK);
+        assert_int_equal(tf_tmm_eval(w, 150.0, &c1, NULL, NULL), TF_OK);
+        assert_int_equal(c1, c0);
+    }
+    tf_tmm_free(w);
+    tf_config_free(c);
+    tf_model_free(m);
+    free(txt);
+}
+
 /* The work limit with sparse factorisations: each adds MUMPS's count of its
  * operations (positive, far below the dense n^3 / 3 on a long chain of
  * segments), and one that the last one's count would take past the limit
@@ -614,6 +646,7 @@ int main(void)
         cmocka_unit_test(test_sparse_long_welded_chain_is_the_cantilever),
         cmocka_unit_test(test_sparse_tall_ladder_agrees_with_dense),
         cmocka_unit_test(test_sparse_ladder_of_32_storeys_matches_the_60_digit_reference),
+        cmocka_unit_test(test_sparse_mode_change_needs_a_new_plan),
         cmocka_unit_test(test_sparse_work_is_counted_against_the_limit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -135,6 +135,25 @@ for n in 667 334; do
     done
 done
 
+# a ladder of 333 storeys, 1998 joint unknowns (at the limit): freq within
+# 128 MiB of address space and 20 s (the mixed form's storage grows with
+# the structure: 12 MB resident), and E times 4 gives the frequencies times
+# 2 (exact in binary)
+ladder 333 >"$tmpd/ladder.csv"
+vkeep=$vlimit
+[ "$vlimit" = unlimited ] || vlimit=131072
+bounded "$TMFREQ" freq "$tmpd/ladder.csv"
+cp "$out" "$tmpd/f1"; rc1=$rc
+sed 's/^material, steel, 2.06e11, 7800$/material, steel, 8.24e11, 7800/' "$tmpd/ladder.csv" >"$tmpd/ladder4.csv"
+bounded "$TMFREQ" freq "$tmpd/ladder4.csv"
+vlimit=$vkeep
+if [ "$rc1" -eq 0 ] && [ "$rc" -eq 0 ] && [ "$(wc -l <"$out")" -eq 7 ] &&
+    paste -d, "$tmpd/f1" "$out" | awk -F, 'NR > 1 { d = $4 / (2 * $2) - 1; if (d < 0) d = -d; if (d > 1e-9) bad = 1 } END { exit bad }'; then
+    ok "freq: a ladder of 333 storeys (1998 joint unknowns) within 128 MiB and 20 s; E x 4 gives f x 2"
+else
+    bad "freq: a ladder of 333 storeys" "exit $rc1 $rc: $(e) $(o)"
+fi
+
 # a pin-jointed chain hanging from the ground: 401 joints move in its
 # position analysis (dense), one more than its limit
 awk 'BEGIN {
