@@ -1853,9 +1853,9 @@ static size_t number_unknowns(tf_tmm *w)
      * scale (mix_scale), last */
     w->mixneg = 0;
     w->mixlog = 0;
-    for (size_t l = 0; l < lcount(w); l++) {
+    for (size_t l = 0; w->mixed && l < lcount(w); l++) { /* lmix is read in the mixed form only */
         w->lmix[l] = -1;
-        if (!w->mixed || lskip(w, l)) continue;
+        if (lskip(w, l)) continue;
         double ke = w->lke[l], sc = mix_scale(&w->lk[l]);
         if (!(ke > TF_TMM_MIX_RATIO * sc)) continue;
         w->lmix[l] = (long)n++;
