@@ -69,6 +69,8 @@ typedef struct {
                            their polynomials and impedances from w->segN,
                            w->segS at soff (one per segment)                  */
     size_t soff;
+    double msc, mlsc;   /* the mixed form: the link's bending scale (mix_scale)
+                           and 2 log of it (set at the allocation)          */
     long sup;           /* a link of a run: its run link lk[sup] and its place
                            rk in w->rlink; else -1                            */
     size_t rk;
@@ -193,13 +195,13 @@ struct tf_tmm {
      * of dcap unknowns (w->K) and, when sp_on, for the sparse one: spcap
      * lower-triangle triplets (spi, spj, spv), and while T is not the
      * identity its translation block sptt (ntrans^2), its (other,
-     * translation) entries (spxo, spxp, spxv, spcap of them) gathered into
+     * translation) entries (spxo, spxp, spxv, spxn of them) gathered into
      * rows sprow (spxcap rows of ntrans) at spslot (per unknown, -1: none);
      * sp_last: the last factorisation was the sparse one; sp_flops: its
      * operations (MUMPS's count) */
     int fmode, sp_on, sp_last;
     tf_sp *sp;
-    size_t spcap, spxcap, sptot, spnnz, spttn;
+    size_t spcap, spxcap, sptot, spnnz, spttn, spxn;
     int *spi, *spj, *spxo, *spxp;
     double *spv, *spxv, *sptt, *sprow;
     long *spslot;
@@ -500,6 +502,33 @@ static void run_directions(tf_tmm *w)
     }
 }
 
+/* The mixed form (docs/method.md, "Stiff links in big structures"): a
+ * link's elongation stiffness ke enters the joint system not as ke g g^T
+ * (g . q its elongation) but through an unknown p of its own, the axial
+ * force over the link's bending scale s (mix_scale; out of plane the twist
+ * and the torque in their places), with the rows
+ *     [ ...   s g ] [q]
+ *     [ s g^T -s^2/ke ] [p]:
+ * eliminating p gives back ke g g^T exactly (Haynsworth: the count and
+ * the determinant of the whole are those of the joint system plus those
+ * of the diagonal -s^2/ke, which factor() takes out), while every entry
+ * stays at the scale of the soft motions: a stiff link puts no error of
+ * eps ke into them, and no dense basis is needed (the system keeps the
+ * sparsity of the structure). */
+#define TF_TMM_MIX_RATIO 64.0
+static double mix_scale(const tmm_link *k)
+{
+    /* in plane EI/L^3 against the translations; out of plane the
+     * "translations" are the rotation pairs and the "elongation" the
+     * twist (G J / L): EI/L against them */
+    return k->oop ? k->b.EI / k->L : k->b.EI / (k->L * k->L * k->L);
+}
+
+/* The automatic choice: the mixed form for a joint system of more
+ * translations and rotations, before any condensation, than a dense
+ * factorisation takes (TF_TMM_SPARSE_MIN), else the basis T. */
+static int auto_mixed(const tf_tmm *w) { return w->ntrans + w->nrot > TF_TMM_SPARSE_MIN; }
+
 /* The workspace of one problem (plane 0: in plane, 1: out of plane). */
 static tf_status alloc_plane(const tf_model *m, int plane, tf_tmm **out, tf_diag *d)
 {
@@ -530,10 +559,7 @@ static tf_status alloc_plane(const tf_model *m, int plane, tf_tmm **out, tf_diag
     w->ntrans = w->map->ntrans;
     w->ndof = w->ntrans + w->nrot;
     tf_status st = alloc_arrays(w);
-    /* the basis T for a joint system that a dense factorisation can take
-     * (its translations and rotations, before any condensation, at most
-     * TF_TMM_SPARSE_MIN), else the mixed form (add_points_mixed) */
-    w->mixed = w->ntrans + w->nrot > TF_TMM_SPARSE_MIN;
+    w->mixed = auto_mixed(w);
     if (st == TF_OK && !w->mixed) st = basis_arrays(w);
     if (st != TF_OK) {
         size_t n = w->map->n; /* the map may be w's own (out of plane): read it first */
@@ -545,6 +571,10 @@ static tf_status alloc_plane(const tf_model *m, int plane, tf_tmm **out, tf_diag
     set_links(w);
     find_runs(w);
     run_directions(w);
+    for (size_t l = 0; l < w->nlink + w->nsup; l++) {
+        w->lk[l].msc = mix_scale(&w->lk[l]);
+        w->lk[l].mlsc = 2 * log(w->lk[l].msc);
+    }
     for (size_t t = 0; t < w->ntrans; t++) w->tcomp[t] = (long)t;
     w->ntk = w->ntrans;
     basis_identity(w); /* the configuration's own at tf_tmm_set_config */
@@ -695,6 +725,25 @@ static void basis_svd(tf_tmm *w, size_t r)
     }
 }
 
+/* Link l's elongation row g (g . q = e_l . (u_B - u_A), q the joint
+ * system's translations): its nonzero entries, at most 4, into idx, g;
+ * returns their number. */
+static size_t elong_row(const tf_tmm *w, size_t l, size_t idx[4], double g[4])
+{
+    size_t c = 0;
+    for (int e = 0; e < 2; e++) {
+        const endmap *em = &w->emap[l][e];
+        for (int j = 0; j < 2; j++) {
+            if (em->idx[j] < 0 || w->tcomp[em->idx[j]] < 0) continue;
+            double v = e ? em->B[0][j] : -em->B[0][j];
+            if (v == 0) continue;
+            idx[c] = (size_t)w->tcomp[em->idx[j]];
+            g[c++] = v;
+        }
+    }
+    return c;
+}
+
 /* What the assembly takes from T: H row l = T^T g_l, and the springs and
  * masses T^T diag T (KsT, MT). */
 static void basis_project(tf_tmm *w)
@@ -703,17 +752,11 @@ static void basis_project(tf_tmm *w)
     const double *T = w->T;
     for (size_t l = 0; l < lcount(w); l++) {
         if (lskip(w, l)) continue;
-        double *h = w->H + l * w->ntrans;
+        double *h = w->H + l * w->ntrans, g[4];
+        size_t idx[4], c = elong_row(w, l, idx, g);
         for (size_t q = 0; q < nt; q++) h[q] = 0;
-        for (int e = 0; e < 2; e++) {
-            const endmap *em = &w->emap[l][e];
-            for (int j = 0; j < 2; j++) {
-                if (em->idx[j] < 0) continue;
-                double g = e ? em->B[0][j] : -em->B[0][j];
-                size_t a = (size_t)w->tcomp[em->idx[j]];
-                for (size_t q = 0; q < nt; q++) h[q] += g * T[a + nt * q];
-            }
-        }
+        for (size_t a = 0; a < c; a++)
+            for (size_t q = 0; q < nt; q++) h[q] += g[a] * T[idx[a] + nt * q];
     }
     memset(w->KsT, 0, nt * nt * sizeof(double));
     memset(w->MT, 0, nt * nt * sizeof(double));
@@ -864,24 +907,28 @@ static tf_status sparse_room(tf_tmm *w, size_t n, size_t links)
     }
     if (tf_sp_reserve(w->sp, (size_t)cap) != TF_OK) return TF_ERR_NOMEM;
     size_t c = (size_t)cap, cx = (size_t)xr;
+    int *a;
+    double *v;
     if (c > w->spcap) {
-        int *a;
-        double *v;
         if (!(a = realloc_array(w->spi, c, 1, sizeof *a))) return TF_ERR_NOMEM;
         w->spi = a;
         if (!(a = realloc_array(w->spj, c, 1, sizeof *a))) return TF_ERR_NOMEM;
         w->spj = a;
-        if (!(a = realloc_array(w->spxo, c, 1, sizeof *a))) return TF_ERR_NOMEM;
-        w->spxo = a;
-        if (!(a = realloc_array(w->spxp, c, 1, sizeof *a))) return TF_ERR_NOMEM;
-        w->spxp = a;
         if (!(v = realloc_array(w->spv, c, 1, sizeof *v))) return TF_ERR_NOMEM;
         w->spv = v;
-        if (!(v = realloc_array(w->spxv, c, 1, sizeof *v))) return TF_ERR_NOMEM;
-        w->spxv = v;
         w->spcap = c;
     }
-    if (w->mixed) nt = 0, cx = 0; /* T is the identity: no dense translation block */
+    if (w->mixed) nt = 0, cx = 0, c = 0; /* T is the identity: no dense translation block */
+    if (c > w->spxn || !w->spxo) { /* the (other, translation) entries, as many as the triplets */
+        size_t cc = c ? c : 1;
+        if (!(a = realloc_array(w->spxo, cc, 1, sizeof *a))) return TF_ERR_NOMEM;
+        w->spxo = a;
+        if (!(a = realloc_array(w->spxp, cc, 1, sizeof *a))) return TF_ERR_NOMEM;
+        w->spxp = a;
+        if (!(v = realloc_array(w->spxv, cc, 1, sizeof *v))) return TF_ERR_NOMEM;
+        w->spxv = v;
+        w->spxn = c;
+    }
     if (!w->sptt || w->spttn < nt) {
         double *tt = realloc_array(w->sptt, nt ? nt : 1, nt ? nt : 1, sizeof *tt);
         if (!tt) return TF_ERR_NOMEM;
@@ -922,8 +969,7 @@ static tf_status plan_room(tf_tmm *w, size_t n, size_t links, int *sp)
 
 tf_status tf_tmm_set_factor(tf_tmm *w, int mode)
 {
-    int mixed = mode == TF_TMM_FACTOR_MIXED ||
-                (mode == TF_TMM_FACTOR_AUTO && w->ntrans + w->nrot > TF_TMM_SPARSE_MIN);
+    int mixed = mode == TF_TMM_FACTOR_MIXED || (mode == TF_TMM_FACTOR_AUTO && auto_mixed(w));
     if (!mixed) {
         tf_status st = basis_arrays(w);
         if (st != TF_OK) return st;
@@ -1297,7 +1343,7 @@ typedef struct {
     size_t nnz, cap;
     double *tt; size_t nt;         /* T not the identity: the translation block */
     int *xo, *xp; double *xv;      /* and the (other, translation) entries */
-    size_t nx;
+    size_t nx, xcap;
     int over;                      /* more entries than cap (a sizing error) */
 } ksink;
 
@@ -1318,7 +1364,7 @@ static void kadd_sparse(ksink *s, size_t i, size_t j, double v)
     }
     if (i < j) return; /* the lower triangle */
     if (s->tt && j < s->nt) {
-        if (s->nx == s->cap) { s->over = 1; return; }
+        if (s->nx == s->xcap) { s->over = 1; return; }
         s->xo[s->nx] = (int)i;
         s->xp[s->nx] = (int)j;
         s->xv[s->nx++] = v;
@@ -1794,28 +1840,6 @@ TMM_INLINE tf_status condense_link(tf_tmm *w, size_t l, double om, pivacc *acc, 
     return TF_OK;
 }
 
-/* The mixed form (docs/method.md, "Stiff links in big structures"): a
- * link's elongation stiffness ke enters the joint system not as ke g g^T
- * (g . q its elongation) but through an unknown p of its own, the axial
- * force over the link's bending scale s (mix_scale; out of plane the twist
- * and the torque in their places), with the rows
- *     [ ...   s g ] [q]
- *     [ s g^T -s^2/ke ] [p]:
- * eliminating p gives back ke g g^T exactly (Haynsworth: the count and
- * the determinant of the whole are those of the joint system plus those
- * of the diagonal -s^2/ke, which factor() takes out), while every entry
- * stays at the scale of the soft motions: a stiff link puts no error of
- * eps ke into them, and no dense basis is needed (the system keeps the
- * sparsity of the structure). */
-#define TF_TMM_MIX_RATIO 64.0
-static double mix_scale(const tmm_link *k)
-{
-    /* in plane EI/L^3 against the translations; out of plane the
-     * "translations" are the rotation pairs and the "elongation" the
-     * twist (G J / L): EI/L against them */
-    return k->oop ? k->b.EI / k->L : k->b.EI / (k->L * k->L * k->L);
-}
-
 /* Number the unknowns of the joint system: translations, rotations still
  * present (rotslot; -1 for an eliminated pin), interior sections of links
  * that were not condensed (lbase), and last, in the mixed form, the axial
@@ -1856,11 +1880,11 @@ static size_t number_unknowns(tf_tmm *w)
     for (size_t l = 0; w->mixed && l < lcount(w); l++) { /* lmix is read in the mixed form only */
         w->lmix[l] = -1;
         if (lskip(w, l)) continue;
-        double ke = w->lke[l], sc = mix_scale(&w->lk[l]);
-        if (!(ke > TF_TMM_MIX_RATIO * sc)) continue;
+        double ke = w->lke[l];
+        if (!(ke > TF_TMM_MIX_RATIO * w->lk[l].msc)) continue;
         w->lmix[l] = (long)n++;
         w->mixneg++;
-        w->mixlog += 2 * log(sc) - log(ke);
+        w->mixlog += w->lk[l].mlsc - log(ke);
     }
     return n;
 }
@@ -2023,25 +2047,6 @@ static void sparse_basis_block(ksink *K)
         for (size_t i = j; i < nt; i++) ktriplet(K, i, j, tt[i + j * nt]);
 }
 
-/* Link l's elongation row g (g . q = e_l . (u_B - u_A), q the joint
- * system's translations): its nonzero entries, at most 4, into idx, g;
- * returns their number. */
-static size_t elong_row(const tf_tmm *w, size_t l, size_t idx[4], double g[4])
-{
-    size_t c = 0;
-    for (int e = 0; e < 2; e++) {
-        const endmap *em = &w->emap[l][e];
-        for (int j = 0; j < 2; j++) {
-            if (em->idx[j] < 0 || w->tcomp[em->idx[j]] < 0) continue;
-            double v = e ? em->B[0][j] : -em->B[0][j];
-            if (v == 0) continue;
-            idx[c] = (size_t)w->tcomp[em->idx[j]];
-            g[c++] = v;
-        }
-    }
-    return c;
-}
-
 /* add_points in the mixed form (T the identity): the springs and masses
  * on the diagonal, each condensed link's elongation stiffness as ke g g^T
  * or, for a stiff one, through its axial force unknown (number_unknowns). */
@@ -2059,7 +2064,7 @@ static void add_points_mixed(tf_tmm *w, double om2, ksink *K, int dense)
         size_t c = elong_row(w, l, idx, g);
         if (w->lmix[l] >= 0) {
             size_t p = (size_t)w->lmix[l];
-            double sc = mix_scale(&w->lk[l]);
+            double sc = w->lk[l].msc;
             kadd(K, dense, p, p, -sc * sc / ke);
             for (size_t a = 0; a < c; a++) {
                 kadd(K, dense, p, idx[a], sc * g[a]);
@@ -2164,6 +2169,7 @@ static tf_status sink_open(tf_tmm *w, size_t n, ksink *K)
         K->xo = w->spxo;
         K->xp = w->spxp;
         K->xv = w->spxv;
+        K->xcap = w->spxn;
         memset(K->tt, 0, K->nt * K->nt * sizeof *K->tt);
     }
     return TF_OK;
