@@ -1077,6 +1077,7 @@ static void note_torsion_g(const opts *o, const tf_model *m)
 }
 
 static int place(const opts *o, const tf_model *m, tf_kin *kin, tf_config *cfg, notes *nt);
+static tf_status place_quiet(const opts *o, const tf_model *m, tf_kin *kin, tf_config *cfg, long *line, tf_diag *d);
 
 /* The preload (speed, gravity, loads) of cfg at the chosen speed on w:
  * its axial forces from the in-plane static solution, which must not
@@ -1179,16 +1180,10 @@ static int freq_split(const opts *o, const tf_model *m, size_t want, double *hz)
     so.nmodes = 1;
     so.fmax_hz = 0;
     int ok = 0;
+    long line;
     tf_status st = tf_kin_alloc(m, &kin, &d);
     if (st == TF_OK && !(cfg = tf_config_alloc(m))) st = TF_ERR_NOMEM;
-    if (st == TF_OK && m->drive.present) {
-        long double buf;
-        long line;
-        const long double *a = chosen_angle(o, m, &buf, &line);
-        st = tf_kin_at(kin, a ? *a : tf_kin_reference_angle(kin), cfg, &d);
-    } else if (st == TF_OK) {
-        tf_config_reference(m, cfg);
-    }
+    if (st == TF_OK) st = place_quiet(o, m, kin, cfg, &line, &d);
     if (st == TF_OK) st = tf_solver_alloc(m, &so, &s, &d);
     if (st == TF_OK) st = tf_oop_alloc(m, 0, &w, &d);
     size_t ci = 0, co = 0, a = 0, b = 0;
@@ -1512,20 +1507,28 @@ static int cmd_sweep_like(const opts *o, const tf_model *m, int compare)
 
 /* ---- shape ---------------------------------------------------------------- */
 /* The configuration asked by --angle / the case into cfg; 0 or exit code. */
+/* The configuration at the chosen crank angle (a structure: its
+ * reference) into cfg, saying nothing; *line: the record of the angle. */
+static tf_status place_quiet(const opts *o, const tf_model *m, tf_kin *kin, tf_config *cfg, long *line, tf_diag *d)
+{
+    *line = 0;
+    if (!m->drive.present) {
+        tf_config_reference(m, cfg);
+        return TF_OK;
+    }
+    long double buf;
+    const long double *a = chosen_angle(o, m, &buf, line);
+    return tf_kin_at(kin, a ? *a : tf_kin_reference_angle(kin), cfg, d);
+}
+
 static int place(const opts *o, const tf_model *m, tf_kin *kin, tf_config *cfg, notes *nt)
 {
     warn_angle_ignored(o, m);
-    if (!m->drive.present) {
-        tf_config_reference(m, cfg);
-        return 0;
-    }
-    long double buf;
     long line;
-    const long double *a = chosen_angle(o, m, &buf, &line);
     tf_diag d = { 0, "" };
-    tf_status st = tf_kin_at(kin, a ? *a : tf_kin_reference_angle(kin), cfg, &d);
+    tf_status st = place_quiet(o, m, kin, cfg, &line, &d);
     if (st != TF_OK) return report(o, st, &d, line, "kinematics");
-    note_deadcentre(nt, tf_kin_condition(kin), cfg->crank_deg);
+    if (m->drive.present) note_deadcentre(nt, tf_kin_condition(kin), cfg->crank_deg);
     return 0;
 }
 
