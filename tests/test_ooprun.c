@@ -21,14 +21,6 @@
 #include "tmfreq/config.h"
 #include "tmm.h"
 
-static tf_model *read_case(const char *text)
-{
-    tf_model *m = NULL;
-    tf_diag d;
-    if (tf_case_read_string(text, &m, &d) != TF_OK) fail_msg("case: line %ld: %s", d.line, d.msg);
-    return m;
-}
-
 static tf_status plan_cb(void *ctx, double om) { return tf_tmm_plan(ctx, om); }
 static tf_status eval_cb(void *ctx, double om, size_t *c, int *s, double *l) { return tf_tmm_eval(ctx, om, c, s, l); }
 
@@ -74,18 +66,11 @@ static void test_ooprun_long_welded_chain_is_the_cantilever(void **state)
                                    14.13716839104647, 17.278759532088237, 20.42035225104125, 23.561944901806445 };
     const double E = 2.06e11, rho = 7800, A = 1e-3, I = 8.33e-7, Iy = 5.1e-7, J = 1.2e-6, L = 12;
     for (size_t n = 256; n <= 400; n += 144) {
-        size_t cap = 200 + 120 * (2 * n + 2), p = 0;
-        char *buf = malloc(cap);
-        assert_non_null(buf);
-        p += (size_t)snprintf(buf + p, cap - p, "material, steel, %.17g, %.17g\nsection, bar, %.17g, %.17g, , %.17g, %.17g\n",
-                              E, rho, A, I, Iy, J);
-        for (size_t k = 0; k <= n; k++)
-            p += (size_t)snprintf(buf + p, cap - p, "joint, J%zu, %.17g, 0\n", k, L * (double)k / (double)n);
-        p += (size_t)snprintf(buf + p, cap - p, "ground, J0\n");
-        for (size_t k = 0; k < n; k++)
-            p += (size_t)snprintf(buf + p, cap - p, "link, l%zu, J%zu, J%zu, steel, bar, fixed, fixed\n", k, k, k + 1);
-        assert_true(p < cap);
-        tf_model *m = read_case(buf);
+        char head[200], *buf;
+        snprintf(head, sizeof head, "material, steel, %.17g, %.17g\nsection, bar, %.17g, %.17g, , %.17g, %.17g\n", E,
+                 rho, A, I, Iy, J);
+        buf = tf_test_welded_chain(n, L, head);
+        tf_model *m = tf_test_read_string(buf);
         double om[8], ref[16], worst = 0;
         for (int i = 0; i < 8; i++) {
             ref[i] = lam[i] * lam[i] / (2 * TF_PI * L * L) * sqrt(E * Iy / (rho * A));
@@ -202,7 +187,7 @@ static void test_ooprun_partial_runs_change_only_the_digits(void **state)
 {
     (void)state;
     char *ta = l_frame("s1", "s1"), *tb = l_frame("s1", "s2");
-    tf_model *ma = read_case(ta), *mb = read_case(tb);
+    tf_model *ma = tf_test_read_string(ta), *mb = tf_test_read_string(tb);
     for (size_t j = 0; j < 12; j++) {
         int run = j >= 1 && j <= 10 && j != 6 && j != 8;
         assert_int_equal(tf_dofmap_run_joint_oop(ma, j), run);

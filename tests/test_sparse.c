@@ -311,6 +311,19 @@ static char *read_text(const char *path)
     return buf;
 }
 
+/* The model of the case text (which must be valid; printed if it is not)
+ * and its reference configuration *c (tf_config_free). */
+static tf_model *reference_model(const char *text, tf_config **c)
+{
+    tf_model *m = NULL;
+    tf_diag d;
+    if (tf_case_read_string(text, &m, &d) != TF_OK) fail_msg("case: line %ld: %s\n%s", d.line, d.msg, text);
+    *c = tf_config_alloc(m);
+    assert_non_null(*c);
+    tf_config_reference(m, *c);
+    return m;
+}
+
 static tf_status plan_cb(void *ctx, double om) { return tf_tmm_plan(ctx, om); }
 static tf_status eval_cb(void *ctx, double om, size_t *c, int *sg, double *l)
 {
@@ -351,12 +364,8 @@ static void lowest(tf_tmm *w, size_t nm, double *om)
  * relative. */
 static void compare_two(const char *text, int oop, uint64_t *s, double rtol, int mixed)
 {
-    tf_model *m = NULL;
-    tf_diag d;
-    if (tf_case_read_string(text, &m, &d) != TF_OK) fail_msg("case: line %ld: %s\n%s", d.line, d.msg, text);
-    tf_config *c = tf_config_alloc(m);
-    assert_non_null(c);
-    tf_config_reference(m, c);
+    tf_config *c = NULL;
+    tf_model *m = reference_model(text, &c);
     tf_tmm *wd = workspace(m, oop, TF_TMM_FACTOR_DENSE, c),
            *ws = workspace(m, oop, mixed ? TF_TMM_FACTOR_MIXED : TF_TMM_FACTOR_SPARSE, c);
     enum { NM = 8 };
@@ -429,11 +438,8 @@ static void test_sparse_mode_shapes_are_the_dense_ones(void **state)
     uint64_t s = 99;
     for (int t = 0; t < 4; t++) {
         char *txt = t & 1 ? random_fourbar(&s, 0) : random_ladder(&s, 5, 0);
-        tf_model *m = NULL;
-        tf_diag d;
-        if (tf_case_read_string(txt, &m, &d) != TF_OK) fail_msg("case: %s", d.msg);
-        tf_config *c = tf_config_alloc(m);
-        tf_config_reference(m, c);
+        tf_config *c = NULL;
+        tf_model *m = reference_model(txt, &c);
         tf_tmm *wd = workspace(m, 0, TF_TMM_FACTOR_DENSE, c),
                *ws = workspace(m, 0, t < 2 ? TF_TMM_FACTOR_SPARSE : TF_TMM_FACTOR_MIXED, c);
         double om[4];
@@ -480,21 +486,11 @@ static void test_sparse_long_welded_chain_is_the_cantilever(void **state)
                                    10.995540734875466991, 14.137168391046470581, 17.278759532088236334 };
     const double E = 2.06e11, rho = 7800, A = 1e-3, I = 8.33e-7, L = 12;
     for (size_t n = 256; n <= 400; n += 144) {
-        size_t cap = 200 + 120 * (2 * n + 2), p = 0;
-        char *buf = malloc(cap);
-        assert_non_null(buf);
-        p += (size_t)snprintf(buf + p, cap - p, "material, steel, %.17g, %.17g\nsection, bar, %.17g, %.17g\n", E, rho, A, I);
-        for (size_t k = 0; k <= n; k++)
-            p += (size_t)snprintf(buf + p, cap - p, "joint, J%zu, %.17g, 0\n", k, L * (double)k / (double)n);
-        p += (size_t)snprintf(buf + p, cap - p, "ground, J0\n");
-        for (size_t k = 0; k < n; k++)
-            p += (size_t)snprintf(buf + p, cap - p, "link, l%zu, J%zu, J%zu, steel, bar, fixed, fixed\n", k, k, k + 1);
-        assert_true(p < cap);
-        tf_model *m = NULL;
-        tf_diag d;
-        if (tf_case_read_string(buf, &m, &d) != TF_OK) fail_msg("case: %s", d.msg);
-        tf_config *c = tf_config_alloc(m);
-        tf_config_reference(m, c);
+        char head[200];
+        snprintf(head, sizeof head, "material, steel, %.17g, %.17g\nsection, bar, %.17g, %.17g\n", E, rho, A, I);
+        char *buf = tf_test_welded_chain(n, L, head);
+        tf_config *c = NULL;
+        tf_model *m = reference_model(buf, &c);
         tf_tmm *w = workspace(m, 0, TF_TMM_FACTOR_SPARSE, c);
         double om[6];
         lowest(w, 6, om);
@@ -553,11 +549,8 @@ static void test_sparse_ladder_of_32_storeys_matches_the_60_digit_reference(void
                               "link, b%zu, L%zu, R%zu, steel, col, fixed, fixed\n",
                               k, k, k + 1, k, k, k + 1, k + 1, k + 1, k + 1);
     assert_true(p < cap);
-    tf_model *m = NULL;
-    tf_diag d;
-    if (tf_case_read_string(buf, &m, &d) != TF_OK) fail_msg("case: %s", d.msg);
-    tf_config *c = tf_config_alloc(m);
-    tf_config_reference(m, c);
+    tf_config *c = NULL;
+    tf_model *m = reference_model(buf, &c);
     for (int t = 0; t < 2; t++) {
         tf_tmm *w = workspace(m, 0, t ? TF_TMM_FACTOR_DENSE : TF_TMM_FACTOR_AUTO, c);
         double om[3];
@@ -579,11 +572,8 @@ static void test_sparse_mode_change_needs_a_new_plan(void **state)
     (void)state;
     uint64_t s = 77;
     char *txt = random_ladder(&s, 64, 0);
-    tf_model *m = NULL;
-    tf_diag d;
-    if (tf_case_read_string(txt, &m, &d) != TF_OK) fail_msg("case: %s", d.msg);
-    tf_config *c = tf_config_alloc(m);
-    tf_config_reference(m, c);
+    tf_config *c = NULL;
+    tf_model *m = reference_model(txt, &c);
     tf_tmm *w = workspace(m, 0, TF_TMM_FACTOR_AUTO, c);
     assert_int_equal(tf_tmm_plan(w, 200.0), TF_OK);
     size_t c0 = 0, c1 = 0;
@@ -611,11 +601,8 @@ static void test_sparse_work_is_counted_against_the_limit(void **state)
     (void)state;
     uint64_t s = 5;
     char *txt = random_ladder(&s, 8, 0);
-    tf_model *m = NULL;
-    tf_diag d;
-    if (tf_case_read_string(txt, &m, &d) != TF_OK) fail_msg("case: %s", d.msg);
-    tf_config *c = tf_config_alloc(m);
-    tf_config_reference(m, c);
+    tf_config *c = NULL;
+    tf_model *m = reference_model(txt, &c);
     tf_tmm *w = workspace(m, 0, TF_TMM_FACTOR_SPARSE, c);
     assert_int_equal(tf_tmm_plan(w, 2 * TF_PI * 200.0), TF_OK);
     size_t n1 = 0, n2 = 0;

@@ -11,6 +11,8 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "tmfreq/case.h"
@@ -104,6 +106,25 @@ static inline tf_model *tf_test_read_string(const char *text)
         fail_msg("unexpected error at line %ld: %s", d.line, d.msg);
     assert_non_null(m);
     return m;
+}
+
+/* The case text of a straight cantilever of n welded links of length
+ * L / n along x (joints J0 .. Jn, J0 ground; links l0 .. l(n-1), `steel`,
+ * `bar`, fixed, fixed) after the lines head, which define that material
+ * and section.  The caller frees it. */
+static inline char *tf_test_welded_chain(size_t n, double L, const char *head)
+{
+    size_t cap = strlen(head) + 100 + 120 * (2 * n + 2), p = 0;
+    char *buf = malloc(cap);
+    assert_non_null(buf);
+    p += (size_t)snprintf(buf + p, cap - p, "%s", head);
+    for (size_t k = 0; k <= n; k++)
+        p += (size_t)snprintf(buf + p, cap - p, "joint, J%zu, %.17g, 0\n", k, L * (double)k / (double)n);
+    p += (size_t)snprintf(buf + p, cap - p, "ground, J0\n");
+    for (size_t k = 0; k < n; k++)
+        p += (size_t)snprintf(buf + p, cap - p, "link, l%zu, J%zu, J%zu, steel, bar, fixed, fixed\n", k, k, k + 1);
+    assert_true(p < cap);
+    return buf;
 }
 
 /* The model of a case file that must be valid (a path, e.g. TF_SRC(...)). */

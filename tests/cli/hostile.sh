@@ -122,23 +122,20 @@ else
 fi
 
 if [ "$nruns" -ge 20 ]; then ok "hostile/ holds $nruns runs"; else bad "hostile/" "only $nruns runs"; fi
-# a buckling search whose certified count needs more than the plan limit
-# (cases/extreme/long_coupler_30.csv with its 1 m wire coupler 10 times
-# thinner in I, L/r = 1.1e4): a case error naming the link and the speed,
-# at once
-sed 's/^section, wire, 1.0e-6, 8.3333333333333333e-14$/section, wire, 1.0e-6, 8.3333333333333333e-15/' \
-    cases/extreme/long_coupler_30.csv >"$tmpd/thin.csv"
-run timeout 20 "$TMFREQ" buckling "$tmpd/thin.csv" --from 0 --to 0 --step 1
-if [ "$rc" -eq 2 ] && grep -q "thin.csv:20: link 'coupler': at [0-9.]* rpm, the buckling search's first trial speed, its preload needs [0-9]* segments" "$err"; then
-    ok "buckling beyond the plan limit: a case error naming the link"
-else bad "buckling beyond the plan limit" "exit $rc: $(e)"; fi
-# 1000 times thinner (L/r = 1.1e5): more than the 100000 segments of any
-# link, refused the same way (once 'buckling count failed (numerical
+# buckling searches whose certified count needs more than the plan limit
+# (cases/extreme/long_coupler_30.csv with its 1 m wire coupler thinner in
+# I): a case error naming the link and the speed, at once.  10 times
+# thinner (L/r = 1.1e4): beyond the plan; 1000 times (L/r = 1.1e5): beyond
+# the 100000 segments of any link (once 'buckling count failed (numerical
 # failure)', no link named)
-sed 's/^section, wire, 1.0e-6, 8.3333333333333333e-14$/section, wire, 1.0e-6, 8.3333333333333333e-17/' \
-    cases/extreme/long_coupler_30.csv >"$tmpd/thinner.csv"
-run timeout 20 "$TMFREQ" buckling "$tmpd/thinner.csv" --from 0 --to 0 --step 1
-if [ "$rc" -eq 2 ] && grep -q "thinner.csv:20: link 'coupler': at [0-9.]* rpm, the buckling search's first trial speed, its preload needs 100001 segments" "$err"; then
-    ok "buckling beyond the segments of any link: a case error naming the link"
-else bad "buckling beyond the segments of any link" "exit $rc: $(e)"; fi
+for t in "15 [0-9]* the plan limit" "17 100001 the segments of any link"; do
+    set -- $t
+    sed "s/^section, wire, 1.0e-6, 8.3333333333333333e-14\$/section, wire, 1.0e-6, 8.3333333333333333e-$1/" \
+        cases/extreme/long_coupler_30.csv >"$tmpd/thin.csv"
+    nseg=$2; shift 2
+    run timeout 20 "$TMFREQ" buckling "$tmpd/thin.csv" --from 0 --to 0 --step 1
+    if [ "$rc" -eq 2 ] && grep -q "thin.csv:20: link 'coupler': at [0-9.]* rpm, the buckling search's first trial speed, its preload needs $nseg segments" "$err"; then
+        ok "buckling beyond $*: a case error naming the link"
+    else bad "buckling beyond $*" "exit $rc: $(e)"; fi
+done
 summary

@@ -167,23 +167,35 @@ if [ "$rc" -eq 0 ] && awk -F, 'NR > 1 { if ($4 ~ /^(mass|rhoA|rhoIp|rhoIy)$/) k[
    ! grep -q 'warning' "$err" && grep -q ',A,tilt_k2,' "$out" && grep -q ',O4,tilt_k,' "$out" && ! grep -q ',EA,\|,EI,\|,O2,' "$out"; then
     ok "energy --plane out: EIy, GJ, rhoA, rhoIp, masses and tilts listed (no in-plane item), shares add up to 1, energies balanced"
 else bad "oop energy listing" "rc $rc $(o) $(e)"; fi
-worst=0; fails=
-for tok in E_crank Iy_crank J_crank Ip_crank A_crank E_coupler Iy_coupler J_coupler Ip_coupler rho_coupler \
-           Iy_rocker J_rocker Ip_rocker A_rocker m_A m_B tk_A tk2_A tk_O4 tk2_O4; do
-    mk "$tok" "$(awk -v h=$h 'BEGIN { printf "%.17g", 1 + h }')" < "$tmpd/fb.tpl" > "$tmpd/p.csv"
-    mk "$tok" "$(awk -v h=$h 'BEGIN { printf "%.17g", 1 - h }')" < "$tmpd/fb.tpl" > "$tmpd/m.csv"
-    "$TMFREQ" freq "$tmpd/p.csv" --plane out --tol 1e-14 > "$tmpd/fp" 2>/dev/null
-    "$TMFREQ" freq "$tmpd/m.csv" --plane out --tol 1e-14 > "$tmpd/fm" 2>/dev/null
-    r=$(paste -d, "$tmpd/fp" "$tmpd/fm" | awk -F, -v h=$h -v p="$(params "$tok")" -v e="$tmpd/energy.csv" '
-        BEGIN { n = split(p, a, " "); for (i = 1; i < n; i += 2) want[a[i] "," a[i + 1]] = 1
-                while ((getline line < e) > 0) { split(line, f, ","); if ((f[3] "," f[4]) in want) pred[f[1]] += f[6] } }
-        NR > 1 { d = log($2 / $5) / log((1 + h) / (1 - h)) - pred[$1]; if (d < 0) d = -d
-                 if (d > w) w = d; m++ }
-        END { printf "%.3g %d", w, m }')
-    set -- $r
-    if [ "$2" -ne 4 ] || awk -v d="$1" -v t=$tol 'BEGIN { exit !(d > t) }'; then fails="$fails $tok($1, $2 modes)"; fi
-    if awk -v d="$1" -v w="$worst" 'BEGIN { exit !(d > w) }'; then worst=$1; fi
-done
+# cd_check TOKENS ENERGY [ARGS...]: for each token of the template, the
+# change of every out-of-plane frequency over a relative step h up and down
+# against the shares d ln f / d ln p of the energy table ENERGY (freq ARGS
+# --plane out); sets worst (the largest difference) and fails
+cd_check() {
+    toks=$1 etab=$2
+    shift 2
+    fargs="$*" # (set -- below takes the positional parameters)
+    worst=0; fails=
+    for tok in $toks; do
+        mk "$tok" "$(awk -v h=$h 'BEGIN { printf "%.17g", 1 + h }')" < "$tmpd/fb.tpl" > "$tmpd/p.csv"
+        mk "$tok" "$(awk -v h=$h 'BEGIN { printf "%.17g", 1 - h }')" < "$tmpd/fb.tpl" > "$tmpd/m.csv"
+        # shellcheck disable=SC2086
+        "$TMFREQ" freq "$tmpd/p.csv" --plane out --tol 1e-14 $fargs > "$tmpd/fp" 2>/dev/null
+        # shellcheck disable=SC2086
+        "$TMFREQ" freq "$tmpd/m.csv" --plane out --tol 1e-14 $fargs > "$tmpd/fm" 2>/dev/null
+        r=$(paste -d, "$tmpd/fp" "$tmpd/fm" | awk -F, -v h=$h -v p="$(params "$tok")" -v e="$etab" '
+            BEGIN { n = split(p, a, " "); for (i = 1; i < n; i += 2) want[a[i] "," a[i + 1]] = 1
+                    while ((getline line < e) > 0) { split(line, f, ","); if ((f[3] "," f[4]) in want) pred[f[1]] += f[6] } }
+            NR > 1 { d = log($2 / $5) / log((1 + h) / (1 - h)) - pred[$1]; if (d < 0) d = -d
+                     if (d > w) w = d; m++ }
+            END { printf "%.3g %d", w, m }')
+        set -- $r
+        if [ "$2" -ne 4 ] || awk -v d="$1" -v t=$tol 'BEGIN { exit !(d > t) }'; then fails="$fails $tok($1, $2 modes)"; fi
+        if awk -v d="$1" -v w="$worst" 'BEGIN { exit !(d > w) }'; then worst=$1; fi
+    done
+}
+cd_check "E_crank Iy_crank J_crank Ip_crank A_crank E_coupler Iy_coupler J_coupler Ip_coupler rho_coupler
+          Iy_rocker J_rocker Ip_rocker A_rocker m_A m_B tk_A tk2_A tk_O4 tk2_O4" "$tmpd/energy.csv"
 if [ -z "$fails" ]; then ok "four-bar out of plane, tilts: d ln f / d ln p of 20 parameters against central differences (worst $worst)"
 else bad "oop central differences" "$fails"; fi
 # both planes: the modes of energy are those of freq, each with its plane's items
@@ -308,22 +320,8 @@ if [ "$rc" -eq 0 ] && ! grep -q 'warning\|not computed' "$err" &&
    awk -v b="$big" 'BEGIN { exit !(b > 0.1) }'; then
     ok "energy --plane out at $rpm rpm: preload rows (largest share $big), shares add up to 1, energies balanced"
 else bad "oop energy preload" "rc $rc $(o) $(e)"; fi
-worst=0; fails=
-for tok in Iy_crank J_crank Ip_crank Iy_coupler J_coupler Ip_coupler Iy_rocker J_rocker tk_A tk2_A tk_O4 tk2_O4; do
-    mk "$tok" "$(awk -v h=$h 'BEGIN { printf "%.17g", 1 + h }')" < "$tmpd/fb.tpl" > "$tmpd/p.csv"
-    mk "$tok" "$(awk -v h=$h 'BEGIN { printf "%.17g", 1 - h }')" < "$tmpd/fb.tpl" > "$tmpd/m.csv"
-    "$TMFREQ" freq "$tmpd/p.csv" --plane out --tol 1e-14 --rpm $rpm > "$tmpd/fp" 2>/dev/null
-    "$TMFREQ" freq "$tmpd/m.csv" --plane out --tol 1e-14 --rpm $rpm > "$tmpd/fm" 2>/dev/null
-    r=$(paste -d, "$tmpd/fp" "$tmpd/fm" | awk -F, -v h=$h -v p="$(params "$tok")" -v e="$tmpd/epre.csv" '
-        BEGIN { n = split(p, a, " "); for (i = 1; i < n; i += 2) want[a[i] "," a[i + 1]] = 1
-                while ((getline line < e) > 0) { split(line, f, ","); if ((f[3] "," f[4]) in want) pred[f[1]] += f[6] } }
-        NR > 1 { d = log($2 / $5) / log((1 + h) / (1 - h)) - pred[$1]; if (d < 0) d = -d
-                 if (d > w) w = d; m++ }
-        END { printf "%.3g %d", w, m }')
-    set -- $r
-    if [ "$2" -ne 4 ] || awk -v d="$1" -v t=$tol 'BEGIN { exit !(d > t) }'; then fails="$fails $tok($1, $2 modes)"; fi
-    if awk -v d="$1" -v w="$worst" 'BEGIN { exit !(d > w) }'; then worst=$1; fi
-done
+cd_check "Iy_crank J_crank Ip_crank Iy_coupler J_coupler Ip_coupler Iy_rocker J_rocker tk_A tk2_A tk_O4 tk2_O4" \
+    "$tmpd/epre.csv" --rpm "$rpm"
 if [ -z "$fails" ]; then ok "four-bar out of plane at $rpm rpm: d ln f / d ln p of Iy, J, Ip and the tilts (12 parameters) against central differences (worst $worst)"
 else bad "oop preload central differences" "$fails"; fi
 "$TMFREQ" freq "$tmpd/base.csv" --plane out --tol 1e-14 --rpm "$(awk -v h=$h -v r=$rpm 'BEGIN { printf "%.17g", r * (1 + h) }')" > "$tmpd/fp" 2>/dev/null

@@ -32,6 +32,21 @@ bounded() {
     (ulimit -v "$vlimit"; exec timeout 20 "$@") >"$out" 2>"$err" </dev/null
     rc=$?
 }
+# refused CASE MESSAGE LABEL CMD...: each command on CASE exits 2 up
+# front, nothing on stdout, MESSAGE (a grep pattern) on stderr
+refused() {
+    rcase=$1 rmsg=$2 rlabel=$3
+    shift 3
+    for c in "$@"; do
+        # shellcheck disable=SC2086
+        bounded "$TMFREQ" $c "$rcase"
+        if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && grep -q "$rmsg" "$err"; then
+            ok "$c: $rlabel, refused up front"
+        else
+            bad "$c: $rlabel" "exit $rc: $(e)"
+        fi
+    done
+}
 # field KEY: the text after "KEY:" on check's output
 field() { sed -n "s/^$1: *//p" "$out"; }
 
@@ -60,15 +75,9 @@ if [ "$rc" -eq 0 ] && [ "$(field joints)" = "$((n + 1)) ($((n + 1)) on links, 1 
 else
     bad "check: a welded chain of $n links" "exit $rc: $(e) $(o)"
 fi
-for c in "freq" "sweep" "compare" "shape --mode 1" "preload" "buckling" "energy" "critical --rpm 0:1000" "freq --method fem"; do
-    # shellcheck disable=SC2086
-    bounded "$TMFREQ" $c "$tmpd/chain.csv"
-    if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && grep -q "chain.csv:$l2000: link 'L2000': the case has $n links, more than the limit 2000 of the solving commands" "$err"; then
-        ok "$c: a chain of $n links, refused up front"
-    else
-        bad "$c: a chain of $n links" "exit $rc: $(e)"
-    fi
-done
+refused "$tmpd/chain.csv" "chain.csv:$l2000: link 'L2000': the case has $n links, more than the limit 2000 of the solving commands" \
+    "a chain of $n links" "freq" "sweep" "compare" "shape --mode 1" "preload" "buckling" "energy" \
+    "critical --rpm 0:1000" "freq --method fem"
 
 N=70
 awk -v n=$N 'BEGIN {
@@ -124,15 +133,8 @@ for n in 667 334; do
     else
         bad "check: a ladder of $n storeys" "exit $rc: $(e) $(o)"
     fi
-    for c in "freq" "compare" "buckling" "freq --method fem"; do
-        # shellcheck disable=SC2086
-        bounded "$TMFREQ" $c "$tmpd/ladder.csv"
-        if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && grep -q "ladder.csv:$last: $msg" "$err"; then
-            ok "$c: a ladder of $n storeys beyond $what, refused up front"
-        else
-            bad "$c: a ladder of $n storeys" "exit $rc: $(e)"
-        fi
-    done
+    refused "$tmpd/ladder.csv" "ladder.csv:$last: $msg" "a ladder of $n storeys beyond $what" \
+        "freq" "compare" "buckling" "freq --method fem"
 done
 
 # a ladder of 333 storeys, 1998 joint unknowns (at the limit): freq within
